@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(edubpt LANGUAGES CXX DESCRIPTION "A small bidirectional path tracer, written as a literate program")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(EDUBPT_NATIVE "Optimise for this machine's processor (-march=native)" ON)
+option(EDUBPT_VIEWER "Build the interactive viewer and its headless twin" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+if(EDUBPT_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(tinyexr CONFIG REQUIRED)
+find_package(doctest CONFIG REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+# Executables land at the top of the build tree: build/edubpt, build/chapters/...
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+enable_testing()
+add_subdirectory(src)
+add_subdirectory(tests)
+if(EDUBPT_VIEWER AND EXISTS ${CMAKE_SOURCE_DIR}/viewer/CMakeLists.txt)
+  add_subdirectory(viewer)
+endif()

@@ -1,0 +1,60 @@
+#include "app/algorithms.h"
+
+#include <stdexcept>
+
+#include "path_tracing/path_tracer.h"
+
+namespace edubpt {
+
+const std::vector<AlgorithmInfo>& algorithms() {
+    static const std::vector<AlgorithmInfo> list = {
+        {"pt", "path tracing from the camera (chapter path_tracing)", "paths"},
+    };
+    return list;
+}
+
+const AlgorithmInfo* find_algorithm(const std::string& name) {
+    for (const auto& a : algorithms())
+        if (a.name == name) return &a;
+    return nullptr;
+}
+
+PixelEstimator make_estimator(const std::string& name, const Scene& scene, const Camera& camera) {
+    if (name == "pt")
+        return [&scene, &camera](int px, int py, SampleContext& ctx) {
+            return path_trace_pixel(scene, camera, px, py, ctx);
+        };
+    throw std::invalid_argument("unknown algorithm \"" + name + "\"");
+}
+
+std::vector<std::string> describe_effects(const Scene& scene) {
+    std::vector<std::string> lines;
+    const CameraSettings& c = scene.camera;
+    if (c.lens_radius > 0)
+        lines.push_back("simulating depth of field: thin lens of radius " + std::to_string(c.lens_radius) +
+                        ", in focus at " + std::to_string(c.lens_to_object_plane) + " in front of the lens");
+    else
+        lines.push_back("pinhole camera: no depth of field, no lens sampling");
+    std::string specular;
+    for (const Sphere& s : scene.spheres)
+        if (s.is_specular()) {
+            const std::string kind = s.material == Material::Mirror ? "mirror" : "glass";
+            if (specular.find(kind) == std::string::npos) specular += (specular.empty() ? "" : ", ") + kind;
+        }
+    if (!specular.empty())
+        lines.push_back("simulating specular transport (" + specular + "): caustics through it come from light-side strategies");
+    else
+        lines.push_back("no specular surface: specular handling is skipped");
+    lines.push_back("vignetting: the cos^4 fall-off of the sensor is part of the camera model");
+    if (scene.render.russian_roulette)
+        lines.push_back(std::string("path termination: Russian roulette") +
+                        (scene.render.max_path_length > 0
+                             ? " and at most " + std::to_string(scene.render.max_path_length) + " segments (biased)"
+                             : " (unbiased)"));
+    else
+        lines.push_back("path termination: fixed maximum of " + std::to_string(scene.render.max_path_length) +
+                        " segments (biased)");
+    return lines;
+}
+
+}  // namespace edubpt

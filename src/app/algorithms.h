@@ -1,0 +1,27 @@
+// The algorithms the command line and the viewer can run, by name.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "camera/camera.h"
+#include "core/render_loop.h"
+
+namespace edubpt {
+
+struct AlgorithmInfo {
+    std::string name;         // as given to --algo
+    std::string description;
+    std::string unit;         // what one pixel sample is, for rates ("paths", "samples")
+};
+
+const std::vector<AlgorithmInfo>& algorithms();
+const AlgorithmInfo* find_algorithm(const std::string& name);
+
+// The pixel estimator of algorithm `name` for a scene; the scene and camera must
+// outlive it. Throws std::invalid_argument for an unknown name.
+PixelEstimator make_estimator(const std::string& name, const Scene& scene, const Camera& camera);
+
+// One line per effect the scene calls for, and what is skipped because it does not.
+std::vector<std::string> describe_effects(const Scene& scene);
+
+}  // namespace edubpt

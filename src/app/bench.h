@@ -1,0 +1,18 @@
+// `edubpt bench`: speed of each algorithm on a scene, and of bare ray casting.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace edubpt {
+
+struct BenchArgs {
+    std::string scene = "scenes/cornell.toml";
+    double seconds = 3;
+    int threads = 0;
+    std::string algos = "pt";
+};
+
+void add_bench_options(CLI::App& app, BenchArgs& args);
+int run_bench(const BenchArgs& args);
+
+}  // namespace edubpt

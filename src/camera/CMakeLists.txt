@@ -1,0 +1,1 @@
+target_sources(edubpt_lib PRIVATE camera.cpp)

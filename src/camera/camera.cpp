@@ -1,0 +1,83 @@
+#include "camera/camera.h"
+
+namespace edubpt {
+
+Camera::Camera(const CameraSettings& s)
+    : width_(s.width), height_(s.height), axis_(normalize(s.direction)),
+      sensor_center_(s.sensor_center), sensor_height_(s.sensor_height), B_(s.sensor_to_lens),
+      A_(s.lens_to_object_plane), lens_radius_(s.lens_radius), sensitivity_(s.sensitivity) {
+    right_ = normalize(cross(axis_, s.up));
+    up_ = cross(right_, axis_);
+    sensor_width_ = sensor_height_ * width_ / height_;
+    lens_center_ = sensor_center_ + axis_ * B_;
+    pixel_area_ = (sensor_width_ / width_) * (sensor_height_ / height_);
+    lens_pdf_a_ = is_pinhole() ? 1.0 : uniform_disk_pdf_a(lens_radius_);
+}
+
+// ANCHOR: sensor_point
+Vec3 Camera::sensor_point(double fx, double fy) const {
+    return sensor_center_ + right_ * (sensor_width_ * (0.5 - fx / width_)) +
+           up_ * (sensor_height_ * (fy / height_ - 0.5));
+}
+// ANCHOR_END: sensor_point
+
+// ANCHOR: sample_lens
+Vec3 Camera::sample_lens(Rng& rng) const {
+    if (is_pinhole()) return lens_center_;  // no lens sampling for a pinhole
+    const double u1 = rng.uniform(), u2 = rng.uniform();
+    const Vec3 d = sample_uniform_disk(u1, u2) * lens_radius_;
+    return lens_center_ + right_ * d.x + up_ * d.y;
+}
+// ANCHOR_END: sample_lens
+
+// ANCHOR: focus_point
+Vec3 Camera::focus_point(const Vec3& x_sensor) const {
+    // Through the lens centre, scaled by A/B: the thin-lens conjugate point.
+    return lens_center_ + (lens_center_ - x_sensor) * (A_ / B_);
+}
+// ANCHOR_END: focus_point
+
+// ANCHOR: project
+std::optional<Camera::Projection> Camera::project(const Vec3& x0, const Vec3& x1) const {
+    const Vec3 dir = normalize(x1 - x0);
+    const double cos_scene = dot(dir, axis_);
+    if (!(cos_scene > 0)) return std::nullopt;  // behind the lens
+    const Vec3 x_focus = x0 + dir * (A_ / cos_scene);  // on the object plane
+    Projection p;
+    p.sensor_point = lens_center_ + (lens_center_ - x_focus) * (B_ / A_);
+    const Vec3 local = p.sensor_point - sensor_center_;
+    const double fx = (0.5 - dot(local, right_) / sensor_width_) * width_;
+    const double fy = (dot(local, up_) / sensor_height_ + 0.5) * height_;
+    if (!(fx >= 0 && fx < width_ && fy >= 0 && fy < height_)) return std::nullopt;
+    p.px = std::min(static_cast<int>(fx), width_ - 1);
+    p.py = std::min(static_cast<int>(fy), height_ - 1);
+    p.cos_sensor = dot(normalize(x0 - p.sensor_point), axis_);
+    p.cos_scene = cos_scene;
+    return p;
+}
+// ANCHOR_END: project
+
+// ANCHOR: importance
+double Camera::importance(const Projection& p) const {
+    const double ratio = (p.cos_sensor * p.cos_sensor) / (p.cos_scene * p.cos_scene);
+    return sensitivity() * ratio * ratio;
+}
+
+double Camera::direction_pdf_w(const Projection& p, double pdf_sensor_a) const {
+    return pdf_sensor_a * B_ * B_ / (p.cos_scene * p.cos_scene * p.cos_scene);
+}
+// ANCHOR_END: importance
+
+std::optional<Vec3> Camera::intersect_lens(const Vec3& origin, const Vec3& dir,
+                                           double t_max) const {
+    if (is_pinhole()) return std::nullopt;
+    const double facing = dot(dir, axis_);
+    if (!(facing < 0)) return std::nullopt;  // only light arriving from the front
+    const double t = dot(lens_center_ - origin, axis_) / facing;
+    if (!(t > 0 && t < t_max)) return std::nullopt;
+    const Vec3 x0 = origin + dir * t;
+    if (length_squared(x0 - lens_center_) > lens_radius_ * lens_radius_) return std::nullopt;
+    return x0;
+}
+
+}  // namespace edubpt

@@ -1,0 +1,75 @@
+#include "core/render_loop.h"
+
+#include <omp.h>
+
+namespace edubpt {
+
+std::atomic<bool>& interrupt_flag() {
+    static std::atomic<bool> flag{false};
+    return flag;
+}
+
+int resolve_threads(int requested) {
+    return requested > 0 ? requested : omp_get_num_procs();
+}
+
+RenderResult render_passes(int width, int height, const RenderOptions& options,
+                           const PixelEstimator& estimator,
+                           const std::function<void(const ProgressInfo&)>& progress) {
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    const int threads = resolve_threads(options.threads);
+    constexpr int kRowsPerChunk = 4;
+    const int chunks = (height + kRowsPerChunk - 1) / kRowsPerChunk;
+    std::vector<SplatBuffer> splats(chunks);
+    std::vector<SampleCounters> thread_counters(threads);
+    std::vector<Vec3> pass(static_cast<size_t>(width) * height);
+    RenderResult result{Film(width, height), {}, 0, false};
+    auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
+
+    for (std::int64_t p = 0;; ++p) {
+        if (options.seconds > 0 ? (p > 0 && elapsed() >= options.seconds) : p >= options.passes) break;
+        std::atomic<bool> stopped{false};
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+        for (int c = 0; c < chunks; ++c) {
+            if (stopped.load(std::memory_order_relaxed)) continue;
+            if (interrupt_flag().load(std::memory_order_relaxed)) {
+                stopped = true;
+                continue;
+            }
+            const int t = omp_get_thread_num();
+            SampleCounters& counters = thread_counters[t];
+            splats[c].clear();
+            for (int py = c * kRowsPerChunk; py < std::min(height, (c + 1) * kRowsPerChunk); ++py) {
+                for (int px = 0; px < width; ++px) {
+                    const std::uint64_t pixel = static_cast<std::uint64_t>(py) * width + px;
+                    SampleContext ctx{Rng(options.seed, pixel_stream(options.first_pass + p, pixel)), counters,
+                                      splats[c], t};
+                    const Vec3 v = estimator(px, py, ctx);
+                    ++counters.samples;
+                    pass[pixel] = accept_contribution(v, counters) ? v : Vec3{};
+                }
+            }
+        }
+        if (stopped) {  // a partial pass is discarded: every pixel keeps the same count
+            result.interrupted = true;
+            break;
+        }
+        for (const SplatBuffer& b : splats)
+            for (const auto& e : b.entries())
+                if (accept_contribution(e.value, thread_counters[0]))
+                    pass[static_cast<size_t>(e.py) * width + e.px] += e.value;
+        result.film.add_pass(pass);
+        if (progress) {
+            SampleCounters sum;
+            for (const auto& c : thread_counters) sum += c;
+            progress({p + 1, options.seconds > 0 ? 0 : options.passes, elapsed(), options.seconds,
+                      sum.samples});
+        }
+    }
+    for (const auto& c : thread_counters) result.counters += c;
+    result.seconds = elapsed();
+    return result;
+}
+
+}  // namespace edubpt

@@ -1,0 +1,73 @@
+// The one render loop every algorithm runs in: passes over all pixels, in
+// parallel, deterministic for a seed whatever the number of threads, stoppable
+// (Ctrl-C, time limit) between chunks without ever adding a partial pass.
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <vector>
+
+#include "core/film.h"
+#include "core/rng.h"
+
+namespace edubpt {
+
+// Contributions to pixels other than the one being sampled (light tracing's
+// t <= 1 strategies). Kept per chunk and added in chunk order: deterministic.
+class SplatBuffer {
+public:
+    void add(int px, int py, const Vec3& v) { entries_.push_back({px, py, v}); }
+    void clear() { entries_.clear(); }
+    struct Entry { int px, py; Vec3 value; };
+    const std::vector<Entry>& entries() const { return entries_; }
+
+private:
+    std::vector<Entry> entries_;
+};
+
+// What an estimator gets for one pixel sample.
+struct SampleContext {
+    Rng rng;
+    SampleCounters& counters;
+    SplatBuffer& splats;
+    int thread;  // 0 .. threads-1, for per-thread scratch space
+};
+
+struct RenderOptions {
+    std::int64_t passes = 16;   // samples per pixel; ignored when seconds > 0
+    double seconds = 0;         // run until this much time has passed (whole passes)
+    int threads = 0;            // 0: all cores
+    std::uint64_t seed = 1;
+    // Index of the first pass: a progressive caller that renders pass after pass
+    // continues the same random streams, so its image equals one long run's.
+    std::int64_t first_pass = 0;
+};
+
+struct ProgressInfo {
+    std::int64_t passes_done;
+    std::int64_t passes_total;  // 0 when running for a time
+    double elapsed_seconds;
+    double time_budget;         // 0 when running for a pass count
+    std::uint64_t samples;
+};
+
+struct RenderResult {
+    Film film;
+    SampleCounters counters;
+    double seconds = 0;
+    bool interrupted = false;
+};
+
+// Set by the command line's SIGINT handler; the loop stops at the next chunk.
+std::atomic<bool>& interrupt_flag();
+
+int resolve_threads(int requested);
+
+// One pixel sample: returns the value for pixel (px, py) and may splat.
+using PixelEstimator = std::function<Vec3(int px, int py, SampleContext&)>;
+
+RenderResult render_passes(int width, int height, const RenderOptions& options,
+                           const PixelEstimator& estimator,
+                           const std::function<void(const ProgressInfo&)>& progress = {});
+
+}  // namespace edubpt

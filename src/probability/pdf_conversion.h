@@ -1,0 +1,30 @@
+// Chapter "probability" (確率密度の変換, ジオメトリファクタ): the one place where a
+// solid-angle pdf becomes an area pdf, and the geometry factor G.
+#pragma once
+#include "core/vec3.h"
+
+namespace edubpt {
+
+// ANCHOR: to_area_pdf
+// p_A(y) = p_w(x -> y) |cos theta_y| / |x - y|^2     (lecture 1.3)
+// `pdf_w` is the solid-angle density at `from` of the direction towards `to`,
+// `normal_to` the surface normal at `to` (either orientation).
+inline double to_area_pdf(double pdf_w, const Vec3& from, const Vec3& to, const Vec3& normal_to) {
+    const Vec3 d = to - from;
+    const double dist2 = dot(d, d);
+    return pdf_w * std::abs(dot(normal_to, d)) / (dist2 * std::sqrt(dist2));
+}
+// ANCHOR_END: to_area_pdf
+
+// ANCHOR: geometry_factor
+// G(x <-> y) = |cos theta_x| |cos theta_y| / |x - y|^2, without the visibility V
+// (lecture 1.4). Symmetric in x and y.
+inline double geometry_factor(const Vec3& x, const Vec3& normal_x, const Vec3& y,
+                              const Vec3& normal_y) {
+    const Vec3 d = y - x;
+    const double dist2 = dot(d, d);
+    return std::abs(dot(normal_x, d)) * std::abs(dot(normal_y, d)) / (dist2 * dist2);
+}
+// ANCHOR_END: geometry_factor
+
+}  // namespace edubpt

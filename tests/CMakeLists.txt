@@ -1,0 +1,19 @@
+# One doctest program per file tests/test_NAME.cpp, with CTest label NAME
+# (`ctest -L camera`). Shared tools (the chi-square harness, z-tests) are in support/.
+add_library(edubpt_test_support STATIC support/doctest_main.cpp)
+target_include_directories(edubpt_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(edubpt_test_support PUBLIC edubpt_app doctest::doctest)
+target_compile_definitions(edubpt_test_support PUBLIC
+  EDUBPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" EDUBPT_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
+include(doctest)
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(source ${test_sources})
+  get_filename_component(stem ${source} NAME_WE)
+  string(REGEX REPLACE "^test_" "" label ${stem})
+  add_executable(${stem} ${source})
+  target_link_libraries(${stem} PRIVATE edubpt_test_support)
+  add_dependencies(${stem} edubpt)
+  doctest_discover_tests(${stem} TEST_PREFIX "${label}: " ADD_LABELS 0 PROPERTIES LABELS ${label}
+                         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endforeach()
