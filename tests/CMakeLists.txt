@@ -17,3 +17,7 @@ foreach(source ${test_sources})
   doctest_discover_tests(${stem} TEST_PREFIX "${label}: " ADD_LABELS 0 PROPERTIES LABELS ${label}
                          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endforeach()
+
+# The book: every code excerpt in chapters/ matches the source it quotes.
+add_test(NAME "book: code excerpts match src/" COMMAND ${CMAKE_SOURCE_DIR}/tools/excerpts check)
+set_tests_properties("book: code excerpts match src/" PROPERTIES LABELS book)
