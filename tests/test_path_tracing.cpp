@@ -1,0 +1,149 @@
+// Chapter "path tracing": the reference path tracer against the white furnace,
+// whose answer is known in closed form, and its robustness on the Cornell box.
+#include <doctest/doctest.h>
+
+#include "app/algorithms.h"
+#include "core/scene_file.h"
+#include "path_tracing/path_tracer.h"
+#include "support/camera_quadrature.h"
+#include "support/estimates.h"
+
+using namespace edubpt;
+using edubpt::testing::region_mean;
+using edubpt::testing::uniform_radiance_response;
+
+namespace {
+
+constexpr int W = 16, H = 12;
+
+// The camera inside a closed diffuse sphere that emits Le and reflects rho:
+// the radiance is Le (1 + rho + rho^2 + ...) = Le / (1 - rho) everywhere.
+Scene furnace(double rho, double le, double lens_radius) {
+    Scene s = load_scene("scenes/cornell.toml");
+    s.camera.width = W;
+    s.camera.height = H;
+    s.camera.lens_radius = lens_radius;
+    Sphere room;
+    room.name = "furnace";
+    room.radius = 500;
+    room.center = s.camera.sensor_center + Vec3{3, -2, -40};  // off-centre on purpose
+    room.emission = Vec3(le);
+    room.reflectance = Vec3(rho);
+    s.spheres = {room};
+    s.prepare();
+    return s;
+}
+
+// Mean over the image, against Le/(1-rho) times the camera's response to a
+// uniform unit radiance (tests/support/camera_quadrature.h).
+void check_furnace(const Scene& scene, double expected_radiance, std::int64_t passes) {
+    const Camera camera(scene.camera);
+    RenderOptions options;
+    options.passes = passes;
+    options.seed = 4;
+    const RenderResult r = render_passes(W, H, options, make_estimator("pt", scene, camera));
+    CHECK(r.counters.rejected() == 0);
+    const Image mean = r.film.mean(), var = r.film.variance_of_mean();
+    double expected = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) expected += uniform_radiance_response(camera, x, y) * expected_radiance;
+    expected /= W * H;
+    for (int c = 0; c < 3; ++c) {
+        const auto e = region_mean(mean, var, 0, 0, W, H, c);
+        CAPTURE(c);
+        CAPTURE(e.mean);
+        CAPTURE(e.std_error);
+        CAPTURE(expected);
+        CHECK(std::abs(e.z(expected)) < 4);
+        CHECK(e.std_error < 0.01 * expected);  // the test can tell a 4 % bias
+    }
+}
+
+}  // namespace
+
+TEST_CASE("white furnace: the camera sees Le / (1 - rho)") {
+    for (double rho : {0.0, 0.5, 0.8, 0.95}) {
+        for (double lens : {0.0, 5.0}) {
+            CAPTURE(rho);
+            CAPTURE(lens);
+            check_furnace(furnace(rho, 0.5, lens), 0.5 / (1 - rho), 256);
+        }
+    }
+}
+
+TEST_CASE("white furnace: a mirror ball and a glass ball inside it vanish") {
+    const double rho = 0.8;
+    Scene s = furnace(rho, 0.5, 5.0);
+    Sphere mirror;
+    mirror.radius = 15;
+    mirror.center = s.camera.sensor_center + Vec3{-12, 0, -120};
+    mirror.material = Material::Mirror;
+    mirror.reflectance = Vec3(1.0);
+    Sphere glass = mirror;
+    glass.material = Material::Glass;
+    glass.center = s.camera.sensor_center + Vec3{14, 3, -90};
+    s.spheres.push_back(mirror);
+    s.spheres.push_back(glass);
+    s.prepare();
+    check_furnace(s, 0.5 / (1 - rho), 256);
+}
+
+TEST_CASE("white furnace: with a fixed maximum path length the truncated series comes out") {
+    // Without roulette, paths of at most K segments see Le (1 + rho + ... + rho^(K-1)).
+    const double rho = 0.8;
+    Scene s = furnace(rho, 0.5, 0.0);
+    s.render.russian_roulette = false;
+    s.render.max_path_length = 3;
+    check_furnace(s, 0.5 * (1 + rho + rho * rho), 64);
+}
+
+TEST_CASE("the Cornell box at a low sample count is finite everywhere") {
+    for (const char* file : {"scenes/cornell.toml", "scenes/cornell-pinhole.toml", "scenes/small-light-glass.toml"}) {
+        CAPTURE(file);
+        Scene scene = load_scene(file);
+        scene.camera.width = 160;
+        scene.camera.height = 120;
+        const Camera camera(scene.camera);
+        RenderOptions options;
+        options.passes = 2;
+        const RenderResult r = render_passes(160, 120, options, make_estimator("pt", scene, camera));
+        CHECK(r.counters.rejected() == 0);
+        int black = 0;
+        for (const Vec3& v : r.film.mean().pixels) {
+            CHECK(is_finite(v));
+            black += is_black(v);
+        }
+        // Pure path tracing finds the light rarely (a few % of paths in the Cornell
+        // box, far fewer for the small light), but some pixels must be lit.
+        CHECK(black < 160 * 120);
+    }
+}
+
+TEST_CASE("the same seed gives the same image whatever the thread count") {
+    Scene scene = load_scene("scenes/cornell.toml");
+    scene.camera.width = 64;
+    scene.camera.height = 48;
+    const Camera camera(scene.camera);
+    RenderOptions options;
+    options.passes = 3;
+    options.threads = 1;
+    const Image one = render_passes(64, 48, options, make_estimator("pt", scene, camera)).film.mean();
+    options.threads = 2;
+    const Image two = render_passes(64, 48, options, make_estimator("pt", scene, camera)).film.mean();
+    options.threads = 7;
+    const Image seven = render_passes(64, 48, options, make_estimator("pt", scene, camera)).film.mean();
+    CHECK(one.pixels == two.pixels);
+    CHECK(one.pixels == seven.pixels);
+    // Passes rendered one at a time (as the viewer does) sum to the same film.
+    Film pieces(64, 48);
+    for (int p = 0; p < 3; ++p) {
+        RenderOptions single = options;
+        single.passes = 1;
+        single.first_pass = p;
+        pieces.merge(render_passes(64, 48, single, make_estimator("pt", scene, camera)).film);
+    }
+    CHECK(pieces.mean().pixels == one.pixels);
+    options.seed = 2;
+    const Image other = render_passes(64, 48, options, make_estimator("pt", scene, camera)).film.mean();
+    CHECK(other.pixels != one.pixels);
+}
