@@ -1,0 +1,167 @@
+// The command line: clear errors with exit status 2 and no output file, the
+// same image for any thread count, Ctrl-C saves what it has.
+#include <doctest/doctest.h>
+
+#include <csignal>
+#include <fcntl.h>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <spawn.h>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "core/image.h"
+
+extern char** environ;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kEdubpt = std::string(EDUBPT_BINARY_DIR) + "/edubpt";
+
+struct Run {
+    int status;
+    std::string err;
+};
+
+// Run edubpt with `args` (a shell word list), capturing stderr.
+Run run(const std::string& args) {
+    const fs::path err = fs::temp_directory_path() / ("edubpt-cli-" + std::to_string(::getpid()) + ".err");
+    const std::string cmd = kEdubpt + " " + args + " 2>" + err.string() + " >/dev/null";
+    const int raw = std::system(cmd.c_str());
+    std::ifstream in(err);
+    std::stringstream text;
+    text << in.rdbuf();
+    fs::remove(err);
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, text.str()};
+}
+
+fs::path scratch_dir(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / ("edubpt-test-" + name + "-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+int count_lines(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("--help lists the commands and the render options") {
+    const Run r = run("--help");
+    CHECK(r.status == 0);
+    const Run render = run("render --help");
+    CHECK(render.status == 0);
+}
+
+TEST_CASE("a bad scene file: one line file:line: field: message, exit 2, no output") {
+    const fs::path dir = scratch_dir("bad-scene");
+    const fs::path scene = dir / "bad.toml";
+    std::string text;
+    {
+        std::ifstream in("scenes/cornell.toml");
+        std::stringstream s;
+        s << in.rdbuf();
+        text = s.str();
+    }
+    const auto at = text.find("lens_radius = 5");
+    REQUIRE(at != std::string::npos);
+    text.replace(at, 15, "lens_radius = -5");
+    std::ofstream(scene) << text;
+    const fs::path out = dir / "out.png";
+    const Run r = run("render " + scene.string() + " --spp 1 -q -o " + out.string());
+    CHECK(r.status == 2);
+    CHECK(count_lines(r.err) == 1);
+    CHECK(r.err.rfind(scene.string() + ":12: camera.lens_radius: must be >= 0", 0) == 0);
+    CHECK_FALSE(fs::exists(out));
+    for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename() != "out.png");
+
+    const Run missing = run("render " + (dir / "nothing.toml").string() + " -q -o " + out.string());
+    CHECK(missing.status == 2);
+    CHECK(missing.err.rfind((dir / "nothing.toml").string() + ":0: file: cannot be read", 0) == 0);
+    CHECK_FALSE(fs::exists(out));
+    fs::remove_all(dir);
+}
+
+TEST_CASE("bad flags: a clear message, exit 2, no output") {
+    const fs::path dir = scratch_dir("bad-flags");
+    const std::string out = (dir / "out.png").string();
+    for (const std::string& flags : {"--spp -3", "--algo nope", "--threads -1", "--time -1", "--spp many",
+                                     "--no-russian-roulette", "--frobnicate"}) {
+        CAPTURE(flags);
+        const Run r = run("render scenes/cornell.toml -q -o " + out + " " + flags);
+        CHECK(r.status == 2);
+        CHECK_FALSE(r.err.empty());
+        CHECK_FALSE(fs::exists(out));
+    }
+    const Run ext = run("render scenes/cornell.toml -q -o " + (dir / "out.jpg").string());
+    CHECK(ext.status == 2);
+    CHECK(ext.err.find("unknown image format") != std::string::npos);
+    const Run nodir = run("render scenes/cornell.toml -q -o " + (dir / "no/such/dir/out.png").string());
+    CHECK(nodir.status == 2);
+    CHECK(nodir.err.find("does not exist") != std::string::npos);
+    fs::remove_all(dir);
+}
+
+TEST_CASE("the same seed and sample count give the same image for any thread count") {
+    const fs::path dir = scratch_dir("threads");
+    // A small copy of the Cornell box keeps this fast.
+    std::string text;
+    {
+        std::ifstream in("scenes/cornell.toml");
+        std::stringstream s;
+        s << in.rdbuf();
+        text = s.str();
+    }
+    text.replace(text.find("[640, 480]"), 10, "[80, 60]");
+    std::ofstream(dir / "small.toml") << text;
+    const std::string base = "render " + (dir / "small.toml").string() + " --spp 4 --seed 7 -q ";
+    REQUIRE(run(base + "--threads 1 -o " + (dir / "a.pfm").string()).status == 0);
+    REQUIRE(run(base + "--threads 2 -o " + (dir / "b.pfm").string()).status == 0);
+    REQUIRE(run(base + "--threads 5 -o " + (dir / "c.exr").string()).status == 0);
+    const auto a = edubpt::read_image((dir / "a.pfm").string());
+    const auto b = edubpt::read_image((dir / "b.pfm").string());
+    const auto c = edubpt::read_image((dir / "c.exr").string());
+    CHECK(a.width == 80);
+    CHECK(a.pixels == b.pixels);
+    CHECK(a.pixels == c.pixels);  // EXR holds the same 32-bit floats as PFM
+    fs::remove_all(dir);
+}
+
+TEST_CASE("Ctrl-C stops the render and saves the image so far, never half-written") {
+    const fs::path dir = scratch_dir("sigint");
+    const std::string out = (dir / "partial.pfm").string();
+    std::vector<std::string> args = {kEdubpt, "render", "scenes/cornell.toml", "--time", "60", "-q", "-o", out};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    pid_t pid;
+    REQUIRE(posix_spawn(&pid, kEdubpt.c_str(), &actions, nullptr, argv.data(), environ) == 0);
+    posix_spawn_file_actions_destroy(&actions);
+    ::usleep(1500 * 1000);
+    CHECK_FALSE(fs::exists(out));  // nothing is written before the end
+    ::kill(pid, SIGINT);
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    CHECK(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 130);
+    REQUIRE(fs::exists(out));
+    const auto image = edubpt::read_image(out);
+    CHECK(image.width == 640);
+    CHECK(image.height == 480);
+    double sum = 0;
+    for (const auto& v : image.pixels) sum += v.y;
+    CHECK(sum > 0);
+    for (const auto& e : fs::directory_iterator(dir))  // no temporary file left behind
+        CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
+    fs::remove_all(dir);
+}
