@@ -1,6 +1,7 @@
 // Chapter "probability" (確率密度の変換, ジオメトリファクタ): the one place where a
 // solid-angle pdf becomes an area pdf, and the geometry factor G.
 #pragma once
+#include "core/scene.h"
 #include "core/vec3.h"
 
 namespace edubpt {
@@ -26,5 +27,14 @@ inline double geometry_factor(const Vec3& x, const Vec3& normal_x, const Vec3& y
     return std::abs(dot(normal_x, d)) * std::abs(dot(normal_y, d)) / (dist2 * dist2);
 }
 // ANCHOR_END: geometry_factor
+
+// ANCHOR: geometry_term
+// G with the visibility V(x <-> y) of lecture 1.4: zero when a surface of the
+// scene lies between x (on sphere sx) and y (on sphere sy).
+inline double geometry_term(const Scene& scene, const Vec3& x, const Vec3& normal_x, int sx,
+                            const Vec3& y, const Vec3& normal_y, int sy) {
+    return scene.visible(x, sx, y, sy) ? geometry_factor(x, normal_x, y, normal_y) : 0.0;
+}
+// ANCHOR_END: geometry_term
 
 }  // namespace edubpt
