@@ -5,6 +5,8 @@
 #include "core/sampling.h"
 #include "core/scene_file.h"
 
+#include <optional>
+
 using namespace edubpt;
 
 TEST_CASE("hit points lie on the sphere and rays leaving a wall never re-hit it at t ~ 0") {
@@ -30,4 +32,72 @@ TEST_CASE("hit points lie on the sphere and rays leaving a wall never re-hit it 
     }
     CHECK(hits > 100000);
     CHECK(worst_relative < 4e-15);  // about 18 ulps of the radius
+}
+
+// The reference: Scene::intersect as the lecture writes it, one sphere at a time.
+static std::optional<Hit> intersect_reference(const Scene& scene, const Vec3& o, const Vec3& d, int from,
+                                              double t_max = INFINITY) {
+    int nearest = -1;
+    double t_nearest = t_max;
+    for (int i = 0; i < static_cast<int>(scene.spheres.size()); ++i) {
+        const double t = i == from ? sphere_chord(scene.spheres[i], o, d) : intersect_sphere(scene.spheres[i], o, d);
+        if (t < t_nearest) {
+            t_nearest = t;
+            nearest = i;
+        }
+    }
+    if (nearest < 0) return std::nullopt;
+    const Sphere& s = scene.spheres[nearest];
+    Hit hit;
+    hit.t = t_nearest;
+    hit.sphere = nearest;
+    hit.normal = normalize(o + d * t_nearest - s.center);
+    hit.position = s.center + hit.normal * s.radius;
+    return hit;
+}
+
+TEST_CASE("the four-spheres-at-once intersection finds the same hits as the one-sphere loop") {
+    Scene scene = load_scene("scenes/cornell.toml");
+    // 11 spheres (not a multiple of the 4 lanes), one of them outside the box.
+    Sphere far;
+    far.radius = 3;
+    far.center = {300, 40, 80};
+    scene.spheres.push_back(far);
+    scene.prepare();
+    Rng rng(11);
+    int compared = 0, hits = 0;
+    double worst_t = 0, worst_normal = 0, worst_position = 0;
+    auto compare = [&](const Vec3& o, const Vec3& d, int from, double t_max) {
+        const auto fast = scene.intersect(o, d, from, t_max);
+        const auto ref = intersect_reference(scene, o, d, from, t_max);
+        ++compared;
+        REQUIRE(fast.has_value() == ref.has_value());
+        if (!ref) return;
+        ++hits;
+        REQUIRE(fast->sphere == ref->sphere);
+        worst_t = std::max(worst_t, std::abs(fast->t - ref->t) / ref->t);
+        // In units of the coordinates' size: both round the point to a few of their ulps,
+        // so the normal of a sphere of radius r is known to about ulps * size / r.
+        const double r = scene.spheres[ref->sphere].radius;
+        const double size = length(ref->position) + r;
+        worst_normal = std::max(worst_normal, length(fast->normal - ref->normal) * r / size);
+        worst_position = std::max(worst_position, length(fast->position - ref->position) / size);
+    };
+    for (int i = 0; i < 200000; ++i) {
+        // From anywhere in and around the box, and from the surface a ray last hit.
+        const Vec3 o{-50 + 200 * rng.uniform(), -20 + 120 * rng.uniform(), -20 + 300 * rng.uniform()};
+        const Vec3 d = sample_uniform_sphere(rng.uniform(), rng.uniform());
+        const double t_max = rng.uniform() < 0.2 ? 200 * rng.uniform() : INFINITY;
+        compare(o, d, -1, t_max);
+        if (const auto hit = intersect_reference(scene, o, d, -1))
+            compare(hit->position, sample_uniform_sphere(rng.uniform(), rng.uniform()), hit->sphere, INFINITY);
+    }
+    // Axis-aligned rays from the box's centre: b = 0 and ties between lanes.
+    for (const Vec3& d : {Vec3{1, 0, 0}, Vec3{-1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, -1, 0}, Vec3{0, 0, 1}, Vec3{0, 0, -1}})
+        compare({50, 40.8, 81.6}, d, -1, INFINITY);
+    CHECK(hits > 150000);
+    CHECK(worst_t == 0);  // the same formula lane by lane: the same t, bit for bit
+    CHECK(worst_normal < 1e-15);  // a few ulps: v and 1/|v| are computed differently
+    CHECK(worst_position < 1e-15);
+    MESSAGE(compared << " rays; worst normal difference " << worst_normal << ", position " << worst_position);
 }

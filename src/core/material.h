@@ -24,10 +24,15 @@ struct BsdfSample {
 };
 
 // Russian roulette continuation probability at a surface (lecture 1.1): the
-// largest component of its reflectance, a property of the surface alone.
+// largest component of its reflectance, a property of the surface alone. Kept
+// below 1, so that a path trapped between lossless surfaces (total internal
+// reflection in a clear ball, reflectance 1) still ends: chapter "hard cases".
+// ANCHOR: continuation_probability
+inline constexpr double kMaxContinuation = 1.0 - 1.0 / 1024;
 inline double continuation_probability(const Sphere& s) {
-    return std::clamp(max_component(s.reflectance), 0.0, 1.0);
+    return std::clamp(max_component(s.reflectance), 0.0, kMaxContinuation);
 }
+// ANCHOR_END: continuation_probability
 
 inline Vec3 reflect(const Vec3& wo, const Vec3& n) { return n * (2.0 * dot(wo, n)) - wo; }
 
@@ -93,6 +98,18 @@ inline double glass_choice_probability(const Sphere& s, const Vec3& n, const Vec
     return reflection ? g.fresnel : 1.0 - g.fresnel;
 }
 
+// Frame(n).to_world(l) (vec3.h, Duff et al. 2017) multiplied out: with s = sign(n.z),
+// a = -1/(s + n.z) and m = s n.x l.x + n.y l.y, it is
+// (l.x + n.x w, s l.y + n.y w, n.z l.z - m) with w = a m + l.z. Same directions, but
+// the division overlaps with m: fewer steps after the hit's normal is known.
+inline Vec3 to_world_around(const Vec3& n, const Vec3& l) {
+    const double s = std::copysign(1.0, n.z);
+    const double a = -1.0 / (s + n.z);
+    const double m = s * n.x * l.x + n.y * l.y;
+    const double w = a * m + l.z;
+    return {l.x + n.x * w, s * l.y + n.y * w, n.z * l.z - m};
+}
+
 // Sample the next direction at a surface. u1, u2, u3 uniform in [0, 1).
 inline BsdfSample sample_bsdf(const Sphere& s, const Vec3& n, const Vec3& wo, double u1,
                               double u2, double u3, SubpathKind kind) {
@@ -101,7 +118,7 @@ inline BsdfSample sample_bsdf(const Sphere& s, const Vec3& n, const Vec3& wo, do
     case Material::Diffuse: {
         const Vec3 n_o = dot(wo, n) > 0 ? n : -n;
         const Vec3 local = sample_cosine_hemisphere(u1, u2);
-        bs.wi = Frame(n_o).to_world(local);
+        bs.wi = to_world_around(n_o, local);  // = Frame(n_o).to_world(local)
         bs.pdf_w = cosine_hemisphere_pdf_w(local.z);
         bs.weight = s.reflectance;  // (rho/pi) cos / (cos/pi)
         break;

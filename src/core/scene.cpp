@@ -1,5 +1,11 @@
 #include "core/scene.h"
 
+#include <cstdint>
+#include <cstring>
+#ifdef __AVX__
+#include <immintrin.h>
+#endif
+
 namespace edubpt {
 
 void Scene::prepare() {
@@ -14,6 +20,22 @@ void Scene::prepare() {
         if (s.is_specular()) has_specular = true;
         s.emits_inward = length_squared(lens_center - s.center) < s.radius * s.radius;
     }
+    // The structure-of-arrays copy for intersect(), padded with unhittable spheres.
+    const int n = static_cast<int>(spheres.size());
+    const int padded = (n + kLanes - 1) / kLanes * kLanes;
+    lanes.cx.assign(padded, 0.0);
+    lanes.cy.assign(padded, 0.0);
+    lanes.cz.assign(padded, 0.0);
+    lanes.r2.assign(padded, -1.0);  // disc = r^2 - |closest|^2 < 0: never hit
+    lanes.inv_r.assign(padded, 0.0);
+    for (int i = 0; i < n; ++i) {
+        lanes.cx[i] = spheres[i].center.x;
+        lanes.cy[i] = spheres[i].center.y;
+        lanes.cz[i] = spheres[i].center.z;
+        lanes.r2[i] = spheres[i].radius * spheres[i].radius;
+        lanes.inv_r[i] = 1.0 / spheres[i].radius;
+    }
+    lanes.count = n;
 }
 
 // ANCHOR: intersect_sphere
@@ -40,16 +62,129 @@ double sphere_chord(const Sphere& s, const Vec3& origin, const Vec3& dir) {
 }
 // ANCHOR_END: intersect_sphere
 
+namespace {
+
+// Four doubles at once, for testing four spheres per step. GCC's vector extension:
+// +, -, *, /, comparisons and ?: act lane by lane, and the compiler maps them to
+// one AVX instruction each (or to SSE or scalar code on older processors).
+static_assert(Scene::kLanes == 4);
+using Lanes = double __attribute__((vector_size(4 * sizeof(double))));
+using LaneMask = std::int64_t __attribute__((vector_size(4 * sizeof(double))));  // -1 or 0
+
+Lanes load_lanes(const double* p) {
+    Lanes v;
+    std::memcpy(&v, p, sizeof v);  // an unaligned load
+    return v;
+}
+Lanes splat(double x) { return Lanes{x, x, x, x}; }
+Lanes select(LaneMask m, Lanes a, Lanes b) { return m ? a : b; }
+Lanes lane_sqrt(Lanes v) {
+#ifdef __AVX__
+    return _mm256_sqrt_pd(v);  // the extension has no sqrt of its own
+#else
+    for (int i = 0; i < 4; ++i) v[i] = std::sqrt(v[i]);
+    return v;
+#endif
+}
+// std::copysign(magnitude, sign) in each lane: the sign bit of `sign`, the rest of `magnitude`.
+Lanes lane_copysign(Lanes magnitude, Lanes sign) {
+    const LaneMask sign_bit = (LaneMask)splat(-0.0);
+    return (Lanes)(((LaneMask)magnitude & ~sign_bit) | ((LaneMask)sign & sign_bit));
+}
+
+// One step of finding the nearest lane: each lane compares itself with the lane
+// `swap` names and keeps the nearer, on a tie the lower sphere index.
+void keep_nearer(Lanes& t, Lanes& index, LaneMask swap) {
+    const Lanes t_other = __builtin_shuffle(t, swap), index_other = __builtin_shuffle(index, swap);
+    const LaneMask take = (t_other < t) | ((t_other == t) & (index_other < index));
+    t = select(take, t_other, t);
+    index = select(take, index_other, index);
+}
+
+}  // namespace
+
 std::optional<Hit> Scene::intersect(const Vec3& origin, const Vec3& dir, int from_sphere,
                                     double t_max) const {
     int nearest = -1;
     double t_nearest = t_max;
-    for (int i = 0; i < static_cast<int>(spheres.size()); ++i) {
-        const double t = i == from_sphere ? sphere_chord(spheres[i], origin, dir)
-                                          : intersect_sphere(spheres[i], origin, dir);
-        if (t < t_nearest) {
-            t_nearest = t;
-            nearest = i;
+    if (lanes.count != static_cast<int>(spheres.size())) {
+        // Not prepared: the plain loop, one sphere at a time (the reference).
+        for (int i = 0; i < static_cast<int>(spheres.size()); ++i) {
+            const double t = i == from_sphere ? sphere_chord(spheres[i], origin, dir)
+                                              : intersect_sphere(spheres[i], origin, dir);
+            if (t < t_nearest) {
+                t_nearest = t;
+                nearest = i;
+            }
+        }
+    } else {
+        // The same loop, four spheres per step and without branches: the scalar
+        // loop's sqrt and division each waited for the previous sphere's (latency
+        // bound, ~65% of the path tracer's time); here they overlap.
+        // Each step computes, lane by lane, exactly intersect_sphere() / sphere_chord().
+        const Lanes ox = splat(origin.x), oy = splat(origin.y), oz = splat(origin.z);
+        const Lanes dx = splat(dir.x), dy = splat(dir.y), dz = splat(dir.z);
+        const Lanes inf = splat(INFINITY);
+        Lanes best_t = inf, best_index = splat(-1.0);  // per lane: nearest so far
+        Lanes index{0, 1, 2, 3};
+        // Each lane's hit, while the nearest is being found (see the end): its point
+        // relative to the centre, v, and the Newton step's (|v|/r)^2 - 1 = 2e + e^2.
+        const int n_lanes = static_cast<int>(lanes.r2.size());
+        const bool keep_lane_hits = n_lanes <= kMaxLaneHits;
+        alignas(32) double vx_of[kMaxLaneHits], vy_of[kMaxLaneHits], vz_of[kMaxLaneHits],
+            e2_of[kMaxLaneHits];
+        for (int k = 0; k < n_lanes; k += kLanes, index += kLanes) {
+            const Lanes fx = ox - load_lanes(&lanes.cx[k]), fy = oy - load_lanes(&lanes.cy[k]),
+                        fz = oz - load_lanes(&lanes.cz[k]);
+            const Lanes r2 = load_lanes(&lanes.r2[k]);
+            const Lanes b = -(fx * dx + fy * dy + fz * dz);
+            const Lanes px = fx + dx * b, py = fy + dy * b, pz = fz + dz * b;  // closest point
+            const Lanes disc = r2 - (px * px + py * py + pz * pz);
+            const Lanes c = (fx * fx + fy * fy + fz * fz) - r2;
+            // A miss (disc < 0) gets NaN from the sqrt here, replaced by INFINITY below.
+            const Lanes q = b + lane_copysign(lane_sqrt(disc), b);
+            const Lanes t0 = c / q, t1 = q;
+            const Lanes t_near = select(t1 < t0, t1, t0);  // std::min(t0, t1)
+            const Lanes t_far = select(t0 < t1, t1, t0);   // std::max(t0, t1)
+            Lanes t = select(t_near > 0, t_near, select(t_far > 0, t_far, inf));
+            t = select(disc < 0, inf, t);
+            // sphere_chord for the sphere the origin lies on: 2 (c - origin).dir = 2 b.
+            const Lanes chord = b * 2.0;
+            t = select(index == from_sphere, select(chord > 0, chord, inf), t);
+            if (keep_lane_hits) {
+                const Lanes vx = fx + dx * t, vy = fy + dy * t, vz = fz + dz * t;
+                const Lanes inv_r = load_lanes(&lanes.inv_r[k]);
+                std::memcpy(&vx_of[k], &vx, sizeof vx);
+                std::memcpy(&vy_of[k], &vy, sizeof vy);
+                std::memcpy(&vz_of[k], &vz, sizeof vz);
+                const Lanes e2 = (vx * vx + vy * vy + vz * vz) * (inv_r * inv_r) - 1.0;
+                std::memcpy(&e2_of[k], &e2, sizeof e2);
+            }
+            const LaneMask closer = t < best_t;  // strict: the first sphere wins a tie
+            best_t = select(closer, t, best_t);
+            best_index = select(closer, index, best_index);
+        }
+        // The nearest of the four lanes; on a tie the lowest sphere index, as in the
+        // loop. Without branches (which lane wins is unpredictable): lanes swapped in
+        // pairs, then halves swapped, leave the winner in every lane.
+        keep_nearer(best_t, best_index, LaneMask{1, 0, 3, 2});
+        keep_nearer(best_t, best_index, LaneMask{2, 3, 0, 1});
+        if (!(best_t[0] < t_max)) return std::nullopt;
+        t_nearest = best_t[0];
+        nearest = static_cast<int>(best_index[0]);
+        // hit.normal = normalize(v), without its sqrt and division: |v| = r (1 + e)
+        // with e ~ 1e-15, so one Newton step for 1/|v| from 1/r is exact to O(e^2).
+        // v and e were computed for every lane above, while the winner was not known.
+        if (keep_lane_hits && std::abs(e2_of[nearest]) < 1e-6) {
+            const Vec3 v{vx_of[nearest], vy_of[nearest], vz_of[nearest]};
+            const Sphere& s = spheres[nearest];
+            Hit hit;
+            hit.t = t_nearest;
+            hit.sphere = nearest;
+            hit.normal = v * (lanes.inv_r[nearest] * (1.0 - 0.5 * e2_of[nearest]));
+            // Put the point back on the sphere: its error is then a few ulps of the radius.
+            hit.position = s.center + hit.normal * s.radius;
+            return hit;
         }
     }
     if (nearest < 0) return std::nullopt;

@@ -65,6 +65,17 @@ struct Scene {
     std::vector<int> emitters;
     bool has_specular = false;
 
+    // Derived data for speed: the spheres' centres and r^2 as structure of arrays,
+    // so intersect() tests four spheres at once (one AVX register of doubles).
+    // Padded to a multiple of kLanes with spheres that nothing hits (r^2 = -1).
+    static constexpr int kLanes = 4;
+    static constexpr int kMaxLaneHits = 32;  // scenes up to this size keep every lane's hit
+    struct SphereLanes {
+        std::vector<double> cx, cy, cz, r2;
+        std::vector<double> inv_r;  // 1 / radius, for the normal at a hit
+        int count = 0;  // spheres.size() when prepare() filled them
+    } lanes;
+
     // Fill the derived data. Called once after loading or editing.
     void prepare();
 
