@@ -101,3 +101,26 @@ TEST_CASE("the four-spheres-at-once intersection finds the same hits as the one-
     CHECK(worst_position < 1e-15);
     MESSAGE(compared << " rays; worst normal difference " << worst_normal << ", position " << worst_position);
 }
+
+TEST_CASE("visibility is symmetric, also between two points of one huge wall") {
+    const Scene scene = load_scene("scenes/cornell.toml");
+    Rng rng(21);
+    int pairs = 0;
+    for (int i = 0; i < 100000; ++i) {
+        const int a = static_cast<int>(rng.uniform() * scene.spheres.size());
+        const int b = rng.uniform() < 0.5 ? a : static_cast<int>(rng.uniform() * scene.spheres.size());
+        const Sphere& sa = scene.spheres[a];
+        const Sphere& sb = scene.spheres[b];
+        // Points near the box: on a wall, close to the room; elsewhere anywhere.
+        auto point_on = [&](const Sphere& s) {
+            if (s.radius < 1000) return s.center + sample_uniform_sphere(rng.uniform(), rng.uniform()) * s.radius;
+            const Vec3 towards_room = normalize(Vec3{50, 40, 80} - s.center);
+            const Vec3 jitter = sample_uniform_sphere(rng.uniform(), rng.uniform()) * 3e-4;
+            return s.center + normalize(towards_room + jitter) * s.radius;
+        };
+        const Vec3 p = point_on(sa), q = point_on(sb);
+        CHECK(scene.visible(p, a, q, b) == scene.visible(q, b, p, a));
+        ++pairs;
+    }
+    CHECK(pairs == 100000);
+}

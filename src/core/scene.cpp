@@ -208,6 +208,9 @@ bool Scene::visible(const Vec3& p, int a, const Vec3& q, int b) const {
     for (int i = 0; i < static_cast<int>(spheres.size()); ++i) {
         double t;
         if (i == a) {
+            // A segment between two points of one sphere is a chord: it never
+            // crosses that sphere in between (the chord test would only round).
+            if (a == b) continue;
             t = sphere_chord(spheres[i], p, dir);
         } else if (i == b) {
             // Seen from q: does the chord from q backwards end before p?
