@@ -1,0 +1,155 @@
+#include "viewer/app.h"
+
+#include <imgui.h>
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include "core/image.h"
+#include "core/render_loop.h"
+#include "core/scene_file.h"
+#include "viewer/options.h"
+#include "viewer/session.h"
+#include "viewer/ui.h"
+
+namespace edubpt::viewer {
+
+namespace {
+
+int run(const ViewerArgs& a, Platform& platform) {
+    using clock = std::chrono::steady_clock;
+    const bool headless = platform.headless();
+    Scene scene = load_scene(a.scene);
+    const RenderSettings settings = initial_settings(scene, a);
+    const UiOptions ui_options = initial_ui_options(a);
+    InputScript script(a);
+    Session session(std::move(scene));
+    if (!a.reference.empty()) session.set_reference(a.reference);
+    if (a.start_paused) session.set_paused(true);
+    session.start(settings);
+    if (!a.quiet)
+        std::fprintf(stderr, "edubpt-viewer%s: %s, %s, %d threads%s\n", headless ? "-headless" : "", a.scene.c_str(),
+                     settings.algorithm.c_str(), resolve_threads(settings.threads),
+                     settings.target_passes > 0 ? (", until " + std::to_string(settings.target_passes) + " spp").c_str()
+                                                : "");
+
+    ImGui::CreateContext();
+    setup_imgui(a.font_size);
+    platform.set_vsync(!a.no_vsync);
+    platform.open(a.width, a.height, "edubpt viewer");
+    int status = 0;
+    FrameTimes times;
+    {
+        ViewerUi ui(session, settings, ui_options);
+        const auto start = clock::now();
+        int frames = 0;
+        for (;;) {
+            const auto f0 = clock::now();
+            if (!platform.begin_frame()) break;
+            ImGuiIO& io = ImGui::GetIO();
+            const bool ready = frames >= 2 && ui.shown() && ui.shown()->passes > 0;
+            script.apply(io, ui.layout(), ready);
+            ImGui::NewFrame();
+            ui.frame();
+            ImGui::Render();
+            const auto d0 = clock::now();
+            platform.draw();
+            times.draw_ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - d0).count());
+            const std::string shot = ui.take_screenshot_request();
+            if (!shot.empty()) save_framebuffer_png(shot, platform.framebuffer_width(), platform.framebuffer_height());
+            ++frames;
+
+            const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
+            const bool rendered = a.spp == 0 || (ui.shown() && ui.shown()->done);
+            bool stop = ui.quit_requested();
+            if (headless) {
+                if (rendered && script.finished() && frames >= std::max(a.frames, 3) && elapsed >= a.seconds &&
+                    ui.settled())
+                    stop = true;
+                if (!stop && elapsed > a.timeout) {
+                    std::fprintf(stderr, "edubpt-viewer-headless: timed out after %.0f s (rendering %s)\n", elapsed,
+                                 rendered ? "done" : "not done");
+                    status = 1;
+                    stop = true;
+                }
+            } else if (a.frames > 0 || a.seconds > 0) {
+                if ((a.frames == 0 || frames >= a.frames) && elapsed >= a.seconds && script.finished() && rendered &&
+                    ui.settled())
+                    stop = true;
+            }
+            times.ui_ms.push_back(ui.last_frame_ms());
+            times.pickup_ms.push_back(ui.last_pickup_ms());
+            times.present_ms.push_back(0);
+            times.frame_ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - f0).count());
+            if (stop && !a.screenshot.empty())
+                save_framebuffer_png(a.screenshot, platform.framebuffer_width(), platform.framebuffer_height());
+            if (stop && a.expect_rendered) {
+                const double spread = framebuffer_spread(ui.layout().main_image, platform.framebuffer_height());
+                const long long passes = ui.shown() ? static_cast<long long>(ui.shown()->passes) : 0;
+                if (passes == 0 || spread < 2) {
+                    std::fprintf(stderr, "edubpt-viewer: --expect-rendered: %lld passes shown, image region spread %.2f\n",
+                                 passes, spread);
+                    status = 3;
+                } else if (!a.quiet) {
+                    std::fprintf(stderr, "edubpt-viewer: the image shows %lld passes (grey-level spread %.1f)\n", passes,
+                                 spread);
+                }
+            }
+            const auto p0 = clock::now();
+            platform.present();
+            times.present_ms.back() = std::chrono::duration<double, std::milli>(clock::now() - p0).count();
+            if (stop) break;
+            // Leave the cores to the renderer: a window needs no more than 60
+            // frames per second, and off-screen (software OpenGL) 10 are plenty.
+            const double fps = a.fps > 0 ? a.fps : headless ? 10 : 60;
+            const auto period = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(1 / fps));
+            const auto spent = clock::now() - f0;
+            if (spent < period) std::this_thread::sleep_for(period - spent);
+        }
+        for (const auto& line : script.log())
+            if (!a.quiet) std::fprintf(stderr, "  script: %s\n", line.c_str());
+        const Snapshot* shown = ui.shown();
+        if (!a.save_image.empty() && shown)
+            write_image(a.save_image, shown->mean, image_format_of(a.save_image) == ImageFormat::Png ? a.exposure : 0);
+        if (!a.dump_pixel_table.empty()) write_text_file(a.dump_pixel_table, ui.pixel_table_csv());
+        if (!a.dump_layout.empty()) write_text_file(a.dump_layout, ui.layout().to_json());
+        if (!a.save_strategies.empty()) save_strategy_images(session, a.save_strategies);
+        if (!a.quiet && shown)
+            std::fprintf(stderr, "edubpt-viewer: %lld spp in %.2f s of rendering (restarts: %llu, last snapshot %.0f ms); %s\n",
+                         static_cast<long long>(shown->passes), shown->seconds, static_cast<unsigned long long>(shown->generation - 1), shown->snapshot_ms, times.summary().c_str());
+    }
+    platform.close();
+    ImGui::DestroyContext();
+    return status;
+}
+
+}  // namespace
+
+int run_viewer(int argc, char** argv, Platform& platform) {
+    CLI::App app{platform.headless()
+                     ? "edubpt-viewer-headless: the progressive viewer drawn off-screen (OSMesa), for tests and "
+                       "screenshots."
+                     : "edubpt-viewer: watch a render converge, strategy by strategy."};
+    ViewerArgs args;
+    add_viewer_options(app, args, platform.headless());
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e) == 0 ? 0 : 2;
+    }
+    try {
+        return run(args, platform);
+    } catch (const SceneError& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 2;
+    } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "edubpt-viewer: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "edubpt-viewer: error: %s\n", e.what());
+        return 1;
+    }
+}
+
+}  // namespace edubpt::viewer

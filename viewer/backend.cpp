@@ -1,0 +1,88 @@
+#include "viewer/backend.h"
+
+#include <stdexcept>
+
+#include "app/algorithms.h"
+#include "core/render_loop.h"
+
+namespace edubpt::viewer {
+
+Scene apply_settings(const Scene& base, const RenderSettings& st) {
+    Scene scene = base;
+    CameraSettings& c = scene.camera;
+    if (st.keep_brightness && st.lens_radius != c.lens_radius) {
+        // Same exposure whatever the aperture: the sensitivity goes with 1 / lens area.
+        // A pinhole's aperture counts as one unit of area (chapter "camera").
+        auto area = [](double r) { return r > 0 ? 3.14159265358979323846 * r * r : 1.0; };
+        c.sensitivity *= area(c.lens_radius) / area(st.lens_radius);
+    }
+    c.lens_radius = st.lens_radius;
+    c.lens_to_object_plane = st.focus_distance;
+    scene.render.seed = st.seed;
+    scene.render.max_path_length = st.max_path_length;
+    if (!scene.render.russian_roulette && scene.render.max_path_length == 0)
+        scene.render.russian_roulette = true;  // paths must end
+    scene.prepare();
+    return scene;
+}
+
+std::vector<Image> Backend::strategy_tiles(TileKind kind, int width, Image& longer) const {
+    std::vector<Image> out;
+    for (int i = 0; i < int(strategies().size()); ++i) out.push_back(downsample(strategy_image(i, kind), width));
+    longer = downsample(longer_paths(), width);
+    return out;
+}
+
+namespace {
+
+// Any algorithm of the command line: exactly the image `edubpt render` makes
+// for the same seed and number of passes (RenderOptions::first_pass).
+class EstimatorBackend : public Backend {
+public:
+    EstimatorBackend(const Scene& scene, const RenderSettings& st)
+        : scene_(scene), camera_(scene_.camera), settings_(st),
+          estimator_(make_estimator(st.algorithm, scene_, camera_)),
+          film_(camera_.width(), camera_.height()) {
+        if (const AlgorithmInfo* a = find_algorithm(st.algorithm)) unit_ = a->unit;
+    }
+
+    bool render_pass(std::int64_t pass, std::atomic<bool>& cancel) override {
+        RenderOptions o;
+        o.passes = 1;
+        o.first_pass = pass;
+        o.seed = settings_.seed;
+        o.threads = settings_.threads;
+        o.cancel = &cancel;
+        RenderResult r = render_passes(camera_.width(), camera_.height(), o, estimator_);
+        if (r.interrupted || r.film.passes() != 1) return false;
+        film_.merge(r.film);
+        counters_ += r.counters;
+        return true;
+    }
+    std::int64_t passes() const override { return film_.passes(); }
+    Image mean() const override { return film_.mean(); }
+    SampleCounters counters() const override { return counters_; }
+    std::string unit() const override { return unit_; }
+
+private:
+    Scene scene_;
+    Camera camera_;
+    RenderSettings settings_;
+    PixelEstimator estimator_;
+    Film film_;
+    SampleCounters counters_;
+    std::string unit_ = "samples";
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> make_bdpt_backend(const Scene& scene, const RenderSettings& st);  // bdpt_backend.cpp
+
+std::unique_ptr<Backend> make_backend(const Scene& scene, const RenderSettings& st) {
+    if (auto b = make_bdpt_backend(scene, st)) return b;
+    if (!find_algorithm(st.algorithm))
+        throw std::invalid_argument("unknown algorithm \"" + st.algorithm + "\"");
+    return std::make_unique<EstimatorBackend>(scene, st);
+}
+
+}  // namespace edubpt::viewer

@@ -1,0 +1,221 @@
+#include "viewer/options.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+#include <stdexcept>
+#include <thread>
+
+#include "app/algorithms.h"
+
+namespace edubpt::viewer {
+
+void add_viewer_options(CLI::App& app, ViewerArgs& a, bool headless) {
+    app.add_option("scene", a.scene, "scene file (TOML)")->required();
+    std::string algo_help = "algorithm (default: bdpt when built, else pt):";
+    for (const auto& al : algorithms()) algo_help += "\n  " + al.name + ": " + al.description;
+    app.add_option("--algo", a.algorithm, algo_help);
+    app.add_option("--heuristic", a.heuristic, "MIS heuristic of the BDPT: power, balance or uniform")
+        ->capture_default_str();
+    app.add_option("--max-path-length", a.max_path_length, "at most this many segments (0: no limit)");
+    app.add_option("--focus-distance", a.focus_distance, "lens to the plane in focus (A); default: the scene's");
+    app.add_option("--lens-radius", a.lens_radius, "lens radius (0: pinhole); default: the scene's");
+    app.add_flag("--no-keep-brightness", a.no_keep_brightness,
+                 "changing the lens radius changes the exposure too, as on a real camera");
+    app.add_option("--seed", a.seed, "random seed (default: the scene's)");
+    app.add_option("--threads", a.threads, "render threads (0: all cores)")->capture_default_str();
+    app.add_option("--spp", a.spp, "stop at this many samples per pixel (0: render until paused)");
+    app.add_option("--grid-length", a.grid_length, "per-strategy images for path lengths 1 .. K (BDPT)")
+        ->capture_default_str();
+    app.add_flag("--paused", a.start_paused, "start paused");
+    app.add_option("--exposure", a.exposure, "display exposure in stops")->capture_default_str();
+    app.add_flag("--gamma22", a.gamma22, "display with gamma 2.2 instead of sRGB");
+    app.add_option("--zoom", a.zoom, "screen pixels per image pixel (0: fit)")->capture_default_str();
+    app.add_option("--tile-exposure", a.tile_exposure, "extra display exposure of the strategy tiles, in stops")
+        ->capture_default_str();
+    app.add_option("--grid-share", a.grid_share, "share of the width (right of the controls) for the grid, 0.2 to 0.8")
+        ->capture_default_str();
+    app.add_flag("--expect-rendered", a.expect_rendered,
+                 "exit with status 3 unless the last frame shows a rendered, non-blank image (for tests)");
+    app.add_option("--font-size", a.font_size, "font size in pixels (0: ImGui's small default font)")
+        ->capture_default_str();
+    app.add_option("--tiles", a.tile_kind, "the grid shows: weighted, unweighted or weight")->capture_default_str();
+    app.add_option("--reference", a.reference, "reference image (PFM or EXR) for the error plot");
+    app.add_option("--width", a.width, "window width in pixels")->capture_default_str();
+    app.add_option("--height", a.height, "window height in pixels")->capture_default_str();
+    app.add_option("--frames", a.frames, headless ? "draw at least this many frames (default 3)"
+                                                  : "quit after this many frames (0: when closed)");
+    app.add_option("--seconds", a.seconds, headless ? "run at least this many seconds"
+                                                    : "quit after this many seconds (0: when closed)");
+    if (!headless) app.add_flag("--no-vsync", a.no_vsync, "do not wait for the display's refresh");
+    app.add_option("--fps", a.fps, "frames per second at most (default: 60 in a window, 10 off-screen)");
+    app.add_option("--screenshot", a.screenshot, "at the end, write a PNG of the whole interface");
+    app.add_option("--save-image", a.save_image, "at the end, write the rendered image (.png, .pfm, .exr)");
+    app.add_option("--save-strategies", a.save_strategies,
+                   "at the end, write every strategy's images (PFM) into this directory (BDPT)");
+    app.add_option("--dump-pixel-table", a.dump_pixel_table, "at the end, write the pixel table as CSV");
+    app.add_option("--dump-layout", a.dump_layout, "at the end, write where the panels and tiles are (JSON)");
+    app.add_option("--click", a.clicks, "click the left button at window position X,Y (repeatable)");
+    app.add_option("--click-pixel", a.click_pixels, "click image pixel PX,PY where the main view shows it");
+    app.add_option("--select-tile", a.select_tiles, "click the grid tile of strategy S,T");
+    if (headless)
+        app.add_option("--timeout", a.timeout, "give up waiting for --spp after this many seconds")
+            ->capture_default_str();
+    app.add_flag("-q,--quiet", a.quiet, "print nothing but errors");
+}
+
+RenderSettings initial_settings(const Scene& scene, const ViewerArgs& a) {
+    RenderSettings s = Session::defaults_for(scene);
+    if (!a.algorithm.empty()) {
+        if (!find_algorithm(a.algorithm) && !Session::algorithm_has_strategies(a.algorithm))
+            throw std::invalid_argument("--algo " + a.algorithm + ": unknown algorithm");
+        s.algorithm = a.algorithm;
+    }
+    s.heuristic = parse_heuristic(a.heuristic);
+    if (s.heuristic == Heuristic::Maximum) throw std::invalid_argument("--heuristic: power, balance or uniform");
+    if (a.max_path_length >= 0) s.max_path_length = a.max_path_length;
+    if (a.focus_distance > 0) s.focus_distance = a.focus_distance;
+    if (a.lens_radius >= 0) s.lens_radius = a.lens_radius;
+    if (a.seed >= 0) s.seed = std::uint64_t(a.seed);
+    s.threads = a.threads;
+    s.target_passes = a.spp;
+    s.keep_brightness = !a.no_keep_brightness;
+    if (a.grid_length < 1 || a.grid_length > 8) throw std::invalid_argument("--grid-length: 1 to 8");
+    s.grid_length = a.grid_length;
+    return s;
+}
+
+UiOptions initial_ui_options(const ViewerArgs& a) {
+    UiOptions o;
+    o.exposure = a.exposure;
+    o.srgb = !a.gamma22;
+    o.zoom = a.zoom;
+    o.tile_exposure = a.tile_exposure;
+    o.grid_share = a.grid_share;
+    o.reference = a.reference;
+    o.font_size = a.font_size;
+    if (a.tile_kind == "weighted") o.tile_kind = TileKind::Weighted;
+    else if (a.tile_kind == "unweighted") o.tile_kind = TileKind::Unweighted;
+    else if (a.tile_kind == "weight") o.tile_kind = TileKind::Weight;
+    else throw std::invalid_argument("--tiles " + a.tile_kind + ": weighted, unweighted or weight");
+    return o;
+}
+
+// ---------------------------------------------------------------- scripted input
+namespace {
+std::pair<float, float> parse_pair(const std::string& text, const char* option) {
+    float a = 0, b = 0;
+    char extra = 0;
+    if (std::sscanf(text.c_str(), "%f,%f%c", &a, &b, &extra) != 2)
+        throw std::invalid_argument(std::string(option) + " " + text + ": expected two numbers A,B");
+    return {a, b};
+}
+}  // namespace
+
+InputScript::InputScript(const ViewerArgs& args) {
+    // Order: pixels first (they fill the table), then tiles, then raw clicks.
+    for (const auto& c : args.click_pixels) {
+        auto [a, b] = parse_pair(c, "--click-pixel");
+        steps_.push_back({Step::Pixel, a, b});
+    }
+    for (const auto& c : args.select_tiles) {
+        auto [a, b] = parse_pair(c, "--select-tile");
+        steps_.push_back({Step::Tile, a, b});
+    }
+    for (const auto& c : args.clicks) {
+        auto [a, b] = parse_pair(c, "--click");
+        steps_.push_back({Step::Screen, a, b});
+    }
+}
+
+void InputScript::apply(ImGuiIO& io, const Layout& layout, bool ready) {
+    if (step_ >= steps_.size()) {
+        if (holding_) {  // hand the mouse back
+            holding_ = false;
+            io.MouseDown[0] = false;
+        }
+        return;
+    }
+    if (!ready) return;
+    Step& st = steps_[step_];
+    if (st.phase == 0) {
+        float x = st.a, y = st.b;
+        bool ok = true;
+        if (st.kind == Step::Pixel) {
+            ok = layout.pixel_to_screen(int(st.a), int(st.b), x, y);
+        } else if (st.kind == Step::Tile) {
+            ok = false;
+            for (const auto& t : layout.tiles)
+                if (t.s == int(st.a) && t.t == int(st.b)) {
+                    x = t.rect.x + t.rect.w / 2;
+                    y = t.rect.y + t.rect.h / 2;
+                    ok = true;
+                }
+        }
+        if (!ok) {
+            if (++st.retries > 200) {  // about two seconds of frames: give up on this step
+                log_.push_back("could not find the target of a scripted click");
+                ++step_;
+            }
+            return;
+        }
+        x_ = x;
+        y_ = y;
+        holding_ = true;
+        char b[128];
+        std::snprintf(b, sizeof b, "click at (%.1f, %.1f)", x, y);
+        log_.push_back(b);
+    }
+    // ANCHOR: scripted_mouse
+    // The fields a platform backend writes for a real mouse (ImGui 1.86 has no
+    // AddMousePosEvent yet): frame 0 moves, frame 1 presses, frame 2 releases.
+    down_ = st.phase == 1;
+    if (holding_) {
+        io.MousePos = {x_, y_};
+        io.MouseDown[0] = down_;
+    }
+    if (++st.phase > 4) ++step_;  // move, press, release, two idle frames
+    // ANCHOR_END: scripted_mouse
+}
+
+void save_strategy_images(Session& session, const std::string& dir) {
+    std::filesystem::create_directories(dir);
+    for (TileKind kind : {TileKind::Weighted, TileKind::Unweighted, TileKind::Weight}) {
+        session.request_tiles(kind, -1, -1, 1 << 30);  // full resolution
+        std::shared_ptr<const Snapshot> snap;
+        for (int i = 0; i < 20000; ++i) {
+            snap = session.snapshot();
+            if (snap->tile_kind == kind && !snap->tiles.empty() && snap->tiles[0].image.width == snap->mean.width)
+                break;
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        }
+        if (!snap->has_strategies) throw std::runtime_error("--save-strategies: this algorithm has no strategies");
+        for (const StrategyTile& t : snap->tiles)
+            write_image((std::filesystem::path(dir) / ("s" + std::to_string(t.s) + "_t" + std::to_string(t.t) + "_" +
+                                                       tile_kind_name(kind) + ".pfm"))
+                            .string(),
+                        t.image);
+    }
+}
+
+std::string FrameTimes::summary() const {
+    auto stats = [](const std::vector<double>& v) {
+        if (v.empty()) return std::string("-");
+        std::vector<double> s = v;
+        std::sort(s.begin(), s.end());
+        const double mean = std::accumulate(s.begin(), s.end(), 0.0) / s.size();
+        char b[160];
+        std::snprintf(b, sizeof b, "mean %.2f ms, median %.2f ms, 99%% %.2f ms, max %.2f ms", mean, s[s.size() / 2],
+                      s[std::min(s.size() - 1, size_t(s.size() * 0.99))], s.back());
+        return std::string(b);
+    };
+    return std::to_string(frame_ms.size()) + " frames\n  whole frame (without present): " + stats(frame_ms) +
+           "\n  building the interface: " + stats(ui_ms) + "\n    of which taking up snapshots: " + stats(pickup_ms) +
+           "\n  drawing it (OpenGL): " + stats(draw_ms) + "\n  present (swap buffers): " + stats(present_ms);
+}
+
+}  // namespace edubpt::viewer

@@ -1,0 +1,325 @@
+#include "viewer/session.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "app/algorithms.h"
+#include "viewer/backend.h"
+
+namespace edubpt::viewer {
+
+const char* tile_kind_name(TileKind k) {
+    switch (k) {
+    case TileKind::Weighted: return "weighted";
+    case TileKind::Unweighted: return "unweighted";
+    case TileKind::Weight: return "weight";
+    }
+    return "?";
+}
+
+Session::Session(Scene scene) : base_scene_(std::move(scene)) {
+    snapshot_ = std::make_shared<Snapshot>();
+}
+
+Session::~Session() {
+    {
+        std::lock_guard lock(mutex_);
+        requests_.quit = true;
+        ++requests_.version;
+    }
+    cancel_ = true;
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+}
+
+RenderSettings Session::defaults_for(const Scene& scene) {
+    RenderSettings s;
+    s.algorithm = "bdpt";
+    s.max_path_length = scene.render.max_path_length;
+    s.focus_distance = scene.camera.lens_to_object_plane;
+    s.lens_radius = scene.camera.lens_radius;
+    s.seed = scene.render.seed;
+    return s;
+}
+
+std::vector<std::string> Session::available_algorithms() {
+    std::vector<std::string> names;
+    for (const auto& a : algorithms()) names.push_back(a.name);
+    if (std::find(names.begin(), names.end(), "bdpt") == names.end()) names.push_back("bdpt");
+    return names;
+}
+
+void Session::start(const RenderSettings& settings) {
+    {
+        std::lock_guard lock(mutex_);
+        requests_.settings = settings;
+        requests_.restart = true;
+        ++requests_.version;
+    }
+    if (!thread_.joinable()) thread_ = std::thread([this] { run(); });
+    wake_.notify_all();
+}
+
+void Session::restart(const RenderSettings& settings) {
+    {
+        std::lock_guard lock(mutex_);
+        requests_.settings = settings;
+        requests_.restart = true;
+        ++requests_.version;
+    }
+    cancel_ = true;  // stop the pass in flight: restarting is quick
+    wake_.notify_all();
+}
+
+void Session::reset() {
+    RenderSettings s;
+    {
+        std::lock_guard lock(mutex_);
+        s = requests_.settings;
+    }
+    restart(s);
+}
+
+void Session::set_paused(bool paused) {
+    {
+        std::lock_guard lock(mutex_);
+        requests_.paused = paused;
+        ++requests_.version;
+    }
+    wake_.notify_all();
+}
+
+void Session::request_probe(int x, int y) {
+    {
+        std::lock_guard lock(mutex_);
+        if (requests_.probe_x == x && requests_.probe_y == y) return;
+        requests_.probe_x = x;
+        requests_.probe_y = y;
+        ++requests_.version;
+    }
+    wake_.notify_all();
+}
+
+void Session::request_tiles(TileKind kind, int es, int et, int tile_width) {
+    {
+        std::lock_guard lock(mutex_);
+        if (requests_.kind == kind && requests_.enlarged_s == es && requests_.enlarged_t == et &&
+            requests_.tile_width == tile_width)
+            return;
+        requests_.kind = kind;
+        requests_.enlarged_s = es;
+        requests_.enlarged_t = et;
+        requests_.tile_width = std::max(8, tile_width);
+        ++requests_.version;
+    }
+    wake_.notify_all();
+}
+
+void Session::set_reference(const std::string& path) { set_reference(read_image(path), path); }
+
+void Session::set_reference(Image image, const std::string& name) {
+    {
+        std::lock_guard lock(mutex_);
+        requests_.reference = std::make_shared<const Image>(std::move(image));
+        requests_.reference_path = name;
+        ++requests_.version;
+    }
+    wake_.notify_all();
+}
+
+// ANCHOR: snapshot
+// The interface's side: a pointer copy under a mutex that the render thread
+// holds only as long as it takes to swap in a new snapshot (publish, below).
+std::shared_ptr<const Snapshot> Session::snapshot() const {
+    std::lock_guard lock(snapshot_mutex_);
+    return snapshot_;
+}
+// ANCHOR_END: snapshot
+
+bool Session::wait_until_done(double seconds) const {
+    std::unique_lock lock(snapshot_mutex_);
+    return snapshot_cv_.wait_for(lock, std::chrono::duration<double>(seconds),
+                                 [&] { return snapshot_->done || !snapshot_->error.empty(); });
+}
+
+void Session::run() {
+    using clock = std::chrono::steady_clock;
+    std::unique_ptr<Backend> backend;
+    std::string error;
+    std::uint64_t published_version = ~0ull;
+    auto last_publish = clock::now();
+
+    for (;;) {
+        Requests req;
+        {
+            std::unique_lock lock(mutex_);
+            auto running = [&] {
+                const bool done = backend && requests_.settings.target_passes > 0 &&
+                                  backend->passes() >= requests_.settings.target_passes;
+                return backend && !requests_.paused && !done && error.empty();
+            };
+            wake_.wait(lock, [&] {
+                return requests_.quit || requests_.restart || requests_.version != published_version ||
+                       running();
+            });
+            req = requests_;
+            requests_.restart = false;
+            if (req.restart) cancel_ = false;
+        }
+        if (req.quit) return;
+        if (req.restart) {
+            ++generation_;
+            seconds_ = 0;
+            history_.clear();
+            error.clear();
+            backend.reset();
+            try {
+                backend = make_backend(apply_settings(base_scene_, req.settings), req.settings);
+            } catch (const std::exception& e) {
+                error = e.what();
+            }
+            publish(backend.get(), req, false, error);
+            published_version = req.version;
+            last_publish = clock::now();
+            continue;
+        }
+        // ANCHOR: render_step
+        const bool done = backend && req.settings.target_passes > 0 &&
+                          backend->passes() >= req.settings.target_passes;
+        if (backend && !req.paused && !done && error.empty()) {
+            const auto t0 = clock::now();
+            const bool ok = backend->render_pass(backend->passes(), cancel_);
+            seconds_ += std::chrono::duration<double>(clock::now() - t0).count();
+            if (!ok) continue;  // cancelled: a restart is waiting
+            const bool now_done = req.settings.target_passes > 0 &&
+                                  backend->passes() >= req.settings.target_passes;
+            // Snapshots at most every 1/15 s while running, and at most a fifth of
+            // the time (they copy the per-strategy buffers); always at the end.
+            const auto gap = std::max<clock::duration>(std::chrono::milliseconds(66), 4 * last_publish_cost_);
+            if (now_done || req.version != published_version || clock::now() - last_publish > gap) {
+                publish(backend.get(), req, now_done, error);
+                published_version = req.version;
+                last_publish = clock::now();
+            }
+            continue;
+        }
+        // ANCHOR_END: render_step
+        // Paused, done or failed: answer the interface's requests (probe, tiles).
+        publish(backend.get(), req, done, error);
+        published_version = req.version;
+        last_publish = clock::now();
+    }
+}
+
+void Session::publish(Backend* backend, const Requests& req, bool done, const std::string& error) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto s = std::make_shared<Snapshot>();
+    s->generation = generation_;
+    s->serial = ++serial_;
+    s->settings = req.settings;
+    s->paused = req.paused;
+    s->done = done;
+    s->error = error;
+    s->seconds = seconds_;
+    s->probe_x = req.probe_x;
+    s->probe_y = req.probe_y;
+    s->tile_kind = req.kind;
+    if (backend) {
+        s->algorithm_unit = backend->unit();
+        s->passes = backend->passes();
+        s->counters = backend->counters();
+        s->samples_per_second = seconds_ > 0 ? double(s->counters.samples) / seconds_ : 0;
+        s->mean = backend->mean();
+        s->has_strategies = backend->has_strategies();
+        if (s->has_strategies) {
+            s->max_length_shown = backend->max_length_shown();
+            const auto st = backend->strategies();
+            std::vector<Image> tiles = backend->strategy_tiles(req.kind, req.tile_width, s->longer_tile);
+            for (int i = 0; i < int(st.size()) && i < int(tiles.size()); ++i) {
+                if (st[i].first == req.enlarged_s && st[i].second == req.enlarged_t) {
+                    s->enlarged = i;
+                    s->enlarged_image = backend->strategy_image(i, req.kind);
+                }
+                s->tiles.push_back({st[i].first, st[i].second, std::move(tiles[i])});
+            }
+            if (req.probe_x >= 0 && req.probe_y >= 0 && req.probe_x < s->mean.width &&
+                req.probe_y < s->mean.height) {
+                s->probe = backend->pixel_strategies(req.probe_x, req.probe_y);
+                s->probe_longer = backend->longer_paths_at(req.probe_x, req.probe_y);
+            }
+        }
+        if (req.reference) {
+            s->has_reference = true;
+            s->reference_path = req.reference_path;
+            const Image& ref = *req.reference;
+            if (ref.width == s->mean.width && ref.height == s->mean.height) {
+                if (s->passes > 0 &&
+                    (history_.empty() || history_.back().passes != s->passes)) {
+                    ErrorPoint e = image_error(s->mean, ref);
+                    e.seconds = seconds_;
+                    e.passes = s->passes;
+                    history_.push_back(e);
+                }
+                s->error_map = relative_error_map(s->mean, ref);
+            } else if (s->error.empty()) {
+                s->error = "reference " + req.reference_path + " is " + std::to_string(ref.width) + "x" +
+                           std::to_string(ref.height) + ", the image " + std::to_string(s->mean.width) +
+                           "x" + std::to_string(s->mean.height);
+            }
+            s->error_history = history_;
+        }
+    }
+    last_publish_cost_ = std::chrono::steady_clock::now() - t0;
+    s->snapshot_ms = std::chrono::duration<double, std::milli>(last_publish_cost_).count();
+    {
+        std::lock_guard lock(snapshot_mutex_);
+        snapshot_ = std::move(s);
+    }
+    snapshot_cv_.notify_all();
+}
+
+ErrorPoint image_error(const Image& image, const Image& ref) {
+    double rel = 0, sq = 0;
+    const size_t n = std::min(image.pixels.size(), ref.pixels.size());
+    for (size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) {
+            const double d = image.pixels[i][c] - ref.pixels[i][c];
+            const double r = ref.pixels[i][c];
+            rel += d * d / (r * r + 0.01);
+            sq += d * d;
+        }
+    const double count = n > 0 ? 3.0 * double(n) : 1.0;
+    return {0, 0, rel / count, std::sqrt(sq / count)};
+}
+
+Image relative_error_map(const Image& image, const Image& ref) {
+    Image out(image.width, image.height);
+    for (size_t i = 0; i < out.pixels.size() && i < ref.pixels.size(); ++i) {
+        double e = 0;
+        for (int c = 0; c < 3; ++c) {
+            const double d = image.pixels[i][c] - ref.pixels[i][c];
+            e += d * d / (ref.pixels[i][c] * ref.pixels[i][c] + 0.01);
+        }
+        out.pixels[i] = Vec3{e / 3, e / 3, e / 3};
+    }
+    return out;
+}
+
+Image downsample(const Image& image, int width) {
+    if (image.width <= width || image.width == 0) return image;
+    const int f = (image.width + width - 1) / width;  // integer box filter
+    const int w = image.width / f, h = image.height / f;
+    Image out(w, h);
+    const double norm = 1.0 / (f * f);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            Vec3 sum;
+            for (int j = 0; j < f; ++j)
+                for (int i = 0; i < f; ++i) sum += image.at(x * f + i, y * f + j);
+            out.at(x, y) = sum * norm;
+        }
+    return out;
+}
+
+}  // namespace edubpt::viewer

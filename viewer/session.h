@@ -1,0 +1,168 @@
+// The viewer's render session: renders progressively in a background thread,
+// one pass at a time, and publishes immutable snapshots that the interface
+// picks up without ever waiting on rendering (chapter "reading the strategy grid").
+// Nothing here knows about ImGui or OpenGL: the tests drive it directly.
+#pragma once
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/film.h"
+#include "core/image.h"
+#include "core/scene.h"
+#include "mis/mis.h"
+
+namespace edubpt::viewer {
+
+// What restarts the accumulation when it changes.
+struct RenderSettings {
+    std::string algorithm = "bdpt";
+    Heuristic heuristic = Heuristic::Power;
+    int max_path_length = 0;       // 0: no limit (Russian roulette only)
+    double focus_distance = 140;   // A, lens to the plane in focus
+    double lens_radius = 5;        // 0: pinhole
+    bool keep_brightness = true;   // scale the sensitivity with the aperture area
+    std::uint64_t seed = 1;
+    int threads = 0;               // 0: all cores
+    std::int64_t target_passes = 0;  // stop after this many passes (0: run until paused)
+    int grid_length = 5;           // per-strategy images for path lengths 1 .. grid_length
+
+    bool operator==(const RenderSettings&) const = default;
+};
+
+// Which image of a strategy the grid shows.
+enum class TileKind { Weighted, Unweighted, Weight };
+const char* tile_kind_name(TileKind k);
+
+// One strategy (s light vertices, t eye vertices) at one pixel.
+struct StrategyPixel {
+    int s = 0, t = 0;
+    Vec3 weighted;     // mean of w * f / p: what the strategy adds to the pixel
+    Vec3 unweighted;   // mean of f / p: the strategy on its own
+    double weight = 0; // mean MIS weight of its samples
+};
+
+struct StrategyTile {
+    int s = 0, t = 0;
+    Image image;  // downsampled, of the requested TileKind
+};
+
+struct ErrorPoint {
+    double seconds;
+    std::int64_t passes;
+    double relmse, rmse;
+};
+
+// Everything the interface shows, as of one moment. Immutable once published.
+struct Snapshot {
+    std::uint64_t generation = 0;  // increases at every restart
+    std::uint64_t serial = 0;      // increases at every snapshot
+    RenderSettings settings;
+    std::string algorithm_unit = "samples";
+    std::int64_t passes = 0;
+    double seconds = 0;            // rendering time, pauses excluded
+    double samples_per_second = 0;
+    SampleCounters counters;
+    bool paused = false, done = false;
+    std::string error;             // why rendering could not start, if it could not
+    double snapshot_ms = 0;        // what making this snapshot cost the render thread
+
+    Image mean;                    // the running image, full resolution
+    bool has_strategies = false;   // false for algorithms without per-strategy images
+    int max_length_shown = 0;      // rows of the grid: path lengths 1..max_length_shown
+    TileKind tile_kind = TileKind::Weighted;
+    std::vector<StrategyTile> tiles;
+    Image longer_tile;             // weighted sum of the longer paths, downsampled
+    int enlarged = -1;             // index into tiles, or -1
+    Image enlarged_image;          // full resolution
+
+    int probe_x = -1, probe_y = -1;  // the inspected pixel
+    std::vector<StrategyPixel> probe;
+    Vec3 probe_longer;             // weighted, paths longer than the grid
+
+    bool has_reference = false;
+    std::string reference_path;
+    std::vector<ErrorPoint> error_history;
+    Image error_map;               // per-pixel relative squared error
+};
+
+// The per-strategy view of a renderer, when it has one.
+class Backend;
+
+class Session {
+public:
+    // `scene` as loaded; its camera and render settings give the defaults.
+    explicit Session(Scene scene);
+    ~Session();
+    Session(const Session&) = delete;
+    Session& operator=(const Session&) = delete;
+
+    static RenderSettings defaults_for(const Scene& scene);
+    static std::vector<std::string> available_algorithms();
+    static bool algorithm_has_strategies(const std::string& name);
+
+    void start(const RenderSettings& settings);
+    void restart(const RenderSettings& settings);  // no-op if unchanged, unless forced
+    void reset();                                  // restart with the same settings
+    void set_paused(bool paused);
+    void request_probe(int x, int y);
+    void request_tiles(TileKind kind, int enlarged_s, int enlarged_t, int tile_width);
+    // Load a reference image (PFM or EXR); throws std::runtime_error.
+    void set_reference(const std::string& path);
+    void set_reference(Image image, const std::string& name);
+
+    // The latest snapshot: a pointer swap under a mutex, never waits on a pass.
+    std::shared_ptr<const Snapshot> snapshot() const;
+    // Block until the render has reached its target (or `seconds` elapsed).
+    bool wait_until_done(double seconds) const;
+
+    const Scene& scene() const { return base_scene_; }
+
+private:
+    struct Requests {
+        RenderSettings settings;
+        bool restart = false;
+        bool paused = false;
+        bool quit = false;
+        int probe_x = -1, probe_y = -1;
+        TileKind kind = TileKind::Weighted;
+        int enlarged_s = -1, enlarged_t = -1;
+        int tile_width = 128;
+        std::shared_ptr<const Image> reference;
+        std::string reference_path;
+        std::uint64_t version = 0;  // bumps at every request: a snapshot is due
+    };
+    void run();
+    void publish(Backend* backend, const Requests& req, bool done, const std::string& error);
+
+    Scene base_scene_;
+    mutable std::mutex mutex_;
+    mutable std::condition_variable wake_;
+    Requests requests_;
+    std::atomic<bool> cancel_{false};
+    std::shared_ptr<const Snapshot> snapshot_;
+    mutable std::mutex snapshot_mutex_;
+    mutable std::condition_variable snapshot_cv_;
+    std::thread thread_;
+
+    // Owned by the render thread.
+    std::uint64_t generation_ = 0, serial_ = 0;
+    double seconds_ = 0;
+    std::vector<ErrorPoint> history_;
+    std::chrono::steady_clock::duration last_publish_cost_{};
+};
+
+// Relative MSE (per channel, (x - r)^2 / (r^2 + 0.01), averaged) and RMSE.
+ErrorPoint image_error(const Image& image, const Image& reference);
+// Per-pixel relative squared error, averaged over the channels.
+Image relative_error_map(const Image& image, const Image& reference);
+// Box-filter an image down to `width` columns (keeping the aspect ratio).
+Image downsample(const Image& image, int width);
+
+}  // namespace edubpt::viewer

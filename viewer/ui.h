@@ -1,0 +1,117 @@
+// The viewer's interface, drawn with Dear ImGui and shown through OpenGL
+// textures. The same code runs in the window (GLFW) and off-screen (OSMesa):
+// this library calls OpenGL 1.x functions but links no GL library; each
+// executable links the one it runs on.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "viewer/session.h"
+
+namespace edubpt::viewer {
+
+struct Rect {
+    float x = 0, y = 0, w = 0, h = 0;
+    bool contains(float px, float py) const { return px >= x && py >= y && px < x + w && py < y + h; }
+};
+
+// Where things are on the screen, as of the last frame (for tests and scripts).
+struct Layout {
+    Rect controls, main_view, main_image, grid_view, inspector, error_view;
+    struct Tile { int s, t; Rect rect; };
+    std::vector<Tile> tiles;
+    Rect enlarged_tile;
+    float image_scale = 1;  // screen pixels per image pixel
+    std::string to_json() const;
+    // Screen position of the centre of image pixel (px, py); false when off-screen.
+    bool pixel_to_screen(int px, int py, float& x, float& y) const;
+};
+
+struct UiOptions {
+    double exposure = 0;
+    bool srgb = true;        // sRGB, else gamma 2.2
+    double zoom = 0;         // screen pixels per image pixel; 0: fit the view
+    float grid_share = 0.5f;   // of the width right of the controls, for the grid
+    double tile_exposure = 0;  // extra stops for the grid: one strategy is a fraction of the image
+    float font_size = 16;
+    TileKind tile_kind = TileKind::Weighted;
+    std::string save_prefix = "edubpt-viewer";
+    std::string reference;   // shown in the reference field
+};
+
+// Fonts and style; call after ImGui::CreateContext, before the first frame.
+void setup_imgui(float font_size);
+
+// Read the framebuffer (bottom-up) and write it as a PNG, top row first.
+void save_framebuffer_png(const std::string& path, int width, int height);
+// Standard deviation of the grey levels of a screen region of the framebuffer
+// (of height `fb_height`): about 0 for a blank region.
+double framebuffer_spread(const Rect& region, int fb_height);
+
+class ViewerUi {
+public:
+    ViewerUi(Session& session, const RenderSettings& settings, const UiOptions& options);
+    ~ViewerUi();
+
+    // Build this frame's windows (between ImGui::NewFrame and ImGui::Render).
+    void frame();
+
+    const Layout& layout() const { return layout_; }
+    // A screenshot the user asked for this frame: the caller saves it after drawing.
+    std::string take_screenshot_request();
+    void request_screenshot(const std::string& path) { screenshot_request_ = path; }
+    bool quit_requested() const { return quit_; }
+
+    // The per-pixel table as shown (CSV). Empty rows when no pixel is selected.
+    std::string pixel_table_csv() const;
+    const Snapshot* shown() const { return snap_.get(); }
+    int selected_x() const { return sel_x_; }
+    int selected_y() const { return sel_y_; }
+    double last_frame_ms() const { return frame_ms_; }
+    double last_pickup_ms() const { return pick_ms_; }  // of which: taking up a new snapshot
+    // The screen shows the latest snapshot and it answers every request made
+    // (pixel probe, tile kind, enlarged tile): what a script waits for.
+    bool settled() const;
+
+private:
+    struct Texture;
+    void pick_up_snapshot();
+    void controls_window();
+    void main_window();
+    void grid_window();
+    void inspector_window();
+    void error_window();
+    void apply_settings_change();
+    void save_image(const std::string& ext);
+    void compute_layout();
+
+    Session& session_;
+    RenderSettings settings_;
+    UiOptions opt_;
+    std::shared_ptr<const Snapshot> snap_;
+    std::uint64_t shown_serial_ = 0;
+    bool dirty_textures_ = true;
+    std::unique_ptr<Texture> main_tex_, enlarged_tex_, error_tex_;
+    std::vector<std::unique_ptr<Texture>> tile_tex_;
+    Layout layout_;
+    int sel_x_ = -1, sel_y_ = -1;
+    int enlarged_s_ = -1, enlarged_t_ = -1;
+    double pan_x_ = 0, pan_y_ = 0;
+    bool paused_ = false;
+    bool hide_zero_rows_ = true;
+    bool quit_ = false;
+    std::string screenshot_request_;
+    char reference_path_[512] = {};
+    char save_prefix_[256] = {};
+    std::string status_;
+    int save_counter_ = 0;
+    double frame_ms_ = 0, pick_ms_ = 0;
+    double last_exposure_ = 1e9;
+    bool last_srgb_ = true;
+    int algo_index_ = 0, heuristic_index_ = 0;
+    std::vector<std::string> algos_;
+};
+
+}  // namespace edubpt::viewer
