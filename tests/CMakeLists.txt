@@ -11,6 +11,7 @@ file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${test_sources})
   get_filename_component(stem ${source} NAME_WE)
   string(REGEX REPLACE "^test_" "" label ${stem})
+  string(REGEX REPLACE "^stability_.*" "stability" label ${label})  # test_stability_*.cpp: label stability
   add_executable(${stem} ${source})
   target_link_libraries(${stem} PRIVATE edubpt_test_support)
   add_dependencies(${stem} edubpt)
@@ -21,3 +22,10 @@ endforeach()
 # The book: every code excerpt in chapters/ matches the source it quotes.
 add_test(NAME "book: code excerpts match src/" COMMAND ${CMAKE_SOURCE_DIR}/tools/excerpts check)
 set_tests_properties("book: code excerpts match src/" PROPERTIES LABELS book)
+# The book: every link between chapters, code, tests and slides resolves.
+add_test(NAME "book: links resolve" COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/check_links.py)
+set_tests_properties("book: links resolve" PROPERTIES LABELS book)
+# The slides build into one offline HTML file (no external resource).
+add_test(NAME "book: slides build offline"
+         COMMAND sh -c "tools/make-slides && ! grep -Eq '(src|href)=\"https?:' build/slides/lecture.html")
+set_tests_properties("book: slides build offline" PROPERTIES LABELS book WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
