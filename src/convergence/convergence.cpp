@@ -1,0 +1,460 @@
+#include "convergence/convergence.h"
+
+#include <omp.h>
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "camera/camera.h"
+#include "core/image.h"
+#include "core/rng.h"
+#include "core/sampling.h"
+
+namespace edubpt {
+
+// ANCHOR: measure_error
+ErrorMetrics measure_error(const Image& image, const Image& image_variance, const Image& reference,
+                           const Image& reference_variance) {
+    if (image.width != reference.width || image.height != reference.height)
+        throw std::invalid_argument("measure_error: the image is " + std::to_string(image.width) + "x" +
+                                    std::to_string(image.height) + ", the reference " +
+                                    std::to_string(reference.width) + "x" + std::to_string(reference.height));
+    const bool has_iv = !image_variance.pixels.empty(), has_rv = !reference_variance.pixels.empty();
+    double mean_r = 0;
+    for (const Vec3& p : reference.pixels) mean_r += p.x + p.y + p.z;
+    mean_r /= 3.0 * double(std::max<std::size_t>(1, reference.pixels.size()));
+    const double eps = kRelMseEpsilon * (mean_r > 0 ? mean_r * mean_r : 1.0);
+    double sq = 0, sq_raw = 0, rel = 0, rel_raw = 0, floor = 0, own = 0, excess = 0, excess_sq = 0;
+    for (std::size_t i = 0; i < image.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const double I = image.pixels[i][c], R = reference.pixels[i][c];
+            const double var_r = has_rv ? reference_variance.pixels[i][c] : 0.0;
+            const double var_i = has_iv ? image_variance.pixels[i][c] : 0.0;
+            const double w = 1.0 / (R * R + eps);
+            const double d2 = (I - R) * (I - R);
+            sq_raw += d2;
+            sq += d2 - var_r;  // E[(I - R)^2] = (I - T)^2 + Var R
+            rel_raw += d2 * w;
+            rel += (d2 - var_r) * w;
+            floor += var_r * w;
+            own += var_i * w;
+            const double e = (d2 - var_r - var_i) * w;  // bias^2 of this pixel, estimated
+            excess += e;
+            excess_sq += e * e;
+        }
+    const double n = 3.0 * double(image.pixels.size());
+    ErrorMetrics m;
+    m.rel_mse = rel / n;
+    m.rmse = std::sqrt(std::max(0.0, sq / n));
+    m.rel_mse_raw = rel_raw / n;
+    m.rmse_raw = std::sqrt(sq_raw / n);
+    m.reference_floor = floor / n;
+    m.own_rel_var = own / n;
+    m.excess = excess / n;
+    m.excess_std_error = std::sqrt(std::max(0.0, excess_sq / n - m.excess * m.excess) / n);
+    return m;
+}
+// ANCHOR_END: measure_error
+
+namespace {
+
+std::vector<std::string> split(const std::string& text, char sep) {
+    std::vector<std::string> parts;
+    std::stringstream in(text);
+    std::string part;
+    while (std::getline(in, part, sep)) parts.push_back(part);
+    if (!text.empty() && text.back() == sep) parts.emplace_back();
+    return parts;
+}
+
+std::string number(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+}
+
+std::string json_string(const std::string& s) {
+    std::string out = "\"";
+    for (char c : s) {
+        if (c == '"' || c == '\\') out += '\\';
+        out += c;
+    }
+    return out + "\"";
+}
+
+}  // namespace
+
+RunSpec parse_run_spec(const std::string& text) {
+    const auto parts = split(text, ':');
+    if (parts.empty() || parts[0].empty()) throw std::invalid_argument("empty run \"" + text + "\"");
+    RunSpec spec;
+    spec.label = text;
+    spec.algorithm = parts[0];
+    for (std::size_t i = 1; i < parts.size(); ++i) {
+        const auto eq = parts[i].find('=');
+        if (eq == std::string::npos)
+            throw std::invalid_argument("run \"" + text + "\": \"" + parts[i] + "\" is not KEY=VALUE");
+        const std::string key = parts[i].substr(0, eq), value = parts[i].substr(eq + 1);
+        try {
+            if (key == "heuristic") {
+                if (value != "power" && value != "balance" && value != "uniform" && value != "maximum")
+                    throw std::invalid_argument("expected power, balance, uniform or maximum");
+                spec.heuristic = value;
+            } else if (key == "max_path_length") {
+                std::size_t used = 0;
+                const int k = std::stoi(value, &used);
+                if (used != value.size() || k < 0) throw std::invalid_argument("expected a count >= 0");
+                spec.max_path_length = k;
+            } else if (key == "rr") {
+                if (value != "on" && value != "off") throw std::invalid_argument("expected on or off");
+                spec.russian_roulette = value == "on";
+            } else if (key == "lens") {
+                if (value == "pinhole") {
+                    spec.lens_radius = 0.0;
+                } else {
+                    std::size_t used = 0;
+                    const double r = std::stod(value, &used);
+                    if (used != value.size() || !(r >= 0)) throw std::invalid_argument("expected pinhole or a radius");
+                    spec.lens_radius = r;
+                }
+            } else {
+                throw std::invalid_argument("unknown key (heuristic, max_path_length, rr, lens)");
+            }
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument("run \"" + text + "\": " + key + "=" + value + ": " + e.what());
+        } catch (const std::out_of_range&) {
+            throw std::invalid_argument("run \"" + text + "\": " + key + "=" + value + ": out of range");
+        }
+    }
+    return spec;
+}
+
+std::vector<RunSpec> parse_run_list(const std::string& list) {
+    std::vector<RunSpec> runs;
+    for (const auto& item : split(list, ','))
+        if (!item.empty()) runs.push_back(parse_run_spec(item));
+    if (runs.empty()) throw std::invalid_argument("no run in \"" + list + "\"");
+    return runs;
+}
+
+Scene apply_run_spec(const Scene& base, const RunSpec& spec) {
+    Scene s = base;
+    if (spec.max_path_length) s.render.max_path_length = *spec.max_path_length;
+    if (spec.russian_roulette) s.render.russian_roulette = *spec.russian_roulette;
+    if (spec.lens_radius) s.camera.lens_radius = *spec.lens_radius;
+    if (!s.render.russian_roulette && s.render.max_path_length == 0)
+        throw std::invalid_argument("run \"" + spec.label + "\": rr=off needs max_path_length=K (K > 0)");
+    s.prepare();
+    return s;
+}
+
+std::string reference_key(const Scene& base, const RunSpec& spec) {
+    if (!spec.lens_radius || *spec.lens_radius == base.camera.lens_radius) return "";
+    return *spec.lens_radius == 0 ? "pinhole" : "lens-" + number(*spec.lens_radius);
+}
+
+bool biased_by_construction(const Scene& base, const RunSpec& spec) {
+    return apply_run_spec(base, spec).render.max_path_length > 0;
+}
+
+std::vector<std::string> study_names() { return {"algorithms", "heuristics", "path-length", "lens"}; }
+
+Study make_study(const std::string& name, const std::function<bool(const std::string&)>& available) {
+    Study st;
+    st.name = name;
+    const std::string best = available("bdpt") ? "bdpt" : "pt";
+    std::vector<std::string> labels;
+    if (name == "algorithms") {
+        st.question = "Which algorithm reaches a given error first?";
+        for (const char* a : {"pt", "lt", "lt-connect", "bdpt"})
+            if (available(a)) labels.push_back(a);
+    } else if (name == "heuristics") {
+        st.question = "What do the MIS weights (power, balance, uniform) change at equal time?";
+        if (!available("bdpt")) throw std::invalid_argument("study heuristics needs the bdpt algorithm");
+        labels = {"bdpt:heuristic=power", "bdpt:heuristic=balance", "bdpt:heuristic=uniform"};
+    } else if (name == "path-length") {
+        st.question = "Russian roulette against a maximum path length: bias and time.";
+        labels = {"pt", "pt:max_path_length=2", "pt:rr=off:max_path_length=4", "pt:rr=off:max_path_length=8"};
+    } else if (name == "lens") {
+        st.question = "What depth of field costs: pinhole against thin lens, each against its own reference.";
+        labels = {"pt:lens=pinhole", "pt"};
+        if (best != "pt") {
+            labels.push_back(best + ":lens=pinhole");
+            labels.push_back(best);
+        }
+    } else {
+        throw std::invalid_argument("unknown study \"" + name + "\" (algorithms, heuristics, path-length, lens)");
+    }
+    for (const auto& l : labels) st.runs.push_back(parse_run_spec(l));
+    return st;
+}
+
+std::string reference_variance_path(const std::string& exr_path) {
+    std::filesystem::path p(exr_path);
+    return (p.parent_path() / (p.stem().string() + "-variance" + p.extension().string())).string();
+}
+
+std::string reference_json_path(const std::string& exr_path) {
+    std::filesystem::path p(exr_path);
+    return (p.parent_path() / (p.stem().string() + ".json")).string();
+}
+
+void write_reference(const std::string& exr_path, const Reference& ref, const std::string& scene) {
+    write_image(exr_path, ref.mean);
+    write_image(reference_variance_path(exr_path), ref.variance);
+    std::ostringstream j;
+    j << "{\n  \"scene\": " << json_string(scene) << ",\n  \"algorithm\": " << json_string(ref.algorithm)
+      << ",\n  \"spp\": " << ref.spp << ",\n  \"seed\": " << ref.seed << ",\n  \"seconds\": " << number(ref.seconds)
+      << ",\n  \"width\": " << ref.mean.width << ",\n  \"height\": " << ref.mean.height
+      << ",\n  \"variance\": " << json_string(std::filesystem::path(reference_variance_path(exr_path)).filename())
+      << "\n}\n";
+    write_text_file(reference_json_path(exr_path), j.str());
+}
+
+Reference read_reference(const std::string& exr_path) {
+    Reference ref;
+    ref.mean = read_image(exr_path);
+    const std::string vpath = reference_variance_path(exr_path);
+    if (std::filesystem::exists(vpath)) {
+        ref.variance = read_image(vpath);
+        if (ref.variance.width != ref.mean.width || ref.variance.height != ref.mean.height)
+            throw std::runtime_error(vpath + ": not the size of " + exr_path);
+    } else {
+        std::fprintf(stderr, "edubpt: warning: no %s: the reference's noise is taken as zero\n", vpath.c_str());
+    }
+    std::ifstream in(reference_json_path(exr_path));
+    std::string line;
+    auto value_of = [&](const std::string& l, const std::string& key) -> std::optional<std::string> {
+        const auto k = l.find("\"" + key + "\":");
+        if (k == std::string::npos) return std::nullopt;
+        std::string v = l.substr(k + key.size() + 3);
+        v.erase(0, v.find_first_not_of(" \""));
+        v.erase(v.find_last_not_of(" \",") + 1);
+        return v;
+    };
+    while (std::getline(in, line)) {
+        if (auto v = value_of(line, "algorithm")) ref.algorithm = *v;
+        if (auto v = value_of(line, "spp")) ref.spp = std::stoll(*v);
+        if (auto v = value_of(line, "seed")) ref.seed = std::stoull(*v);
+        if (auto v = value_of(line, "seconds")) ref.seconds = std::stod(*v);
+    }
+    return ref;
+}
+
+// ANCHOR: run_convergence
+ConvergenceResult run_convergence(int width, int height, const PixelEstimator& estimator,
+                                  const Reference& reference, const ConvergenceOptions& options,
+                                  const std::function<void(const Checkpoint&)>& on_checkpoint) {
+    if (!(options.seconds > 0) && options.max_spp <= 0)
+        throw std::invalid_argument("run_convergence: give a time or a number of passes");
+    ConvergenceResult result;
+    result.film = Film(width, height);
+    const double step = std::pow(10.0, 1.0 / std::max(1, options.checkpoints_per_decade));
+    double next_time = options.first_checkpoint > 0 ? options.first_checkpoint : 1e-3;
+    double next_spp = 1;
+    auto cpu_seconds = [] {
+        timespec ts{};
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+        return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+    };
+    const int threads = resolve_threads(options.threads);
+    const bool scoring = !reference.mean.pixels.empty();
+    auto score = [&] {
+        if (!scoring) return;
+        Checkpoint c{result.seconds, result.film.passes(),
+                     measure_error(result.film.mean(), result.film.variance_of_mean(), reference.mean,
+                                   reference.variance)};
+        result.checkpoints.push_back(c);
+        if (on_checkpoint) on_checkpoint(c);
+    };
+    for (std::int64_t pass = 0;; ++pass) {
+        const bool out_of_time = options.seconds > 0 && result.seconds >= options.seconds;
+        const bool out_of_passes = options.max_spp > 0 && pass >= options.max_spp;
+        if (pass > 0 && (out_of_time || out_of_passes)) break;
+        RenderOptions ro;
+        ro.passes = 1;
+        ro.first_pass = pass;  // the same streams as one long run
+        ro.seed = options.seed;
+        ro.threads = options.threads;
+        ro.cancel = options.cancel;
+        const double cpu_start = cpu_seconds();
+        const RenderResult r = render_passes(width, height, ro, estimator);
+        const double cpu_used = (cpu_seconds() - cpu_start) / threads;
+        if (r.interrupted || r.film.passes() == 0) {
+            result.interrupted = true;
+            break;
+        }
+        result.film.merge(r.film);
+        result.counters += r.counters;
+        result.seconds += options.cpu_clock ? cpu_used : r.seconds;  // scoring is not the algorithm's cost
+        const bool due = options.schedule_by_spp ? double(result.film.passes()) >= next_spp
+                                                 : result.seconds >= next_time;
+        if (due) {
+            score();
+            if (options.schedule_by_spp)
+                while (next_spp <= double(result.film.passes()))
+                    next_spp = std::max(next_spp + 1, std::round(next_spp * step));
+            else
+                while (next_time <= result.seconds) next_time *= step;
+        }
+    }
+    if (scoring && result.film.passes() > 0 &&
+        (result.checkpoints.empty() || result.checkpoints.back().spp != result.film.passes()))
+        score();
+    return result;
+}
+// ANCHOR_END: run_convergence
+
+double log_log_slope(const std::vector<double>& x, const std::vector<double>& y, double x_min) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
+        if (!(x[i] >= x_min && x[i] > 0 && y[i] > 0)) continue;
+        const double lx = std::log(x[i]), ly = std::log(y[i]);
+        sx += lx; sy += ly; sxx += lx * lx; sxy += lx * ly;
+        ++n;
+    }
+    if (n < 2) return NAN;
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+namespace {
+// First time the corrected relMSE is at or below q, interpolated in log-log
+// between the checkpoints around it.
+std::optional<double> time_to(const std::vector<Checkpoint>& cs, double q) {
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+        if (cs[i].error.rel_mse > q) continue;
+        if (i == 0 || !(cs[i - 1].error.rel_mse > 0) || !(cs[i].error.rel_mse > 0)) return cs[i].seconds;
+        const double l0 = std::log(cs[i - 1].error.rel_mse), l1 = std::log(cs[i].error.rel_mse);
+        const double f = l0 == l1 ? 1.0 : (l0 - std::log(q)) / (l0 - l1);
+        return std::exp(std::log(cs[i - 1].seconds) + f * (std::log(cs[i].seconds) - std::log(cs[i - 1].seconds)));
+    }
+    return std::nullopt;
+}
+}  // namespace
+
+// ANCHOR: judge_run
+Verdict judge_run(const std::vector<Checkpoint>& cs) {
+    Verdict v;
+    if (cs.empty()) {
+        v.text = "no checkpoint";
+        return v;
+    }
+    const Checkpoint& last = cs.back();
+    v.bias2 = last.error.excess;
+    v.bias2_z = last.error.excess_std_error > 0 ? v.bias2 / last.error.excess_std_error : 0;
+    std::vector<double> t, e;
+    for (const auto& c : cs) {
+        t.push_back(c.seconds);
+        e.push_back(c.error.rmse);
+    }
+    v.slope_rmse = log_log_slope(t, e, last.seconds / 10);  // the last decade of the run
+    v.seconds_to_1e2 = time_to(cs, 1e-2);
+    v.seconds_to_1e3 = time_to(cs, 1e-3);
+    // Biased: what is left after the image's own variance is many standard errors
+    // above zero and a noticeable part of the error. An unbiased run's is 0 +- noise.
+    v.biased = v.bias2_z > 5 && v.bias2 > 0.05 * last.error.rel_mse;
+    char buf[256];
+    if (v.biased && v.bias2 > 0.5 * last.error.rel_mse)
+        std::snprintf(buf, sizeof buf,
+                      "biased: the error levels off at relMSE %.3g, of which bias^2 %.3g (%.0f sigma above 0; "
+                      "reference noise floor %.2g)",
+                      last.error.rel_mse, v.bias2, v.bias2_z, last.error.reference_floor);
+    else if (v.biased)
+        std::snprintf(buf, sizeof buf,
+                      "biased: bias^2 %.3g (%.0f sigma above 0) is %.0f %% of relMSE %.3g; the error will level off "
+                      "there",
+                      v.bias2, v.bias2_z, 100 * v.bias2 / last.error.rel_mse, last.error.rel_mse);
+    else
+        std::snprintf(buf, sizeof buf,
+                      "no bias seen: relMSE %.3g matches the image's own variance %.3g (bias^2 %.2g, %.1f sigma)",
+                      last.error.rel_mse, last.error.own_rel_var, v.bias2, v.bias2_z);
+    v.text = buf;
+    return v;
+}
+// ANCHOR_END: judge_run
+
+std::vector<CropRegion> crop_regions(const Scene& scene) {
+    const Camera camera(scene.camera);
+    const int min_size = std::max(8, static_cast<int>(std::lround(0.15 * camera.width())));
+    std::vector<CropRegion> regions;
+    // A square around the image of `point`, at least `extent` (pixels of the
+    // image of `radius`) wide so that what surrounds an object shows too.
+    auto add = [&](const std::string& name, const std::string& description, const Vec3& point, double radius,
+                   double extent) {
+        const auto p = camera.project(camera.lens_center(), point);
+        if (!p) return;
+        int size = min_size;
+        if (const auto q = camera.project(camera.lens_center(), point + Vec3{0, radius, 0}))
+            size = std::max(size, static_cast<int>(std::lround(extent * std::abs(q->py - p->py))));
+        CropRegion r{name, description, 0, 0, std::min(size, camera.width()), std::min(size, camera.height())};
+        r.x = std::clamp(p->px - r.width / 2, 0, camera.width() - r.width);
+        r.y = std::clamp(p->py - r.height / 2, 0, camera.height() - r.height);
+        regions.push_back(r);
+    };
+    int light = -1, glass = -1, mirror = -1;
+    for (int i = 0; i < static_cast<int>(scene.spheres.size()); ++i) {
+        const Sphere& s = scene.spheres[i];
+        if (light < 0 && s.is_emitter()) light = i;
+        if (glass < 0 && s.material == Material::Glass) glass = i;
+        if (mirror < 0 && s.material == Material::Mirror) mirror = i;
+    }
+    // The caustic: where the line from the light's centre through the glass ball's
+    // centre meets the next surface behind the ball.
+    if (light >= 0 && glass >= 0) {
+        const Sphere& g = scene.spheres[glass];
+        const Vec3 d = normalize(g.center - scene.spheres[light].center);
+        const Vec3 origin = g.center + d * (g.radius * (1 + 1e-9) + 1e-6);
+        if (const auto hit = scene.intersect(origin, d, -1))
+            add("caustic", "the caustic under the glass ball", hit->position, 0, 0);
+    }
+    if (mirror >= 0) add("mirror", "the mirror ball's reflection", scene.spheres[mirror].center, scene.spheres[mirror].radius, 2.2);
+    if (light >= 0) add("light", "the area near the light", scene.spheres[light].center, scene.spheres[light].radius, 4);
+    return regions;
+}
+
+// ANCHOR: bare_ray_rate
+double bare_ray_rate(const Scene& scene, int threads, double seconds) {
+    // The box around the scene's small spheres and the lens: rays start inside the room.
+    const Camera camera(scene.camera);
+    Vec3 lo = camera.lens_center(), hi = camera.lens_center();
+    for (const Sphere& s : scene.spheres) {
+        if (s.radius > 1e3) continue;  // the walls of the box
+        lo = Vec3{std::min(lo.x, s.center.x - s.radius), std::min(lo.y, s.center.y - s.radius),
+                  std::min(lo.z, s.center.z - s.radius)};
+        hi = Vec3{std::max(hi.x, s.center.x + s.radius), std::max(hi.y, s.center.y + s.radius),
+                  std::max(hi.z, s.center.z + s.radius)};
+    }
+    const int n = threads > 0 ? threads : omp_get_num_procs();
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    std::uint64_t total = 0, hits = 0;
+    double elapsed = 0;
+#pragma omp parallel num_threads(n) reduction(+ : total, hits)
+    {
+        Rng rng(0xbe7c4, static_cast<std::uint64_t>(omp_get_thread_num()));
+        constexpr int kBatch = 4096;
+        while (std::chrono::duration<double>(clock::now() - start).count() < seconds) {
+            for (int i = 0; i < kBatch; ++i) {
+                const Vec3 o{lo.x + (hi.x - lo.x) * rng.uniform(), lo.y + (hi.y - lo.y) * rng.uniform(),
+                             lo.z + (hi.z - lo.z) * rng.uniform()};
+                const Vec3 d = sample_uniform_sphere(rng.uniform(), rng.uniform());
+                if (scene.intersect(o, d, -1)) ++hits;
+            }
+            total += kBatch;
+        }
+    }
+    elapsed = std::chrono::duration<double>(clock::now() - start).count();
+    if (hits == 0 && total > 0) std::fprintf(stderr, "bare_ray_rate: no ray hit anything\n");
+    return double(total) / elapsed;
+}
+// ANCHOR_END: bare_ray_rate
+
+}  // namespace edubpt

@@ -1,0 +1,46 @@
+#!/bin/sh
+# Regenerate every figure of chapter 10 (results) and the benchmark numbers it quotes:
+#   tools/make-results.sh [SECONDS_PER_RUN] [RESOLUTION]    (default 3 s, 320x240)
+# Runs `edubpt converge` with every study on scenes/cornell.toml and
+# scenes/small-light-glass.toml (reports in out/results/SCENE/report.md, with every
+# plot and equal-time comparison), then copies the chapter's figures to
+# chapters/images/results-SCENE-*.png, and the CSVs and the benchmark's output (the
+# numbers the chapter quotes) to chapters/results/.
+# Time is CPU time / threads (--clock cpu), so a busy machine gives the same numbers,
+# only later. With the defaults: 12 + 10 runs of 3 s and 3 references of 24 s, about
+# 2.5 min on 2 free cores. The benchmark (build/edubpt bench) measures wall time.
+set -eu
+cd "$(dirname "$0")/.."
+SECONDS_PER_RUN=${1:-3}
+RESOLUTION=${2:-320x240}
+EDUBPT=${EDUBPT:-build/edubpt}
+PYTHON=.venv/bin/python
+[ -x "$EDUBPT" ] || { echo "tools/make-results.sh: $EDUBPT not built (cmake --build build)" >&2; exit 2; }
+[ -x "$PYTHON" ] || { echo "tools/make-results.sh: no .venv (run tools/setup)" >&2; exit 2; }
+
+mkdir -p out/results chapters/images chapters/results
+for scene in cornell small-light-glass; do
+  case $scene in
+    cornell) studies=all ;;
+    # No mirror ball; the lens study is the same question as on the Cornell box.
+    small-light-glass) studies=algorithms,heuristics,path-length ;;
+  esac
+  "$EDUBPT" converge "scenes/$scene.toml" --study "$studies" --time "$SECONDS_PER_RUN" \
+    --resolution "$RESOLUTION" --clock cpu --exposure "$( [ $scene = small-light-glass ] && echo 1 || echo 0 )" \
+    -o "out/results/$scene" --no-plot -q > "out/results/$scene.txt"
+  cat "out/results/$scene.txt"
+  "$PYTHON" tools/plot_convergence.py "out/results/$scene" --max-width 440 >/dev/null
+  # The chapter's figures: every error plot, the equal-time images of the algorithms.
+  r=out/results/$scene
+  cp "$r/error-algorithms.png" "chapters/images/results-$scene-convergence.png"
+  cp "$r/compare-algorithms.png" "chapters/images/results-$scene-equal-time.png"
+  for study in heuristics path-length lens; do
+    if [ -f "$r/error-$study.png" ]; then cp "$r/error-$study.png" "chapters/images/results-$scene-$study.png"; fi
+  done
+  cp "out/results/$scene/summary.csv" "chapters/results/$scene-summary.csv"
+  cp "out/results/$scene/convergence.csv" "chapters/results/$scene-convergence.csv"
+done
+"$EDUBPT" bench scenes/cornell.toml > chapters/results/bench.txt
+cat chapters/results/bench.txt
+du -ch chapters/images/results-* | tail -1
+echo "tools/make-results.sh: reports in out/results/*/report.md, figures in chapters/images/results-*, numbers in chapters/results/"
