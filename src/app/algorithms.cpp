@@ -2,6 +2,10 @@
 
 #include <stdexcept>
 
+#include <memory>
+
+#include "bdpt/bdpt.h"
+#include "light_tracing/light_tracer.h"
 #include "path_tracing/path_tracer.h"
 
 namespace edubpt {
@@ -9,6 +13,9 @@ namespace edubpt {
 const std::vector<AlgorithmInfo>& algorithms() {
     static const std::vector<AlgorithmInfo> list = {
         {"pt", "path tracing from the camera (chapter path_tracing)", "paths"},
+        {"lt", "light tracing, paths that cross the lens (t = 0; chapter light_tracing)", "light paths"},
+        {"lt-connect", "light tracing, every light vertex connected to the lens (t = 1)", "light paths"},
+        {"bdpt", "bidirectional path tracing, all (s, t) with MIS (chapter bdpt; --heuristic)", "samples"},
     };
     return list;
 }
@@ -19,11 +26,28 @@ const AlgorithmInfo* find_algorithm(const std::string& name) {
     return nullptr;
 }
 
-PixelEstimator make_estimator(const std::string& name, const Scene& scene, const Camera& camera) {
+PixelEstimator make_estimator(const std::string& name, const Scene& scene, const Camera& camera,
+                              const AlgorithmOptions& options) {
     if (name == "pt")
         return [&scene, &camera](int px, int py, SampleContext& ctx) {
             return path_trace_pixel(scene, camera, px, py, ctx);
         };
+    if (name == "lt" || name == "lt-connect") {
+        auto lights = std::make_shared<LightSampler>(scene);
+        if (name == "lt")
+            return [&scene, &camera, lights](int, int, SampleContext& ctx) {
+                return light_trace_lens_hits(scene, camera, *lights, ctx);
+            };
+        return [&scene, &camera, lights](int, int, SampleContext& ctx) {
+            return light_trace_connect(scene, camera, *lights, ctx);
+        };
+    }
+    if (name == "bdpt") {
+        BdptSettings settings;
+        settings.heuristic = options.heuristic;
+        auto bc = std::make_shared<BdptContext>(scene, camera, settings);
+        return [bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(*bc, px, py, ctx); };
+    }
     throw std::invalid_argument("unknown algorithm \"" + name + "\"");
 }
 

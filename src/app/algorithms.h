@@ -5,6 +5,7 @@
 
 #include "camera/camera.h"
 #include "core/render_loop.h"
+#include "mis/mis.h"
 
 namespace edubpt {
 
@@ -17,9 +18,15 @@ struct AlgorithmInfo {
 const std::vector<AlgorithmInfo>& algorithms();
 const AlgorithmInfo* find_algorithm(const std::string& name);
 
+// Settings some algorithms take.
+struct AlgorithmOptions {
+    Heuristic heuristic = Heuristic::Power;  // bdpt
+};
+
 // The pixel estimator of algorithm `name` for a scene; the scene and camera must
 // outlive it. Throws std::invalid_argument for an unknown name.
-PixelEstimator make_estimator(const std::string& name, const Scene& scene, const Camera& camera);
+PixelEstimator make_estimator(const std::string& name, const Scene& scene, const Camera& camera,
+                              const AlgorithmOptions& options = {});
 
 // One line per effect the scene calls for, and what is skipped because it does not.
 std::vector<std::string> describe_effects(const Scene& scene);

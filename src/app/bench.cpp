@@ -5,6 +5,8 @@
 #include <thread>
 
 #include "app/algorithms.h"
+#include "bdpt/bdpt.h"
+#include "convergence/convergence.h"
 #include "core/progress.h"
 #include "core/scene_file.h"
 
@@ -24,7 +26,13 @@ void add_bench_options(CLI::App& app, BenchArgs& a) {
     app.add_option("scene", a.scene, "scene file")->capture_default_str();
     app.add_option("--seconds", a.seconds, "time per measurement")->capture_default_str();
     app.add_option("--threads", a.threads, "threads (0: all cores)")->capture_default_str();
-    app.add_option("--algos", a.algos, "comma-separated algorithms to measure")->capture_default_str();
+    app.add_option("--algos", a.algos,
+                   "comma-separated algorithms to measure; bdpt is measured twice, the second time with "
+                   "the per-strategy buffers on")
+        ->capture_default_str();
+    app.add_option("--strategy-max-length", a.strategy_max_length,
+                   "path lengths with their own buffers in the second bdpt run")
+        ->capture_default_str();
 }
 
 int run_bench(const BenchArgs& a) {
@@ -36,6 +44,7 @@ int run_bench(const BenchArgs& a) {
     std::printf("scene: %s at %dx%d\n", a.scene.c_str(), camera.width(), camera.height());
     std::stringstream list(a.algos);
     std::string name;
+    std::vector<std::pair<std::string, double>> ray_rates;  // for the bare-rate comparison below
     while (std::getline(list, name, ',')) {
         const AlgorithmInfo* info = find_algorithm(name);
         if (!info) throw std::invalid_argument("--algos: unknown algorithm \"" + name + "\"");
@@ -45,10 +54,31 @@ int run_bench(const BenchArgs& a) {
         const RenderResult r = render_passes(camera.width(), camera.height(), options,
                                              make_estimator(name, scene, camera));
         const double per_second = double(r.counters.samples) / r.seconds;
-        std::printf("%-5s %10.3f M %s/s   %8.1f M rays/s   (%lld passes in %.2f s)\n", name.c_str(),
+        std::printf("%-10s %10.3f M %s/s   %8.1f M rays/s   (%lld passes in %.2f s)\n", name.c_str(),
                     per_second / 1e6, info->unit.c_str(), double(r.counters.rays) / r.seconds / 1e6,
                     static_cast<long long>(r.film.passes()), r.seconds);
+        ray_rates.emplace_back(name, double(r.counters.rays) / r.seconds);
+        if (name == "bdpt") {
+            // One BDPT sample: one eye subpath, one light subpath, all their
+            // connections. Now with every strategy's buffers filled as well.
+            BdptSettings settings;
+            settings.strategy_max_length = a.strategy_max_length;
+            BdptRenderer renderer(scene, settings);
+            renderer.render_for(a.seconds, threads);
+            const double with = double(renderer.counters().samples) / renderer.seconds();
+            std::printf("%-10s %10.3f M %s/s   with per-strategy buffers for lengths 1..%d (%.0f MiB): %+.0f %%\n",
+                        "bdpt+strat", with / 1e6, info->unit.c_str(), a.strategy_max_length,
+                        double(renderer.strategy_bytes()) / (1024.0 * 1024.0), 100.0 * (with / per_second - 1.0));
+        }
     }
+    // Bare ray casting (chapter results): Scene::intersect alone on random rays through
+    // the scene. Each algorithm's ray rate as a fraction of it is what its bookkeeping
+    // around the rays (sampling, BSDFs, pdfs, MIS, splatting) leaves of the ray rate.
+    const double bare = bare_ray_rate(scene, threads, a.seconds);
+    std::printf("%-10s %10s   %8.1f M rays/s   (Scene::intersect only, random rays through the scene)\n", "bare rays",
+                "", bare / 1e6);
+    for (const auto& [algo, rate] : ray_rates)
+        std::printf("%-10s ray rate = %5.1f %% of the bare rate\n", algo.c_str(), 100.0 * rate / bare);
     return 0;
 }
 

@@ -9,7 +9,8 @@ struct BenchArgs {
     std::string scene = "scenes/cornell.toml";
     double seconds = 3;
     int threads = 0;
-    std::string algos = "pt";
+    std::string algos = "pt,lt,lt-connect,bdpt";
+    int strategy_max_length = 5;  // for the bdpt run with per-strategy buffers
 };
 
 void add_bench_options(CLI::App& app, BenchArgs& args);

@@ -1,5 +1,6 @@
 // edubpt: the command line. `edubpt --help` lists the commands.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -8,6 +9,7 @@
 
 #include "app/algorithms.h"
 #include "app/bench.h"
+#include "bdpt/bdpt.h"
 #include "core/image.h"
 #include "core/progress.h"
 #include "core/scene_file.h"
@@ -31,6 +33,10 @@ struct RenderArgs {
     std::vector<std::string> outputs;
     double exposure = 0;
     bool quiet = false;
+    bool spp_given = false, seconds_given = false, seed_given = false, max_path_length_given = false;
+    std::string heuristic = "power";
+    std::string strategies_dir;
+    int strategy_max_length = 5;
 };
 
 void on_sigint(int) {
@@ -56,9 +62,20 @@ void check_output_path(const std::string& path) {
 int run_render(const RenderArgs& a) {
     const AlgorithmInfo* algo = find_algorithm(a.algo);
     if (!algo) throw InputError("--algo " + a.algo + ": unknown algorithm (see edubpt render --help)");
-    if (a.spp < 0) throw InputError("--spp must be > 0");
-    if (a.seconds < 0) throw InputError("--time must be > 0");
-    if (a.threads < 0) throw InputError("--threads must be >= 0 (0: all cores)");
+    // Ranges, so that no number is silently replaced, crashes or never ends.
+    constexpr std::int64_t kMaxSpp = 1'000'000'000;
+    constexpr double kMaxSeconds = 1e6;  // 11.6 days
+    constexpr int kMaxThreads = 1024;
+    if (a.spp_given && (a.spp < 1 || a.spp > kMaxSpp))
+        throw InputError("--spp must be between 1 and " + std::to_string(kMaxSpp));
+    if (a.seconds_given && !(a.seconds > 0 && a.seconds <= kMaxSeconds))
+        throw InputError("--time must be a number of seconds > 0 and <= 1e6");
+    if (a.threads < 0 || a.threads > kMaxThreads)
+        throw InputError("--threads must be between 0 (all cores) and " + std::to_string(kMaxThreads));
+    if (a.seed_given && a.seed < 0) throw InputError("--seed must be >= 0");
+    if (a.max_path_length_given && a.max_path_length < 0)
+        throw InputError("--max-path-length must be >= 0 (0: no limit)");
+    if (!std::isfinite(a.exposure)) throw InputError("--exposure must be a finite number");
     std::vector<std::string> outputs = a.outputs;
     if (outputs.empty()) outputs.push_back(std::filesystem::path(a.scene).stem().string() + ".png");
     for (const auto& o : outputs) check_output_path(o);
@@ -71,6 +88,20 @@ int run_render(const RenderArgs& a) {
         throw InputError("--no-russian-roulette needs --max-path-length K (K > 0), or paths never end");
     scene.prepare();
     const Camera camera(scene.camera);
+    Heuristic heuristic;
+    try {
+        heuristic = parse_heuristic(a.heuristic);
+    } catch (const std::invalid_argument& e) {
+        throw InputError(std::string("--heuristic: ") + e.what());
+    }
+    if (heuristic == Heuristic::Maximum && a.algo == "bdpt")
+        throw InputError("--heuristic maximum: the BDPT's ratio recurrence supports power, balance and uniform");
+    if (!a.strategies_dir.empty() && a.algo != "bdpt")
+        throw InputError("--strategies needs --algo bdpt");
+    if (a.strategy_max_length < 1) throw InputError("--strategy-max-length must be >= 1");
+    int strategy_max_length = a.strategy_max_length;
+    if (scene.render.max_path_length > 0)
+        strategy_max_length = std::min(strategy_max_length, scene.render.max_path_length);
 
     RenderOptions options;
     options.seed = scene.render.seed;
@@ -86,21 +117,58 @@ int run_render(const RenderArgs& a) {
     }
     std::signal(SIGINT, on_sigint);
     ProgressBar bar(algo->unit, !a.quiet);
-    const RenderResult r = render_passes(camera.width(), camera.height(), options,
-                                         make_estimator(a.algo, scene, camera),
-                                         [&](const ProgressInfo& p) { bar.update(p); });
-    bar.finish();
+    auto on_progress = [&](const ProgressInfo& p) { bar.update(p); };
+    Image image;
+    SampleCounters counters;
+    double seconds = 0;
+    std::int64_t passes = 0;
+    bool interrupted = false;
+    if (a.algo == "bdpt") {
+        // The progressive renderer: the same image, and the per-strategy buffers.
+        BdptSettings settings;
+        settings.heuristic = heuristic;
+        if (!a.strategies_dir.empty()) settings.strategy_max_length = strategy_max_length;
+        BdptRenderer renderer(scene, settings);
+        if (!a.quiet && renderer.has_strategies())
+            std::fprintf(stderr, "  per-strategy buffers: path lengths 1..%d, %.1f MiB\n", strategy_max_length,
+                         double(renderer.strategy_bytes()) / (1024.0 * 1024.0));
+        interrupted = !(a.seconds > 0 ? renderer.render_for(a.seconds, a.threads, on_progress)
+                                      : renderer.render(options.passes, a.threads, on_progress));
+        bar.finish();
+        image = renderer.image();
+        counters = renderer.counters();
+        seconds = renderer.seconds();
+        passes = renderer.passes();
+        if (renderer.has_strategies()) {
+            const auto files = write_strategy_images(renderer, a.strategies_dir, a.exposure);
+            std::fprintf(stderr, "wrote %zu per-strategy images and the grid %s/strategies.png\n", files.size(),
+                         a.strategies_dir.c_str());
+        }
+    } else {
+        AlgorithmOptions ao;
+        ao.heuristic = heuristic;
+        const RenderResult r = render_passes(camera.width(), camera.height(), options,
+                                             make_estimator(a.algo, scene, camera, ao), on_progress);
+        bar.finish();
+        image = r.film.mean();
+        counters = r.counters;
+        seconds = r.seconds;
+        passes = r.film.passes();
+        interrupted = r.interrupted;
+    }
     std::signal(SIGINT, SIG_DFL);
 
-    const Image image = r.film.mean();
     for (const auto& o : outputs) write_image(o, image, a.exposure);
-    const double rate = r.seconds > 0 ? double(r.counters.samples) / r.seconds : 0;
+    const double rate = seconds > 0 ? double(counters.samples) / seconds : 0;
     std::fprintf(stderr, "%s%lld spp in %s (%s%s/s); rejected samples: %llu non-finite, %llu negative; wrote %s\n",
-                 r.interrupted ? "interrupted: " : "", static_cast<long long>(r.film.passes()),
-                 format_duration(r.seconds).c_str(), format_rate(rate).c_str(), algo->unit.c_str(),
-                 static_cast<unsigned long long>(r.counters.non_finite),
-                 static_cast<unsigned long long>(r.counters.negative), outputs.front().c_str());
-    return r.interrupted ? kExitInterrupted : 0;
+                 interrupted ? "interrupted: " : "", static_cast<long long>(passes),
+                 format_duration(seconds).c_str(), format_rate(rate).c_str(), algo->unit.c_str(),
+                 static_cast<unsigned long long>(counters.non_finite),
+                 static_cast<unsigned long long>(counters.negative), outputs.front().c_str());
+    if (counters.rejected() > 0)
+        std::fprintf(stderr, "edubpt: warning: %llu contributions were not finite or negative and were left out\n",
+                     static_cast<unsigned long long>(counters.rejected()));
+    return interrupted ? kExitInterrupted : 0;
 }
 
 }  // namespace
@@ -131,6 +199,14 @@ int main(int argc, char** argv) {
     render->add_option("--exposure", ra.exposure, "PNG only: multiply by 2^EXPOSURE before sRGB")
         ->capture_default_str();
     render->add_flag("-q,--quiet", ra.quiet, "no progress bar");
+    render->add_option("--heuristic", ra.heuristic, "bdpt: MIS heuristic, power (beta = 2), balance or uniform")
+        ->capture_default_str();
+    render->add_option("--strategies", ra.strategies_dir,
+                       "bdpt: write every strategy's weighted, unweighted and mean-weight image (linear EXR) "
+                       "and the grids strategies*.png into directory DIR");
+    render->add_option("--strategy-max-length", ra.strategy_max_length,
+                       "bdpt --strategies: path lengths 1..K get their own images (K = 5: 6 vertices)")
+        ->capture_default_str();
 
     BenchArgs ba;
     CLI::App* bench = app.add_subcommand("bench", "measure the speed of every algorithm and of bare ray casting");
@@ -141,6 +217,10 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? 0 : kExitBadInput;
     }
+    ra.spp_given = render->count("--spp") > 0;
+    ra.seconds_given = render->count("--time") > 0;
+    ra.seed_given = render->count("--seed") > 0;
+    ra.max_path_length_given = render->count("--max-path-length") > 0;
     try {
         if (*render) return run_render(ra);
         if (*bench) return run_bench(ba);

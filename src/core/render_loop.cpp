@@ -29,11 +29,18 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
 
     for (std::int64_t p = 0;; ++p) {
         if (options.seconds > 0 ? (p > 0 && elapsed() >= options.seconds) : p >= options.passes) break;
+        if (options.strategies && interrupt_flag().load(std::memory_order_relaxed)) {
+            result.interrupted = true;
+            break;
+        }
         std::atomic<bool> stopped{false};
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
         for (int c = 0; c < chunks; ++c) {
             if (stopped.load(std::memory_order_relaxed)) continue;
-            if (interrupt_flag().load(std::memory_order_relaxed)) {
+            // Ctrl-C stops mid-pass only without per-strategy buffers (they would keep
+            // part of the pass); `cancel` always does: its caller starts over.
+            if ((!options.strategies && interrupt_flag().load(std::memory_order_relaxed)) ||
+                (options.cancel && options.cancel->load(std::memory_order_relaxed))) {
                 stopped = true;
                 continue;
             }
@@ -44,7 +51,7 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
                 for (int px = 0; px < width; ++px) {
                     const std::uint64_t pixel = static_cast<std::uint64_t>(py) * width + px;
                     SampleContext ctx{Rng(options.seed, pixel_stream(options.first_pass + p, pixel)), counters,
-                                      splats[c], t};
+                                      splats[c], t, options.strategies};
                     const Vec3 v = estimator(px, py, ctx);
                     ++counters.samples;
                     pass[pixel] = accept_contribution(v, counters) ? v : Vec3{};
@@ -55,10 +62,20 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
             result.interrupted = true;
             break;
         }
+        // ANCHOR: merge_splats
+        // Splats, chunk after chunk: the same order whatever the thread count.
         for (const SplatBuffer& b : splats)
             for (const auto& e : b.entries())
                 if (accept_contribution(e.value, thread_counters[0]))
                     pass[static_cast<size_t>(e.py) * width + e.px] += e.value;
+        if (options.strategies) {
+            for (const SplatBuffer& b : splats)
+                for (const auto& e : b.strategy_entries())
+                    options.strategies->add(static_cast<size_t>(e.py) * width + e.px, e.slot, e.weighted,
+                                            e.unweighted, e.weight);
+            options.strategies->end_pass();
+        }
+        // ANCHOR_END: merge_splats
         result.film.add_pass(pass);
         if (progress) {
             SampleCounters sum;

@@ -14,15 +14,26 @@ namespace edubpt {
 
 // Contributions to pixels other than the one being sampled (light tracing's
 // t <= 1 strategies). Kept per chunk and added in chunk order: deterministic.
+// With per-strategy buffers on, the same for each strategy's share (slot).
 class SplatBuffer {
 public:
     void add(int px, int py, const Vec3& v) { entries_.push_back({px, py, v}); }
-    void clear() { entries_.clear(); }
+    void add_strategy(int px, int py, int slot, const Vec3& weighted, const Vec3& unweighted,
+                      double weight) {
+        strategy_entries_.push_back({px, py, slot, weight, weighted, unweighted});
+    }
+    void clear() {
+        entries_.clear();
+        strategy_entries_.clear();
+    }
     struct Entry { int px, py; Vec3 value; };
+    struct StrategyEntry { int px, py, slot; double weight; Vec3 weighted, unweighted; };
     const std::vector<Entry>& entries() const { return entries_; }
+    const std::vector<StrategyEntry>& strategy_entries() const { return strategy_entries_; }
 
 private:
     std::vector<Entry> entries_;
+    std::vector<StrategyEntry> strategy_entries_;
 };
 
 // What an estimator gets for one pixel sample.
@@ -31,6 +42,10 @@ struct SampleContext {
     SampleCounters& counters;
     SplatBuffer& splats;
     int thread;  // 0 .. threads-1, for per-thread scratch space
+    // Per-strategy buffers (BDPT), or null: off, and then nothing is spent on them.
+    // A pixel's own contributions go straight in (only this sample touches that
+    // pixel during the pass); contributions to other pixels go through `splats`.
+    StrategyFilm* strategies = nullptr;
 };
 
 struct RenderOptions {
@@ -41,6 +56,14 @@ struct RenderOptions {
     // Index of the first pass: a progressive caller that renders pass after pass
     // continues the same random streams, so its image equals one long run's.
     std::int64_t first_pass = 0;
+    // Per-render stop request (the viewer's restart), checked with interrupt_flag().
+    std::atomic<bool>* cancel = nullptr;
+    // Per-strategy buffers to accumulate into (BDPT), or null. They are kept
+    // across calls, like first_pass. While they are on, Ctrl-C stops between
+    // passes only, so that the buffers never hold part of a pass; `cancel` stops
+    // at once, and then the buffers do hold part of one: its caller (the viewer's
+    // restart) must discard them.
+    StrategyFilm* strategies = nullptr;
 };
 
 struct ProgressInfo {

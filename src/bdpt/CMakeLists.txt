@@ -1,0 +1,1 @@
+target_sources(edubpt_lib PRIVATE bdpt.cpp strategy_images.cpp)

@@ -1,0 +1,615 @@
+#include "bdpt/bdpt.h"
+
+#include "core/material.h"
+#include "probability/pdf_conversion.h"
+
+namespace edubpt {
+
+// ---------------------------------------------------------------------------
+// MIS weights (lecture Part 6)
+
+bool strategy_possible(const PathPdfs& pdfs, int s) {
+    // Strategy s connects z_{s-1} with z_s; s = 0 and s = k + 1 connect nothing.
+    const int k = pdfs.length();
+    if (s <= 0 || s >= k + 1) return true;
+    return !pdfs.specular[s - 1] && !pdfs.specular[s];
+}
+
+// ANCHOR: mis_weight
+double mis_weight(const PathPdfs& pdfs, int s, Heuristic h) {
+    const int k = pdfs.length();
+    const double* light = pdfs.light.data();
+    const double* eye = pdfs.eye.data();
+    // r_i = p_i / p_s. Going from i + 1 to i moves z_i from the light subpath to
+    // the eye subpath: r_i = r_{i+1} * eye[i] / light[i]. Going from i to i + 1
+    // moves it back: r_{i+1} = r_i * light[i] / eye[i]. The denominators are pdfs
+    // of vertices this sample really made, so they are never 0.
+    double sum = 1.0;  // the term of strategy s itself
+    double r = 1.0;
+    for (int i = s - 1; i >= 0; --i) {
+        r *= eye[i] / light[i];
+        if (strategy_possible(pdfs, i)) sum += heuristic_term(h, r);
+    }
+    r = 1.0;
+    for (int i = s; i <= k; ++i) {
+        r *= light[i] / eye[i];
+        if (strategy_possible(pdfs, i + 1)) sum += heuristic_term(h, r);
+    }
+    return 1.0 / sum;
+}
+// ANCHOR_END: mis_weight
+
+double mis_weight_explicit(const PathPdfs& pdfs, int s, Heuristic h) {
+    const int k = pdfs.length();
+    // log p_i, so that a long path's product of k + 1 small pdfs (and its square
+    // in the power heuristic) does not underflow; the weights do not change when
+    // every p_i is divided by the same number, here the largest.
+    std::vector<double> log_p(k + 2, -INFINITY);
+    double largest = -INFINITY;
+    for (int i = 0; i <= k + 1; ++i) {
+        if (!strategy_possible(pdfs, i)) continue;  // p_i = 0
+        double sum = 0;
+        for (int j = 0; j < i; ++j) sum += std::log(pdfs.light[j]);
+        for (int j = i; j <= k; ++j) sum += std::log(pdfs.eye[j]);
+        log_p[i] = sum;
+        largest = std::max(largest, sum);
+    }
+    if (largest == -INFINITY) return 0.0;  // no strategy can make this path
+    std::vector<double> p(k + 2, 0.0);
+    for (int i = 0; i <= k + 1; ++i) p[i] = std::exp(log_p[i] - largest);
+    return heuristic_weight(h, p, static_cast<std::size_t>(s));
+}
+
+// ---------------------------------------------------------------------------
+// Densities of single vertices
+
+namespace {
+
+// Solid-angle pdf of leaving a surface towards wi when it was reached from wo;
+// for a specular surface, the probability of its discrete choice (lecture Part 5).
+double surface_pdf_w(const Sphere& s, const Vec3& n, const Vec3& wo, const Vec3& wi) {
+    switch (s.material) {
+    case Material::Diffuse: return diffuse_pdf_w(n, wo, wi);
+    case Material::Mirror: return 1.0;
+    case Material::Glass: return glass_choice_probability(s, n, wo, wi);
+    }
+    return 0.0;
+}
+
+bool is_specular_point(const Scene& scene, const PathPoint& z) {
+    return z.role == VertexRole::Surface && scene.spheres[z.sphere].is_specular();
+}
+
+// ANCHOR: pdf_area
+// The lecture's calc_pdf_A(from, next, prev): the area density with which the
+// subpath at `from` (reached from `prev`) makes the vertex `to`. The direction
+// pdf at `from` is the sensor's for the lens (whole-sensor density, see the
+// chapter), the cosine for a light, the BSDF's for a surface times its Russian
+// roulette probability; then to_area_pdf moves it to `to`. No light path can
+// reach a pinhole.
+double pdf_area(const Scene& scene, const Camera& camera, const PathPoint& from,
+                const PathPoint* prev, const PathPoint& to) {
+    if (to.role == VertexRole::Lens && camera.is_pinhole()) return 0.0;
+    double pdf_w = 0;
+    switch (from.role) {
+    case VertexRole::Lens: {
+        const auto proj = camera.project(from.p, to.p);
+        if (!proj) return 0.0;  // not imaged on the sensor
+        pdf_w = camera.direction_pdf_w(*proj, 1.0 / camera.sensor_area());
+        break;
+    }
+    case VertexRole::Light: {
+        const Sphere& s = scene.spheres[from.sphere];
+        pdf_w = cosine_hemisphere_pdf_w(dot(normalize(to.p - from.p), emitting_normal(s, from.n)));
+        break;
+    }
+    case VertexRole::Surface: {
+        const Sphere& s = scene.spheres[from.sphere];
+        pdf_w = surface_pdf_w(s, from.n, normalize(prev->p - from.p), normalize(to.p - from.p)) *
+                roulette_probability(scene, s);
+        break;
+    }
+    }
+    return to_area_pdf(pdf_w, from.p, to.p, to.n);
+}
+// ANCHOR_END: pdf_area
+
+}  // namespace
+
+PathPdfs path_pdfs(const Scene& scene, const Camera& camera, const LightSampler& lights,
+                   const std::vector<PathPoint>& z) {
+    const int k = static_cast<int>(z.size()) - 1;
+    PathPdfs out;
+    out.light.resize(k + 1);
+    out.eye.resize(k + 1);
+    out.specular.resize(k + 1);
+    out.light[0] = lights.position_pdf_a(z[0].sphere);
+    for (int i = 1; i <= k; ++i)
+        out.light[i] = pdf_area(scene, camera, z[i - 1], i >= 2 ? &z[i - 2] : nullptr, z[i]);
+    out.eye[k] = camera.lens_pdf_a();
+    for (int i = k - 1; i >= 0; --i)
+        out.eye[i] = pdf_area(scene, camera, z[i + 1], i + 2 <= k ? &z[i + 2] : nullptr, z[i]);
+    for (int i = 0; i <= k; ++i) out.specular[i] = is_specular_point(scene, z[i]);
+    return out;
+}
+
+// ---------------------------------------------------------------------------
+// Subpaths (lecture Part 5)
+
+namespace {
+
+// ANCHOR: vertex
+struct Vertex {
+    Vec3 p, n;           // position; outward normal (the lens: the camera axis)
+    Vec3 wo;             // unit direction to the previous vertex of its subpath
+    Vec3 beta;           // throughput up to this vertex, its own f excluded
+    double pdf_fwd = 0;  // p_A of this vertex as its own subpath made it
+    double pdf_rev = 0;  // p_A of this vertex had the other subpath made it
+    // p_A of the previous vertex had this (diffuse) vertex sampled it, Russian
+    // roulette included: for a diffuse surface it does not depend on where the
+    // path came from, so it is known before any connection.
+    double prev_rev = 0;
+    double mis = 0;      // partial sum of the ratio recurrence (see mis_partial_sums)
+    double inv_pdf_fwd = 0;  // 1 / pdf_fwd, for the ratios
+    // For connections: the side a connection may leave on (the light's emitting
+    // side, a diffuse surface's side of wo, the lens's front), the throughput
+    // times f (Le, rho / pi; the lens: 1, W' comes at connection), the Russian
+    // roulette probability, and whether it can be connected at all.
+    Vec3 n_side;
+    Vec3 beta_f;
+    double q = 1;
+    int sphere = -1;
+    VertexRole role = VertexRole::Surface;
+    bool specular = false;
+    bool connectible = false;
+    PathPoint point() const { return {p, n, sphere, role}; }
+};
+// ANCHOR_END: vertex
+
+// The reverse area pdf of `prev` from the vertex after it, `at`: the pdf at
+// `at` of the direction back to prev (pdf_w, Russian roulette included), moved
+// to prev. A pinhole lens cannot be reached.
+double reverse_area_pdf(const Camera& camera, const Vertex& at, const Vertex& prev, double pdf_w) {
+    if (prev.role == VertexRole::Lens && camera.is_pinhole()) return 0.0;
+    return to_area_pdf(pdf_w, at.p, prev.p, prev.n);
+}
+
+// Continue a subpath from its last vertex: trace, store, sample, until Russian
+// roulette or the length limit ends it. `dir` and `pdf_w` (Russian roulette
+// included) are the first direction and its pdf. on_segment(from, dir, t_hit,
+// beta, pdf_w) sees every segment (the light subpath's lens crossings, t = 0).
+template <SubpathKind kind, typename OnSegment>
+void extend_subpath(const Scene& scene, const Camera& camera, SampleContext& ctx, std::vector<Vertex>& v,
+                    Vec3 dir, double pdf_w, Vec3 beta, std::size_t max_vertices, OnSegment&& on_segment) {
+    while (true) {
+        const Vertex& last = v.back();
+        ++ctx.counters.rays;
+        const auto hit = scene.intersect(last.p, dir, last.sphere);
+        on_segment(last, dir, hit ? hit->t : INFINITY, beta, pdf_w);
+        if (!hit || v.size() >= max_vertices) return;
+        const Sphere& s = scene.spheres[hit->sphere];
+        const double q = roulette_probability(scene, s);  // lecture 1.1
+        Vertex x;
+        x.p = hit->position;
+        x.n = hit->normal;
+        x.wo = -dir;
+        x.beta = beta;
+        x.pdf_fwd = to_area_pdf(pdf_w, last.p, x.p, x.n);
+        x.sphere = hit->sphere;
+        x.specular = s.is_specular();
+        x.q = q;
+        if (!x.specular) {
+            x.prev_rev = reverse_area_pdf(camera, x, last, std::abs(dot(x.wo, x.n)) / kPi * q);
+            x.n_side = dot(x.wo, x.n) > 0 ? x.n : -x.n;
+            x.beta_f = beta * s.reflectance * (1.0 / kPi);
+            x.connectible = !is_black(x.beta_f);
+        }
+        v.push_back(x);
+        if (kind == SubpathKind::Eye && v.size() >= max_vertices) return;
+
+        if (ctx.rng.uniform() >= q) return;
+        const double u1 = ctx.rng.uniform(), u2 = ctx.rng.uniform(), u3 = ctx.rng.uniform();
+        const BsdfSample bs = sample_bsdf(s, x.n, x.wo, u1, u2, u3, kind);
+        if (!(bs.pdf_w > 0)) return;
+        // The previous vertex's reverse pdf: for a specular surface its choice
+        // probability, the same in both directions (src/core/material.h).
+        Vertex& prev = v[v.size() - 2];
+        prev.pdf_rev = x.specular ? reverse_area_pdf(camera, v.back(), prev, bs.pdf_w * q) : x.prev_rev;
+        beta *= bs.weight * (1.0 / q);
+        if (is_black(beta)) return;
+        dir = bs.wi;
+        pdf_w = bs.pdf_w * q;
+    }
+}
+
+// ANCHOR: eye_subpath
+// x0 on the lens, x_I in the pixel; the throughput of x1 is the path tracer's
+// weight, while the pdf of x1 uses the whole sensor's density (see the chapter).
+void eye_subpath(const BdptContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& v,
+                 std::size_t max_vertices) {
+    const Camera& camera = bc.camera;
+    const Vec3 x_sensor = camera.sensor_point(px + ctx.rng.uniform(), py + ctx.rng.uniform());
+    Vertex x0;
+    x0.p = camera.sample_lens(ctx.rng);
+    if (!camera.is_pinhole()) ++ctx.counters.lens_samples;
+    x0.n = camera.axis();
+    x0.role = VertexRole::Lens;
+    x0.pdf_fwd = camera.lens_pdf_a();
+    x0.beta = Vec3(1.0 / camera.lens_pdf_a());
+    x0.n_side = camera.axis();
+    x0.beta_f = x0.beta;
+    x0.connectible = true;
+    v.clear();
+    v.push_back(x0);
+    const Vec3 dir = normalize(camera.focus_point(x_sensor) - x0.p);
+    const Vec3 to_lens = x0.p - x_sensor;
+    const double cos_theta = dot(normalize(to_lens), camera.axis());
+    const double weight = camera.sensitivity() * cos_theta * cos_theta / length_squared(to_lens) *
+                          camera.pixel_area() / camera.lens_pdf_a();
+    Camera::Projection proj;
+    proj.cos_scene = dot(dir, camera.axis());
+    const double pdf_w = camera.direction_pdf_w(proj, 1.0 / camera.sensor_area());
+    extend_subpath<SubpathKind::Eye>(bc.scene, camera, ctx, v, dir, pdf_w, Vec3(weight), max_vertices,
+                                     [](auto&&...) {});
+}
+// ANCHOR_END: eye_subpath
+
+// A light subpath segment that crossed the lens (strategy t = 0).
+struct LensHit {
+    Vec3 x0;
+    Vec3 beta;         // throughput on arrival at the lens
+    double pdf_light;  // p_A(x0) as the light subpath made it
+    int from;          // index of the light vertex it left
+};
+
+// ANCHOR: light_subpath
+void light_subpath(const BdptContext& bc, SampleContext& ctx, std::vector<Vertex>& v,
+                   std::vector<LensHit>& lens_hits, std::size_t max_vertices) {
+    const Scene& scene = bc.scene;
+    const Camera& camera = bc.camera;
+    v.clear();
+    lens_hits.clear();
+    const LightPoint y = sample_light_point(scene, bc.lights, ctx.rng);
+    Vertex y0;
+    y0.p = y.p;
+    y0.n = y.n;
+    y0.sphere = y.sphere;
+    y0.role = VertexRole::Light;
+    y0.pdf_fwd = y.pdf_a;
+    y0.beta = Vec3(1.0 / y.pdf_a);  // the light's "BSDF" is Le, applied at connection
+    y0.n_side = y.n_emit;
+    y0.beta_f = y0.beta * scene.spheres[y.sphere].emission;
+    y0.connectible = !is_black(y0.beta_f);
+    v.push_back(y0);
+    const Vec3 local = sample_cosine_hemisphere(ctx.rng.uniform(), ctx.rng.uniform());
+    const Vec3 dir = Frame(y.n_emit).to_world(local);
+    const Vec3 beta = scene.spheres[y.sphere].emission * (kPi / y.pdf_a);  // Le cos / (p_A p_w)
+    const bool lens_reachable = !camera.is_pinhole();
+    extend_subpath<SubpathKind::Light>(
+        scene, camera, ctx, v, dir, cosine_hemisphere_pdf_w(local.z), beta, max_vertices,
+        [&](const Vertex& from, const Vec3& d, double t_hit, const Vec3& b, double pdf_w) {
+            if (!lens_reachable) return;
+            if (const auto x0 = camera.intersect_lens(from.p, d, t_hit))
+                lens_hits.push_back({*x0, b, to_area_pdf(pdf_w, from.p, *x0, camera.axis()),
+                                     static_cast<int>(v.size()) - 1});
+        });
+}
+// ANCHOR_END: light_subpath
+
+// ANCHOR: mis_partial_sums
+// The ratio recurrence, cached. For a connection of y_{s-1} with x_{t-1}, the
+// light side's share of the MIS denominator is
+//   S_L(s) = a_{s-1} (v_{s-1} + a_{s-2} (v_{s-2} + a_{s-3} (v_{s-3} + ...)))
+// with a_i = term(eye[i] / light[i]) the ratio that moves z_i from the light to
+// the eye subpath, and v_i = 1 if strategy i is possible (no specular vertex at
+// its connection), 0 if not. Only a_{s-1} and a_{s-2} depend on the connection;
+// the rest, M[i] = v_i + a_{i-1} M[i-1] with M[0] = 1, is stored on vertex i
+// once the subpath is built. The eye side is the same with the roles swapped.
+// The weight is then 1 / (1 + S_L + S_E): O(1) per connection instead of O(k).
+template <Heuristic h>
+void mis_partial_sums(std::vector<Vertex>& v) {
+    if (v.empty()) return;
+    for (Vertex& x : v) x.inv_pdf_fwd = 1.0 / x.pdf_fwd;
+    v[0].mis = 1.0;
+    for (std::size_t i = 1; i < v.size(); ++i) {
+        const double possible = !v[i - 1].specular && !v[i].specular ? 1.0 : 0.0;
+        v[i].mis = possible + heuristic_term(h, v[i - 1].pdf_rev / v[i - 1].pdf_fwd) * v[i - 1].mis;
+    }
+}
+
+// One side's share of the denominator, given the connection's own pdfs:
+// rev_last = the other side's pdf of the connected vertex `last` (index i),
+// rev_before = the other side's pdf of the vertex before it (i - 1).
+template <Heuristic h>
+double side_sum(const std::vector<Vertex>& v, int i, double rev_last, double rev_before, bool last_possible) {
+    double inner = last_possible ? 1.0 : 0.0;
+    if (i >= 1) inner += heuristic_term(h, rev_before * v[i - 1].inv_pdf_fwd) * v[i - 1].mis;
+    return heuristic_term(h, rev_last * v[i].inv_pdf_fwd) * inner;
+}
+// ANCHOR_END: mis_partial_sums
+
+// Per-thread scratch space, reused from sample to sample.
+struct Scratch {
+    std::vector<Vertex> eye, light;
+    std::vector<LensHit> lens_hits;
+};
+Scratch& scratch() {
+    thread_local Scratch s;
+    return s;
+}
+
+// A finished contribution of strategy (s, t): to the pixel's own value, or
+// splatted (t <= 1, divided by the light subpaths per pass), and to the
+// per-strategy buffers when they are on.
+struct Sink {
+    const BdptContext& bc;
+    SampleContext& ctx;
+    std::size_t own_pixel;
+    Vec3 own_value;
+    double inv_subpaths;
+
+    void add(int s, int t, const Vec3& c, double w, bool splat, int px, int py) {
+        Vec3 unweighted = c;
+        Vec3 weighted = c * w;
+        if (!accept_contribution(weighted, ctx.counters)) return;
+        if (!is_finite(unweighted)) {
+            ++ctx.counters.non_finite;
+            return;
+        }
+        if (splat) {
+            weighted *= inv_subpaths;
+            unweighted *= inv_subpaths;
+            ctx.splats.add(px, py, weighted);
+        } else {
+            own_value += weighted;
+        }
+        if (!ctx.strategies) return;
+        const int K = bc.settings.strategy_max_length;
+        const int slot = s + t - 1 <= K ? strategy_slot(s, t) : longer_paths_slot(K);
+        if (splat)
+            ctx.splats.add_strategy(px, py, slot, weighted, unweighted, w);
+        else
+            ctx.strategies->add(own_pixel, slot, weighted, unweighted, w);
+    }
+};
+
+// For BdptSettings::inspect: the path as geometry, and its pdfs from scratch.
+void inspect(const BdptContext& bc, int s, int t, const std::vector<Vertex>& light,
+             const std::vector<Vertex>& eye, const PathPoint* lens, const Vec3& c, double w) {
+    ConnectionRecord r;
+    r.s = s;
+    r.t = t;
+    for (int i = 0; i < s - (lens ? 1 : 0); ++i) r.path.push_back(light[i].point());
+    if (lens) r.path.push_back(*lens);
+    for (int j = t - 1; j >= 0; --j) r.path.push_back(eye[j].point());
+    r.path[0].role = VertexRole::Light;  // for s = 0, the eye subpath's last vertex
+    r.pdfs = path_pdfs(bc.scene, bc.camera, bc.lights, r.path);
+    r.contribution = c;
+    r.weight = w;
+    bc.settings.inspect(r);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Connections (lecture Part 6)
+
+namespace {
+// The heuristic is a template parameter, so that its terms compile to r, r^2 or [r > 0].
+template <Heuristic h>
+Vec3 bdpt_sample(const BdptContext& bc, int px, int py, SampleContext& ctx) {
+    const Scene& scene = bc.scene;
+    const Camera& camera = bc.camera;
+    const int max_length = scene.render.max_path_length;  // 0: none
+    Scratch& sc = scratch();
+    std::vector<Vertex>& eye = sc.eye;
+    std::vector<Vertex>& light = sc.light;
+
+    // Subpath lengths that can still take part in a path of at most max_length
+    // segments: t <= K + 1 eye vertices, s <= K light vertices (and t = 0 lens
+    // crossings from the last of them).
+    const std::size_t no_limit = std::size_t(-1);
+    eye_subpath(bc, px, py, ctx, eye, max_length > 0 ? std::size_t(max_length) + 1 : no_limit);
+    if (bc.lights.empty()) return {};
+    light_subpath(bc, ctx, light, sc.lens_hits, max_length > 0 ? std::size_t(max_length) : no_limit);
+    mis_partial_sums<h>(eye);
+    mis_partial_sums<h>(light);
+
+    Sink sink{bc, ctx, std::size_t(py) * camera.width() + px, {}, 1.0 / camera.pixel_count()};
+    const int n_eye = static_cast<int>(eye.size());
+    const int n_light = static_cast<int>(light.size());
+    const double sensor_pdf_a = 1.0 / camera.sensor_area();
+
+    // ANCHOR: strategy_s0
+    // s = 0: the eye subpath itself reaches a light (from its emitting side).
+    // Its other strategies all lie on the "eye side" of the recurrence.
+    for (int t = 2; t <= n_eye; ++t) {
+        const Vertex& x = eye[t - 1];
+        const Sphere& e = scene.spheres[x.sphere];
+        if (!e.is_emitter()) continue;
+        const Vec3 c = x.beta * emitted_radiance(e, x.n, x.wo);
+        if (is_black(c)) continue;
+        // As the light would make them: x as y0, and the vertex before it.
+        const double pdf_x = bc.lights.position_pdf_a(x.sphere);
+        const Vertex& prev = eye[t - 2];
+        const double pdf_prev =
+            reverse_area_pdf(camera, x, prev, cosine_hemisphere_pdf_w(dot(x.wo, emitting_normal(e, x.n))));
+        const double w = 1.0 / (1.0 + side_sum<h>(eye, t - 1, pdf_x, pdf_prev, !prev.specular));
+        if (bc.settings.inspect) inspect(bc, 0, t, light, eye, nullptr, c, w);
+        sink.add(0, t, c, w, false, px, py);
+    }
+    // ANCHOR_END: strategy_s0
+
+    // ANCHOR: strategy_t0
+    // t = 0: the light subpath crossed the lens (strategy s = from + 2); all its
+    // other strategies lie on the "light side".
+    for (const LensHit& hit : sc.lens_hits) {
+        const int s = hit.from + 2;
+        if (max_length > 0 && s - 1 > max_length) continue;
+        const Vertex& y = light[hit.from];
+        const auto proj = camera.project(hit.x0, y.p);
+        if (!proj) continue;
+        const Vec3 c = hit.beta * camera.importance(*proj);
+        if (is_black(c)) continue;
+        // The eye's pdfs: the lens point, and y as the lens would make it.
+        const double pdf_y = to_area_pdf(camera.direction_pdf_w(*proj, sensor_pdf_a), hit.x0, y.p, y.n);
+        const double a_lens = heuristic_term(h, camera.lens_pdf_a() / hit.pdf_light);
+        const double possible = !y.specular ? 1.0 : 0.0;
+        const double w = 1.0 / (1.0 + a_lens * (possible + heuristic_term(h, pdf_y / y.pdf_fwd) * y.mis));
+        if (bc.settings.inspect) {
+            const PathPoint lens{hit.x0, camera.axis(), -1, VertexRole::Lens};
+            inspect(bc, s, 0, light, eye, &lens, c, w);
+        }
+        sink.add(s, 0, c, w, true, proj->px, proj->py);
+    }
+    // ANCHOR_END: strategy_t0
+
+    // ANCHOR: strategy_connect
+    // s >= 1, t >= 1: connect light vertex y = y_{s-1} with eye vertex x = x_{t-1}.
+    for (int t = 1; t <= n_eye; ++t) {
+        const Vertex& x = eye[t - 1];
+        if (!x.connectible) continue;  // specular or black
+        const bool x_is_lens = t == 1;
+        for (int s = 1; s <= n_light; ++s) {
+            if (max_length > 0 && s + t - 1 > max_length) break;
+            const Vertex& y = light[s - 1];
+            if (!y.connectible) continue;
+            const Vec3 d = x.p - y.p;
+            // Both ends must face each other on their connectible sides.
+            if (!(dot(d, y.n_side) > 0)) continue;
+            std::optional<Camera::Projection> proj;
+            double importance = 1;
+            if (x_is_lens) {  // W' instead of a BSDF, onto whichever pixel y images
+                proj = camera.project(x.p, y.p);
+                if (!proj) continue;
+                importance = camera.importance(*proj);
+            } else if (!(dot(d, x.n_side) < 0)) {
+                continue;
+            }
+            const double g = geometry_factor(y.p, y.n, x.p, x.n);
+            const Vec3 c = y.beta_f * x.beta_f * (g * importance);
+            if (is_black(c)) continue;
+            ++ctx.counters.rays;
+            if (!scene.visible(y.p, y.sphere, x.p, x.sphere)) continue;
+
+            // MIS: the connected vertices as the other side would make them
+            // (direction pdfs at x and y, moved to the other end by to_area_pdf),
+            // and the vertices before them (prev_rev, known in advance).
+            const double inv_dist = 1.0 / std::sqrt(dot(d, d));
+            const double cos_y = dot(d, y.n_side) * inv_dist;
+            constexpr double inv_pi = 1.0 / kPi;
+            const double pdf_w_y = cos_y * inv_pi * y.q;  // the light's or the BRDF's cosine
+            const double pdf_w_x = x_is_lens ? camera.direction_pdf_w(*proj, sensor_pdf_a)
+                                             : -dot(d, x.n_side) * inv_dist * inv_pi * x.q;
+            const double pdf_y = to_area_pdf(pdf_w_x, x.p, y.p, y.n);  // eye side makes y
+            const double pdf_x = camera.is_pinhole() && x_is_lens ? 0.0 : to_area_pdf(pdf_w_y, y.p, x.p, x.n);
+            const double s_light = side_sum<h>(light, s - 1, pdf_y, y.prev_rev, s == 1 || !light[s - 2].specular);
+            const double s_eye = side_sum<h>(eye, t - 1, pdf_x, x.prev_rev, t == 1 || !eye[t - 2].specular);
+            const double w = 1.0 / (1.0 + s_light + s_eye);
+            if (bc.settings.inspect) inspect(bc, s, t, light, eye, nullptr, c, w);
+            if (x_is_lens)
+                sink.add(s, 1, c, w, true, proj->px, proj->py);
+            else
+                sink.add(s, t, c, w, false, px, py);
+        }
+    }
+    // ANCHOR_END: strategy_connect
+    return sink.own_value;
+}
+}  // namespace
+
+Vec3 bdpt_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx) {
+    switch (bc.settings.heuristic) {
+    case Heuristic::Power: return bdpt_sample<Heuristic::Power>(bc, px, py, ctx);
+    case Heuristic::Balance: return bdpt_sample<Heuristic::Balance>(bc, px, py, ctx);
+    case Heuristic::Uniform: return bdpt_sample<Heuristic::Uniform>(bc, px, py, ctx);
+    case Heuristic::Maximum: break;
+    }
+    throw std::invalid_argument("BDPT: the maximum heuristic has no ratio form; use power, balance or uniform");
+}
+
+// ---------------------------------------------------------------------------
+// The progressive renderer
+
+BdptRenderer::BdptRenderer(const Scene& scene, BdptSettings settings)
+    : scene_(scene), camera_((scene_.prepare(), scene_.camera)),
+      film_(camera_.width(), camera_.height()) {
+    if (settings.strategy_max_length > 0)
+        strategy_film_ = std::make_unique<StrategyFilm>(camera_.width(), camera_.height(),
+                                                        strategy_slot_count(settings.strategy_max_length));
+    context_ = std::make_unique<BdptContext>(scene_, camera_, std::move(settings));
+}
+
+bool BdptRenderer::run(const RenderOptions& o, const std::function<void(const ProgressInfo&)>& progress) {
+    RenderOptions options = o;
+    options.seed = scene_.render.seed;
+    options.first_pass = film_.passes();
+    options.strategies = strategy_film_.get();
+    const BdptContext* bc = context_.get();
+    const RenderResult r = render_passes(
+        camera_.width(), camera_.height(), options,
+        [bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(*bc, px, py, ctx); }, progress);
+    film_.merge(r.film);
+    counters_ += r.counters;
+    seconds_ += r.seconds;
+    return !r.interrupted;
+}
+
+bool BdptRenderer::render(std::int64_t passes, int threads,
+                          const std::function<void(const ProgressInfo&)>& progress) {
+    RenderOptions options;
+    options.passes = passes;
+    options.threads = threads;
+    return run(options, progress);
+}
+
+bool BdptRenderer::render_for(double seconds, int threads,
+                              const std::function<void(const ProgressInfo&)>& progress) {
+    RenderOptions options;
+    options.passes = 0;
+    options.seconds = seconds;
+    options.threads = threads;
+    return run(options, progress);
+}
+
+std::vector<Strategy> BdptRenderer::strategies() const {
+    std::vector<Strategy> list;
+    for (int k = 1; k <= strategy_max_length(); ++k)
+        for (int s = 0; s <= k + 1; ++s) list.push_back({s, k + 1 - s});
+    return list;
+}
+
+Image BdptRenderer::weighted(Strategy st) const {
+    return strategy_film_ ? strategy_film_->weighted(strategy_slot(st.s, st.t)) : Image();
+}
+Image BdptRenderer::unweighted(Strategy st) const {
+    return strategy_film_ ? strategy_film_->unweighted(strategy_slot(st.s, st.t)) : Image();
+}
+Image BdptRenderer::mean_weight(Strategy st) const {
+    return strategy_film_ ? strategy_film_->mean_weight(strategy_slot(st.s, st.t)) : Image();
+}
+Image BdptRenderer::longer_paths() const {
+    return strategy_film_ ? strategy_film_->weighted(longer_paths_slot(strategy_max_length())) : Image();
+}
+
+std::vector<BdptRenderer::PixelStrategy> BdptRenderer::pixel_strategies(int px, int py) const {
+    std::vector<PixelStrategy> out;
+    if (!strategy_film_) return out;
+    for (Strategy st : strategies()) {
+        const int slot = strategy_slot(st.s, st.t);
+        out.push_back({st, strategy_film_->weighted_at(slot, px, py), strategy_film_->unweighted_at(slot, px, py),
+                       strategy_film_->mean_weight_at(slot, px, py), strategy_film_->count_at(slot, px, py)});
+    }
+    return out;
+}
+
+void BdptRenderer::reset() {
+    film_ = Film(camera_.width(), camera_.height());
+    if (strategy_film_)
+        strategy_film_ = std::make_unique<StrategyFilm>(camera_.width(), camera_.height(),
+                                                        strategy_slot_count(strategy_max_length()));
+    counters_ = {};
+    seconds_ = 0;
+}
+
+}  // namespace edubpt

@@ -1,0 +1,39 @@
+// Chapter "bdpt": naming the strategies. A path of length k (k segments, k+1
+// vertices) can be made by k+2 strategies (s, t), s = 0 .. k+1 light vertices
+// and t = k+1-s eye vertices. The per-strategy buffers number them path length
+// by path length, s ascending, for k = 1 .. K; one last slot holds all paths
+// longer than K (their weighted sum only matters: it closes the sum).
+#pragma once
+#include <string>
+
+namespace edubpt {
+
+struct Strategy {
+    int s = 0, t = 0;
+    int length() const { return s + t - 1; }  // segments
+};
+
+// Slots for path lengths 1 .. max_length, plus the one for longer paths.
+inline int strategy_slot_count(int max_length) {
+    return (max_length * (max_length + 1)) / 2 + 2 * max_length + 1;
+}
+// Slot of (s, t) with 1 <= s + t - 1 <= max_length.
+inline int strategy_slot(int s, int t) {
+    const int k = s + t - 1;
+    return ((k - 1) * k) / 2 + 2 * (k - 1) + s;
+}
+inline int longer_paths_slot(int max_length) { return strategy_slot_count(max_length) - 1; }
+inline Strategy strategy_of_slot(int slot) {
+    int k = 1;
+    while (slot >= k + 2) {
+        slot -= k + 2;
+        ++k;
+    }
+    return {slot, k + 1 - slot};
+}
+// "s2_t3": the stem of the strategy's file names.
+inline std::string strategy_name(int s, int t) {
+    return "s" + std::to_string(s) + "_t" + std::to_string(t);
+}
+
+}  // namespace edubpt

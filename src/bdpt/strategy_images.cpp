@@ -1,0 +1,118 @@
+// Writing the per-strategy images: one linear HDR file per (s, t) and kind, and
+// the grids laid out like Veach's figure (thesis, figure 10.3): one row per path
+// length k, one column per s, each cell labelled with its (s, t).
+#include <filesystem>
+#include <stdexcept>
+
+#include "bdpt/bdpt.h"
+
+namespace edubpt {
+namespace {
+
+// A 5x7 bitmap font for the labels: just the characters they use.
+const unsigned char* glyph(char c) {
+    static const unsigned char digits[10][7] = {
+        {14, 17, 19, 21, 25, 17, 14}, {4, 12, 4, 4, 4, 4, 14},   {14, 17, 1, 2, 4, 8, 31},
+        {31, 2, 4, 2, 1, 17, 14},     {2, 6, 10, 18, 31, 2, 2},  {31, 16, 30, 1, 1, 17, 14},
+        {6, 8, 16, 30, 17, 17, 14},   {31, 1, 2, 4, 8, 8, 8},    {14, 17, 17, 14, 17, 17, 14},
+        {14, 17, 17, 15, 1, 2, 12}};
+    static const unsigned char s[7] = {0, 0, 14, 16, 14, 1, 30};
+    static const unsigned char t[7] = {8, 8, 28, 8, 8, 9, 6};
+    static const unsigned char k[7] = {16, 16, 18, 20, 24, 20, 18};
+    static const unsigned char eq[7] = {0, 0, 31, 0, 31, 0, 0};
+    static const unsigned char gt[7] = {8, 4, 2, 1, 2, 4, 8};
+    static const unsigned char blank[7] = {0, 0, 0, 0, 0, 0, 0};
+    if (c >= '0' && c <= '9') return digits[c - '0'];
+    switch (c) {
+    case 's': return s;
+    case 't': return t;
+    case 'k': return k;
+    case '=': return eq;
+    case '>': return gt;
+    default: return blank;
+    }
+}
+
+void draw_text(Image& im, int x, int y, const std::string& text, int scale, const Vec3& colour) {
+    for (char c : text) {
+        const unsigned char* g = glyph(c);
+        for (int row = 0; row < 7; ++row)
+            for (int col = 0; col < 5; ++col)
+                if (g[row] & (16 >> col))
+                    for (int dy = 0; dy < scale; ++dy)
+                        for (int dx = 0; dx < scale; ++dx) {
+                            const int px = x + col * scale + dx, py = y + row * scale + dy;
+                            if (px >= 0 && px < im.width && py >= 0 && py < im.height) im.at(px, py) = colour;
+                        }
+        x += 6 * scale;
+    }
+}
+
+// Box-filter `src` down by an integer factor.
+Image downscale(const Image& src, int factor) {
+    if (factor <= 1) return src;
+    Image out(src.width / factor, src.height / factor);
+    for (int y = 0; y < out.height; ++y)
+        for (int x = 0; x < out.width; ++x) {
+            Vec3 sum;
+            for (int dy = 0; dy < factor; ++dy)
+                for (int dx = 0; dx < factor; ++dx) sum += src.at(x * factor + dx, y * factor + dy);
+            out.at(x, y) = sum / double(factor * factor);
+        }
+    return out;
+}
+
+// ANCHOR: strategy_grid
+// Row k (path length 1 .. K) holds the k + 2 strategies s = 0 .. k + 1 of that
+// length, s growing to the right, as in Veach's figure.
+Image strategy_grid(const BdptRenderer& r, Image (BdptRenderer::*kind)(Strategy) const) {
+    const int K = r.strategy_max_length();
+    const int factor = std::max(1, (r.camera().width() + 319) / 320);
+    const int scale = r.camera().width() / factor >= 160 ? 2 : 1;  // label size
+    const int cw = r.camera().width() / factor, ch = r.camera().height() / factor;
+    const int gap = 4, label = 9 * scale, margin = 6 * 4 * scale + gap;
+    Image grid(margin + (K + 2) * (cw + gap), K * (ch + label + gap) + gap);
+    const Vec3 white(1.0);
+    for (int k = 1; k <= K; ++k) {
+        const int y0 = gap + (k - 1) * (ch + label + gap);
+        draw_text(grid, gap, y0 + label + ch / 2 - 3 * scale, "k=" + std::to_string(k), scale, white);
+        for (int s = 0; s <= k + 1; ++s) {
+            const int t = k + 1 - s;
+            const int x0 = margin + s * (cw + gap);
+            draw_text(grid, x0, y0, "s=" + std::to_string(s) + " t=" + std::to_string(t), scale, white);
+            const Image cell = downscale((r.*kind)({s, t}), factor);
+            for (int y = 0; y < ch; ++y)
+                for (int x = 0; x < cw; ++x) grid.at(x0 + x, y0 + label + y) = cell.at(x, y);
+        }
+    }
+    return grid;
+}
+// ANCHOR_END: strategy_grid
+
+}  // namespace
+
+std::vector<std::string> write_strategy_images(const BdptRenderer& r, const std::string& dir,
+                                               double exposure) {
+    if (!r.has_strategies()) throw std::runtime_error("the renderer has no per-strategy buffers");
+    std::filesystem::create_directories(dir);
+    const std::filesystem::path base(dir);
+    std::vector<std::string> written;
+    auto write = [&](const std::string& name, const Image& im, double ev) {
+        const std::string path = (base / name).string();
+        write_image(path, im, ev);
+        written.push_back(path);
+    };
+    for (Strategy st : r.strategies()) {
+        const std::string stem = strategy_name(st.s, st.t);
+        write("weighted_" + stem + ".exr", r.weighted(st), 0);
+        write("unweighted_" + stem + ".exr", r.unweighted(st), 0);
+        write("weight_" + stem + ".exr", r.mean_weight(st), 0);
+    }
+    write("weighted_longer.exr", r.longer_paths(), 0);
+    write("strategies.png", strategy_grid(r, &BdptRenderer::weighted), exposure);
+    write("strategies_unweighted.png", strategy_grid(r, &BdptRenderer::unweighted), exposure);
+    write("strategies_weight.png", strategy_grid(r, &BdptRenderer::mean_weight), 0);
+    return written;
+}
+
+}  // namespace edubpt

@@ -1,0 +1,1 @@
+target_sources(edubpt_lib PRIVATE light_tracer.cpp)

@@ -1,0 +1,322 @@
+// Chapter "bdpt": the MIS weights (they sum to one, the recurrence equals the
+// explicit products, the renderer's cached sums equal both), every strategy
+// alone against the path tracer's transport of its path length, the combined
+// image against the path tracer, and the per-strategy images' bookkeeping.
+#include <doctest/doctest.h>
+
+#include <map>
+
+#include "app/algorithms.h"
+#include "bdpt/bdpt.h"
+#include "core/scene_file.h"
+#include "support/camera_quadrature.h"
+#include "support/image_compare.h"
+
+using namespace edubpt;
+using namespace edubpt::testing;
+
+namespace {
+
+Scene small(const char* file, int w, int h) {
+    Scene s = load_scene(file);
+    s.camera.width = w;
+    s.camera.height = h;
+    s.prepare();
+    return s;
+}
+
+Scene diffuse_cornell(int w, int h) {
+    Scene s = small("scenes/cornell.toml", w, h);
+    for (Sphere& sp : s.spheres)
+        if (sp.is_specular()) {
+            sp.material = Material::Diffuse;
+            sp.reflectance = Vec3(0.6);
+        }
+    s.prepare();
+    return s;
+}
+
+Batches pt_batches(const Scene& scene, int batches, int passes, std::uint64_t seed) {
+    const Camera camera(scene.camera);
+    std::uint64_t rejected = 0;
+    Batches b = render_batches(camera.width(), camera.height(), make_estimator("pt", scene, camera), batches, passes,
+                               seed, &rejected);
+    CHECK(rejected == 0);
+    return b;
+}
+
+// BDPT in batches (batch b: seed + b); optionally the per-strategy images.
+struct BdptBatches {
+    Batches image;
+    std::map<std::pair<int, int>, Batches> unweighted, weighted;
+};
+BdptBatches bdpt_batches(Scene scene, BdptSettings settings, int batches, int passes, std::uint64_t seed) {
+    BdptBatches out;
+    for (int b = 0; b < batches; ++b) {
+        scene.render.seed = seed + static_cast<std::uint64_t>(b);
+        BdptRenderer r(scene, settings);
+        r.render(passes);
+        CHECK(r.counters().rejected() == 0);  // no sample is ever dropped
+        out.image.images.push_back(r.image());
+        for (Strategy st : r.strategies()) {
+            out.unweighted[{st.s, st.t}].images.push_back(r.unweighted(st));
+            out.weighted[{st.s, st.t}].images.push_back(r.weighted(st));
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("MIS weights of the renderer's paths: sum to 1, recurrence = explicit pdfs = renderer") {
+    for (const char* file : {"scenes/cornell.toml", "scenes/cornell-pinhole.toml", "scenes/small-light-glass.toml"}) {
+        for (Heuristic h : {Heuristic::Power, Heuristic::Balance, Heuristic::Uniform}) {
+            const std::string name = std::string(file) + " " + heuristic_name(h);
+            CAPTURE(name);
+            Scene scene = small(file, 24, 18);
+            BdptSettings settings;
+            settings.heuristic = h;
+            int records = 0, specular_paths = 0, long_paths = 0, failures = 0;
+            double worst_sum = 0, worst_explicit = 0, worst_renderer = 0;
+            std::string worst_case;
+            const bool pinhole = scene.camera.lens_radius == 0;
+            settings.inspect = [&](const ConnectionRecord& r) {
+                ++records;
+                const int k = r.pdfs.length();
+                long_paths += k >= 5;
+                for (unsigned char sp : r.pdfs.specular) specular_paths += sp;
+                double sum = 0;
+                for (int s = 0; s <= k + 1; ++s) {
+                    // The recurrence starts from a strategy that made the path: skip
+                    // the ones whose pdf is 0 (their weight is 0).
+                    double p = 1;
+                    for (int j = 0; j < s; ++j) p *= r.pdfs.light[j];
+                    for (int j = s; j <= k; ++j) p *= r.pdfs.eye[j];
+                    if (!(p > 0) || !strategy_possible(r.pdfs, s)) {
+                        if (mis_weight_explicit(r.pdfs, s, h) != 0) ++failures;
+                        continue;
+                    }
+                    const double w = mis_weight(r.pdfs, s, h);
+                    sum += w;
+                    const double d = std::abs(w - mis_weight_explicit(r.pdfs, s, h));
+                    if (d > worst_explicit) {
+                        worst_explicit = d;
+                        worst_case = "k=" + std::to_string(k) + " s=" + std::to_string(s) + " w=" + std::to_string(w);
+                        for (int j = 0; j <= k; ++j)
+                            worst_case += " [" + std::to_string(r.pdfs.light[j]) + "," + std::to_string(r.pdfs.eye[j]) + "," +
+                                          std::to_string(r.pdfs.specular[j]) + "]";
+                    }
+                }
+                worst_sum = std::max(worst_sum, std::abs(sum - 1.0));
+                worst_renderer = std::max(worst_renderer, std::abs(r.weight - mis_weight(r.pdfs, r.s, h)) / r.weight);
+                // A pinhole cannot be hit: t = 0 gets weight 0 and never happens.
+                if (pinhole && (r.t == 0 || mis_weight_explicit(r.pdfs, k + 1, h) != 0)) ++failures;
+            };
+            BdptRenderer renderer(scene, settings);
+            renderer.render(2, 1);  // one thread: the callback above is not thread-safe
+            CHECK(records > 1000);
+            CHECK(specular_paths > 0);
+            CHECK(long_paths > 0);
+            CHECK(failures == 0);
+            CHECK(worst_sum < 1e-9);
+            CAPTURE(worst_case);
+            CHECK(worst_explicit < 1e-9);
+            CHECK(worst_renderer < 1e-7);  // the cached sums against the pdfs from scratch
+        }
+    }
+}
+
+TEST_CASE("MIS weights of random paths: sum to 1 and the recurrence equals the explicit pdfs") {
+    // Paths that no renderer made: random points on random spheres of the box.
+    const Scene scene = small("scenes/cornell.toml", 16, 12);
+    const Camera camera(scene.camera);
+    const LightSampler lights(scene);
+    Rng rng(99);
+    int tested = 0;
+    double worst_sum = 0, worst_explicit = 0;
+    for (int n = 0; n < 20000; ++n) {
+        const int k = 1 + static_cast<int>(rng.uniform() * 7);
+        std::vector<PathPoint> z(k + 1);
+        const int light = scene.emitters[0];
+        const Sphere& ls = scene.spheres[light];
+        z[0].n = sample_uniform_sphere(rng.uniform(), rng.uniform());
+        z[0].p = ls.center + z[0].n * ls.radius;
+        z[0].sphere = light;
+        z[0].role = VertexRole::Light;
+        for (int i = 1; i < k; ++i) {
+            // A random point inside the box, pushed onto a random sphere along a random direction.
+            const Vec3 o{10 + 80 * rng.uniform(), 5 + 70 * rng.uniform(), 20 + 120 * rng.uniform()};
+            const auto hit = scene.intersect(o, sample_uniform_sphere(rng.uniform(), rng.uniform()), -1);
+            if (!hit) break;
+            z[i] = {hit->position, hit->normal, hit->sphere, VertexRole::Surface};
+        }
+        z[k] = {camera.sample_lens(rng), camera.axis(), -1, VertexRole::Lens};
+        const PathPdfs pdfs = path_pdfs(scene, camera, lights, z);
+        double sum = 0;
+        bool any = false;
+        for (int s = 0; s <= k + 1; ++s) {
+            double p = 1;
+            for (int j = 0; j < s; ++j) p *= pdfs.light[j];
+            for (int j = s; j <= k; ++j) p *= pdfs.eye[j];
+            if (!(p > 0) || !strategy_possible(pdfs, s)) continue;
+            any = true;
+            for (Heuristic h : {Heuristic::Power, Heuristic::Balance, Heuristic::Uniform}) {
+                const double w = mis_weight(pdfs, s, h);
+                worst_explicit = std::max(worst_explicit, std::abs(w - mis_weight_explicit(pdfs, s, h)));
+                if (h == Heuristic::Power) sum += w;
+            }
+        }
+        if (!any) continue;
+        ++tested;
+        worst_sum = std::max(worst_sum, std::abs(sum - 1.0));
+    }
+    CHECK(tested > 1000);
+    CHECK(worst_sum < 1e-9);
+    CHECK(worst_explicit < 1e-9);
+}
+
+TEST_CASE("each strategy alone, unweighted, agrees with the path tracer's transport of its length") {
+    // Without specular surfaces every strategy can make every path (t = 0 with
+    // the thin lens too). Path tracing with at most k and k - 1 segments from the
+    // same seeds differ by exactly its paths of length k.
+    Scene scene = diffuse_cornell(32, 24);
+    const int K = 5;  // paths of up to 6 vertices, as in the grid
+    BdptSettings settings;
+    settings.strategy_max_length = K;
+    const BdptBatches bd = bdpt_batches(scene, settings, 24, 48, 500);
+    std::map<int, Batches> pt_length;
+    Batches previous;
+    for (int k = 1; k <= K; ++k) {
+        Scene s = scene;
+        s.render.max_path_length = k;
+        const Batches upto = pt_batches(s, 24, 96, 600);
+        pt_length[k] = k == 1 ? upto : upto.combine(previous, -1.0);
+        previous = upto;
+    }
+    for (int k = 1; k <= K; ++k)
+        for (int s = 0; s <= k + 1; ++s) {
+            const int t = k + 1 - s;
+            CAPTURE(s);
+            CAPTURE(t);
+            const Comparison c = compare_images(bd.unweighted.at({s, t}), pt_length[k], 16, 12);
+            INFO(describe(c));
+            CHECK(agree(c));
+        }
+}
+
+TEST_CASE("BDPT agrees with path tracing, for the power and the balance heuristic (and uniform weights)") {
+    for (const std::string file : {"scenes/cornell.toml", "scenes/small-light-glass.toml"}) {
+        CAPTURE(file);
+        const Scene scene = small(file.c_str(), 64, 48);
+        const Batches pt = pt_batches(scene, 24, 128, 700);
+        for (Heuristic h : {Heuristic::Power, Heuristic::Balance, Heuristic::Uniform}) {
+            const std::string heuristic = heuristic_name(h);
+            CAPTURE(heuristic);
+            BdptSettings settings;
+            settings.heuristic = h;
+            const BdptBatches bd = bdpt_batches(scene, settings, 24, 12, 800);
+            const Comparison c = compare_images(bd.image, pt, 8, 8);
+            INFO(describe(c));
+            if (h != Heuristic::Uniform) {
+                CHECK(agree(c));
+            } else {
+                // Uniform weights give every strategy its share, the noisiest too:
+                // rare, large values whose block variances 24 batches cannot
+                // estimate. Only the whole image and the spread of z are checked.
+                CHECK(std::abs(c.whole_z) < 4.0);
+                CHECK(c.mean_z2 < 1.2 + 4.0 * std::sqrt(2.0 / c.blocks));
+            }
+        }
+    }
+}
+
+TEST_CASE("white furnace: BDPT sees Le / (1 - rho), also through glass") {
+    for (double lens : {5.0, 0.0}) {
+        for (bool glass : {false, true}) {
+            Scene s = load_scene("scenes/cornell.toml");
+            s.camera.width = 16;
+            s.camera.height = 12;
+            s.camera.lens_radius = lens;
+            Sphere room;
+            room.radius = 80;
+            room.center = s.camera.sensor_center + Vec3{3, -2, -40};
+            room.emission = Vec3(0.5);
+            room.reflectance = Vec3(0.5);
+            s.spheres = {room};
+            if (glass) {  // around the camera: it sees eta^2 times the radiance
+                Sphere g;
+                g.radius = 60;
+                g.center = s.camera.sensor_center + Vec3{0, 0, -30};
+                g.material = Material::Glass;
+                g.reflectance = Vec3(1.0);
+                s.spheres.push_back(g);
+            }
+            s.prepare();
+            const Camera camera(s.camera);
+            double expected = 0;
+            for (int y = 0; y < camera.height(); ++y)
+                for (int x = 0; x < camera.width(); ++x)
+                    expected += uniform_radiance_response(camera, x, y) * (glass ? 2.25 : 1.0);
+            expected /= camera.pixel_count();
+            const BdptBatches bd = bdpt_batches(s, BdptSettings{}, 16, 8, 900);
+            const RegionEstimate e = region_estimate(bd.image, 0, 0, camera.width(), camera.height(), 1);
+            CAPTURE(lens);
+            CAPTURE(glass);
+            CAPTURE(e.mean);
+            CAPTURE(expected);
+            CHECK(std::abs(e.mean - expected) < 4.5 * std::sqrt(e.variance));
+            CHECK(std::sqrt(e.variance) < 0.02 * expected);
+        }
+    }
+}
+
+TEST_CASE("the weighted per-strategy images add up to the final image, whatever the threads") {
+    Scene scene = small("scenes/cornell.toml", 40, 30);
+    BdptSettings settings;
+    settings.strategy_max_length = 4;
+    BdptRenderer one(scene, settings), two(scene, settings);
+    one.render(3, 1);
+    for (int p = 0; p < 3; ++p) two.render(1, 2);  // progressive, two threads: the same numbers
+    const Image final_image = one.image();
+    CHECK(final_image.pixels == two.image().pixels);
+    Image sum(40, 30);
+    for (Strategy st : one.strategies()) {
+        const Image w = one.weighted(st);
+        CHECK(w.pixels == two.weighted(st).pixels);
+        for (std::size_t i = 0; i < w.pixels.size(); ++i) sum.pixels[i] += w.pixels[i];
+        // The mean weight lies in [0, 1].
+        for (const Vec3& m : one.mean_weight(st).pixels) CHECK((m.x >= 0 && m.x <= 1 + 1e-6));
+    }
+    const Image rest = one.longer_paths();
+    double worst = 0, total = 0;
+    for (std::size_t i = 0; i < sum.pixels.size(); ++i) {
+        const Vec3 d = sum.pixels[i] + rest.pixels[i] - final_image.pixels[i];
+        worst = std::max(worst, std::abs(d.x) + std::abs(d.y) + std::abs(d.z));
+        total += final_image.pixels[i].x + final_image.pixels[i].y + final_image.pixels[i].z;
+    }
+    CHECK(total > 0);
+    CHECK(worst < 1e-12 * total);  // equal up to the order of the additions
+    // The per-pixel accessor reports the same numbers.
+    const auto at = one.pixel_strategies(20, 15);
+    REQUIRE(at.size() == one.strategies().size());
+    for (const auto& ps : at) CHECK(ps.weighted == one.weighted(ps.strategy).at(20, 15));
+    CHECK(one.counters().rejected() == 0);
+}
+
+
+TEST_CASE("the per-strategy buffers at 640x480 fit in 512 MiB") {
+    const double mib = 1024.0 * 1024.0;
+    // K = 5 (paths of up to 6 vertices): 25 strategies and the slot for longer paths.
+    CHECK(strategy_slot_count(5) == 26);
+    CHECK(StrategyFilm::bytes_for(640, 480, strategy_slot_count(5)) / mib == doctest::Approx(335.2).epsilon(1e-3));
+    CHECK(StrategyFilm::bytes_for(640, 480, strategy_slot_count(6)) / mib == doctest::Approx(438.3).epsilon(1e-3));
+    CHECK(StrategyFilm::bytes_for(640, 480, strategy_slot_count(6)) / mib < 512);
+    // The slots name every (s, t) once, in order.
+    int slot = 0;
+    for (int k = 1; k <= 6; ++k)
+        for (int s = 0; s <= k + 1; ++s, ++slot) {
+            CHECK(strategy_slot(s, k + 1 - s) == slot);
+            CHECK(strategy_of_slot(slot).s == s);
+            CHECK(strategy_of_slot(slot).t == k + 1 - s);
+        }
+}

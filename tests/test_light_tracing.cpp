@@ -1,0 +1,160 @@
+// Chapter "light tracing": the light tracers (t = 0 and t = 1) against the path
+// tracer, against the furnace's closed form, and the glass's non-symmetric
+// scattering from both sides.
+#include <doctest/doctest.h>
+
+#include "app/algorithms.h"
+#include "core/material.h"
+#include "core/scene_file.h"
+#include "light_tracing/light_tracer.h"
+#include "support/camera_quadrature.h"
+#include "support/image_compare.h"
+
+using namespace edubpt;
+using namespace edubpt::testing;
+
+namespace {
+
+Scene small(const char* file, int w, int h) {
+    Scene s = load_scene(file);
+    s.camera.width = w;
+    s.camera.height = h;
+    s.prepare();
+    return s;
+}
+
+// The Cornell box with its mirror and glass balls made diffuse: every path then
+// has a diffuse vertex before the lens, so t = 1 can make it too.
+Scene diffuse_cornell(int w, int h) {
+    Scene s = small("scenes/cornell.toml", w, h);
+    for (Sphere& sp : s.spheres)
+        if (sp.is_specular()) {
+            sp.material = Material::Diffuse;
+            sp.reflectance = Vec3(0.6);
+        }
+    s.prepare();
+    return s;
+}
+
+Batches batches_of(const char* algo, const Scene& scene, int batches, int passes, std::uint64_t seed) {
+    const Camera camera(scene.camera);
+    std::uint64_t rejected = 0;
+    Batches b = render_batches(camera.width(), camera.height(), make_estimator(algo, scene, camera), batches,
+                               passes, seed, &rejected);
+    CHECK(rejected == 0);  // nothing dropped, nothing non-finite
+    return b;
+}
+
+// The furnace of tests/test_path_tracing.cpp: the camera inside a closed sphere
+// that emits Le and reflects rho; optionally a glass sphere around the camera.
+Scene furnace(double rho, double le, double lens_radius, bool glass_around_camera) {
+    Scene s = load_scene("scenes/cornell.toml");
+    s.camera.width = 32;
+    s.camera.height = 24;  // 768 light subpaths per pass
+    s.camera.lens_radius = lens_radius;
+    Sphere room;
+    room.name = "furnace";
+    room.radius = 80;  // small, so that light subpaths find the lens often enough
+    room.center = s.camera.sensor_center + Vec3{3, -2, -40};
+    room.emission = Vec3(le);
+    room.reflectance = Vec3(rho);
+    s.spheres = {room};
+    if (glass_around_camera) {
+        Sphere g;
+        g.name = "glass";
+        g.radius = 60;
+        g.center = s.camera.sensor_center + Vec3{0, 0, -30};  // the lens and sensor inside it
+        g.material = Material::Glass;
+        g.reflectance = Vec3(1.0);  // lossless: the furnace stays uniform
+        g.ior = 1.5;
+        s.spheres.push_back(g);
+    }
+    s.prepare();
+    return s;
+}
+
+// The whole image's mean against `radiance` times the camera's response.
+void check_uniform(const char* algo, const Scene& scene, double radiance, int batches, int passes) {
+    const Camera camera(scene.camera);
+    double expected = 0;
+    for (int y = 0; y < camera.height(); ++y)
+        for (int x = 0; x < camera.width(); ++x) expected += uniform_radiance_response(camera, x, y) * radiance;
+    expected /= camera.pixel_count();
+    const Batches b = batches_of(algo, scene, batches, passes, 11);
+    for (int c = 0; c < 3; ++c) {
+        const RegionEstimate e = region_estimate(b, 0, 0, camera.width(), camera.height(), c);
+        const double z = (e.mean - expected) / std::sqrt(e.variance);
+        CAPTURE(algo);
+        CAPTURE(c);
+        CAPTURE(e.mean);
+        CAPTURE(expected);
+        CAPTURE(std::sqrt(e.variance));
+        CHECK(std::abs(z) < 4.5);
+        CHECK(std::sqrt(e.variance) < 0.05 * expected);  // sharp enough to see a 25 % error
+    }
+}
+
+}  // namespace
+
+TEST_CASE("light tracing (t = 0) agrees with path tracing on the Cornell box") {
+    const Scene scene = small("scenes/cornell.toml", 32, 24);
+    const Batches lt = batches_of("lt", scene, 24, 96, 100);
+    const Batches pt = batches_of("pt", scene, 24, 32, 200);
+    const Comparison c = compare_images(lt, pt, 8, 8);
+    INFO(describe(c));
+    CHECK(agree(c));
+}
+
+TEST_CASE("light tracing with connections (t = 1) agrees with path tracing where it can sample") {
+    // With the specular balls, t = 1 misses every path whose last vertex before
+    // the lens is specular; made diffuse, it can make every path.
+    const Scene scene = diffuse_cornell(64, 48);
+    const Batches lt = batches_of("lt-connect", scene, 24, 8, 300);
+    const Batches pt = batches_of("pt", scene, 24, 32, 400);
+    const Comparison c = compare_images(lt, pt, 8, 8);
+    INFO(describe(c));
+    CHECK(agree(c));
+}
+
+TEST_CASE("white furnace: the light tracers see Le / (1 - rho)") {
+    for (double lens : {5.0, 0.0}) {
+        const Scene s = furnace(0.5, 0.5, lens, false);
+        CAPTURE(lens);
+        check_uniform("lt-connect", s, 1.0, 16, 4);
+        if (lens > 0) check_uniform("lt", s, 1.0, 16, 128);  // a pinhole cannot be hit
+    }
+}
+
+TEST_CASE("glass scatters radiance and importance differently, from either side") {
+    // Sample the glass BSDF directly: refraction scales the eye subpath's
+    // throughput by (eta_o / eta_t)^2 and leaves the light subpath's alone, when
+    // entering (1 -> 1.5) and when leaving (1.5 -> 1).
+    Sphere g;
+    g.material = Material::Glass;
+    g.reflectance = Vec3(1.0);
+    g.ior = 1.5;
+    const Vec3 n{0, 0, 1};
+    for (const Vec3 wo : {normalize(Vec3{0.3, 0, 1}), normalize(Vec3{0.3, 0, -1})}) {
+        const bool entering = wo.z > 0;
+        const double eta_o = entering ? 1.0 : 1.5, eta_t = entering ? 1.5 : 1.0;
+        // u3 = 0.999: past the Fresnel term, so refraction is chosen.
+        const BsdfSample eye = sample_bsdf(g, n, wo, 0.5, 0.5, 0.999, SubpathKind::Eye);
+        const BsdfSample light = sample_bsdf(g, n, wo, 0.5, 0.5, 0.999, SubpathKind::Light);
+        CAPTURE(entering);
+        REQUIRE(eye.refracted);
+        REQUIRE(light.refracted);
+        CHECK(eye.wi.z * wo.z < 0);
+        CHECK(eye.weight.x == doctest::Approx(eta_o * eta_o / (eta_t * eta_t)).epsilon(1e-12));
+        CHECK(light.weight.x == doctest::Approx(1.0).epsilon(1e-12));
+        // The choice probability is the same both ways (the BDPT's reverse pdf).
+        CHECK(glass_choice_probability(g, n, wo, eye.wi) ==
+              doctest::Approx(glass_choice_probability(g, n, eye.wi, wo)).epsilon(1e-12));
+    }
+    // And in a furnace: a camera inside a lossless glass ball sees the outside
+    // radiance L times eta^2 (radiance grows by eta^2 in the denser medium). The
+    // path tracer gets it through the eye-side scaling; the light tracer, whose
+    // light subpaths cross into the glass unscaled, must get the same.
+    const Scene s = furnace(0.5, 0.5, 5.0, true);
+    check_uniform("pt", s, 2.25, 16, 4);
+    check_uniform("lt", s, 2.25, 16, 96);
+}
