@@ -9,6 +9,7 @@
 
 #include "app/algorithms.h"
 #include "app/bench.h"
+#include "convergence/converge_command.h"
 #include "bdpt/bdpt.h"
 #include "core/image.h"
 #include "core/progress.h"
@@ -212,6 +213,9 @@ int main(int argc, char** argv) {
     CLI::App* bench = app.add_subcommand("bench", "measure the speed of every algorithm and of bare ray casting");
     add_bench_options(*bench, ba);
 
+    ConvergeArgs ca;
+    CLI::App* converge = add_converge_command(app, ca);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -224,6 +228,7 @@ int main(int argc, char** argv) {
     try {
         if (*render) return run_render(ra);
         if (*bench) return run_bench(ba);
+        if (*converge) return run_converge_command(ca);
     } catch (const SceneError& e) {
         std::fprintf(stderr, "%s\n", e.what());
         return kExitBadInput;
