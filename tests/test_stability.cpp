@@ -153,7 +153,8 @@ RadianceFn outside_glass(const Scene& scene) {
 
 // A uniform radiance L everywhere, through any camera (lens included).
 AnalyticImage uniform_image(const Camera& camera, double L) {
-    AnalyticImage a{Image(camera.width(), camera.height()), Image(camera.width(), camera.height())};
+    // known stays empty: every pixel of a uniform image is known.
+    AnalyticImage a{Image(camera.width(), camera.height()), Image(camera.width(), camera.height()), {}};
     for (int y = 0; y < camera.height(); ++y)
         for (int x = 0; x < camera.width(); ++x) {
             const double fine = uniform_radiance_response(camera, x, y, 8) * L;

@@ -33,7 +33,11 @@ inline Strategy strategy_of_slot(int slot) {
 }
 // "s2_t3": the stem of the strategy's file names.
 inline std::string strategy_name(int s, int t) {
-    return "s" + std::to_string(s) + "_t" + std::to_string(t);
+    std::string name = "s";  // appended piece by piece: GCC 12 warns (-Wrestrict) on "s" + ...
+    name += std::to_string(s);
+    name += "_t";
+    name += std::to_string(t);
+    return name;
 }
 
 }  // namespace edubpt
