@@ -49,3 +49,11 @@ def include(path, anchor, lang="cpp"):
     for line in body:
         cog.outl(line)
     cog.outl("```")
+
+
+def include_output(path):
+    """The text a project program printed, saved by tools/make-figures (e.g. a
+    Markdown table), copied in verbatim."""
+    with open(os.path.join(ROOT, path), encoding="utf-8") as f:
+        for line in f.read().rstrip("\n").split("\n"):
+            cog.outl(line)
