@@ -11,30 +11,12 @@
 #include "core/scene_file.h"
 #include "support/camera_quadrature.h"
 #include "support/image_compare.h"
+#include "support/test_scenes.h"
 
 using namespace edubpt;
 using namespace edubpt::testing;
 
 namespace {
-
-Scene small(const char* file, int w, int h) {
-    Scene s = load_scene(file);
-    s.camera.width = w;
-    s.camera.height = h;
-    s.prepare();
-    return s;
-}
-
-Scene diffuse_cornell(int w, int h) {
-    Scene s = small("scenes/cornell.toml", w, h);
-    for (Sphere& sp : s.spheres)
-        if (sp.is_specular()) {
-            sp.material = Material::Diffuse;
-            sp.reflectance = Vec3(0.6);
-        }
-    s.prepare();
-    return s;
-}
 
 Batches pt_batches(const Scene& scene, int batches, int passes, std::uint64_t seed) {
     const Camera camera(scene.camera);
@@ -73,7 +55,7 @@ TEST_CASE("MIS weights of the renderer's paths: sum to 1, recurrence = explicit 
         for (Heuristic h : {Heuristic::Power, Heuristic::Balance, Heuristic::Uniform}) {
             const std::string name = std::string(file) + " " + heuristic_name(h);
             CAPTURE(name);
-            Scene scene = small(file, 24, 18);
+            Scene scene = small_scene(file, 24, 18);
             BdptSettings settings;
             settings.heuristic = h;
             int records = 0, specular_paths = 0, long_paths = 0, failures = 0;
@@ -128,7 +110,7 @@ TEST_CASE("MIS weights of the renderer's paths: sum to 1, recurrence = explicit 
 
 TEST_CASE("MIS weights of random paths: sum to 1 and the recurrence equals the explicit pdfs") {
     // Paths that no renderer made: random points on random spheres of the box.
-    const Scene scene = small("scenes/cornell.toml", 16, 12);
+    const Scene scene = small_scene("scenes/cornell.toml", 16, 12);
     const Camera camera(scene.camera);
     const LightSampler lights(scene);
     Rng rng(99);
@@ -207,7 +189,7 @@ TEST_CASE("each strategy alone, unweighted, agrees with the path tracer's transp
 TEST_CASE("BDPT agrees with path tracing, for the power and the balance heuristic (and uniform weights)") {
     for (const std::string file : {"scenes/cornell.toml", "scenes/small-light-glass.toml"}) {
         CAPTURE(file);
-        const Scene scene = small(file.c_str(), 64, 48);
+        const Scene scene = small_scene(file.c_str(), 64, 48);
         const Batches pt = pt_batches(scene, 24, 128, 700);
         for (Heuristic h : {Heuristic::Power, Heuristic::Balance, Heuristic::Uniform}) {
             const std::string heuristic = heuristic_name(h);
@@ -271,7 +253,7 @@ TEST_CASE("white furnace: BDPT sees Le / (1 - rho), also through glass") {
 }
 
 TEST_CASE("the weighted per-strategy images add up to the final image, whatever the threads") {
-    Scene scene = small("scenes/cornell.toml", 40, 30);
+    Scene scene = small_scene("scenes/cornell.toml", 40, 30);
     BdptSettings settings;
     settings.strategy_max_length = 4;
     BdptRenderer one(scene, settings), two(scene, settings);

@@ -9,32 +9,12 @@
 #include "light_tracing/light_tracer.h"
 #include "support/camera_quadrature.h"
 #include "support/image_compare.h"
+#include "support/test_scenes.h"
 
 using namespace edubpt;
 using namespace edubpt::testing;
 
 namespace {
-
-Scene small(const char* file, int w, int h) {
-    Scene s = load_scene(file);
-    s.camera.width = w;
-    s.camera.height = h;
-    s.prepare();
-    return s;
-}
-
-// The Cornell box with its mirror and glass balls made diffuse: every path then
-// has a diffuse vertex before the lens, so t = 1 can make it too.
-Scene diffuse_cornell(int w, int h) {
-    Scene s = small("scenes/cornell.toml", w, h);
-    for (Sphere& sp : s.spheres)
-        if (sp.is_specular()) {
-            sp.material = Material::Diffuse;
-            sp.reflectance = Vec3(0.6);
-        }
-    s.prepare();
-    return s;
-}
 
 Batches batches_of(const char* algo, const Scene& scene, int batches, int passes, std::uint64_t seed) {
     const Camera camera(scene.camera);
@@ -97,7 +77,7 @@ void check_uniform(const char* algo, const Scene& scene, double radiance, int ba
 }  // namespace
 
 TEST_CASE("light tracing (t = 0) agrees with path tracing on the Cornell box") {
-    const Scene scene = small("scenes/cornell.toml", 32, 24);
+    const Scene scene = small_scene("scenes/cornell.toml", 32, 24);
     const Batches lt = batches_of("lt", scene, 24, 96, 100);
     const Batches pt = batches_of("pt", scene, 24, 32, 200);
     const Comparison c = compare_images(lt, pt, 8, 8);

@@ -12,7 +12,6 @@
 
 namespace edubpt {
 
-namespace {
 std::string cpu_model() {
     std::ifstream in("/proc/cpuinfo");
     std::string line;
@@ -20,7 +19,6 @@ std::string cpu_model() {
         if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
     return "unknown CPU";
 }
-}  // namespace
 
 void add_bench_options(CLI::App& app, BenchArgs& a) {
     app.add_option("scene", a.scene, "scene file")->capture_default_str();

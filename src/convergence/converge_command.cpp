@@ -1,5 +1,7 @@
 #include "convergence/converge_command.h"
 
+#include "app/bench.h"
+
 #include <unistd.h>
 
 #include <chrono>
@@ -30,20 +32,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string number(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-
-std::string json_string(const std::string& s) {
-    std::string out = "\"";
-    for (char c : s) {
-        if (c == '"' || c == '\\') out += '\\';
-        out += c;
-    }
-    return out + "\"";
-}
 
 std::string opt_number(const std::optional<double>& v) { return v ? number(*v) : ""; }
 
@@ -58,13 +46,6 @@ std::string file_stem(const std::string& label) {
     return s;
 }
 
-std::string cpu_model() {
-    std::ifstream in("/proc/cpuinfo");
-    std::string line;
-    while (std::getline(in, line))
-        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-    return "unknown CPU";
-}
 
 // A run's scene, camera and estimator; the estimator refers to the first two.
 struct RunSetup {

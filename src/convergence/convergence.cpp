@@ -74,6 +74,9 @@ std::vector<std::string> split(const std::string& text, char sep) {
     return parts;
 }
 
+
+}  // namespace
+
 std::string number(double v) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -88,8 +91,6 @@ std::string json_string(const std::string& s) {
     }
     return out + "\"";
 }
-
-}  // namespace
 
 RunSpec parse_run_spec(const std::string& text) {
     const auto parts = split(text, ':');

@@ -157,4 +157,9 @@ std::vector<CropRegion> crop_regions(const Scene& scene);
 // only, nothing else. Rays per second over `threads` threads (0: all cores).
 double bare_ray_rate(const Scene& scene, int threads, double seconds);
 
+// Text for the CSV and JSON files: a number with 6 significant digits, and a
+// JSON string literal.
+std::string number(double v);
+std::string json_string(const std::string& s);
+
 }  // namespace edubpt
