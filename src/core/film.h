@@ -11,7 +11,7 @@
 namespace edubpt {
 
 // Samples that could not be added, counted rather than dropped silently.
-struct SampleCounters {
+struct alignas(64) SampleCounters {  // own cache line: threads' ++rays never share one (false sharing)
     std::uint64_t samples = 0;       // pixel samples taken (one per pixel per pass)
     std::uint64_t non_finite = 0;    // NaN or infinite contributions (not added)
     std::uint64_t negative = 0;      // contributions with a negative component (not added)

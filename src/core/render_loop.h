@@ -15,7 +15,8 @@ namespace edubpt {
 // Contributions to pixels other than the one being sampled (light tracing's
 // t <= 1 strategies). Kept per chunk and added in chunk order: deterministic.
 // With per-strategy buffers on, the same for each strategy's share (slot).
-class SplatBuffer {
+// On a cache line of its own, so that two threads' chunks never share one.
+class alignas(64) SplatBuffer {
 public:
     void add(int px, int py, const Vec3& v) { entries_.push_back({px, py, v}); }
     void add_strategy(int px, int py, int slot, const Vec3& weighted, const Vec3& unweighted,
