@@ -51,6 +51,22 @@ LightPoint sample_light_point(const Scene& scene, const LightSampler& lights, Rn
 }
 // ANCHOR_END: sample_light_point
 
+// ANCHOR: scatter_light_subpath
+// The light subpath goes on from `hit`: Russian roulette (lecture 1.1), then the
+// next direction from the surface, carrying the adjoint (no eta^2 at a
+// refraction). Updates dir and beta; false when the subpath ends.
+bool scatter_light_subpath(const Scene& scene, const Hit& hit, Vec3& dir, Vec3& beta, Rng& rng) {
+    const Sphere& s = scene.spheres[hit.sphere];
+    const double q = roulette_probability(scene, s);
+    if (rng.uniform() >= q) return false;
+    const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
+    const BsdfSample bs = sample_bsdf(s, hit.normal, -dir, u1, u2, u3, SubpathKind::Light);
+    beta *= bs.weight * (1.0 / q);
+    dir = bs.wi;
+    return !is_black(beta);
+}
+// ANCHOR_END: scatter_light_subpath
+
 // ANCHOR: light_trace_lens_hits
 Vec3 light_trace_lens_hits(const Scene& scene, const Camera& camera, const LightSampler& lights,
                            SampleContext& ctx) {
@@ -78,15 +94,8 @@ Vec3 light_trace_lens_hits(const Scene& scene, const Camera& camera, const Light
         }
         if (!hit) break;
         if (max_length > 0 && segments >= max_length) break;
-        const Sphere& s = scene.spheres[hit->sphere];
-        const double q = roulette_probability(scene, s);  // lecture 1.1
-        if (ctx.rng.uniform() >= q) break;
-        const double u1 = ctx.rng.uniform(), u2 = ctx.rng.uniform(), u3 = ctx.rng.uniform();
-        const BsdfSample bs = sample_bsdf(s, hit->normal, -dir, u1, u2, u3, SubpathKind::Light);
-        beta *= bs.weight * (1.0 / q);
-        if (is_black(beta)) break;
+        if (!scatter_light_subpath(scene, *hit, dir, beta, ctx.rng)) break;
         origin = hit->position;
-        dir = bs.wi;
         from = hit->sphere;
     }
     return {};
@@ -137,14 +146,8 @@ Vec3 light_trace_connect(const Scene& scene, const Camera& camera, const LightSa
         if (!s.is_specular())  // a specular vertex cannot be connected
             connect(hit->position, hit->normal, hit->sphere, beta,
                     [&](const Vec3& w) { return diffuse_f(s, hit->normal, wo, w); });
-        const double q = roulette_probability(scene, s);
-        if (ctx.rng.uniform() >= q) break;
-        const double u1 = ctx.rng.uniform(), u2 = ctx.rng.uniform(), u3 = ctx.rng.uniform();
-        const BsdfSample bs = sample_bsdf(s, hit->normal, wo, u1, u2, u3, SubpathKind::Light);
-        beta *= bs.weight * (1.0 / q);
-        if (is_black(beta)) break;
+        if (!scatter_light_subpath(scene, *hit, dir, beta, ctx.rng)) break;
         origin = hit->position;
-        dir = bs.wi;
         from = hit->sphere;
     }
     return {};

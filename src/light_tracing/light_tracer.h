@@ -61,6 +61,10 @@ inline double roulette_probability(const Scene& scene, const Sphere& s) {
     return scene.render.russian_roulette ? continuation_probability(s) : 1.0;
 }
 
+// One step of a light subpath after it hit a surface: Russian roulette, then a
+// new direction; updates dir and beta, false when the subpath ends.
+bool scatter_light_subpath(const Scene& scene, const Hit& hit, Vec3& dir, Vec3& beta, Rng& rng);
+
 // The lecture's light tracer, t = 0: returns 0 for its own pixel and splats
 // every lens crossing. `pixel` is only the index of the light subpath.
 Vec3 light_trace_lens_hits(const Scene& scene, const Camera& camera, const LightSampler& lights,
