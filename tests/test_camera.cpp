@@ -9,6 +9,7 @@
 #include "probability/pdf_conversion.h"
 #include "support/camera_quadrature.h"
 #include "support/estimates.h"
+#include "support/test_scenes.h"
 
 using namespace edubpt;
 using edubpt::testing::region_mean;
@@ -21,9 +22,7 @@ Vec3 random_lens_point(const Camera& camera, Rng& rng) { return camera.sample_le
 // A scene where the camera sits inside one big sphere that emits Le = 1
 // everywhere and reflects nothing: every ray sees radiance 1.
 Scene inside_emitting_sphere(double lens_radius, int width, int height) {
-    Scene s = load_scene("scenes/cornell.toml");
-    s.camera.width = width;
-    s.camera.height = height;
+    Scene s = edubpt::testing::small_scene("scenes/cornell.toml", width, height);
     s.camera.lens_radius = lens_radius;
     Sphere room;
     room.radius = 1000;

@@ -7,6 +7,7 @@
 #include "path_tracing/path_tracer.h"
 #include "support/camera_quadrature.h"
 #include "support/estimates.h"
+#include "support/test_scenes.h"
 
 using namespace edubpt;
 using edubpt::testing::region_mean;
@@ -19,9 +20,7 @@ constexpr int W = 16, H = 12;
 // The camera inside a closed diffuse sphere that emits Le and reflects rho:
 // the radiance is Le (1 + rho + rho^2 + ...) = Le / (1 - rho) everywhere.
 Scene furnace(double rho, double le, double lens_radius) {
-    Scene s = load_scene("scenes/cornell.toml");
-    s.camera.width = W;
-    s.camera.height = H;
+    Scene s = edubpt::testing::small_scene("scenes/cornell.toml", W, H);
     s.camera.lens_radius = lens_radius;
     Sphere room;
     room.name = "furnace";

@@ -58,13 +58,18 @@ inline Batches render_batches(int width, int height, const PixelEstimator& estim
 struct RegionEstimate {
     double mean = 0, variance = 0;
 };
+// Channel c of the region, or with kAllChannels the sum of its three channels.
+inline constexpr int kAllChannels = -1;
 inline RegionEstimate region_estimate(const Batches& b, int x0, int y0, int x1, int y1, int c) {
     const int n = b.count();
     std::vector<double> m(n, 0.0);
     for (int k = 0; k < n; ++k) {
         double sum = 0;
         for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) sum += b.images[k].at(x, y)[c];
+            for (int x = x0; x < x1; ++x) {
+                const Vec3& v = b.images[k].at(x, y);
+                sum += c == kAllChannels ? v.x + v.y + v.z : v[c];
+            }
         m[k] = sum / ((x1 - x0) * (y1 - y0));
     }
     RegionEstimate e;
@@ -91,22 +96,7 @@ inline Comparison compare_images(const Batches& a, const Batches& b, int bw, int
     double z2 = 0;
     // Batch means of a region's channel sum (channels are correlated: one z per block).
     auto sum_estimate = [](const Batches& bt, int x0, int y0, int x1, int y1) {
-        const int n = bt.count();
-        std::vector<double> m(n, 0.0);
-        for (int k = 0; k < n; ++k) {
-            for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) {
-                    const Vec3& v = bt.images[k].at(x, y);
-                    m[k] += v.x + v.y + v.z;
-                }
-            m[k] /= double((x1 - x0) * (y1 - y0));
-        }
-        RegionEstimate e;
-        for (double v : m) e.mean += v / n;
-        double ss = 0;
-        for (double v : m) ss += (v - e.mean) * (v - e.mean);
-        e.variance = n > 1 ? ss / (n - 1) / n : 0.0;
-        return e;
+        return region_estimate(bt, x0, y0, x1, y1, kAllChannels);
     };
     for (int y0 = 0; y0 + bh <= a.height(); y0 += bh)
         for (int x0 = 0; x0 + bw <= a.width(); x0 += bw) {
