@@ -13,6 +13,9 @@ option(EDUBPT_NATIVE "Optimise for this machine's processor (-march=native)" ON)
 option(EDUBPT_VIEWER "Build the interactive viewer and its headless twin" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+# std::sqrt of a negative number (a ray missing a sphere) gives NaN inline, not a
+# call into libm to set errno, which nothing here reads. Results are unchanged.
+add_compile_options(-fno-math-errno)
 if(EDUBPT_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -56,7 +56,7 @@ static std::optional<Hit> intersect_reference(const Scene& scene, const Vec3& o,
     return hit;
 }
 
-TEST_CASE("the four-spheres-at-once intersection finds the same hits as the one-sphere loop") {
+TEST_CASE("the four-spheres-at-once and four-rays-at-once intersections find the same hits as the one-sphere loop") {
     Scene scene = load_scene("scenes/cornell.toml");
     // 11 spheres (not a multiple of the 4 lanes), one of them outside the box.
     Sphere far;
@@ -70,6 +70,22 @@ TEST_CASE("the four-spheres-at-once intersection finds the same hits as the one-
     auto compare = [&](const Vec3& o, const Vec3& d, int from, double t_max) {
         const auto fast = scene.intersect(o, d, from, t_max);
         const auto ref = intersect_reference(scene, o, d, from, t_max);
+        if (t_max == INFINITY) {
+            // Four rays at once: this ray in lane `compared % 4`, others beside it.
+            const Ray ray{o, d, from}, other{{50, 40, 80}, normalize(Vec3{1, 2, 3}), -1};
+            const Ray* rays[4] = {&other, &other, &other, &other};
+            rays[compared % 4] = &ray;
+            Hit lanes[4];
+            scene.intersect_rays(rays, lanes);
+            const Hit& lane = lanes[compared % 4];
+            REQUIRE((lane.sphere >= 0) == fast.has_value());
+            if (fast) {
+                REQUIRE(lane.sphere == fast->sphere);
+                REQUIRE(lane.t == fast->t);
+                REQUIRE(lane.position == fast->position);
+                REQUIRE(lane.normal == fast->normal);
+            }
+        }
         ++compared;
         REQUIRE(fast.has_value() == ref.has_value());
         if (!ref) return;
@@ -95,6 +111,16 @@ TEST_CASE("the four-spheres-at-once intersection finds the same hits as the one-
     // Axis-aligned rays from the box's centre: b = 0 and ties between lanes.
     for (const Vec3& d : {Vec3{1, 0, 0}, Vec3{-1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, -1, 0}, Vec3{0, 0, 1}, Vec3{0, 0, -1}})
         compare({50, 40.8, 81.6}, d, -1, INFINITY);
+    // From a sphere's exact centre, f = 0 and b = -0: the hit is at t = r, inside out.
+    for (int i = 0; i < 200; ++i) {
+        const int sphere = 7 + i % 3;  // the green, mirror and glass balls
+        const Vec3 d = sample_uniform_sphere(rng.uniform(), rng.uniform());
+        compare(scene.spheres[sphere].center, d, -1, INFINITY);
+        const auto hit = scene.intersect(scene.spheres[sphere].center, d, -1);
+        REQUIRE(hit);
+        CHECK(hit->sphere == sphere);
+        CHECK(hit->t == doctest::Approx(scene.spheres[sphere].radius).epsilon(1e-15));
+    }
     CHECK(hits > 150000);
     CHECK(worst_t == 0);  // the same formula lane by lane: the same t, bit for bit
     CHECK(worst_normal < 1e-15);  // a few ulps: v and 1/|v| are computed differently

@@ -146,3 +146,33 @@ TEST_CASE("the same seed gives the same image whatever the thread count") {
     const Image other = render_passes(64, 48, options, make_estimator("pt", scene, camera)).film.mean();
     CHECK(other.pixels != one.pixels);
 }
+
+TEST_CASE("four paths in flight give bit for bit the image of one path at a time") {
+    // path_trace_row() against path_trace_pixel(): the same streams, the same
+    // arithmetic, so the same image and the same number of rays, also where the
+    // row's width is not a multiple of the four lanes and with glass and a mirror.
+    for (const char* file : {"scenes/cornell.toml", "scenes/small-light-glass.toml"}) {
+        for (const int width : {61, 3}) {
+            Scene scene = load_scene(file);
+            scene.camera.width = width;
+            scene.camera.height = 23;
+            const Camera camera(scene.camera);
+            RenderOptions options;
+            options.passes = 4;
+            options.threads = 2;
+            const PixelEstimator both = make_estimator("pt", scene, camera);
+            REQUIRE(both.row());
+            const PixelEstimator one_at_a_time = [&](int px, int py, SampleContext& ctx) {
+                return path_trace_pixel(scene, camera, px, py, ctx);
+            };
+            const RenderResult rows = render_passes(width, 23, options, both);
+            const RenderResult pixels = render_passes(width, 23, options, one_at_a_time);
+            CAPTURE(file);
+            CAPTURE(width);
+            CHECK(rows.film.mean().pixels == pixels.film.mean().pixels);
+            CHECK(rows.counters.rays == pixels.counters.rays);
+            CHECK(rows.counters.samples == pixels.counters.samples);
+            CHECK(rows.counters.rays > 3 * rows.counters.samples);  // paths of several segments
+        }
+    }
+}

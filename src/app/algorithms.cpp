@@ -29,9 +29,11 @@ const AlgorithmInfo* find_algorithm(const std::string& name) {
 PixelEstimator make_estimator(const std::string& name, const Scene& scene, const Camera& camera,
                               const AlgorithmOptions& options) {
     if (name == "pt")
-        return [&scene, &camera](int px, int py, SampleContext& ctx) {
-            return path_trace_pixel(scene, camera, px, py, ctx);
-        };
+        return PixelEstimator(
+            [&scene, &camera](int px, int py, SampleContext& ctx) {
+                return path_trace_pixel(scene, camera, px, py, ctx);
+            },
+            [&scene, &camera](RowContext& row, Vec3* out) { path_trace_row(scene, camera, row, out); });
     if (name == "lt" || name == "lt-connect") {
         auto lights = std::make_shared<LightSampler>(scene);
         if (name == "lt")

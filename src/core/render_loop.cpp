@@ -48,6 +48,16 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
             SampleCounters& counters = thread_counters[t];
             splats[c].clear();
             for (int py = c * kRowsPerChunk; py < std::min(height, (c + 1) * kRowsPerChunk); ++py) {
+                if (estimator.row() && !options.strategies) {
+                    RowContext row{py, width, options.seed, options.first_pass + p, counters};
+                    Vec3* out = &pass[static_cast<size_t>(py) * width];
+                    estimator.row()(row, out);
+                    for (int px = 0; px < width; ++px) {
+                        ++counters.samples;
+                        if (!accept_contribution(out[px], counters)) out[px] = Vec3{};
+                    }
+                    continue;
+                }
                 for (int px = 0; px < width; ++px) {
                     const std::uint64_t pixel = static_cast<std::uint64_t>(py) * width + px;
                     SampleContext ctx{Rng(options.seed, pixel_stream(options.first_pass + p, pixel)), counters,

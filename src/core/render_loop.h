@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <type_traits>
 #include <vector>
 
 #include "core/film.h"
@@ -87,8 +88,38 @@ std::atomic<bool>& interrupt_flag();
 
 int resolve_threads(int requested);
 
+// What a row estimator gets: one row of one pass, each pixel with its own stream.
+struct RowContext {
+    int py, width;
+    std::uint64_t seed;
+    std::int64_t pass;
+    SampleCounters& counters;
+    // The random stream of pixel (px, py) in this pass, as SampleContext::rng has it.
+    Rng pixel_rng(int px) const {
+        return Rng(seed, pixel_stream(pass, static_cast<std::uint64_t>(py) * width + px));
+    }
+};
+
 // One pixel sample: returns the value for pixel (px, py) and may splat.
-using PixelEstimator = std::function<Vec3(int px, int py, SampleContext&)>;
+// Optionally also a row form, for speed: all of a row's samples at once, each
+// out[px] bit for bit the value the per-pixel form returns (the path tracer's).
+class PixelEstimator {
+public:
+    using One = std::function<Vec3(int px, int py, SampleContext&)>;
+    using Row = std::function<void(RowContext&, Vec3* out)>;
+    PixelEstimator() = default;
+    template <class F, class = std::enable_if_t<std::is_invocable_r_v<Vec3, F&, int, int, SampleContext&>>>
+    PixelEstimator(F one) : one_(std::move(one)) {}
+    PixelEstimator(One one, Row row) : one_(std::move(one)), row_(std::move(row)) {}
+
+    Vec3 operator()(int px, int py, SampleContext& ctx) const { return one_(px, py, ctx); }
+    const Row& row() const { return row_; }  // empty: none
+    explicit operator bool() const { return static_cast<bool>(one_); }
+
+private:
+    One one_;
+    Row row_;
+};
 
 RenderResult render_passes(int width, int height, const RenderOptions& options,
                            const PixelEstimator& estimator,

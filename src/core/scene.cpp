@@ -43,16 +43,16 @@ double intersect_sphere(const Sphere& s, const Vec3& origin, const Vec3& dir) {
     const Vec3 f = origin - s.center;
     const double b = -dot(f, dir);  // distance along the ray to the closest point
     const Vec3 closest = f + dir * b;
-    const double r2 = s.radius * s.radius;
-    const double disc = r2 - dot(closest, closest);  // no b^2 - c cancellation
-    if (disc < 0) return INFINITY;
-    const double c = dot(f, f) - r2;
+    const double disc = s.radius * s.radius - dot(closest, closest);  // no b^2 - c cancellation
+    const double c = b * b - disc;  // |f|^2 - r^2, as |f|^2 = b^2 + |closest|^2
+    // The roots q and c / q (Vieta: t0 t1 = c), each without cancellation. A miss
+    // (disc < 0) makes them NaN, which the test t > 0 below rejects.
     const double q = b + std::copysign(std::sqrt(disc), b);
-    const double t0 = c / q, t1 = q;  // the two roots, each without cancellation
-    const double t_near = std::min(t0, t1), t_far = std::max(t0, t1);
-    if (t_near > 0) return t_near;
-    if (t_far > 0) return t_far;
-    return INFINITY;
+    // Outside (c > 0) both roots have q's sign and c / q is the nearer; inside, one
+    // root is positive: q if q > 0, else c / q. (Not "if b >= 0": from the centre,
+    // b = -0, which is >= 0, while q = -r.)
+    const double t = c <= 0 && q > 0 ? q : c / q;
+    return t > 0 ? t : INFINITY;
 }
 
 double sphere_chord(const Sphere& s, const Vec3& origin, const Vec3& dir) {
@@ -101,6 +101,23 @@ void keep_nearer(Lanes& t, Lanes& index, LaneMask swap) {
     index = select(take, index_other, index);
 }
 
+// The hit at distance t along the ray on sphere s (index `index`).
+[[gnu::always_inline]] inline Hit make_hit(const Sphere& s, int index, const Vec3& origin, const Vec3& dir, double t) {
+    Hit hit;
+    hit.t = t;
+    hit.sphere = index;
+    // hit.normal = normalize(v), v the hit point relative to the centre, without a sqrt
+    // and a division: |v| = r (1 + e) with e ~ 1e-15, so one Newton step for 1/|v|
+    // from 1/r is exact to O(e^2). Here e2 = (|v|/r)^2 - 1 = 2e + e^2.
+    const Vec3 v = (origin - s.center) + dir * t;
+    const double inv_r = 1.0 / s.radius;
+    const double e2 = dot(v, v) * (inv_r * inv_r) - 1.0;
+    hit.normal = std::abs(e2) < 1e-6 ? v * (inv_r * (1.0 - 0.5 * e2)) : normalize(v);
+    // Put the point back on the sphere: its error is then a few ulps of the radius.
+    hit.position = s.center + hit.normal * s.radius;
+    return hit;
+}
+
 }  // namespace
 
 std::optional<Hit> Scene::intersect(const Vec3& origin, const Vec3& dir, int from_sphere,
@@ -127,40 +144,19 @@ std::optional<Hit> Scene::intersect(const Vec3& origin, const Vec3& dir, int fro
         const Lanes inf = splat(INFINITY);
         Lanes best_t = inf, best_index = splat(-1.0);  // per lane: nearest so far
         Lanes index{0, 1, 2, 3};
-        // Each lane's hit, while the nearest is being found (see the end): its point
-        // relative to the centre, v, and the Newton step's (|v|/r)^2 - 1 = 2e + e^2.
         const int n_lanes = static_cast<int>(lanes.r2.size());
-        const bool keep_lane_hits = n_lanes <= kMaxLaneHits;
-        alignas(32) double vx_of[kMaxLaneHits], vy_of[kMaxLaneHits], vz_of[kMaxLaneHits],
-            e2_of[kMaxLaneHits];
         for (int k = 0; k < n_lanes; k += kLanes, index += kLanes) {
             const Lanes fx = ox - load_lanes(&lanes.cx[k]), fy = oy - load_lanes(&lanes.cy[k]),
                         fz = oz - load_lanes(&lanes.cz[k]);
-            const Lanes r2 = load_lanes(&lanes.r2[k]);
             const Lanes b = -(fx * dx + fy * dy + fz * dz);
             const Lanes px = fx + dx * b, py = fy + dy * b, pz = fz + dz * b;  // closest point
-            const Lanes disc = r2 - (px * px + py * py + pz * pz);
-            const Lanes c = (fx * fx + fy * fy + fz * fz) - r2;
-            // A miss (disc < 0) gets NaN from the sqrt here, replaced by INFINITY below.
+            const Lanes disc = load_lanes(&lanes.r2[k]) - (px * px + py * py + pz * pz);
+            const Lanes c = b * b - disc;
             const Lanes q = b + lane_copysign(lane_sqrt(disc), b);
-            const Lanes t0 = c / q, t1 = q;
-            const Lanes t_near = select(t1 < t0, t1, t0);  // std::min(t0, t1)
-            const Lanes t_far = select(t0 < t1, t1, t0);   // std::max(t0, t1)
-            Lanes t = select(t_near > 0, t_near, select(t_far > 0, t_far, inf));
-            t = select(disc < 0, inf, t);
+            Lanes t = select((c <= 0) & (q > 0), q, c / q);
             // sphere_chord for the sphere the origin lies on: 2 (c - origin).dir = 2 b.
-            const Lanes chord = b * 2.0;
-            t = select(index == from_sphere, select(chord > 0, chord, inf), t);
-            if (keep_lane_hits) {
-                const Lanes vx = fx + dx * t, vy = fy + dy * t, vz = fz + dz * t;
-                const Lanes inv_r = load_lanes(&lanes.inv_r[k]);
-                std::memcpy(&vx_of[k], &vx, sizeof vx);
-                std::memcpy(&vy_of[k], &vy, sizeof vy);
-                std::memcpy(&vz_of[k], &vz, sizeof vz);
-                const Lanes e2 = (vx * vx + vy * vy + vz * vz) * (inv_r * inv_r) - 1.0;
-                std::memcpy(&e2_of[k], &e2, sizeof e2);
-            }
-            const LaneMask closer = t < best_t;  // strict: the first sphere wins a tie
+            t = select(index == from_sphere, b + b, t);
+            const LaneMask closer = (t > 0) & (t < best_t);  // strict: the first sphere wins a tie
             best_t = select(closer, t, best_t);
             best_index = select(closer, index, best_index);
         }
@@ -172,30 +168,43 @@ std::optional<Hit> Scene::intersect(const Vec3& origin, const Vec3& dir, int fro
         if (!(best_t[0] < t_max)) return std::nullopt;
         t_nearest = best_t[0];
         nearest = static_cast<int>(best_index[0]);
-        // hit.normal = normalize(v), without its sqrt and division: |v| = r (1 + e)
-        // with e ~ 1e-15, so one Newton step for 1/|v| from 1/r is exact to O(e^2).
-        // v and e were computed for every lane above, while the winner was not known.
-        if (keep_lane_hits && std::abs(e2_of[nearest]) < 1e-6) {
-            const Vec3 v{vx_of[nearest], vy_of[nearest], vz_of[nearest]};
-            const Sphere& s = spheres[nearest];
-            Hit hit;
-            hit.t = t_nearest;
-            hit.sphere = nearest;
-            hit.normal = v * (lanes.inv_r[nearest] * (1.0 - 0.5 * e2_of[nearest]));
-            // Put the point back on the sphere: its error is then a few ulps of the radius.
-            hit.position = s.center + hit.normal * s.radius;
-            return hit;
-        }
     }
     if (nearest < 0) return std::nullopt;
-    const Sphere& s = spheres[nearest];
-    Hit hit;
-    hit.t = t_nearest;
-    hit.sphere = nearest;
-    hit.normal = normalize(origin + dir * t_nearest - s.center);
-    // Put the point back on the sphere: its error is then a few ulps of the radius.
-    hit.position = s.center + hit.normal * s.radius;
-    return hit;
+    return make_hit(spheres[nearest], nearest, origin, dir, t_nearest);
+}
+
+void Scene::intersect_rays(const Ray* const* rays, Hit* hits) const {
+    // The loop of intersect(), one sphere at a time but for four rays at once: each
+    // lane is one ray and computes exactly intersect_sphere() / sphere_chord().
+    static_assert(kRayLanes == kLanes);
+    Lanes ox, oy, oz, dx, dy, dz, from;
+    for (int k = 0; k < kRayLanes; ++k) {
+        ox[k] = rays[k]->origin.x, oy[k] = rays[k]->origin.y, oz[k] = rays[k]->origin.z;
+        dx[k] = rays[k]->dir.x, dy[k] = rays[k]->dir.y, dz[k] = rays[k]->dir.z;
+        from[k] = rays[k]->from_sphere;
+    }
+    Lanes best_t = splat(INFINITY), best_index = splat(-1.0);
+    for (int i = 0; i < static_cast<int>(spheres.size()); ++i) {
+        const Vec3& center = spheres[i].center;
+        const Lanes fx = ox - center.x, fy = oy - center.y, fz = oz - center.z;
+        const Lanes b = -(fx * dx + fy * dy + fz * dz);
+        const Lanes px = fx + dx * b, py = fy + dy * b, pz = fz + dz * b;  // closest point
+        const Lanes disc = spheres[i].radius * spheres[i].radius - (px * px + py * py + pz * pz);
+        const Lanes c = b * b - disc;
+        const Lanes q = b + lane_copysign(lane_sqrt(disc), b);
+        Lanes t = select((c <= 0) & (q > 0), q, c / q);
+        t = select(from == i, b + b, t);  // sphere_chord for the sphere a ray starts on
+        const LaneMask closer = (t > 0) & (t < best_t);  // strict: the first sphere wins a tie
+        best_t = select(closer, t, best_t);
+        best_index = select(closer, splat(i), best_index);
+    }
+    for (int k = 0; k < kRayLanes; ++k) {
+        const int nearest = static_cast<int>(best_index[k]);
+        if (nearest < 0)
+            hits[k].sphere = -1;
+        else
+            hits[k] = make_hit(spheres[nearest], nearest, rays[k]->origin, rays[k]->dir, best_t[k]);
+    }
 }
 
 bool Scene::visible(const Vec3& p, int a, const Vec3& q, int b) const {

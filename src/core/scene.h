@@ -48,6 +48,13 @@ struct RenderSettings {
     int max_path_length = 0;
 };
 
+// A ray: origin + t dir for t > 0, dir unit length; `from_sphere` is the sphere the
+// origin lies on (-1 for none), tested by its exact chord (see intersect()).
+struct Ray {
+    Vec3 origin, dir;
+    int from_sphere = -1;
+};
+
 struct Hit {
     double t = 0;
     int sphere = -1;
@@ -85,6 +92,12 @@ struct Scene {
     // starting point at t ~ 0, however large the sphere (chapter "hard cases").
     std::optional<Hit> intersect(const Vec3& origin, const Vec3& dir, int from_sphere,
                                  double t_max = INFINITY) const;
+
+    // Four rays at once (the path tracer's four paths in flight, chapter "results"):
+    // hits[k] is exactly what intersect(rays[k]->origin, rays[k]->dir,
+    // rays[k]->from_sphere) returns, with hits[k].sphere = -1 for no hit.
+    static constexpr int kRayLanes = 4;
+    void intersect_rays(const Ray* const* rays, Hit* hits) const;
 
     // Whether the segment between a point on sphere `a` and a point on sphere `b`
     // is free of other surfaces (V in the geometry factor, lecture 1.4).

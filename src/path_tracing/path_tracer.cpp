@@ -5,12 +5,11 @@
 namespace edubpt {
 
 // ANCHOR: path_trace_pixel
-Vec3 path_trace_pixel(const Scene& scene, const Camera& camera, int px, int py,
-                      SampleContext& ctx) {
+PathState start_camera_path(const Camera& camera, int px, int py, Rng& rng, SampleCounters& counters) {
     // x_I uniform in the pixel (p = 1 / pixel area), x0 uniform on the lens.
-    const Vec3 x_sensor = camera.sensor_point(px + ctx.rng.uniform(), py + ctx.rng.uniform());
-    const Vec3 x0 = camera.sample_lens(ctx.rng);
-    if (!camera.is_pinhole()) ++ctx.counters.lens_samples;
+    const Vec3 x_sensor = camera.sensor_point(px + rng.uniform(), py + rng.uniform());
+    const Vec3 x0 = camera.sample_lens(rng);
+    if (!camera.is_pinhole()) ++counters.lens_samples;
     const Vec3 dir = normalize(camera.focus_point(x_sensor) - x0);
 
     // W cos^2(theta) / |x0 - x_I|^2 / (p_sensor p_lens)      (lecture Part 3)
@@ -18,41 +17,96 @@ Vec3 path_trace_pixel(const Scene& scene, const Camera& camera, int px, int py,
     const double cos_theta = dot(normalize(to_lens), camera.axis());
     const double weight = camera.sensitivity() * cos_theta * cos_theta /
                           length_squared(to_lens) * camera.pixel_area() / camera.lens_pdf_a();
-    return trace_radiance(scene, x0, dir, -1, Vec3(weight), 0, ctx);
+    PathState path;
+    path.ray.origin = x0;
+    path.ray.dir = dir;
+    path.throughput = Vec3(weight);
+    return path;
+}
+
+Vec3 path_trace_pixel(const Scene& scene, const Camera& camera, int px, int py,
+                      SampleContext& ctx) {
+    const PathState path = start_camera_path(camera, px, py, ctx.rng, ctx.counters);
+    return trace_radiance(scene, path.ray.origin, path.ray.dir, -1, path.throughput, 0, ctx);
 }
 // ANCHOR_END: path_trace_pixel
 
 // ANCHOR: trace_radiance
 Vec3 trace_radiance(const Scene& scene, Vec3 origin, Vec3 dir, int from_sphere,
                     Vec3 throughput, int segments, SampleContext& ctx) {
-    const RenderSettings& settings = scene.render;
-    Vec3 radiance;
+    PathState path{{origin, dir, from_sphere}, throughput, Vec3(), segments};
     while (true) {
         ++ctx.counters.rays;
-        const auto hit = scene.intersect(origin, dir, from_sphere);
+        const auto hit = scene.intersect(path.ray.origin, path.ray.dir, path.ray.from_sphere);
         if (!hit) break;  // the background is black
-        ++segments;
-        const Sphere& s = scene.spheres[hit->sphere];
-        const bool from_outside = dot(dir, hit->normal) < 0;
-        if (s.is_emitter() && from_outside != s.emits_inward)
-            radiance += throughput * s.emission;  // Le(x -> previous vertex)
-
-        if (settings.max_path_length > 0 && segments >= settings.max_path_length) break;
-        if (settings.russian_roulette) {  // lecture 1.1: q = max reflectance
-            const double q = continuation_probability(s);
-            if (ctx.rng.uniform() >= q) break;
-            throughput *= 1.0 / q;
-        }
-        const double u1 = ctx.rng.uniform(), u2 = ctx.rng.uniform(), u3 = ctx.rng.uniform();
-        const BsdfSample bs = sample_bsdf(s, hit->normal, -dir, u1, u2, u3, SubpathKind::Eye);
-        throughput *= bs.weight;
-        if (is_black(throughput)) break;
-        origin = hit->position;
-        dir = bs.wi;
-        from_sphere = hit->sphere;
+        if (!continue_path(scene, *hit, path, ctx.rng)) break;
     }
-    return radiance;
+    return path.radiance;
+}
+
+bool continue_path(const Scene& scene, const Hit& hit, PathState& path, Rng& rng) {
+    const RenderSettings& settings = scene.render;
+    ++path.segments;
+    const Sphere& s = scene.spheres[hit.sphere];
+    const bool from_outside = dot(path.ray.dir, hit.normal) < 0;
+    if (s.is_emitter() && from_outside != s.emits_inward)
+        path.radiance += path.throughput * s.emission;  // Le(x -> previous vertex)
+
+    if (settings.max_path_length > 0 && path.segments >= settings.max_path_length) return false;
+    if (settings.russian_roulette) {  // lecture 1.1: q = max reflectance
+        const double q = continuation_probability(s);
+        if (rng.uniform() >= q) return false;
+        path.throughput *= 1.0 / q;
+    }
+    const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
+    const BsdfSample bs = sample_bsdf(s, hit.normal, -path.ray.dir, u1, u2, u3, SubpathKind::Eye);
+    path.throughput *= bs.weight;
+    if (is_black(path.throughput)) return false;
+    path.ray.origin = hit.position;
+    path.ray.dir = bs.wi;
+    path.ray.from_sphere = hit.sphere;
+    return true;
 }
 // ANCHOR_END: trace_radiance
+
+// ANCHOR: path_trace_row
+void path_trace_row(const Scene& scene, const Camera& camera, RowContext& row, Vec3* out) {
+    // Lane k traces pixel pixel_of[k]'s path with that pixel's own random stream;
+    // when the path ends, the lane starts the next pixel's. One path's segments
+    // depend on each other, four paths' do not: their rays are tested together
+    // and their shading overlaps in the processor (chapter "results").
+    constexpr int kLanes = Scene::kRayLanes;
+    PathState path[kLanes];
+    Rng rng[kLanes] = {Rng(0), Rng(0), Rng(0), Rng(0)};
+    int pixel_of[kLanes];
+    int next_pixel = 0, in_flight = 0;
+    auto start = [&](int k) {
+        if (next_pixel == row.width) {
+            pixel_of[k] = -1;  // idle: its old ray is tested but not used
+            return;
+        }
+        pixel_of[k] = next_pixel++;
+        rng[k] = row.pixel_rng(pixel_of[k]);
+        // Built in place: copying a just-written PathState would stall the processor.
+        new (&path[k]) PathState(start_camera_path(camera, pixel_of[k], row.py, rng[k], row.counters));
+        ++in_flight;
+    };
+    for (int k = 0; k < kLanes; ++k) start(k);
+    const Ray* rays[kLanes];
+    for (int k = 0; k < kLanes; ++k) rays[k] = &path[k].ray;
+    Hit hits[kLanes];
+    while (in_flight > 0) {
+        scene.intersect_rays(rays, hits);
+        for (int k = 0; k < kLanes; ++k) {
+            if (pixel_of[k] < 0) continue;
+            ++row.counters.rays;
+            if (hits[k].sphere >= 0 && continue_path(scene, hits[k], path[k], rng[k])) continue;
+            out[pixel_of[k]] = path[k].radiance;
+            --in_flight;
+            start(k);
+        }
+    }
+}
+// ANCHOR_END: path_trace_row
 
 }  // namespace edubpt

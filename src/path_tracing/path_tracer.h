@@ -7,9 +7,29 @@
 
 namespace edubpt {
 
+// A camera path in progress: the ray of its next segment and what it carries.
+struct PathState {
+    Ray ray;                // from the last vertex (the lens point at first)
+    Vec3 throughput;        // W / pdfs so far, times f cos / p of each vertex
+    Vec3 radiance;          // what the path has scored
+    int segments = 0;
+};
+
+// The first segment of a camera path for pixel (px, py): a sensor point and a
+// lens point, the ray through the focus point, and the throughput W cos^2 / ... .
+PathState start_camera_path(const Camera& camera, int px, int py, Rng& rng, SampleCounters& counters);
+
+// After the path's ray has hit `hit`: add the emission seen there, then either
+// end the path (false) or sample its next segment.
+bool continue_path(const Scene& scene, const Hit& hit, PathState& path, Rng& rng);
+
 // One sample of pixel (px, py): an unbiased estimate of its measurement I_j.
 Vec3 path_trace_pixel(const Scene& scene, const Camera& camera, int px, int py,
                       SampleContext& ctx);
+
+// The same samples for a whole row, four paths in flight at once (for speed):
+// out[px] is bit for bit what path_trace_pixel() returns for (px, row.py).
+void path_trace_row(const Scene& scene, const Camera& camera, RowContext& row, Vec3* out);
 
 // Radiance arriving at `origin` (on sphere `from_sphere`, -1 for none) from
 // direction -dir, estimated by a path that starts with `throughput` and has
