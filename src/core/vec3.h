@@ -17,7 +17,11 @@ struct Vec3 {
     constexpr Vec3 operator-(const Vec3& b) const { return {x - b.x, y - b.y, z - b.z}; }
     constexpr Vec3 operator-() const { return {-x, -y, -z}; }
     constexpr Vec3 operator*(double s) const { return {x * s, y * s, z * s}; }
-    constexpr Vec3 operator/(double s) const { return {x / s, y / s, z / s}; }
+    // One division and three products (three divisions would queue on the divider).
+    constexpr Vec3 operator/(double s) const {
+        const double inv = 1.0 / s;
+        return {x * inv, y * inv, z * inv};
+    }
     // Component-wise product: colour times colour.
     constexpr Vec3 operator*(const Vec3& b) const { return {x * b.x, y * b.y, z * b.z}; }
     constexpr Vec3& operator+=(const Vec3& b) { x += b.x; y += b.y; z += b.z; return *this; }
