@@ -309,7 +309,7 @@ TEST_CASE("numbers a command line must refuse: a clear error, exit 2, no output"
     // render options must check their range (src/app/main.cpp).
     const fs::path dir = scratch_dir("refuse");
     const std::string out = (dir / "out.pfm").string();
-    for (const std::vector<std::string> flags : std::vector<std::vector<std::string>>{
+    for (const std::vector<std::string>& flags : std::vector<std::vector<std::string>>{
              {"--threads", "100000"},         // crashed (SIGSEGV): one OpenMP thread each
              {"--threads", "2147483647"},     // "edubpt: error: std::bad_alloc", exit 1
              {"--time", "inf"},               // never ends

@@ -10,14 +10,19 @@ Camera::Camera(const CameraSettings& s)
     up_ = cross(right_, axis_);
     sensor_width_ = sensor_height_ * width_ / height_;
     lens_center_ = sensor_center_ + axis_ * B_;
-    pixel_area_ = (sensor_width_ / width_) * (sensor_height_ / height_);
+    pixel_width_ = sensor_width_ / width_;
+    pixel_height_ = sensor_height_ / height_;
+    pixel_area_ = pixel_width_ * pixel_height_;
+    W_ = sensitivity_ / pixel_area_;
+    A_over_B_ = A_ / B_;
+    B_over_A_ = B_ / A_;
     lens_pdf_a_ = is_pinhole() ? 1.0 : uniform_disk_pdf_a(lens_radius_);
 }
 
 // ANCHOR: sensor_point
 Vec3 Camera::sensor_point(double fx, double fy) const {
-    return sensor_center_ + right_ * (sensor_width_ * (0.5 - fx / width_)) +
-           up_ * (sensor_height_ * (fy / height_ - 0.5));
+    return sensor_center_ + right_ * (0.5 * sensor_width_ - fx * pixel_width_) +
+           up_ * (fy * pixel_height_ - 0.5 * sensor_height_);
 }
 // ANCHOR_END: sensor_point
 
@@ -33,7 +38,7 @@ Vec3 Camera::sample_lens(Rng& rng) const {
 // ANCHOR: focus_point
 Vec3 Camera::focus_point(const Vec3& x_sensor) const {
     // Through the lens centre, scaled by A/B: the thin-lens conjugate point.
-    return lens_center_ + (lens_center_ - x_sensor) * (A_ / B_);
+    return lens_center_ + (lens_center_ - x_sensor) * A_over_B_;
 }
 // ANCHOR_END: focus_point
 
@@ -44,7 +49,7 @@ std::optional<Camera::Projection> Camera::project(const Vec3& x0, const Vec3& x1
     if (!(cos_scene > 0)) return std::nullopt;  // behind the lens
     const Vec3 x_focus = x0 + dir * (A_ / cos_scene);  // on the object plane
     Projection p;
-    p.sensor_point = lens_center_ + (lens_center_ - x_focus) * (B_ / A_);
+    p.sensor_point = lens_center_ + (lens_center_ - x_focus) * B_over_A_;
     const Vec3 local = p.sensor_point - sensor_center_;
     const double fx = (0.5 - dot(local, right_) / sensor_width_) * width_;
     const double fy = (dot(local, up_) / sensor_height_ + 0.5) * height_;

@@ -30,7 +30,7 @@ public:
     double sensor_area() const { return pixel_area_ * width_ * height_; }
 
     // Sensitivity W = scale / pixel area, the same for R, G and B (lecture Part 2).
-    double sensitivity() const { return sensitivity_ / pixel_area_; }
+    double sensitivity() const { return W_; }
 
     // Sensor point at continuous pixel coordinates (fx, fy): column fx from the
     // left and row fy from the top of the output image. The lens forms an
@@ -74,7 +74,8 @@ private:
     Vec3 sensor_center_, lens_center_;
     double sensor_width_, sensor_height_;
     double B_, A_, lens_radius_, sensitivity_;
-    double pixel_area_, lens_pdf_a_;
+    double pixel_width_, pixel_height_, pixel_area_, lens_pdf_a_;
+    double W_, A_over_B_, B_over_A_;  // sensitivity_ / pixel_area_, A / B, B / A
 };
 
 }  // namespace edubpt

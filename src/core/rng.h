@@ -13,9 +13,13 @@ public:
     explicit Rng(std::uint64_t seed, std::uint64_t stream = 0)
         : state_(mix(seed ^ mix(stream + 0x632be59bd9b4e019ULL))) {}
 
-    std::uint64_t next_u64() { return mix(state_ += 0x9e3779b97f4a7c15ULL); }
+    std::uint64_t next_u64() { return mix(state_ += kIncrement); }
     // Uniform in [0, 1): the top 53 bits make every double exactly representable.
     double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
+
+    // The counter, for the path tracer's four streams in one register (LaneRng).
+    std::uint64_t state() const { return state_; }
+    static constexpr std::uint64_t kIncrement = 0x9e3779b97f4a7c15ULL;
 
     static std::uint64_t mix(std::uint64_t z) {
         z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;

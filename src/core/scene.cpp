@@ -1,10 +1,6 @@
 #include "core/scene.h"
 
-#include <cstdint>
-#include <cstring>
-#ifdef __AVX__
-#include <immintrin.h>
-#endif
+#include "core/lanes.h"
 
 namespace edubpt {
 
@@ -64,33 +60,7 @@ double sphere_chord(const Sphere& s, const Vec3& origin, const Vec3& dir) {
 
 namespace {
 
-// Four doubles at once, for testing four spheres per step. GCC's vector extension:
-// +, -, *, /, comparisons and ?: act lane by lane, and the compiler maps them to
-// one AVX instruction each (or to SSE or scalar code on older processors).
 static_assert(Scene::kLanes == 4);
-using Lanes = double __attribute__((vector_size(4 * sizeof(double))));
-using LaneMask = std::int64_t __attribute__((vector_size(4 * sizeof(double))));  // -1 or 0
-
-Lanes load_lanes(const double* p) {
-    Lanes v;
-    std::memcpy(&v, p, sizeof v);  // an unaligned load
-    return v;
-}
-Lanes splat(double x) { return Lanes{x, x, x, x}; }
-Lanes select(LaneMask m, Lanes a, Lanes b) { return m ? a : b; }
-Lanes lane_sqrt(Lanes v) {
-#ifdef __AVX__
-    return _mm256_sqrt_pd(v);  // the extension has no sqrt of its own
-#else
-    for (int i = 0; i < 4; ++i) v[i] = std::sqrt(v[i]);
-    return v;
-#endif
-}
-// std::copysign(magnitude, sign) in each lane: the sign bit of `sign`, the rest of `magnitude`.
-Lanes lane_copysign(Lanes magnitude, Lanes sign) {
-    const LaneMask sign_bit = (LaneMask)splat(-0.0);
-    return (Lanes)(((LaneMask)magnitude & ~sign_bit) | ((LaneMask)sign & sign_bit));
-}
 
 // One step of finding the nearest lane: each lane compares itself with the lane
 // `swap` names and keeps the nearer, on a tie the lower sphere index.
@@ -101,8 +71,9 @@ void keep_nearer(Lanes& t, Lanes& index, LaneMask swap) {
     index = select(take, index_other, index);
 }
 
-// The hit at distance t along the ray on sphere s (index `index`).
-[[gnu::always_inline]] inline Hit make_hit(const Sphere& s, int index, const Vec3& origin, const Vec3& dir, double t) {
+}  // namespace
+
+Hit make_hit(const Sphere& s, int index, const Vec3& origin, const Vec3& dir, double t) {
     Hit hit;
     hit.t = t;
     hit.sphere = index;
@@ -117,8 +88,6 @@ void keep_nearer(Lanes& t, Lanes& index, LaneMask swap) {
     hit.position = s.center + hit.normal * s.radius;
     return hit;
 }
-
-}  // namespace
 
 std::optional<Hit> Scene::intersect(const Vec3& origin, const Vec3& dir, int from_sphere,
                                     double t_max) const {
@@ -173,31 +142,43 @@ std::optional<Hit> Scene::intersect(const Vec3& origin, const Vec3& dir, int fro
     return make_hit(spheres[nearest], nearest, origin, dir, t_nearest);
 }
 
-void Scene::intersect_rays(const Ray* const* rays, Hit* hits) const {
+void Scene::nearest_hits(const LaneVec3& origin, const LaneVec3& dir, Lanes from, Lanes& t_out,
+                         Lanes& index_out) const {
     // The loop of intersect(), one sphere at a time but for four rays at once: each
     // lane is one ray and computes exactly intersect_sphere() / sphere_chord().
-    static_assert(kRayLanes == kLanes);
-    Lanes ox, oy, oz, dx, dy, dz, from;
-    for (int k = 0; k < kRayLanes; ++k) {
-        ox[k] = rays[k]->origin.x, oy[k] = rays[k]->origin.y, oz[k] = rays[k]->origin.z;
-        dx[k] = rays[k]->dir.x, dy[k] = rays[k]->dir.y, dz[k] = rays[k]->dir.z;
-        from[k] = rays[k]->from_sphere;
-    }
+    // (Copies in registers: the outputs might alias the inputs.)
+    const LaneVec3 o = origin, d = dir;
     Lanes best_t = splat(INFINITY), best_index = splat(-1.0);
-    for (int i = 0; i < static_cast<int>(spheres.size()); ++i) {
+    Lanes index = splat(0.0);
+    for (int i = 0; i < static_cast<int>(spheres.size()); ++i, index += 1.0) {
         const Vec3& center = spheres[i].center;
-        const Lanes fx = ox - center.x, fy = oy - center.y, fz = oz - center.z;
-        const Lanes b = -(fx * dx + fy * dy + fz * dz);
-        const Lanes px = fx + dx * b, py = fy + dy * b, pz = fz + dz * b;  // closest point
+        const Lanes fx = o.x - center.x, fy = o.y - center.y, fz = o.z - center.z;
+        const Lanes b = -(fx * d.x + fy * d.y + fz * d.z);
+        const Lanes px = fx + d.x * b, py = fy + d.y * b, pz = fz + d.z * b;  // closest point
         const Lanes disc = spheres[i].radius * spheres[i].radius - (px * px + py * py + pz * pz);
         const Lanes c = b * b - disc;
         const Lanes q = b + lane_copysign(lane_sqrt(disc), b);
         Lanes t = select((c <= 0) & (q > 0), q, c / q);
-        t = select(from == i, b + b, t);  // sphere_chord for the sphere a ray starts on
+        t = select(from == index, b + b, t);  // sphere_chord for the sphere a ray starts on
         const LaneMask closer = (t > 0) & (t < best_t);  // strict: the first sphere wins a tie
         best_t = select(closer, t, best_t);
-        best_index = select(closer, splat(i), best_index);
+        best_index = select(closer, index, best_index);
     }
+    t_out = best_t;
+    index_out = best_index;
+}
+
+void Scene::intersect_rays(const Ray* const* rays, Hit* hits) const {
+    static_assert(kRayLanes == 4);
+    LaneVec3 o, d;
+    Lanes from;
+    for (int k = 0; k < kRayLanes; ++k) {
+        o.x[k] = rays[k]->origin.x, o.y[k] = rays[k]->origin.y, o.z[k] = rays[k]->origin.z;
+        d.x[k] = rays[k]->dir.x, d.y[k] = rays[k]->dir.y, d.z[k] = rays[k]->dir.z;
+        from[k] = rays[k]->from_sphere;
+    }
+    Lanes best_t, best_index;
+    nearest_hits(o, d, from, best_t, best_index);
     for (int k = 0; k < kRayLanes; ++k) {
         const int nearest = static_cast<int>(best_index[k]);
         if (nearest < 0)

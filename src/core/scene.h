@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/lanes.h"
 #include "core/vec3.h"
 
 namespace edubpt {
@@ -98,11 +99,19 @@ struct Scene {
     // rays[k]->from_sphere) returns, with hits[k].sphere = -1 for no hit.
     static constexpr int kRayLanes = 4;
     void intersect_rays(const Ray* const* rays, Hit* hits) const;
+    // The same for rays given lane by lane: each lane's nearest t and its sphere
+    // (-1: no hit), as intersect() finds them; the hit itself is make_hit()'s.
+    void nearest_hits(const LaneVec3& origin, const LaneVec3& dir, Lanes from_sphere, Lanes& t,
+                      Lanes& sphere) const;
 
     // Whether the segment between a point on sphere `a` and a point on sphere `b`
     // is free of other surfaces (V in the geometry factor, lecture 1.4).
     bool visible(const Vec3& p, int a, const Vec3& q, int b) const;
 };
+
+// The hit at distance t along the ray on sphere `index`: its normal and its point,
+// put back on the sphere.
+Hit make_hit(const Sphere& s, int index, const Vec3& origin, const Vec3& dir, double t);
 
 // Distance to the nearest intersection of a ray with one sphere, for a ray whose
 // origin is not on that sphere; INFINITY for a miss. Numerically robust form

@@ -13,10 +13,11 @@ PathState start_camera_path(const Camera& camera, int px, int py, Rng& rng, Samp
     const Vec3 dir = normalize(camera.focus_point(x_sensor) - x0);
 
     // W cos^2(theta) / |x0 - x_I|^2 / (p_sensor p_lens)      (lecture Part 3)
+    // with |x0 - x_I| cos(theta) = (x0 - x_I).axis, so no square root is needed.
     const Vec3 to_lens = x0 - x_sensor;
-    const double cos_theta = dot(normalize(to_lens), camera.axis());
-    const double weight = camera.sensitivity() * cos_theta * cos_theta /
-                          length_squared(to_lens) * camera.pixel_area() / camera.lens_pdf_a();
+    const double axial = dot(to_lens, camera.axis()), d2 = length_squared(to_lens);
+    const double weight = camera.sensitivity() * (axial * axial) / (d2 * d2) * camera.pixel_area() /
+                          camera.lens_pdf_a();
     PathState path;
     path.ray.origin = x0;
     path.ray.dir = dir;
@@ -68,45 +69,5 @@ bool continue_path(const Scene& scene, const Hit& hit, PathState& path, Rng& rng
     return true;
 }
 // ANCHOR_END: trace_radiance
-
-// ANCHOR: path_trace_row
-void path_trace_row(const Scene& scene, const Camera& camera, RowContext& row, Vec3* out) {
-    // Lane k traces pixel pixel_of[k]'s path with that pixel's own random stream;
-    // when the path ends, the lane starts the next pixel's. One path's segments
-    // depend on each other, four paths' do not: their rays are tested together
-    // and their shading overlaps in the processor (chapter "results").
-    constexpr int kLanes = Scene::kRayLanes;
-    PathState path[kLanes];
-    Rng rng[kLanes] = {Rng(0), Rng(0), Rng(0), Rng(0)};
-    int pixel_of[kLanes];
-    int next_pixel = 0, in_flight = 0;
-    auto start = [&](int k) {
-        if (next_pixel == row.width) {
-            pixel_of[k] = -1;  // idle: its old ray is tested but not used
-            return;
-        }
-        pixel_of[k] = next_pixel++;
-        rng[k] = row.pixel_rng(pixel_of[k]);
-        // Built in place: copying a just-written PathState would stall the processor.
-        new (&path[k]) PathState(start_camera_path(camera, pixel_of[k], row.py, rng[k], row.counters));
-        ++in_flight;
-    };
-    for (int k = 0; k < kLanes; ++k) start(k);
-    const Ray* rays[kLanes];
-    for (int k = 0; k < kLanes; ++k) rays[k] = &path[k].ray;
-    Hit hits[kLanes];
-    while (in_flight > 0) {
-        scene.intersect_rays(rays, hits);
-        for (int k = 0; k < kLanes; ++k) {
-            if (pixel_of[k] < 0) continue;
-            ++row.counters.rays;
-            if (hits[k].sphere >= 0 && continue_path(scene, hits[k], path[k], rng[k])) continue;
-            out[pixel_of[k]] = path[k].radiance;
-            --in_flight;
-            start(k);
-        }
-    }
-}
-// ANCHOR_END: path_trace_row
 
 }  // namespace edubpt

@@ -1,0 +1,93 @@
+// Four doubles at once (one AVX register), for speed: the sphere tests of
+// Scene::intersect and the path tracer's four paths in flight (chapter "path
+// tracing", section "Four paths in flight"). GCC's vector extension: +, -, *, /,
+// comparisons and ?: act lane by lane, each one instruction.
+//
+// The scalar overloads let one template serve double and Lanes alike (see
+// sampling.h), so that the four-lane code computes exactly what the scalar code
+// computes: the same operations in the same order, the same bits.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+#ifdef __AVX__
+#include <immintrin.h>
+#endif
+
+#include "core/vec3.h"
+
+namespace edubpt {
+
+using Lanes = double __attribute__((vector_size(4 * sizeof(double))));
+using LaneMask = std::int64_t __attribute__((vector_size(4 * sizeof(double))));  // -1 or 0
+using LaneBits = std::uint64_t __attribute__((vector_size(4 * sizeof(double))));
+
+inline Lanes load_lanes(const double* p) {
+    Lanes v;
+    std::memcpy(&v, p, sizeof v);  // an unaligned load
+    return v;
+}
+inline Lanes splat(double x) { return Lanes{x, x, x, x}; }
+inline bool any(LaneMask m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+
+// a where m, else b.
+inline Lanes select(LaneMask m, Lanes a, Lanes b) { return m ? a : b; }
+inline double select(bool m, double a, double b) { return m ? a : b; }
+
+inline Lanes lane_sqrt(Lanes v) {
+#ifdef __AVX__
+    return _mm256_sqrt_pd(v);  // the extension has no sqrt of its own
+#else
+    for (int i = 0; i < 4; ++i) v[i] = std::sqrt(v[i]);
+    return v;
+#endif
+}
+inline double lane_sqrt(double v) { return std::sqrt(v); }
+
+// std::copysign(magnitude, sign) in each lane: the sign bit of `sign`, the rest of `magnitude`.
+inline Lanes lane_copysign(Lanes magnitude, Lanes sign) {
+    const LaneMask sign_bit = (LaneMask)splat(-0.0);
+    return (Lanes)(((LaneMask)magnitude & ~sign_bit) | ((LaneMask)sign & sign_bit));
+}
+inline Lanes lane_copysign(double magnitude, Lanes sign) { return lane_copysign(splat(magnitude), sign); }
+inline double lane_copysign(double magnitude, double sign) { return std::copysign(magnitude, sign); }
+
+// std::nearbyint in each lane (round to nearest, ties to even).
+inline Lanes lane_round(Lanes v) {
+#ifdef __AVX__
+    return _mm256_round_pd(v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+#else
+    for (int i = 0; i < 4; ++i) v[i] = std::nearbyint(v[i]);
+    return v;
+#endif
+}
+inline double lane_round(double v) { return std::nearbyint(v); }
+
+// std::max(a, b) = (a < b) ? b : a, also for NaN.
+inline Lanes lane_max(Lanes a, Lanes b) { return select(a < b, b, a); }
+inline Lanes lane_max(double a, Lanes b) { return lane_max(splat(a), b); }
+inline double lane_max(double a, double b) { return a < b ? b : a; }
+
+// Four 3-vectors, one per lane; Vec3Of<T> is Vec3 for double, LaneVec3 for Lanes.
+struct LaneVec3 {
+    Lanes x, y, z;
+};
+template <class T>
+using Vec3Of = std::conditional_t<std::is_same_v<T, Lanes>, LaneVec3, Vec3>;
+
+// Four rows of four doubles, rows[k] = {a, b, c, d} for lane k, turned into the
+// four Lanes {a0, a1, a2, a3}, {b0, ...}, ...: a 4 x 4 transpose in eight shuffles.
+inline void transpose(const double* const rows[4], Lanes out[4]) {
+    const Lanes r0 = load_lanes(rows[0]), r1 = load_lanes(rows[1]), r2 = load_lanes(rows[2]),
+                r3 = load_lanes(rows[3]);
+    using Index = LaneMask;
+    const Lanes t0 = __builtin_shuffle(r0, r1, Index{0, 4, 2, 6}), t1 = __builtin_shuffle(r0, r1, Index{1, 5, 3, 7});
+    const Lanes t2 = __builtin_shuffle(r2, r3, Index{0, 4, 2, 6}), t3 = __builtin_shuffle(r2, r3, Index{1, 5, 3, 7});
+    out[0] = __builtin_shuffle(t0, t2, Index{0, 1, 4, 5});
+    out[1] = __builtin_shuffle(t1, t3, Index{0, 1, 4, 5});
+    out[2] = __builtin_shuffle(t0, t2, Index{2, 3, 6, 7});
+    out[3] = __builtin_shuffle(t1, t3, Index{2, 3, 6, 7});
+}
+
+}  // namespace edubpt
