@@ -11,6 +11,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(EDUBPT_NATIVE "Optimise for this machine's processor (-march=native)" ON)
 option(EDUBPT_VIEWER "Build the interactive viewer and its headless twin" ON)
+option(EDUBPT_LTO "Link-time optimisation in Release builds (the path tracer +6 %)" ON)
+if(EDUBPT_LTO AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT edubpt_ipo_supported)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ${edubpt_ipo_supported})
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 # std::sqrt of a negative number (a ray missing a sphere) gives NaN inline, not a

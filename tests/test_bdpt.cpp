@@ -190,7 +190,13 @@ TEST_CASE("BDPT agrees with path tracing, for the power and the balance heuristi
     for (const std::string file : {"scenes/cornell.toml", "scenes/small-light-glass.toml"}) {
         CAPTURE(file);
         const Scene scene = small_scene(file.c_str(), 64, 48);
-        const Batches pt = pt_batches(scene, 24, 128, 700);
+        // The small light seen through the glass ball makes the path tracer's caustic
+        // heavy-tailed: rare paths carry it. At 128 passes per batch its batch
+        // variance could miss them (a caustic block at 0.0019 against the BDPT's
+        // 0.0070, z = 5.7, where a 40000-pass path tracer gives 0.0060), so the
+        // path tracer gets 8 times the passes there.
+        const bool caustic = file == "scenes/small-light-glass.toml";
+        const Batches pt = pt_batches(scene, 24, caustic ? 1024 : 128, 700);
         for (Heuristic h : {Heuristic::Power, Heuristic::Balance, Heuristic::Uniform}) {
             const std::string heuristic = heuristic_name(h);
             CAPTURE(heuristic);

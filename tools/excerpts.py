@@ -34,7 +34,7 @@ def extract(path, anchor):
                 end = i
                 break
     if start is None or end is None:
-        raise cog.cogapp.CogError(f"{path}: no ANCHOR {anchor} ... ANCHOR_END {anchor}")
+        cog.error(f"{path}: no ANCHOR {anchor} ... ANCHOR_END {anchor}")
     body = [l for l in lines[start:end] if not MARK.match(l)]
     indent = min((len(l) - len(l.lstrip()) for l in body if l.strip()), default=0)
     return [l[indent:] for l in body], start + 1, end

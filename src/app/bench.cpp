@@ -70,13 +70,20 @@ int run_bench(const BenchArgs& a) {
         }
     }
     // Bare ray casting (chapter results): Scene::intersect alone on random rays through
-    // the scene. Each algorithm's ray rate as a fraction of it is what its bookkeeping
-    // around the rays (sampling, BSDFs, pdfs, MIS, splatting) leaves of the ray rate.
+    // the scene, one at a time and four at once. Each algorithm's ray rate as a
+    // fraction of the bare rate of the way it casts rays is what its bookkeeping
+    // around the rays (sampling, BSDFs, pdfs, MIS, splatting) leaves of it.
     const double bare = bare_ray_rate(scene, threads, a.seconds);
+    const double bare4 = bare_ray_rate(scene, threads, a.seconds, true);
     std::printf("%-10s %10s   %8.1f M rays/s   (Scene::intersect only, random rays through the scene)\n", "bare rays",
                 "", bare / 1e6);
-    for (const auto& [algo, rate] : ray_rates)
-        std::printf("%-10s ray rate = %5.1f %% of the bare rate\n", algo.c_str(), 100.0 * rate / bare);
+    std::printf("%-10s %10s   %8.1f M rays/s   (Scene::intersect_rays, the same rays four at once)\n", "bare rays4",
+                "", bare4 / 1e6);
+    for (const auto& [algo, rate] : ray_rates) {
+        const bool four = algo == "pt";  // the path tracer casts four rays at once
+        std::printf("%-10s ray rate = %5.1f %% of the bare rate%s\n", algo.c_str(),
+                    100.0 * rate / (four ? bare4 : bare), four ? " (four at once)" : "");
+    }
     return 0;
 }
 

@@ -13,6 +13,8 @@ Camera::Camera(const CameraSettings& s)
     pixel_width_ = sensor_width_ / width_;
     pixel_height_ = sensor_height_ / height_;
     pixel_area_ = pixel_width_ * pixel_height_;
+    half_sensor_width_ = 0.5 * sensor_width_;
+    half_sensor_height_ = 0.5 * sensor_height_;
     W_ = sensitivity_ / pixel_area_;
     A_over_B_ = A_ / B_;
     B_over_A_ = B_ / A_;
@@ -20,27 +22,39 @@ Camera::Camera(const CameraSettings& s)
 }
 
 // ANCHOR: sensor_point
-Vec3 Camera::sensor_point(double fx, double fy) const {
-    return sensor_center_ + right_ * (0.5 * sensor_width_ - fx * pixel_width_) +
-           up_ * (fy * pixel_height_ - 0.5 * sensor_height_);
+template <class T>  // double, or Lanes: four points at once (chapter "path tracing")
+Vec3Of<T> Camera::sensor_point_of(T fx, T fy) const {
+    // (One product per sum: the compiler then fuses the same one for double and Lanes.)
+    return sensor_center_ + right_ * (half_sensor_width_ - fx * pixel_width_) +
+           up_ * (fy * pixel_height_ - half_sensor_height_);
 }
 // ANCHOR_END: sensor_point
 
 // ANCHOR: sample_lens
-Vec3 Camera::sample_lens(Rng& rng) const {
-    if (is_pinhole()) return lens_center_;  // no lens sampling for a pinhole
-    const double u1 = rng.uniform(), u2 = rng.uniform();
-    const Vec3 d = sample_uniform_disk(u1, u2) * lens_radius_;
+template <class R>  // Rng, or LaneRng: four lens points at once
+auto Camera::sample_lens_of(R& rng) const -> Vec3Of<decltype(rng.uniform())> {
+    using T = decltype(rng.uniform());
+    if (is_pinhole()) return broadcast<T>(lens_center_);  // no lens sampling for a pinhole
+    const T u1 = rng.uniform(), u2 = rng.uniform();
+    const Vec3Of<T> d = sample_uniform_disk(u1, u2) * lens_radius_;
     return lens_center_ + right_ * d.x + up_ * d.y;
 }
 // ANCHOR_END: sample_lens
 
 // ANCHOR: focus_point
-Vec3 Camera::focus_point(const Vec3& x_sensor) const {
+template <class V>
+V Camera::focus_point_of(const V& x_sensor) const {
     // Through the lens centre, scaled by A/B: the thin-lens conjugate point.
     return lens_center_ + (lens_center_ - x_sensor) * A_over_B_;
 }
 // ANCHOR_END: focus_point
+
+Vec3 Camera::sensor_point(double fx, double fy) const { return sensor_point_of(fx, fy); }
+LaneVec3 Camera::sensor_point(Lanes fx, Lanes fy) const { return sensor_point_of(fx, fy); }
+Vec3 Camera::sample_lens(Rng& rng) const { return sample_lens_of(rng); }
+LaneVec3 Camera::sample_lens(LaneRng& rng) const { return sample_lens_of(rng); }
+Vec3 Camera::focus_point(const Vec3& x_sensor) const { return focus_point_of(x_sensor); }
+LaneVec3 Camera::focus_point(const LaneVec3& x_sensor) const { return focus_point_of(x_sensor); }
 
 // ANCHOR: project
 std::optional<Camera::Projection> Camera::project(const Vec3& x0, const Vec3& x1) const {

@@ -36,16 +36,19 @@ public:
     // left and row fy from the top of the output image. The lens forms an
     // inverted image, so the image is read off the sensor turned by 180 degrees.
     Vec3 sensor_point(double fx, double fy) const;
+    LaneVec3 sensor_point(Lanes fx, Lanes fy) const;  // four at once, lane by lane the same
 
     // Uniform point on the lens: p_A = 1 / (pi r^2). A pinhole returns its centre
     // without drawing any random number.
     Vec3 sample_lens(Rng& rng) const;
+    LaneVec3 sample_lens(LaneRng& rng) const;
     // Area pdf of sample_lens. A pinhole's aperture counts as one unit of area:
     // its sensitivity is per unit aperture (chapter "camera").
     double lens_pdf_a() const { return lens_pdf_a_; }
 
     // x_V: the point of the object plane conjugate to the sensor point x_I.
     Vec3 focus_point(const Vec3& sensor_point) const;
+    LaneVec3 focus_point(const LaneVec3& sensor_point) const;
 
     // Where a path that leaves the lens point x0 towards x1 images on the sensor.
     struct Projection {
@@ -69,12 +72,18 @@ public:
     std::optional<Vec3> intersect_lens(const Vec3& origin, const Vec3& dir, double t_max) const;
 
 private:
+    // The formulas, once for double and Lanes.
+    template <class T> Vec3Of<T> sensor_point_of(T fx, T fy) const;
+    template <class R> auto sample_lens_of(R& rng) const -> Vec3Of<decltype(rng.uniform())>;
+    template <class V> V focus_point_of(const V& x_sensor) const;
+
     int width_, height_;
     Vec3 axis_, right_, up_;
     Vec3 sensor_center_, lens_center_;
     double sensor_width_, sensor_height_;
     double B_, A_, lens_radius_, sensitivity_;
     double pixel_width_, pixel_height_, pixel_area_, lens_pdf_a_;
+    double half_sensor_width_, half_sensor_height_;
     double W_, A_over_B_, B_over_A_;  // sensitivity_ / pixel_area_, A / B, B / A
 };
 

@@ -422,7 +422,7 @@ std::vector<CropRegion> crop_regions(const Scene& scene) {
 }
 
 // ANCHOR: bare_ray_rate
-double bare_ray_rate(const Scene& scene, int threads, double seconds) {
+double bare_ray_rate(const Scene& scene, int threads, double seconds, bool four_at_once) {
     // The box around the scene's small spheres and the lens: rays start inside the room.
     const Camera camera(scene.camera);
     Vec3 lo = camera.lens_center(), hi = camera.lens_center();
@@ -442,12 +442,23 @@ double bare_ray_rate(const Scene& scene, int threads, double seconds) {
     {
         Rng rng(0xbe7c4, static_cast<std::uint64_t>(omp_get_thread_num()));
         constexpr int kBatch = 4096;
+        std::vector<Ray> rays(kBatch);
+        std::vector<Hit> four(kBatch);
         while (std::chrono::duration<double>(clock::now() - start).count() < seconds) {
-            for (int i = 0; i < kBatch; ++i) {
-                const Vec3 o{lo.x + (hi.x - lo.x) * rng.uniform(), lo.y + (hi.y - lo.y) * rng.uniform(),
-                             lo.z + (hi.z - lo.z) * rng.uniform()};
-                const Vec3 d = sample_uniform_sphere(rng.uniform(), rng.uniform());
-                if (scene.intersect(o, d, -1)) ++hits;
+            for (Ray& r : rays) {
+                r.origin = {lo.x + (hi.x - lo.x) * rng.uniform(), lo.y + (hi.y - lo.y) * rng.uniform(),
+                            lo.z + (hi.z - lo.z) * rng.uniform()};
+                r.dir = sample_uniform_sphere(rng.uniform(), rng.uniform());
+            }
+            for (int i = 0; i < kBatch; i += Scene::kRayLanes) {
+                if (four_at_once) {
+                    const Ray* lanes[Scene::kRayLanes] = {&rays[i], &rays[i + 1], &rays[i + 2], &rays[i + 3]};
+                    scene.intersect_rays(lanes, &four[i]);
+                    for (int k = 0; k < Scene::kRayLanes; ++k) hits += four[i + k].sphere >= 0;
+                } else {
+                    for (int k = 0; k < Scene::kRayLanes; ++k)
+                        if (scene.intersect(rays[i + k].origin, rays[i + k].dir, -1)) ++hits;
+                }
             }
             total += kBatch;
         }

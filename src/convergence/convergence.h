@@ -154,8 +154,10 @@ std::vector<CropRegion> crop_regions(const Scene& scene);
 
 // Bare ray-scene intersection rate: random rays through the scene (origins in the
 // box around its small spheres and the lens, directions uniform), Scene::intersect
-// only, nothing else. Rays per second over `threads` threads (0: all cores).
-double bare_ray_rate(const Scene& scene, int threads, double seconds);
+// only, nothing else; with four_at_once, Scene::intersect_rays on four rays at a
+// time (as the path tracer casts them). Rays per second over `threads` threads
+// (0: all cores).
+double bare_ray_rate(const Scene& scene, int threads, double seconds, bool four_at_once = false);
 
 // Text for the CSV and JSON files: a number with 6 significant digits, and a
 // JSON string literal.

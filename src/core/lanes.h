@@ -5,7 +5,10 @@
 //
 // The scalar overloads let one template serve double and Lanes alike (see
 // sampling.h), so that the four-lane code computes exactly what the scalar code
-// computes: the same operations in the same order, the same bits.
+// computes: the same operations in the same order, the same bits. One rule keeps
+// it so: the compiler fuses a * b + c into one rounding (FMA), and in a sum of two
+// products it may pick a different one to fuse for double and for Lanes when one
+// product's factors are both constants: precompute such a product.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -15,6 +18,7 @@
 #include <immintrin.h>
 #endif
 
+#include "core/rng.h"
 #include "core/vec3.h"
 
 namespace edubpt {
@@ -52,6 +56,11 @@ inline Lanes lane_copysign(Lanes magnitude, Lanes sign) {
 }
 inline Lanes lane_copysign(double magnitude, Lanes sign) { return lane_copysign(splat(magnitude), sign); }
 inline double lane_copysign(double magnitude, double sign) { return std::copysign(magnitude, sign); }
+// The same for a magnitude >= 0 or NaN (a square root), in two steps instead of
+// three: a NaN stays NaN whatever its sign bit.
+inline Lanes with_sign_of(Lanes magnitude, Lanes sign) {
+    return (Lanes)((LaneMask)magnitude | ((LaneMask)sign & (LaneMask)splat(-0.0)));
+}
 
 // std::nearbyint in each lane (round to nearest, ties to even).
 inline Lanes lane_round(Lanes v) {
@@ -76,6 +85,30 @@ struct LaneVec3 {
 template <class T>
 using Vec3Of = std::conditional_t<std::is_same_v<T, Lanes>, LaneVec3, Vec3>;
 
+// Vec3's arithmetic, lane by lane, in the same order (vec3.h).
+inline LaneVec3 operator+(const LaneVec3& a, const LaneVec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline LaneVec3 operator+(const Vec3& a, const LaneVec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline LaneVec3 operator-(const LaneVec3& a, const LaneVec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline LaneVec3 operator-(const Vec3& a, const LaneVec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline LaneVec3 operator*(const Vec3& v, Lanes s) { return {v.x * s, v.y * s, v.z * s}; }
+inline LaneVec3 operator*(const LaneVec3& v, Lanes s) { return {v.x * s, v.y * s, v.z * s}; }
+inline LaneVec3 operator*(const LaneVec3& v, double s) { return {v.x * s, v.y * s, v.z * s}; }
+inline Lanes dot(const LaneVec3& a, const LaneVec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Lanes dot(const LaneVec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Lanes length_squared(const LaneVec3& v) { return dot(v, v); }
+inline LaneVec3 normalize(const LaneVec3& v) {
+    const Lanes inv = 1.0 / lane_sqrt(dot(v, v));  // as Vec3's v / length(v)
+    return {v.x * inv, v.y * inv, v.z * inv};
+}
+// v in every lane (for T = Lanes), or v itself.
+template <class T>
+Vec3Of<T> broadcast(const Vec3& v) {
+    if constexpr (std::is_same_v<T, Lanes>)
+        return {splat(v.x), splat(v.y), splat(v.z)};
+    else
+        return v;
+}
+
 // Four rows of four doubles, rows[k] = {a, b, c, d} for lane k, turned into the
 // four Lanes {a0, a1, a2, a3}, {b0, ...}, ...: a 4 x 4 transpose in eight shuffles.
 inline void transpose(const double* const rows[4], Lanes out[4]) {
@@ -89,5 +122,19 @@ inline void transpose(const double* const rows[4], Lanes out[4]) {
     out[2] = __builtin_shuffle(t0, t2, Index{2, 3, 6, 7});
     out[3] = __builtin_shuffle(t1, t3, Index{2, 3, 6, 7});
 }
+
+// Rng::uniform() of four streams at once (SplitMix64, core/rng.h): lane k draws
+// what an Rng with counter state[k] would draw.
+struct LaneRng {
+    LaneBits state;
+    Lanes uniform() {
+        state += Rng::kIncrement;
+        LaneBits z = state;
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+        z = z ^ (z >> 31);
+        return __builtin_convertvector(z >> 11, Lanes) * 0x1.0p-53;
+    }
+};
 
 }  // namespace edubpt

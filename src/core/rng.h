@@ -17,7 +17,7 @@ public:
     // Uniform in [0, 1): the top 53 bits make every double exactly representable.
     double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
 
-    // The counter, for the path tracer's four streams in one register (LaneRng).
+    // The counter, for four streams in one register (LaneRng, core/lanes.h).
     std::uint64_t state() const { return state_; }
     static constexpr std::uint64_t kIncrement = 0x9e3779b97f4a7c15ULL;
 

@@ -63,10 +63,11 @@ inline constexpr double uniform_sphere_pdf_w() { return 1.0 / (4.0 * kPi); }
 
 // Uniform point on the unit disk (polar mapping, radius sqrt(u1)).
 // pdf w.r.t. area: 1 / pi; on a disk of radius R: 1 / (pi R^2).
-inline Vec3 sample_uniform_disk(double u1, double u2) {
-    const double r = std::sqrt(u1);
-    const CosSin phi = cos_sin_2pi(u2);  // phi = 2 pi u2
-    return {r * phi.cos, r * phi.sin, 0.0};
+template <class T>
+Vec3Of<T> sample_uniform_disk(T u1, T u2) {
+    const T r = lane_sqrt(u1);
+    const CosSinOf<T> phi = cos_sin_2pi(u2);  // phi = 2 pi u2
+    return {r * phi.cos, r * phi.sin, T{}};
 }
 inline constexpr double uniform_disk_pdf_a(double radius) { return 1.0 / (kPi * radius * radius); }
 

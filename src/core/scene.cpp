@@ -157,7 +157,7 @@ void Scene::nearest_hits(const LaneVec3& origin, const LaneVec3& dir, Lanes from
         const Lanes px = fx + d.x * b, py = fy + d.y * b, pz = fz + d.z * b;  // closest point
         const Lanes disc = spheres[i].radius * spheres[i].radius - (px * px + py * py + pz * pz);
         const Lanes c = b * b - disc;
-        const Lanes q = b + lane_copysign(lane_sqrt(disc), b);
+        const Lanes q = b + with_sign_of(lane_sqrt(disc), b);
         Lanes t = select((c <= 0) & (q > 0), q, c / q);
         t = select(from == index, b + b, t);  // sphere_chord for the sphere a ray starts on
         const LaneMask closer = (t > 0) & (t < best_t);  // strict: the first sphere wins a tie

@@ -36,19 +36,6 @@ void read_rows(const std::vector<SurfaceRow>& rows, const int sphere[4], int fir
     transpose(at, out);
 }
 
-// Rng::uniform() of four streams at once (SplitMix64, core/rng.h).
-struct LaneRng {
-    LaneBits state;
-    Lanes uniform() {
-        state += Rng::kIncrement;
-        LaneBits z = state;
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        z = z ^ (z >> 31);
-        return __builtin_convertvector(z >> 11, Lanes) * 0x1.0p-53;
-    }
-};
-
 Vec3 lane(const LaneVec3& v, int k) { return {v.x[k], v.y[k], v.z[k]}; }
 // Lane k of v set to x, in registers: storing one double into a vector in memory and
 // then loading the whole vector would stall the processor (store forwarding).
@@ -74,21 +61,32 @@ void path_trace_row(const Scene& scene, const Camera& camera, RowContext& row, V
     LaneMask active{};
     int pixel_of[4];
     int next_pixel = 0, in_flight = 0;
+    // Camera rays are made four pixels at a time (sample_camera_ray in lanes), then
+    // handed out one by one to the lanes whose paths have ended.
+    CameraRayOf<Lanes> cameras;
+    LaneRng camera_rng;
+    int cameras_first = 0;  // pixel of cameras' lane 0
     auto start = [&](int k) {  // the next pixel's camera path in lane k
         if (next_pixel == row.width) {
             pixel_of[k] = -1;
             active &= ~lane_mask(k);
             return;
         }
+        if (next_pixel % 4 == 0) {
+            cameras_first = next_pixel;
+            for (int j = 0; j < 4; ++j) camera_rng.state[j] = row.pixel_rng(next_pixel + j).state();
+            const Lanes px = splat(next_pixel) + Lanes{0, 1, 2, 3};
+            cameras = sample_camera_ray(camera, px, splat(row.py), camera_rng);
+        }
+        const int j = next_pixel - cameras_first;  // this pixel's lane in `cameras`
         pixel_of[k] = next_pixel++;
-        Rng pixel_rng = row.pixel_rng(pixel_of[k]);
-        const PathState path = start_camera_path(camera, pixel_of[k], row.py, pixel_rng, row.counters);
-        set_lane(origin, k, path.ray.origin);
-        set_lane(dir, k, path.ray.dir);
-        set_lane(throughput, k, path.throughput);
+        if (!camera.is_pinhole()) ++row.counters.lens_samples;
+        set_lane(origin, k, lane(cameras.origin, j));
+        set_lane(dir, k, lane(cameras.dir, j));
+        set_lane(throughput, k, Vec3(cameras.weight[j]));
         set_lane(radiance, k, Vec3());
         set_lane(from, k, -1.0), set_lane(segments, k, 0.0);
-        rng.state = (LaneBits)select(lane_mask(k), (Lanes)(LaneBits{} + pixel_rng.state()), (Lanes)rng.state);
+        rng.state = (LaneBits)select(lane_mask(k), (Lanes)(LaneBits{} + camera_rng.state[j]), (Lanes)rng.state);
         active |= lane_mask(k);
         ++in_flight;
     };

@@ -6,22 +6,12 @@ namespace edubpt {
 
 // ANCHOR: path_trace_pixel
 PathState start_camera_path(const Camera& camera, int px, int py, Rng& rng, SampleCounters& counters) {
-    // x_I uniform in the pixel (p = 1 / pixel area), x0 uniform on the lens.
-    const Vec3 x_sensor = camera.sensor_point(px + rng.uniform(), py + rng.uniform());
-    const Vec3 x0 = camera.sample_lens(rng);
+    const CameraRay ray = sample_camera_ray(camera, double(px), double(py), rng);
     if (!camera.is_pinhole()) ++counters.lens_samples;
-    const Vec3 dir = normalize(camera.focus_point(x_sensor) - x0);
-
-    // W cos^2(theta) / |x0 - x_I|^2 / (p_sensor p_lens)      (lecture Part 3)
-    // with |x0 - x_I| cos(theta) = (x0 - x_I).axis, so no square root is needed.
-    const Vec3 to_lens = x0 - x_sensor;
-    const double axial = dot(to_lens, camera.axis()), d2 = length_squared(to_lens);
-    const double weight = camera.sensitivity() * (axial * axial) / (d2 * d2) * camera.pixel_area() /
-                          camera.lens_pdf_a();
     PathState path;
-    path.ray.origin = x0;
-    path.ray.dir = dir;
-    path.throughput = Vec3(weight);
+    path.ray.origin = ray.origin;
+    path.ray.dir = ray.dir;
+    path.throughput = Vec3(ray.weight);
     return path;
 }
 

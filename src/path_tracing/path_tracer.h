@@ -15,8 +15,35 @@ struct PathState {
     int segments = 0;
 };
 
-// The first segment of a camera path for pixel (px, py): a sensor point and a
-// lens point, the ray through the focus point, and the throughput W cos^2 / ... .
+// The first segment of a camera path for pixel (px, py): a sensor point x_I and a
+// lens point x0, the ray from x0 through the focus point, and its weight.
+// T is double, or Lanes for four pixels at once with a LaneRng (four_paths.cpp).
+template <class T> struct CameraRayOf {
+    Vec3Of<T> origin, dir;
+    T weight;  // W cos^2(theta) / |x0 - x_I|^2 / (p_pixel p_lens)
+};
+using CameraRay = CameraRayOf<double>;
+
+// ANCHOR: sample_camera_ray
+template <class T, class R>
+CameraRayOf<T> sample_camera_ray(const Camera& camera, T px, T py, R& rng) {
+    // x_I uniform in the pixel (p = 1 / pixel area), x0 uniform on the lens.
+    const T u = rng.uniform(), v = rng.uniform();
+    const Vec3Of<T> x_sensor = camera.sensor_point(px + u, py + v);
+    const Vec3Of<T> x0 = camera.sample_lens(rng);
+    const Vec3Of<T> dir = normalize(camera.focus_point(x_sensor) - x0);
+
+    // W cos^2(theta) / |x0 - x_I|^2 / (p_sensor p_lens)      (lecture Part 3)
+    // with |x0 - x_I| cos(theta) = (x0 - x_I).axis, so no square root is needed.
+    const Vec3Of<T> to_lens = x0 - x_sensor;
+    const T axial = dot(to_lens, camera.axis()), d2 = length_squared(to_lens);
+    const T weight = camera.sensitivity() * (axial * axial) / (d2 * d2) * camera.pixel_area() /
+                     camera.lens_pdf_a();
+    return {x0, dir, weight};
+}
+// ANCHOR_END: sample_camera_ray
+
+// The path in PathState form, counting its lens sample.
 PathState start_camera_path(const Camera& camera, int px, int py, Rng& rng, SampleCounters& counters);
 
 // After the path's ray has hit `hit`: add the emission seen there, then either
