@@ -128,10 +128,11 @@ TEST_CASE("the four-spheres-at-once and four-rays-at-once intersections find the
     MESSAGE(compared << " rays; worst normal difference " << worst_normal << ", position " << worst_position);
 }
 
-TEST_CASE("visibility is symmetric, also between two points of one huge wall") {
+TEST_CASE("visibility is symmetric, also between two points of one huge wall, and four at a time the same") {
     const Scene scene = load_scene("scenes/cornell.toml");
     Rng rng(21);
-    int pairs = 0;
+    int pairs = 0, blocked = 0;
+    std::vector<Scene::Segment> segments;
     for (int i = 0; i < 100000; ++i) {
         const int a = static_cast<int>(rng.uniform() * scene.spheres.size());
         const int b = rng.uniform() < 0.5 ? a : static_cast<int>(rng.uniform() * scene.spheres.size());
@@ -147,6 +148,20 @@ TEST_CASE("visibility is symmetric, also between two points of one huge wall") {
         const Vec3 p = point_on(sa), q = point_on(sb);
         CHECK(scene.visible(p, a, q, b) == scene.visible(q, b, p, a));
         ++pairs;
+        // Four at a time: the same answer, whichever lane the segment is in.
+        segments.push_back({p, a, q, b});
+        if (segments.size() == 7) {  // not a multiple of four lanes
+            bool lanes[7];
+            scene.visible_segments(segments.data(), 7, lanes);
+            for (int k = 0; k < 7; ++k) {
+                const bool one = scene.visible(segments[k].p, segments[k].a, segments[k].q, segments[k].b);
+                CHECK(lanes[k] == one);
+                blocked += !one;
+            }
+            segments.clear();
+        }
     }
     CHECK(pairs == 100000);
+    CHECK(blocked > 1000);  // both answers occur
+    CHECK(blocked < 99000);
 }

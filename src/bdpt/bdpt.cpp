@@ -1,5 +1,7 @@
 #include "bdpt/bdpt.h"
 
+#include <memory>
+
 #include "core/material.h"
 #include "probability/pdf_conversion.h"
 
@@ -328,10 +330,23 @@ double side_sum(const std::vector<Vertex>& v, int i, double rev_last, double rev
 }
 // ANCHOR_END: mis_partial_sums
 
+// A connection (s, t >= 1) whose visibility is still to be tested, and what it adds if visible.
+struct Connection {
+    int s, t;
+    Vec3 c;
+    double w;
+    bool to_lens;  // t = 1: splatted onto pixel (px, py)
+    int px, py;
+};
+
 // Per-thread scratch space, reused from sample to sample.
 struct Scratch {
     std::vector<Vertex> eye, light;
     std::vector<LensHit> lens_hits;
+    std::vector<Connection> connections;
+    std::vector<Scene::Segment> segments;  // connections[i]'s segment
+    std::unique_ptr<bool[]> visible;
+    std::size_t visible_capacity = 0;
 };
 Scratch& scratch() {
     thread_local Scratch s;
@@ -466,6 +481,10 @@ Vec3 bdpt_sample(const BdptContext& bc, int px, int py, SampleContext& ctx) {
 
     // ANCHOR: strategy_connect
     // s >= 1, t >= 1: connect light vertex y = y_{s-1} with eye vertex x = x_{t-1}.
+    // Each connection's contribution and weight first, its visibility after: all of
+    // them at once, four segments per AVX register (Scene::visible_segments).
+    sc.connections.clear();
+    sc.segments.clear();
     for (int t = 1; t <= n_eye; ++t) {
         const Vertex& x = eye[t - 1];
         if (!x.connectible) continue;  // specular or black
@@ -489,8 +508,6 @@ Vec3 bdpt_sample(const BdptContext& bc, int px, int py, SampleContext& ctx) {
             const double g = geometry_factor(y.p, y.n, x.p, x.n);
             const Vec3 c = y.beta_f * x.beta_f * (g * importance);
             if (is_black(c)) continue;
-            ++ctx.counters.rays;
-            if (!scene.visible(y.p, y.sphere, x.p, x.sphere)) continue;
 
             // MIS: the connected vertices as the other side would make them
             // (direction pdfs at x and y, moved to the other end by to_area_pdf),
@@ -506,12 +523,22 @@ Vec3 bdpt_sample(const BdptContext& bc, int px, int py, SampleContext& ctx) {
             const double s_light = side_sum<h>(light, s - 1, pdf_y, y.prev_rev, s == 1 || !light[s - 2].specular);
             const double s_eye = side_sum<h>(eye, t - 1, pdf_x, x.prev_rev, t == 1 || !eye[t - 2].specular);
             const double w = 1.0 / (1.0 + s_light + s_eye);
-            if (bc.settings.inspect) inspect(bc, s, t, light, eye, nullptr, c, w);
-            if (x_is_lens)
-                sink.add(s, 1, c, w, true, proj->px, proj->py);
-            else
-                sink.add(s, t, c, w, false, px, py);
+            sc.connections.push_back({s, t, c, w, x_is_lens, x_is_lens ? proj->px : px, x_is_lens ? proj->py : py});
+            sc.segments.push_back({y.p, y.sphere, x.p, x.sphere});
         }
+    }
+    const int n_connections = static_cast<int>(sc.connections.size());
+    if (sc.visible_capacity < sc.connections.size()) {
+        sc.visible_capacity = 2 * sc.connections.size();
+        sc.visible = std::make_unique<bool[]>(sc.visible_capacity);
+    }
+    ctx.counters.rays += n_connections;
+    scene.visible_segments(sc.segments.data(), n_connections, sc.visible.get());
+    for (int i = 0; i < n_connections; ++i) {
+        if (!sc.visible[i]) continue;
+        const Connection& k = sc.connections[i];
+        if (bc.settings.inspect) inspect(bc, k.s, k.t, light, eye, nullptr, k.c, k.w);
+        sink.add(k.s, k.t, k.c, k.w, k.to_lens, k.px, k.py);
     }
     // ANCHOR_END: strategy_connect
     return sink.own_value;

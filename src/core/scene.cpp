@@ -214,4 +214,45 @@ bool Scene::visible(const Vec3& p, int a, const Vec3& q, int b) const {
     return true;
 }
 
+void Scene::visible_segments(const Segment* segments, int n, bool* result) const {
+    // The loop of visible() in each lane, without its early exits: a segment is
+    // blocked if any sphere blocks it.
+    for (int first = 0; first < n; first += 4) {
+        LaneVec3 p, q;
+        Lanes a, b;
+        for (int k = 0; k < 4; ++k) {
+            const Segment& seg = segments[std::min(first + k, n - 1)];  // the last one again as padding
+            p.x[k] = seg.p.x, p.y[k] = seg.p.y, p.z[k] = seg.p.z, a[k] = seg.a;
+            q.x[k] = seg.q.x, q.y[k] = seg.q.y, q.z[k] = seg.q.z, b[k] = seg.b;
+        }
+        const LaneVec3 d = q - p;
+        const Lanes dist = lane_sqrt(dot(d, d));
+        const Lanes inv_dist = 1.0 / dist;  // as d / dist in visible()
+        const LaneVec3 dir{d.x * inv_dist, d.y * inv_dist, d.z * inv_dist};
+        const Lanes t_end = dist * (1.0 - 1e-9);
+        LaneMask blocked = ~(dist > 0);
+        Lanes index = splat(0.0);
+        for (int i = 0; i < static_cast<int>(spheres.size()); ++i, index += 1.0) {
+            const Vec3& center = spheres[i].center;
+            // intersect_sphere() from p, and its chord 2 b for i == a.
+            const Lanes fx = p.x - center.x, fy = p.y - center.y, fz = p.z - center.z;
+            const Lanes bb = -(fx * dir.x + fy * dir.y + fz * dir.z);
+            const Lanes px = fx + dir.x * bb, py = fy + dir.y * bb, pz = fz + dir.z * bb;
+            const Lanes disc = spheres[i].radius * spheres[i].radius - (px * px + py * py + pz * pz);
+            const Lanes c = bb * bb - disc;
+            const Lanes qq = bb + with_sign_of(lane_sqrt(disc), bb);
+            const Lanes t_hit = select((c <= 0) & (qq > 0), qq, c / qq);
+            const LaneMask is_a = index == a, is_b = index == b;
+            const LaneMask general = ~is_a & ~is_b & (t_hit > 0) & (t_hit < t_end);
+            const Lanes chord = 2.0 * (((center.x - p.x) * dir.x + (center.y - p.y) * dir.y) + (center.z - p.z) * dir.z);
+            const LaneMask from_a = is_a & ~is_b & (chord > 0) & (chord < t_end);
+            // For i == b (not a): the chord from q backwards, sphere_chord(q, -dir).
+            const Lanes back = 2.0 * (((center.x - q.x) * -dir.x + (center.y - q.y) * -dir.y) + (center.z - q.z) * -dir.z);
+            const LaneMask to_b = is_b & ~is_a & (back > 0) & (back < t_end) & ((dist - back) < t_end);
+            blocked |= general | from_a | to_b;
+        }
+        for (int k = 0; k < 4 && first + k < n; ++k) result[first + k] = !blocked[k];
+    }
+}
+
 }  // namespace edubpt

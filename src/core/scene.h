@@ -107,6 +107,17 @@ struct Scene {
     // Whether the segment between a point on sphere `a` and a point on sphere `b`
     // is free of other surfaces (V in the geometry factor, lecture 1.4).
     bool visible(const Vec3& p, int a, const Vec3& q, int b) const;
+
+    // visible() for n segments, four at a time in the lanes of an AVX register:
+    // result[i] is exactly visible(segments[i].p, .a, .q, .b). For the BDPT's
+    // connections, which are all known before any of them is tested.
+    struct Segment {
+        Vec3 p;
+        int a;
+        Vec3 q;
+        int b;
+    };
+    void visible_segments(const Segment* segments, int n, bool* result) const;
 };
 
 // The hit at distance t along the ray on sphere `index`: its normal and its point,
