@@ -15,7 +15,12 @@ foreach(source ${test_sources})
   add_executable(${stem} ${source})
   target_link_libraries(${stem} PRIVATE edubpt_test_support)
   add_dependencies(${stem} edubpt)
-  doctest_discover_tests(${stem} TEST_PREFIX "${label}: " ADD_LABELS 0 PROPERTIES LABELS ${label}
+  # OMP_WAIT_POLICY=PASSIVE: threads that wait at the end of a pass sleep instead of
+  # spinning. With `ctest -j2` two test processes share the 2 cores, and spinning threads
+  # took the other process's core at every one of a test's thousands of small passes:
+  # `ctest -L "camera|bdpt" -j2` took 92 s with spinning, 17 s without.
+  doctest_discover_tests(${stem} TEST_PREFIX "${label}: " ADD_LABELS 0
+                         PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE
                          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endforeach()
 
