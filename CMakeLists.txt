@@ -24,6 +24,10 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 add_compile_options(-fno-math-errno)
 if(EDUBPT_NATIVE)
   add_compile_options(-march=native)
+else()
+  # Lanes (src/core/lanes.h) without AVX: emulated, same results; the warning that
+  # their calling convention differs concerns only code built with other flags.
+  add_compile_options(-Wno-psabi)
 endif()
 
 find_package(PkgConfig REQUIRED)
