@@ -28,6 +28,7 @@ else()
   # Lanes (src/core/lanes.h) without AVX: emulated, same results; the warning that
   # their calling convention differs concerns only code built with other flags.
   add_compile_options(-Wno-psabi)
+  add_link_options(-Wno-psabi)  # also for the link-time optimiser
 endif()
 
 find_package(PkgConfig REQUIRED)
