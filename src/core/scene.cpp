@@ -62,6 +62,22 @@ namespace {
 
 static_assert(Scene::kLanes == 4);
 
+// intersect_sphere() in each lane, for rays along d from origins at f = origin - centre
+// of spheres with r^2 = r2: the distance t (NaN or <= 0: a miss), and b, the
+// distance to the closest point, whose double is sphere_chord() for a ray that
+// starts on the sphere.
+struct LaneSphereHit {
+    Lanes t, b;
+};
+LaneSphereHit lane_sphere_hit(Lanes fx, Lanes fy, Lanes fz, const LaneVec3& d, Lanes r2) {
+    const Lanes b = -(fx * d.x + fy * d.y + fz * d.z);
+    const Lanes px = fx + d.x * b, py = fy + d.y * b, pz = fz + d.z * b;  // closest point
+    const Lanes disc = r2 - (px * px + py * py + pz * pz);
+    const Lanes c = b * b - disc;
+    const Lanes q = b + with_sign_of(lane_sqrt(disc), b);
+    return {select((c <= 0) & (q > 0), q, c / q), b};
+}
+
 // One step of finding the nearest lane: each lane compares itself with the lane
 // `swap` names and keeps the nearer, on a tie the lower sphere index.
 void keep_nearer(Lanes& t, Lanes& index, LaneMask swap) {
@@ -73,20 +89,26 @@ void keep_nearer(Lanes& t, Lanes& index, LaneMask swap) {
 
 }  // namespace
 
-Hit make_hit(const Sphere& s, int index, const Vec3& origin, const Vec3& dir, double t) {
+namespace {
+// The hit at distance t on sphere s, from v, the hit point relative to the centre,
+// and e2 = (|v|/r)^2 - 1 = 2e + e^2 where |v| = r (1 + e).
+Hit hit_from(const Sphere& s, int index, double t, const Vec3& v, double inv_r, double e2) {
     Hit hit;
     hit.t = t;
     hit.sphere = index;
-    // hit.normal = normalize(v), v the hit point relative to the centre, without a sqrt
-    // and a division: |v| = r (1 + e) with e ~ 1e-15, so one Newton step for 1/|v|
-    // from 1/r is exact to O(e^2). Here e2 = (|v|/r)^2 - 1 = 2e + e^2.
-    const Vec3 v = (origin - s.center) + dir * t;
-    const double inv_r = 1.0 / s.radius;
-    const double e2 = dot(v, v) * (inv_r * inv_r) - 1.0;
+    // hit.normal = normalize(v) without a sqrt and a division: e ~ 1e-15, so one
+    // Newton step for 1/|v| from 1/r is exact to O(e^2).
     hit.normal = std::abs(e2) < 1e-6 ? v * (inv_r * (1.0 - 0.5 * e2)) : normalize(v);
     // Put the point back on the sphere: its error is then a few ulps of the radius.
     hit.position = s.center + hit.normal * s.radius;
     return hit;
+}
+}  // namespace
+
+Hit make_hit(const Sphere& s, int index, const Vec3& origin, const Vec3& dir, double t) {
+    const Vec3 v = (origin - s.center) + dir * t;
+    const double inv_r = 1.0 / s.radius;
+    return hit_from(s, index, t, v, inv_r, dot(v, v) * (inv_r * inv_r) - 1.0);
 }
 
 std::optional<Hit> Scene::intersect(const Vec3& origin, const Vec3& dir, int from_sphere,
@@ -122,14 +144,9 @@ std::optional<Hit> Scene::intersect(const Vec3& origin, const Vec3& dir, int fro
         for (int k = 0; k < n_lanes; k += kLanes, index += kLanes) {
             const Lanes fx = ox - load_lanes(&lanes.cx[k]), fy = oy - load_lanes(&lanes.cy[k]),
                         fz = oz - load_lanes(&lanes.cz[k]);
-            const Lanes b = -(fx * dx + fy * dy + fz * dz);
-            const Lanes px = fx + dx * b, py = fy + dy * b, pz = fz + dz * b;  // closest point
-            const Lanes disc = load_lanes(&lanes.r2[k]) - (px * px + py * py + pz * pz);
-            const Lanes c = b * b - disc;
-            const Lanes q = b + lane_copysign(lane_sqrt(disc), b);
-            Lanes t = select((c <= 0) & (q > 0), q, c / q);
+            const LaneSphereHit h = lane_sphere_hit(fx, fy, fz, {dx, dy, dz}, load_lanes(&lanes.r2[k]));
             // sphere_chord for the sphere the origin lies on: 2 (c - origin).dir = 2 b.
-            t = select(index == from_sphere, b + b, t);
+            const Lanes t = select(index == from_sphere, h.b + h.b, h.t);
             if (keep_lane_hits) {
                 const Lanes vx = fx + dx * t, vy = fy + dy * t, vz = fz + dz * t;
                 const Lanes inv_r = load_lanes(&lanes.inv_r[k]);
@@ -153,16 +170,10 @@ std::optional<Hit> Scene::intersect(const Vec3& origin, const Vec3& dir, int fro
         nearest = static_cast<int>(best_index[0]);
         // make_hit() from the winner's v and e2, computed above while the winner was
         // not yet known: fewer steps once it is (light tracing +17 %, BDPT +8 %).
-        if (keep_lane_hits && std::abs(e2_of[nearest]) < 1e-6) {
-            const Vec3 v{vx_of[nearest], vy_of[nearest], vz_of[nearest]};
-            const Sphere& s = spheres[nearest];
-            Hit hit;
-            hit.t = t_nearest;
-            hit.sphere = nearest;
-            hit.normal = v * (lanes.inv_r[nearest] * (1.0 - 0.5 * e2_of[nearest]));
-            hit.position = s.center + hit.normal * s.radius;
-            return hit;
-        }
+        if (keep_lane_hits)
+            return hit_from(spheres[nearest], nearest, t_nearest,
+                            {vx_of[nearest], vy_of[nearest], vz_of[nearest]}, lanes.inv_r[nearest],
+                            e2_of[nearest]);
     }
     if (nearest < 0) return std::nullopt;
     return make_hit(spheres[nearest], nearest, origin, dir, t_nearest);
@@ -178,14 +189,9 @@ void Scene::nearest_hits(const LaneVec3& origin, const LaneVec3& dir, Lanes from
     Lanes index = splat(0.0);
     for (int i = 0; i < static_cast<int>(spheres.size()); ++i, index += 1.0) {
         const Vec3& center = spheres[i].center;
-        const Lanes fx = o.x - center.x, fy = o.y - center.y, fz = o.z - center.z;
-        const Lanes b = -(fx * d.x + fy * d.y + fz * d.z);
-        const Lanes px = fx + d.x * b, py = fy + d.y * b, pz = fz + d.z * b;  // closest point
-        const Lanes disc = spheres[i].radius * spheres[i].radius - (px * px + py * py + pz * pz);
-        const Lanes c = b * b - disc;
-        const Lanes q = b + with_sign_of(lane_sqrt(disc), b);
-        Lanes t = select((c <= 0) & (q > 0), q, c / q);
-        t = select(from == index, b + b, t);  // sphere_chord for the sphere a ray starts on
+        const LaneSphereHit h = lane_sphere_hit(o.x - center.x, o.y - center.y, o.z - center.z, d,
+                                                splat(spheres[i].radius * spheres[i].radius));
+        const Lanes t = select(from == index, h.b + h.b, h.t);  // sphere_chord for the sphere a ray starts on
         const LaneMask closer = (t > 0) & (t < best_t);  // strict: the first sphere wins a tie
         best_t = select(closer, t, best_t);
         best_index = select(closer, index, best_index);
@@ -261,16 +267,11 @@ void Scene::visible_segments(const Segment* segments, int n, bool* result) const
         for (int i = 0; i < static_cast<int>(spheres.size()); ++i, index += 1.0) {
             const Vec3& center = spheres[i].center;
             // intersect_sphere() from p, and its chord 2 b for i == a.
-            const Lanes fx = p.x - center.x, fy = p.y - center.y, fz = p.z - center.z;
-            const Lanes bb = -(fx * dir.x + fy * dir.y + fz * dir.z);
-            const Lanes px = fx + dir.x * bb, py = fy + dir.y * bb, pz = fz + dir.z * bb;
-            const Lanes disc = spheres[i].radius * spheres[i].radius - (px * px + py * py + pz * pz);
-            const Lanes c = bb * bb - disc;
-            const Lanes qq = bb + with_sign_of(lane_sqrt(disc), bb);
-            const Lanes t_hit = select((c <= 0) & (qq > 0), qq, c / qq);
+            const LaneSphereHit h = lane_sphere_hit(p.x - center.x, p.y - center.y, p.z - center.z, dir,
+                                                    splat(spheres[i].radius * spheres[i].radius));
             const LaneMask is_a = index == a, is_b = index == b;
-            const LaneMask general = ~is_a & ~is_b & (t_hit > 0) & (t_hit < t_end);
-            const Lanes chord = 2.0 * (((center.x - p.x) * dir.x + (center.y - p.y) * dir.y) + (center.z - p.z) * dir.z);
+            const LaneMask general = ~is_a & ~is_b & (h.t > 0) & (h.t < t_end);
+            const Lanes chord = h.b + h.b;
             const LaneMask from_a = is_a & ~is_b & (chord > 0) & (chord < t_end);
             // For i == b (not a): the chord from q backwards, sphere_chord(q, -dir).
             const Lanes back = 2.0 * (((center.x - q.x) * -dir.x + (center.y - q.y) * -dir.y) + (center.z - q.z) * -dir.z);
