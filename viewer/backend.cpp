@@ -33,6 +33,20 @@ std::vector<Image> Backend::strategy_tiles(TileKind kind, int width, Image& long
     return out;
 }
 
+// ANCHOR: one_pass
+bool render_one_pass(const Camera& camera, RenderOptions options, std::int64_t pass, std::atomic<bool>& cancel,
+                     const PixelEstimator& estimator, Film& film, SampleCounters& counters) {
+    options.passes = 1;
+    options.first_pass = pass;  // the same random streams as pass `pass` of the command line
+    options.cancel = &cancel;
+    const RenderResult r = render_passes(camera.width(), camera.height(), options, estimator);
+    if (r.interrupted || r.film.passes() != 1) return false;
+    film.merge(r.film);
+    counters += r.counters;
+    return true;
+}
+// ANCHOR_END: one_pass
+
 namespace {
 
 // Any algorithm of the command line: exactly the image `edubpt render` makes
@@ -48,16 +62,9 @@ public:
 
     bool render_pass(std::int64_t pass, std::atomic<bool>& cancel) override {
         RenderOptions o;
-        o.passes = 1;
-        o.first_pass = pass;
         o.seed = settings_.seed;
         o.threads = settings_.threads;
-        o.cancel = &cancel;
-        RenderResult r = render_passes(camera_.width(), camera_.height(), o, estimator_);
-        if (r.interrupted || r.film.passes() != 1) return false;
-        film_.merge(r.film);
-        counters_ += r.counters;
-        return true;
+        return render_one_pass(camera_, o, pass, cancel, estimator_, film_, counters_);
     }
     std::int64_t passes() const override { return film_.passes(); }
     Image mean() const override { return film_.mean(); }

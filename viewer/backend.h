@@ -9,6 +9,7 @@
 
 #include "camera/camera.h"
 #include "core/film.h"
+#include "core/render_loop.h"
 #include "core/scene.h"
 #include "viewer/session.h"
 
@@ -39,6 +40,12 @@ public:
     virtual Image longer_paths() const { return {}; }
     virtual Vec3 longer_paths_at(int /*x*/, int /*y*/) const { return {}; }
 };
+
+// One pass, number `pass`, of `estimator` added to film and counters, with the
+// caller's seed, threads and per-strategy buffers in `options`; it stops as soon as
+// `cancel` is set. False if cancelled: then nothing was added to film and counters.
+bool render_one_pass(const Camera& camera, RenderOptions options, std::int64_t pass, std::atomic<bool>& cancel,
+                     const PixelEstimator& estimator, Film& film, SampleCounters& counters);
 
 // The scene with the settings applied (focus, lens, path length, seed).
 Scene apply_settings(const Scene& base, const RenderSettings& settings);

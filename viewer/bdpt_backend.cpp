@@ -29,19 +29,13 @@ public:
     // ANCHOR: bdpt_pass
     bool render_pass(std::int64_t pass, std::atomic<bool>& cancel) override {
         RenderOptions o;
-        o.passes = 1;
-        o.first_pass = pass;
         o.seed = scene_.render.seed;
         o.threads = settings_.threads;
-        o.cancel = &cancel;
-        o.strategies = strategy_film_.get();
+        o.strategies = strategy_film_.get();  // a cancelled pass leaves part of one: thrown away at restart
         const BdptContext* bc = context_.get();
-        const RenderResult r = render_passes(camera_.width(), camera_.height(), o,
-                                             [bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(*bc, px, py, ctx); });
-        if (r.interrupted || r.film.passes() != 1) return false;  // the strategy film is thrown away at restart
-        film_.merge(r.film);
-        counters_ += r.counters;
-        return true;
+        return render_one_pass(camera_, o, pass, cancel,
+                               [bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(*bc, px, py, ctx); },
+                               film_, counters_);
     }
     // ANCHOR_END: bdpt_pass
     std::int64_t passes() const override { return film_.passes(); }
