@@ -3,23 +3,21 @@
 #include <doctest/doctest.h>
 
 #include <csignal>
-#include <fcntl.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <spawn.h>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "core/image.h"
+#include "support/spawn.h"
 
-extern char** environ;
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kEdubpt = std::string(EDUBPT_BINARY_DIR) + "/edubpt";
+using edubpt::testing::kEdubpt;
 
 struct Run {
     int status;
@@ -92,7 +90,7 @@ TEST_CASE("a bad scene file: one line file:line: field: message, exit 2, no outp
 TEST_CASE("bad flags: a clear message, exit 2, no output") {
     const fs::path dir = scratch_dir("bad-flags");
     const std::string out = (dir / "out.png").string();
-    for (const std::string& flags : {"--spp -3", "--algo nope", "--threads -1", "--time -1", "--spp many",
+    for (const char* flags : {"--spp -3", "--algo nope", "--threads -1", "--time -1", "--spp many",
                                      "--no-russian-roulette", "--frobnicate"}) {
         CAPTURE(flags);
         const Run r = run("render scenes/cornell.toml -q -o " + out + " " + flags);
@@ -137,16 +135,9 @@ TEST_CASE("the same seed and sample count give the same image for any thread cou
 TEST_CASE("Ctrl-C stops the render and saves the image so far, never half-written") {
     const fs::path dir = scratch_dir("sigint");
     const std::string out = (dir / "partial.pfm").string();
-    std::vector<std::string> args = {kEdubpt, "render", "scenes/cornell.toml", "--time", "60", "-q", "-o", out};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-    pid_t pid;
-    REQUIRE(posix_spawn(&pid, kEdubpt.c_str(), &actions, nullptr, argv.data(), environ) == 0);
-    posix_spawn_file_actions_destroy(&actions);
+    const pid_t pid =
+        edubpt::testing::start_edubpt({"render", "scenes/cornell.toml", "--time", "60", "-q", "-o", out}, nullptr, "/dev/null");
+    REQUIRE(pid > 0);
     ::usleep(1500 * 1000);
     CHECK_FALSE(fs::exists(out));  // nothing is written before the end
     ::kill(pid, SIGINT);

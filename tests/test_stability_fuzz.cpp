@@ -9,10 +9,8 @@
 #include <doctest/doctest.h>
 
 #include <csignal>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
-#include <spawn.h>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -24,14 +22,14 @@
 
 #include "core/rng.h"
 #include "core/scene_file.h"
+#include "support/spawn.h"
 
-extern char** environ;
 namespace fs = std::filesystem;
 using namespace edubpt;
 
 namespace {
 
-const std::string kEdubpt = std::string(EDUBPT_BINARY_DIR) + "/edubpt";
+using edubpt::testing::kEdubpt;
 
 std::string read_text(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -123,20 +121,9 @@ struct Spawned {
 
 // Run edubpt with `args`, stderr to a file, killed after `seconds`.
 Spawned spawn_edubpt(const std::vector<std::string>& args, const fs::path& err_file, double seconds) {
-    std::vector<std::string> all = {kEdubpt};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    pid_t pid;
     Spawned r;
-    const int rc = posix_spawn(&pid, kEdubpt.c_str(), &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    REQUIRE(rc == 0);
+    const pid_t pid = edubpt::testing::start_edubpt(args, "/dev/null", err_file.c_str());
+    REQUIRE(pid > 0);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     int status = 0;
     while (true) {
