@@ -128,6 +128,31 @@ TEST_CASE("the four-spheres-at-once and four-rays-at-once intersections find the
     MESSAGE(compared << " rays; worst normal difference " << worst_normal << ", position " << worst_position);
 }
 
+// The segment p -> q is free if no sphere has a root strictly between them: for
+// the sphere p lies on, its chord from p; for q's, the chord from q backwards;
+// for any other, intersect_sphere()'s nearest root. (visible() before it was
+// written with signs only, sphere_blocks_segment in src/core/scene.cpp.)
+bool visible_by_roots(const Scene& scene, const Vec3& p, int a, const Vec3& q, int b) {
+    const Vec3 d = q - p;
+    const double dist = length(d);
+    const Vec3 dir = d / dist;
+    const double t_end = dist * (1.0 - 1e-9);
+    for (int i = 0; i < static_cast<int>(scene.spheres.size()); ++i) {
+        double t;
+        if (i == a && i == b) continue;  // a chord: never blocked by its own sphere
+        if (i == a) {
+            t = sphere_chord(scene.spheres[i], p, dir);
+        } else if (i == b) {
+            const double back = sphere_chord(scene.spheres[i], q, -dir);
+            t = back < t_end ? dist - back : INFINITY;
+        } else {
+            t = intersect_sphere(scene.spheres[i], p, dir);
+        }
+        if (t < t_end) return false;
+    }
+    return true;
+}
+
 TEST_CASE("visibility is symmetric, also between two points of one huge wall, and four at a time the same") {
     const Scene scene = load_scene("scenes/cornell.toml");
     Rng rng(21);
@@ -147,6 +172,8 @@ TEST_CASE("visibility is symmetric, also between two points of one huge wall, an
         };
         const Vec3 p = point_on(sa), q = point_on(sb);
         CHECK(scene.visible(p, a, q, b) == scene.visible(q, b, p, a));
+        // visible() decides by signs only; the definition finds the roots.
+        CHECK(scene.visible(p, a, q, b) == visible_by_roots(scene, p, a, q, b));
         ++pairs;
         // Four at a time: the same answer, whichever lane the segment is in.
         segments.push_back({p, a, q, b});

@@ -38,6 +38,11 @@ inline bool any(LaneMask m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
 // a where m, else b.
 inline Lanes select(LaneMask m, Lanes a, Lanes b) { return m ? a : b; }
 inline double select(bool m, double a, double b) { return m ? a : b; }
+// Masks chosen and combined: m ? a : b, and a and not b.
+inline LaneMask select_mask(LaneMask m, LaneMask a, LaneMask b) { return (m & a) | (~m & b); }
+inline bool select_mask(bool m, bool a, bool b) { return m ? a : b; }
+inline LaneMask and_not(LaneMask a, LaneMask b) { return a & ~b; }
+inline bool and_not(bool a, bool b) { return a && !b; }
 
 inline Lanes lane_sqrt(Lanes v) {
 #ifdef __AVX__

@@ -58,6 +58,31 @@ double sphere_chord(const Sphere& s, const Vec3& origin, const Vec3& dir) {
 }
 // ANCHOR_END: intersect_sphere
 
+// ANCHOR: sphere_blocks_segment
+// Whether sphere i blocks the segment from p to q: origin p at f = p - centre,
+// unit dir, t_end = dist (1 - 1e-9). c_p and c_q are the ends' sphere offsets
+// |v - centre|^2 - r^2 (< 0 inside). on_a / on_b: p / q lies on this sphere.
+// Along the line the sphere's roots sum to 2 b, b = (centre - p).dir. So:
+//  - p on it: the other root is 2 b (the chord), q on it: 2 b - dist;
+//  - otherwise the segment crosses the surface if one end is inside and the
+//    other outside, or, both outside, if its closest point to the centre lies
+//    between p and q and inside (disc = b^2 - c_p > 0).
+// Only signs are needed: no root, so no sqrt and no division. The same for
+// double and Lanes (visible() and visible_segments() agree bit for bit).
+template <class T, class V, class M>
+M sphere_blocks_segment(T fx, T fy, T fz, const V& dir, T c_p, T c_q, T dist, T t_end, M on_a, M on_b) {
+    const T b = -(fx * dir.x + fy * dir.y + fz * dir.z);
+    const T margin = dist - t_end;  // q itself, and p itself, are no occluders
+    const T chord_from_p = b + b, chord_to_q = chord_from_p - dist;
+    const M from_a = (chord_from_p > margin) & (chord_from_p < t_end);
+    const M to_b = (chord_to_q > margin) & (chord_to_q < t_end);
+    const M crosses = c_p * c_q < 0;
+    const M passes = (c_p > 0) & (c_q > 0) & (b > 0) & (b < t_end) & (b * b > c_p);
+    // A segment between two points of one sphere is a chord: never blocked by it.
+    return select_mask(on_a, and_not(from_a, on_b), select_mask(on_b, to_b, crosses | passes));
+}
+// ANCHOR_END: sphere_blocks_segment
+
 namespace {
 
 static_assert(Scene::kLanes == 4);
@@ -220,6 +245,11 @@ void Scene::intersect_rays(const Ray* const* rays, Hit* hits) const {
     }
 }
 
+double Scene::sphere_offset(int i, const Vec3& v) const {
+    const Vec3 f = v - spheres[i].center;
+    return (f.x * f.x + f.y * f.y + f.z * f.z) - spheres[i].radius * spheres[i].radius;
+}
+
 bool Scene::visible(const Vec3& p, int a, const Vec3& q, int b) const {
     const Vec3 d = q - p;
     const double dist = length(d);
@@ -228,20 +258,10 @@ bool Scene::visible(const Vec3& p, int a, const Vec3& q, int b) const {
     // q itself is not an occluder; 1e-9 covers the rounding of a chord of radius 1e5.
     const double t_end = dist * (1.0 - 1e-9);
     for (int i = 0; i < static_cast<int>(spheres.size()); ++i) {
-        double t;
-        if (i == a) {
-            // A segment between two points of one sphere is a chord: it never
-            // crosses that sphere in between (the chord test would only round).
-            if (a == b) continue;
-            t = sphere_chord(spheres[i], p, dir);
-        } else if (i == b) {
-            // Seen from q: does the chord from q backwards end before p?
-            const double back = sphere_chord(spheres[i], q, -dir);
-            t = back < t_end ? dist - back : INFINITY;
-        } else {
-            t = intersect_sphere(spheres[i], p, dir);
-        }
-        if (t < t_end) return false;
+        const Vec3 f = p - spheres[i].center;
+        if (sphere_blocks_segment(f.x, f.y, f.z, dir, sphere_offset(i, p), sphere_offset(i, q), dist, t_end,
+                                  i == a, i == b))
+            return false;
     }
     return true;
 }
@@ -266,17 +286,12 @@ void Scene::visible_segments(const Segment* segments, int n, bool* result) const
         Lanes index = splat(0.0);
         for (int i = 0; i < static_cast<int>(spheres.size()); ++i, index += 1.0) {
             const Vec3& center = spheres[i].center;
-            // intersect_sphere() from p, and its chord 2 b for i == a.
-            const LaneSphereHit h = lane_sphere_hit(p.x - center.x, p.y - center.y, p.z - center.z, dir,
-                                                    splat(spheres[i].radius * spheres[i].radius));
-            const LaneMask is_a = index == a, is_b = index == b;
-            const LaneMask general = ~is_a & ~is_b & (h.t > 0) & (h.t < t_end);
-            const Lanes chord = h.b + h.b;
-            const LaneMask from_a = is_a & ~is_b & (chord > 0) & (chord < t_end);
-            // For i == b (not a): the chord from q backwards, sphere_chord(q, -dir).
-            const Lanes back = 2.0 * (((center.x - q.x) * -dir.x + (center.y - q.y) * -dir.y) + (center.z - q.z) * -dir.z);
-            const LaneMask to_b = is_b & ~is_a & (back > 0) & (back < t_end) & ((dist - back) < t_end);
-            blocked |= general | from_a | to_b;
+            const Lanes r2 = splat(spheres[i].radius * spheres[i].radius);
+            const Lanes fx = p.x - center.x, fy = p.y - center.y, fz = p.z - center.z;
+            const Lanes gx = q.x - center.x, gy = q.y - center.y, gz = q.z - center.z;
+            const Lanes c_p = (fx * fx + fy * fy + fz * fz) - r2, c_q = (gx * gx + gy * gy + gz * gz) - r2;
+            blocked |= sphere_blocks_segment(fx, fy, fz, dir, c_p, c_q, dist, t_end, LaneMask(index == a),
+                                             LaneMask(index == b));
         }
         for (int k = 0; k < 4 && first + k < n; ++k) result[first + k] = !blocked[k];
     }
