@@ -153,6 +153,7 @@ struct Vertex {
     double prev_rev = 0;
     double mis = 0;      // partial sum of the ratio recurrence (see mis_partial_sums)
     double inv_pdf_fwd = 0;  // 1 / pdf_fwd, for the ratios
+    double inner = 0;    // the part of its side's sum a connection here does not change
     // For connections: the side a connection may leave on (the light's emitting
     // side, a diffuse surface's side of wo, the lens's front), the throughput
     // times f (Le, rho / pi; the lens: 1, W' comes at connection), the Russian
@@ -191,22 +192,27 @@ void extend_subpath(const Scene& scene, const Camera& camera, SampleContext& ctx
         if (!hit || v.size() >= max_vertices) return;
         const Sphere& s = scene.spheres[hit->sphere];
         const double q = roulette_probability(scene, s);  // lecture 1.1
-        Vertex x;
+        // to_area_pdf both ways along this segment of length t (dir is a unit
+        // vector): one division for both.
+        const double inv_t2 = 1.0 / (hit->t * hit->t);
+        Vertex& x = v.emplace_back();  // built in place; `last` may have moved, use `from`
+        const Vertex& from = v[v.size() - 2];
         x.p = hit->position;
         x.n = hit->normal;
         x.wo = -dir;
         x.beta = beta;
-        x.pdf_fwd = to_area_pdf(pdf_w, last.p, x.p, x.n);
+        x.pdf_fwd = pdf_w * inv_t2 * std::abs(dot(x.n, dir));
         x.sphere = hit->sphere;
         x.specular = s.is_specular();
         x.q = q;
         if (!x.specular) {
-            x.prev_rev = reverse_area_pdf(camera, x, last, std::abs(dot(x.wo, x.n)) / kPi * q);
-            x.n_side = dot(x.wo, x.n) > 0 ? x.n : -x.n;
-            x.beta_f = beta * s.reflectance * (1.0 / kPi);
+            const double cos_x = dot(x.wo, x.n);
+            if (!(from.role == VertexRole::Lens && camera.is_pinhole()))  // a pinhole cannot be reached
+                x.prev_rev = std::abs(cos_x) * kInvPi * q * inv_t2 * std::abs(dot(from.n, dir));
+            x.n_side = cos_x > 0 ? x.n : -x.n;
+            x.beta_f = beta * s.reflectance * kInvPi;
             x.connectible = !is_black(x.beta_f);
         }
-        v.push_back(x);
         if (kind == SubpathKind::Eye && v.size() >= max_vertices) return;
 
         if (ctx.rng.uniform() >= q) return;
@@ -304,10 +310,20 @@ void light_subpath(const BdptContext& bc, SampleContext& ctx, std::vector<Vertex
 //   S_L(s) = a_{s-1} (v_{s-1} + a_{s-2} (v_{s-2} + a_{s-3} (v_{s-3} + ...)))
 // with a_i = term(eye[i] / light[i]) the ratio that moves z_i from the light to
 // the eye subpath, and v_i = 1 if strategy i is possible (no specular vertex at
-// its connection), 0 if not. Only a_{s-1} and a_{s-2} depend on the connection;
-// the rest, M[i] = v_i + a_{i-1} M[i-1] with M[0] = 1, is stored on vertex i
-// once the subpath is built. The eye side is the same with the roles swapped.
-// The weight is then 1 / (1 + S_L + S_E): O(1) per connection instead of O(k).
+// its connection), 0 if not. Only a_{s-1} depends on the connection: for a
+// diffuse y_{s-1}, eye[s-2] is prev_rev, known in advance. So the rest,
+// M[i] = v_i + a_{i-1} M[i-1] with M[0] = 1, is stored on vertex i once the
+// subpath is built, and the bracket after a_{s-1} as `inner` (with prev_rev;
+// for s = 0 or t = 0 side_sum computes it with that strategy's own pdf). The eye
+// side is the same with the roles swapped. The weight is then 1 / (1 + S_L + S_E):
+// O(1) per connection instead of O(k).
+template <Heuristic h>
+double inner_sum(const std::vector<Vertex>& v, int i, double rev_before, bool last_possible) {
+    double inner = last_possible ? 1.0 : 0.0;
+    if (i >= 1) inner += heuristic_term(h, rev_before * v[i - 1].inv_pdf_fwd) * v[i - 1].mis;
+    return inner;
+}
+
 template <Heuristic h>
 void mis_partial_sums(std::vector<Vertex>& v) {
     if (v.empty()) return;
@@ -317,6 +333,8 @@ void mis_partial_sums(std::vector<Vertex>& v) {
         const double possible = !v[i - 1].specular && !v[i].specular ? 1.0 : 0.0;
         v[i].mis = possible + heuristic_term(h, v[i - 1].pdf_rev / v[i - 1].pdf_fwd) * v[i - 1].mis;
     }
+    for (int i = 0; i < static_cast<int>(v.size()); ++i)
+        v[i].inner = inner_sum<h>(v, i, v[i].prev_rev, i == 0 || !v[i - 1].specular);
 }
 
 // One side's share of the denominator, given the connection's own pdfs:
@@ -324,9 +342,7 @@ void mis_partial_sums(std::vector<Vertex>& v) {
 // rev_before = the other side's pdf of the vertex before it (i - 1).
 template <Heuristic h>
 double side_sum(const std::vector<Vertex>& v, int i, double rev_last, double rev_before, bool last_possible) {
-    double inner = last_possible ? 1.0 : 0.0;
-    if (i >= 1) inner += heuristic_term(h, rev_before * v[i - 1].inv_pdf_fwd) * v[i - 1].mis;
-    return heuristic_term(h, rev_last * v[i].inv_pdf_fwd) * inner;
+    return heuristic_term(h, rev_last * v[i].inv_pdf_fwd) * inner_sum<h>(v, i, rev_before, last_possible);
 }
 // ANCHOR_END: mis_partial_sums
 
@@ -481,52 +497,69 @@ Vec3 bdpt_sample(const BdptContext& bc, int px, int py, SampleContext& ctx) {
 
     // ANCHOR: strategy_connect
     // s >= 1, t >= 1: connect light vertex y = y_{s-1} with eye vertex x = x_{t-1}.
-    // Each connection's contribution and weight first, its visibility after: all of
-    // them at once, four segments per AVX register (Scene::visible_segments).
+    // t = 1, x the lens: W' instead of a BSDF, onto whichever pixel y images. Each
+    // connection's contribution and weight first, its visibility after: all of them
+    // at once, four segments per AVX register (Scene::visible_segments).
     sc.connections.clear();
     sc.segments.clear();
-    for (int t = 1; t <= n_eye; ++t) {
+    const Vertex& lens = eye[0];
+    for (int s = 1; s <= n_light; ++s) {
+        if (max_length > 0 && s > max_length) break;
+        const Vertex& y = light[s - 1];
+        if (!y.connectible) continue;
+        const Vec3 d = lens.p - y.p;
+        // Both ends must face each other on their connectible sides:
+        // |d| cos at y and at the lens.
+        const double cos_y_dist = dot(d, y.n_side);
+        if (!(cos_y_dist > 0)) continue;
+        const std::optional<Camera::Projection> proj = camera.project(lens.p, y.p);
+        if (!proj) continue;
+        const double cos_x_dist = -dot(d, lens.n_side);  // > 0 once projected
+        // One division and one sqrt for G and both area pdfs (to_area_pdf and
+        // geometry_factor with the distance shared).
+        const double inv_dist2 = 1.0 / dot(d, d);
+        const double inv_dist = std::sqrt(inv_dist2);
+        const double cos_y = cos_y_dist * inv_dist, cos_x = cos_x_dist * inv_dist;
+        const double g = cos_y * cos_x * inv_dist2;
+        const Vec3 c = y.beta_f * lens.beta_f * (g * camera.importance(*proj));
+        if (is_black(c)) continue;
+        // MIS: the connected vertices as the other side would make them
+        // (direction pdfs at y and the lens, moved to the other end as in
+        // to_area_pdf), and the vertices before them (in `inner`, known in advance).
+        const double pdf_w_y = cos_y * kInvPi * y.q;  // the light's or the BRDF's cosine
+        const double pdf_y = camera.direction_pdf_w(*proj, sensor_pdf_a) * cos_y * inv_dist2;  // the lens makes y
+        const double pdf_x = camera.is_pinhole() ? 0.0 : pdf_w_y * cos_x * inv_dist2;  // y makes the lens point
+        const double w = 1.0 / (1.0 + heuristic_term(h, pdf_y * y.inv_pdf_fwd) * y.inner +
+                                heuristic_term(h, pdf_x * lens.inv_pdf_fwd) * lens.inner);
+        sc.connections.push_back({s, 1, c, w, true, proj->px, proj->py});
+        sc.segments.push_back({y.p, y.sphere, lens.p, lens.sphere});
+    }
+    // t >= 2: x a diffuse surface, f = rho / pi at both ends (or Le at y0), both
+    // direction pdfs the cosine's.
+    for (int t = 2; t <= n_eye; ++t) {
         const Vertex& x = eye[t - 1];
         if (!x.connectible) continue;  // specular or black
-        const bool x_is_lens = t == 1;
         for (int s = 1; s <= n_light; ++s) {
             if (max_length > 0 && s + t - 1 > max_length) break;
             const Vertex& y = light[s - 1];
             if (!y.connectible) continue;
             const Vec3 d = x.p - y.p;
-            // Both ends must face each other on their connectible sides.
-            if (!(dot(d, y.n_side) > 0)) continue;
-            std::optional<Camera::Projection> proj;
-            double importance = 1;
-            if (x_is_lens) {  // W' instead of a BSDF, onto whichever pixel y images
-                proj = camera.project(x.p, y.p);
-                if (!proj) continue;
-                importance = camera.importance(*proj);
-            } else if (!(dot(d, x.n_side) < 0)) {
-                continue;
-            }
-            const double g = geometry_factor(y.p, y.n, x.p, x.n);
-            const Vec3 c = y.beta_f * x.beta_f * (g * importance);
+            const double cos_y_dist = dot(d, y.n_side), cos_x_dist = -dot(d, x.n_side);
+            if (!(cos_y_dist > 0 && cos_x_dist > 0)) continue;
+            const double inv_dist2 = 1.0 / dot(d, d);
+            const double inv_dist = std::sqrt(inv_dist2);
+            const double cos_y = cos_y_dist * inv_dist, cos_x = cos_x_dist * inv_dist;
+            const Vec3 c = y.beta_f * x.beta_f * (cos_y * cos_x * inv_dist2);
             if (is_black(c)) continue;
-
-            // MIS: the connected vertices as the other side would make them
-            // (direction pdfs at x and y, moved to the other end by to_area_pdf),
-            // and the vertices before them (prev_rev, known in advance).
-            const double inv_dist = 1.0 / std::sqrt(dot(d, d));
-            const double cos_y = dot(d, y.n_side) * inv_dist;
-            constexpr double inv_pi = 1.0 / kPi;
-            const double pdf_w_y = cos_y * inv_pi * y.q;  // the light's or the BRDF's cosine
-            const double pdf_w_x = x_is_lens ? camera.direction_pdf_w(*proj, sensor_pdf_a)
-                                             : -dot(d, x.n_side) * inv_dist * inv_pi * x.q;
-            const double pdf_y = to_area_pdf(pdf_w_x, x.p, y.p, y.n);  // eye side makes y
-            const double pdf_x = camera.is_pinhole() && x_is_lens ? 0.0 : to_area_pdf(pdf_w_y, y.p, x.p, x.n);
-            const double s_light = side_sum<h>(light, s - 1, pdf_y, y.prev_rev, s == 1 || !light[s - 2].specular);
-            const double s_eye = side_sum<h>(eye, t - 1, pdf_x, x.prev_rev, t == 1 || !eye[t - 2].specular);
-            const double w = 1.0 / (1.0 + s_light + s_eye);
-            sc.connections.push_back({s, t, c, w, x_is_lens, x_is_lens ? proj->px : px, x_is_lens ? proj->py : py});
+            const double pdf_y = cos_x * kInvPi * x.q * cos_y * inv_dist2;  // the eye side makes y
+            const double pdf_x = cos_y * kInvPi * y.q * cos_x * inv_dist2;  // the light side makes x
+            const double w = 1.0 / (1.0 + heuristic_term(h, pdf_y * y.inv_pdf_fwd) * y.inner +
+                                    heuristic_term(h, pdf_x * x.inv_pdf_fwd) * x.inner);
+            sc.connections.push_back({s, t, c, w, false, px, py});
             sc.segments.push_back({y.p, y.sphere, x.p, x.sphere});
         }
     }
+    // The shadow rays, four segments per AVX register.
     const int n_connections = static_cast<int>(sc.connections.size());
     if (sc.visible_capacity < sc.connections.size()) {
         sc.visible_capacity = 2 * sc.connections.size();

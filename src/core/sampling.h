@@ -10,6 +10,7 @@
 namespace edubpt {
 
 inline constexpr double kPi = std::numbers::pi;
+inline constexpr double kInvPi = 1.0 / kPi;
 
 // (cos(2 pi u), sin(2 pi u)) for u in [0, 1), to about 1 ulp. Faster than std::sincos
 // (whose range reduction branches unpredictably: ~6 mispredicted branches per camera
