@@ -73,18 +73,26 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
             break;
         }
         // ANCHOR: merge_splats
-        // Splats, chunk after chunk: the same order whatever the thread count.
-        for (const SplatBuffer& b : splats)
-            for (const auto& e : b.entries())
-                if (accept_contribution(e.value, thread_counters[0]))
-                    pass[static_cast<size_t>(e.py) * width + e.px] += e.value;
-        if (options.strategies) {
+        // Splats, chunk after chunk: the same order whatever the thread count. Each
+        // thread takes a band of rows and adds the splats that land in it, so that
+        // no two threads touch one pixel (the merge was 3 % of the BDPT's time
+        // on one thread while the other waited).
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+        for (int band = 0; band < threads; ++band) {
+            const int first_row = band * height / threads, end_row = (band + 1) * height / threads;
+            SampleCounters& counters = thread_counters[omp_get_thread_num()];
             for (const SplatBuffer& b : splats)
-                for (const auto& e : b.strategy_entries())
-                    options.strategies->add(static_cast<size_t>(e.py) * width + e.px, e.slot, e.weighted,
-                                            e.unweighted, e.weight);
-            options.strategies->end_pass();
+                for (const auto& e : b.entries())
+                    if (e.py >= first_row && e.py < end_row && accept_contribution(e.value, counters))
+                        pass[static_cast<size_t>(e.py) * width + e.px] += e.value;
+            if (options.strategies)
+                for (const SplatBuffer& b : splats)
+                    for (const auto& e : b.strategy_entries())
+                        if (e.py >= first_row && e.py < end_row)
+                            options.strategies->add(static_cast<size_t>(e.py) * width + e.px, e.slot, e.weighted,
+                                                    e.unweighted, e.weight);
         }
+        if (options.strategies) options.strategies->end_pass();
         // ANCHOR_END: merge_splats
         result.film.add_pass(pass);
         if (progress) {
