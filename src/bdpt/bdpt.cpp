@@ -326,15 +326,18 @@ double inner_sum(const std::vector<Vertex>& v, int i, double rev_before, bool la
 
 template <Heuristic h>
 void mis_partial_sums(std::vector<Vertex>& v) {
-    if (v.empty()) return;
-    for (Vertex& x : v) x.inv_pdf_fwd = 1.0 / x.pdf_fwd;
-    v[0].mis = 1.0;
-    for (std::size_t i = 1; i < v.size(); ++i) {
-        const double possible = !v[i - 1].specular && !v[i].specular ? 1.0 : 0.0;
-        v[i].mis = possible + heuristic_term(h, v[i - 1].pdf_rev / v[i - 1].pdf_fwd) * v[i - 1].mis;
+    for (int i = 0; i < static_cast<int>(v.size()); ++i) {
+        Vertex& x = v[i];
+        x.inv_pdf_fwd = 1.0 / x.pdf_fwd;
+        if (i == 0) {
+            x.mis = 1.0;
+        } else {
+            const Vertex& prev = v[i - 1];
+            const double possible = !prev.specular && !x.specular ? 1.0 : 0.0;
+            x.mis = possible + heuristic_term(h, prev.pdf_rev * prev.inv_pdf_fwd) * prev.mis;
+        }
+        x.inner = inner_sum<h>(v, i, x.prev_rev, i == 0 || !v[i - 1].specular);
     }
-    for (int i = 0; i < static_cast<int>(v.size()); ++i)
-        v[i].inner = inner_sum<h>(v, i, v[i].prev_rev, i == 0 || !v[i - 1].specular);
 }
 
 // One side's share of the denominator, given the connection's own pdfs:
