@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -155,4 +156,40 @@ TEST_CASE("Ctrl-C stops the render and saves the image so far, never half-writte
     for (const auto& e : fs::directory_iterator(dir))  // no temporary file left behind
         CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
     fs::remove_all(dir);
+}
+
+TEST_CASE("bench prints each algorithm's rate, the per-strategy buffers' cost and the bare ray rates") {
+    const fs::path out = scratch_dir("bench") / "bench.txt";
+    const std::string cmd = kEdubpt + " bench --seconds 0.2 --algos pt,bdpt >" + out.string() + " 2>&1";
+    const int raw = std::system(cmd.c_str());
+    REQUIRE(WIFEXITED(raw));
+    CHECK(WEXITSTATUS(raw) == 0);
+    std::ifstream in(out);
+    std::map<std::string, double> rate;  // first number of each line, by its first word
+    std::string line;
+    bool buffers_priced = false;
+    while (std::getline(in, line)) {
+        std::istringstream words(line);
+        std::string name, second;
+        if (!(words >> name >> second)) continue;
+        if (name == "bare") {  // "bare rays   37.5 M rays/s ..."
+            double value = 0;
+            if (words >> value) rate[name + " " + second] = value;
+            continue;
+        }
+        char* end = nullptr;
+        const double value = std::strtod(second.c_str(), &end);
+        if (end == second.c_str()) continue;  // "pt  ray rate = ...": not a rate line
+        rate[name] = value;
+        if (name == "bdpt+strat") buffers_priced = line.find("MiB") != std::string::npos && line.find('%') != std::string::npos;
+        else CHECK(line.find("per CPU second") != std::string::npos);
+    }
+    // Rates, not zeros or parse failures: both algorithms render something in 0.2 s.
+    CHECK(rate["pt"] > 0);
+    CHECK(rate["bdpt"] > 0);
+    CHECK(rate["bdpt+strat"] > 0);
+    CHECK(buffers_priced);
+    CHECK(rate["bare rays"] > 0);
+    CHECK(rate["bare rays4"] > 0);
+    fs::remove_all(out.parent_path());
 }
