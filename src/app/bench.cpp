@@ -1,6 +1,5 @@
 #include "app/bench.h"
 
-#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -19,14 +18,6 @@ std::string cpu_model() {
     while (std::getline(in, line))
         if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
     return "unknown CPU";
-}
-
-// CPU time of the whole process (all threads), for rates per CPU second: steadier
-// than wall-clock rates on a shared machine, and what one core does.
-double cpu_seconds() {
-    timespec ts{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
 void add_bench_options(CLI::App& app, BenchArgs& a) {
@@ -58,10 +49,10 @@ int run_bench(const BenchArgs& a) {
         RenderOptions options;
         options.seconds = a.seconds;
         options.threads = threads;
-        const double cpu_start = cpu_seconds();
+        const double cpu_start = process_cpu_seconds();
         const RenderResult r = render_passes(camera.width(), camera.height(), options,
                                              make_estimator(name, scene, camera));
-        const double cpu = cpu_seconds() - cpu_start;
+        const double cpu = process_cpu_seconds() - cpu_start;
         const double per_second = double(r.counters.samples) / r.seconds;
         std::printf("%-10s %10.3f M %s/s   %8.1f M rays/s   (%lld passes in %.2f s; %.3f M per CPU second)\n",
                     name.c_str(), per_second / 1e6, info->unit.c_str(), double(r.counters.rays) / r.seconds / 1e6,

@@ -1,7 +1,6 @@
 #include "convergence/convergence.h"
 
 #include <omp.h>
-#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -260,11 +259,6 @@ ConvergenceResult run_convergence(int width, int height, const PixelEstimator& e
     const double step = std::pow(10.0, 1.0 / std::max(1, options.checkpoints_per_decade));
     double next_time = options.first_checkpoint > 0 ? options.first_checkpoint : 1e-3;
     double next_spp = 1;
-    auto cpu_seconds = [] {
-        timespec ts{};
-        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-        return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-    };
     const int threads = resolve_threads(options.threads);
     const bool scoring = !reference.mean.pixels.empty();
     auto score = [&] {
@@ -285,9 +279,9 @@ ConvergenceResult run_convergence(int width, int height, const PixelEstimator& e
         ro.seed = options.seed;
         ro.threads = options.threads;
         ro.cancel = options.cancel;
-        const double cpu_start = cpu_seconds();
+        const double cpu_start = process_cpu_seconds();
         const RenderResult r = render_passes(width, height, ro, estimator);
-        const double cpu_used = (cpu_seconds() - cpu_start) / threads;
+        const double cpu_used = (process_cpu_seconds() - cpu_start) / threads;
         if (r.interrupted || r.film.passes() == 0) {
             result.interrupted = true;
             break;

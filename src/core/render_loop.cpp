@@ -1,6 +1,7 @@
 #include "core/render_loop.h"
 
 #include <omp.h>
+#include <time.h>
 
 namespace edubpt {
 
@@ -11,6 +12,12 @@ std::atomic<bool>& interrupt_flag() {
 
 int resolve_threads(int requested) {
     return requested > 0 ? requested : omp_get_num_procs();
+}
+
+double process_cpu_seconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
 RenderResult render_passes(int width, int height, const RenderOptions& options,

@@ -88,6 +88,9 @@ std::atomic<bool>& interrupt_flag();
 
 int resolve_threads(int requested);
 
+// The process's CPU time so far, all threads together (for rates per CPU second).
+double process_cpu_seconds();
+
 // What a row estimator gets: one row of one pass, each pixel with its own stream.
 struct RowContext {
     int py, width;
