@@ -83,6 +83,13 @@ M sphere_blocks_segment(T fx, T fy, T fz, const V& dir, T c_p, T c_q, T dist, T 
 }
 // ANCHOR_END: sphere_blocks_segment
 
+// A point's sphere offset |v - centre|^2 - r^2 from f = v - centre, for
+// sphere_blocks_segment: the same for double and Lanes.
+template <class T>
+T sphere_offset(T fx, T fy, T fz, double r2) {
+    return (fx * fx + fy * fy + fz * fz) - r2;
+}
+
 namespace {
 
 static_assert(Scene::kLanes == 4);
@@ -245,11 +252,6 @@ void Scene::intersect_rays(const Ray* const* rays, Hit* hits) const {
     }
 }
 
-double Scene::sphere_offset(int i, const Vec3& v) const {
-    const Vec3 f = v - spheres[i].center;
-    return (f.x * f.x + f.y * f.y + f.z * f.z) - spheres[i].radius * spheres[i].radius;
-}
-
 bool Scene::visible(const Vec3& p, int a, const Vec3& q, int b) const {
     const Vec3 d = q - p;
     const double dist = length(d);
@@ -258,9 +260,10 @@ bool Scene::visible(const Vec3& p, int a, const Vec3& q, int b) const {
     // q itself is not an occluder; 1e-9 covers the rounding of a chord of radius 1e5.
     const double t_end = dist * (1.0 - 1e-9);
     for (int i = 0; i < static_cast<int>(spheres.size()); ++i) {
-        const Vec3 f = p - spheres[i].center;
-        if (sphere_blocks_segment(f.x, f.y, f.z, dir, sphere_offset(i, p), sphere_offset(i, q), dist, t_end,
-                                  i == a, i == b))
+        const double r2 = spheres[i].radius * spheres[i].radius;
+        const Vec3 f = p - spheres[i].center, g = q - spheres[i].center;
+        if (sphere_blocks_segment(f.x, f.y, f.z, dir, sphere_offset(f.x, f.y, f.z, r2),
+                                  sphere_offset(g.x, g.y, g.z, r2), dist, t_end, i == a, i == b))
             return false;
     }
     return true;
@@ -286,11 +289,11 @@ void Scene::visible_segments(const Segment* segments, int n, bool* result) const
         Lanes index = splat(0.0);
         for (int i = 0; i < static_cast<int>(spheres.size()); ++i, index += 1.0) {
             const Vec3& center = spheres[i].center;
-            const Lanes r2 = splat(spheres[i].radius * spheres[i].radius);
+            const double r2 = spheres[i].radius * spheres[i].radius;
             const Lanes fx = p.x - center.x, fy = p.y - center.y, fz = p.z - center.z;
             const Lanes gx = q.x - center.x, gy = q.y - center.y, gz = q.z - center.z;
-            const Lanes c_p = (fx * fx + fy * fy + fz * fz) - r2, c_q = (gx * gx + gy * gy + gz * gz) - r2;
-            blocked |= sphere_blocks_segment(fx, fy, fz, dir, c_p, c_q, dist, t_end, LaneMask(index == a),
+            blocked |= sphere_blocks_segment(fx, fy, fz, dir, sphere_offset(fx, fy, fz, r2),
+                                             sphere_offset(gx, gy, gz, r2), dist, t_end, LaneMask(index == a),
                                              LaneMask(index == b));
         }
         for (int k = 0; k < 4 && first + k < n; ++k) result[first + k] = !blocked[k];

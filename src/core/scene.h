@@ -107,9 +107,6 @@ struct Scene {
     // Whether the segment between a point on sphere `a` and a point on sphere `b`
     // is free of other surfaces (V in the geometry factor, lecture 1.4).
     bool visible(const Vec3& p, int a, const Vec3& q, int b) const;
-    // |v - centre|^2 - r^2 of sphere i: negative inside, positive outside; what
-    // visible() needs of each end of a segment (see sphere_blocks_segment).
-    double sphere_offset(int i, const Vec3& v) const;
 
     // visible() for n segments, four at a time in the lanes of an AVX register:
     // result[i] is exactly visible(segments[i].p, .a, .q, .b). For the BDPT's
