@@ -169,11 +169,16 @@ struct Vertex {
 };
 // ANCHOR_END: vertex
 
+// Whether a path from the scene can end on v: every vertex but a pinhole's lens point.
+bool reachable(const Camera& camera, const Vertex& v) {
+    return !(v.role == VertexRole::Lens && camera.is_pinhole());
+}
+
 // The reverse area pdf of `prev` from the vertex after it, `at`: the pdf at
 // `at` of the direction back to prev (pdf_w, Russian roulette included), moved
 // to prev. A pinhole lens cannot be reached.
 double reverse_area_pdf(const Camera& camera, const Vertex& at, const Vertex& prev, double pdf_w) {
-    if (prev.role == VertexRole::Lens && camera.is_pinhole()) return 0.0;
+    if (!reachable(camera, prev)) return 0.0;
     return to_area_pdf(pdf_w, at.p, prev.p, prev.n);
 }
 
@@ -207,7 +212,7 @@ void extend_subpath(const Scene& scene, const Camera& camera, SampleContext& ctx
         x.q = q;
         if (!x.specular) {
             const double cos_x = dot(x.wo, x.n);
-            if (!(from.role == VertexRole::Lens && camera.is_pinhole()))  // a pinhole cannot be reached
+            if (reachable(camera, from))
                 x.prev_rev = std::abs(cos_x) * kInvPi * q * inv_t2 * std::abs(dot(from.n, dir));
             x.n_side = cos_x > 0 ? x.n : -x.n;
             x.beta_f = beta * s.reflectance * kInvPi;
@@ -348,6 +353,31 @@ double side_sum(const std::vector<Vertex>& v, int i, double rev_last, double rev
     return heuristic_term(h, rev_last * v[i].inv_pdf_fwd) * inner_sum<h>(v, i, rev_before, last_possible);
 }
 // ANCHOR_END: mis_partial_sums
+
+// ANCHOR: connection_geometry
+// What both connection loops of bdpt_sample compute of the segment d = x.p - y.p,
+// from |d| cos at each end: the cosines and 1/|d|^2, one division and one sqrt
+// for G and both area pdfs (to_area_pdf and geometry_factor with the distance shared).
+struct ConnectionGeometry {
+    double cos_y, cos_x, inv_dist2;
+    ConnectionGeometry(const Vec3& d, double cos_y_dist, double cos_x_dist) {
+        inv_dist2 = 1.0 / dot(d, d);
+        const double inv_dist = std::sqrt(inv_dist2);
+        cos_y = cos_y_dist * inv_dist, cos_x = cos_x_dist * inv_dist;
+    }
+    double g() const { return cos_y * cos_x * inv_dist2; }
+    // A direction pdf at one end moved to the other end, whose cosine is cos_there.
+    double area_pdf(double pdf_w, double cos_there) const { return pdf_w * cos_there * inv_dist2; }
+};
+
+// The MIS weight of connecting y with x, given their area pdfs as the other side
+// would make them; the vertices before them are in `inner` (mis_partial_sums).
+template <Heuristic h>
+double connection_weight(const Vertex& y, double pdf_y, const Vertex& x, double pdf_x) {
+    return 1.0 / (1.0 + heuristic_term(h, pdf_y * y.inv_pdf_fwd) * y.inner +
+                  heuristic_term(h, pdf_x * x.inv_pdf_fwd) * x.inner);
+}
+// ANCHOR_END: connection_geometry
 
 // A connection (s, t >= 1) whose visibility is still to be tested, and what it adds if visible.
 struct Connection {
@@ -517,24 +547,14 @@ Vec3 bdpt_sample(const BdptContext& bc, int px, int py, SampleContext& ctx) {
         if (!(cos_y_dist > 0)) continue;
         const std::optional<Camera::Projection> proj = camera.project(lens.p, y.p);
         if (!proj) continue;
-        const double cos_x_dist = -dot(d, lens.n_side);  // > 0 once projected
-        // One division and one sqrt for G and both area pdfs (to_area_pdf and
-        // geometry_factor with the distance shared).
-        const double inv_dist2 = 1.0 / dot(d, d);
-        const double inv_dist = std::sqrt(inv_dist2);
-        const double cos_y = cos_y_dist * inv_dist, cos_x = cos_x_dist * inv_dist;
-        const double g = cos_y * cos_x * inv_dist2;
-        const Vec3 c = y.beta_f * lens.beta_f * (g * camera.importance(*proj));
+        const ConnectionGeometry geo(d, cos_y_dist, -dot(d, lens.n_side));  // > 0 at the lens once projected
+        const Vec3 c = y.beta_f * lens.beta_f * (geo.g() * camera.importance(*proj));
         if (is_black(c)) continue;
-        // MIS: the connected vertices as the other side would make them
-        // (direction pdfs at y and the lens, moved to the other end as in
-        // to_area_pdf), and the vertices before them (in `inner`, known in advance).
-        const double pdf_w_y = cos_y * kInvPi * y.q;  // the light's or the BRDF's cosine
-        const double pdf_y = camera.direction_pdf_w(*proj, sensor_pdf_a) * cos_y * inv_dist2;  // the lens makes y
-        const double pdf_x = camera.is_pinhole() ? 0.0 : pdf_w_y * cos_x * inv_dist2;  // y makes the lens point
-        const double w = 1.0 / (1.0 + heuristic_term(h, pdf_y * y.inv_pdf_fwd) * y.inner +
-                                heuristic_term(h, pdf_x * lens.inv_pdf_fwd) * lens.inner);
-        sc.connections.push_back({s, 1, c, w, true, proj->px, proj->py});
+        // MIS: y as the lens would make it (the sensor's direction pdf), the lens
+        // point as y would (the light's or the BRDF's cosine; a pinhole: never).
+        const double pdf_y = geo.area_pdf(camera.direction_pdf_w(*proj, sensor_pdf_a), geo.cos_y);
+        const double pdf_x = reachable(camera, lens) ? geo.area_pdf(geo.cos_y * kInvPi * y.q, geo.cos_x) : 0.0;
+        sc.connections.push_back({s, 1, c, connection_weight<h>(y, pdf_y, lens, pdf_x), true, proj->px, proj->py});
         sc.segments.push_back({y.p, y.sphere, lens.p, lens.sphere});
     }
     // t >= 2: x a diffuse surface, f = rho / pi at both ends (or Le at y0), both
@@ -549,16 +569,12 @@ Vec3 bdpt_sample(const BdptContext& bc, int px, int py, SampleContext& ctx) {
             const Vec3 d = x.p - y.p;
             const double cos_y_dist = dot(d, y.n_side), cos_x_dist = -dot(d, x.n_side);
             if (!(cos_y_dist > 0 && cos_x_dist > 0)) continue;
-            const double inv_dist2 = 1.0 / dot(d, d);
-            const double inv_dist = std::sqrt(inv_dist2);
-            const double cos_y = cos_y_dist * inv_dist, cos_x = cos_x_dist * inv_dist;
-            const Vec3 c = y.beta_f * x.beta_f * (cos_y * cos_x * inv_dist2);
+            const ConnectionGeometry geo(d, cos_y_dist, cos_x_dist);
+            const Vec3 c = y.beta_f * x.beta_f * geo.g();
             if (is_black(c)) continue;
-            const double pdf_y = cos_x * kInvPi * x.q * cos_y * inv_dist2;  // the eye side makes y
-            const double pdf_x = cos_y * kInvPi * y.q * cos_x * inv_dist2;  // the light side makes x
-            const double w = 1.0 / (1.0 + heuristic_term(h, pdf_y * y.inv_pdf_fwd) * y.inner +
-                                    heuristic_term(h, pdf_x * x.inv_pdf_fwd) * x.inner);
-            sc.connections.push_back({s, t, c, w, false, px, py});
+            const double pdf_y = geo.area_pdf(geo.cos_x * kInvPi * x.q, geo.cos_y);  // the eye side makes y
+            const double pdf_x = geo.area_pdf(geo.cos_y * kInvPi * y.q, geo.cos_x);  // the light side makes x
+            sc.connections.push_back({s, t, c, connection_weight<h>(y, pdf_y, x, pdf_x), false, px, py});
             sc.segments.push_back({y.p, y.sphere, x.p, x.sphere});
         }
     }
