@@ -74,26 +74,26 @@ void check_uniform(const char* algo, const Scene& scene, double radiance, int ba
     }
 }
 
+// 24 batches of `algo` (`passes` each) against 24 of the path tracer (32 passes
+// each), in blocks of 8 x 8 pixels, with both images' variances.
+void check_agrees_with_path_tracing(const char* algo, const Scene& scene, int passes, std::uint64_t seed,
+                                    std::uint64_t pt_seed) {
+    const Comparison c = compare_images(batches_of(algo, scene, 24, passes, seed),
+                                        batches_of("pt", scene, 24, 32, pt_seed), 8, 8);
+    INFO(describe(c));
+    CHECK(agree(c));
+}
+
 }  // namespace
 
 TEST_CASE("light tracing (t = 0) agrees with path tracing on the Cornell box") {
-    const Scene scene = small_scene("scenes/cornell.toml", 32, 24);
-    const Batches lt = batches_of("lt", scene, 24, 96, 100);
-    const Batches pt = batches_of("pt", scene, 24, 32, 200);
-    const Comparison c = compare_images(lt, pt, 8, 8);
-    INFO(describe(c));
-    CHECK(agree(c));
+    check_agrees_with_path_tracing("lt", small_scene("scenes/cornell.toml", 32, 24), 96, 100, 200);
 }
 
 TEST_CASE("light tracing with connections (t = 1) agrees with path tracing where it can sample") {
     // With the specular balls, t = 1 misses every path whose last vertex before
     // the lens is specular; made diffuse, it can make every path.
-    const Scene scene = diffuse_cornell(64, 48);
-    const Batches lt = batches_of("lt-connect", scene, 24, 8, 300);
-    const Batches pt = batches_of("pt", scene, 24, 32, 400);
-    const Comparison c = compare_images(lt, pt, 8, 8);
-    INFO(describe(c));
-    CHECK(agree(c));
+    check_agrees_with_path_tracing("lt-connect", diffuse_cornell(64, 48), 8, 300, 400);
 }
 
 TEST_CASE("white furnace: the light tracers see Le / (1 - rho)") {
