@@ -21,7 +21,9 @@ endif()
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 # std::sqrt of a negative number (a ray missing a sphere) gives NaN inline, not a
 # call into libm to set errno, which nothing here reads. Results are unchanged.
-add_compile_options(-fno-math-errno)
+# Every a * b + c rounds twice, as written, not fused into one FMA: the four-lane
+# code (src/core/lanes.h) then computes the same bits as the scalar code.
+add_compile_options(-fno-math-errno -ffp-contract=off)
 if(EDUBPT_NATIVE)
   add_compile_options(-march=native)
 else()

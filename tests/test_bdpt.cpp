@@ -308,3 +308,57 @@ TEST_CASE("the per-strategy buffers at 640x480 fit in 512 MiB") {
             CHECK(strategy_of_slot(slot).t == k + 1 - s);
         }
 }
+
+TEST_CASE("four samples in flight give bit for bit the image of one sample at a time") {
+    // bdpt_pixels_of_row() against bdpt_pixel(): the same streams, the same
+    // arithmetic, so the same image, splats and ray count, also where the row's
+    // width is not a multiple of the four lanes, with glass, a mirror, a pinhole,
+    // a length limit and without Russian roulette.
+    struct Case {
+        const char* file;
+        int max_path_length;
+        bool russian_roulette;
+    };
+    for (const Case c : {Case{"scenes/cornell.toml", 0, true}, Case{"scenes/small-light-glass.toml", 0, true},
+                         Case{"scenes/cornell-pinhole.toml", 0, true}, Case{"scenes/cornell.toml", 3, true},
+                         Case{"scenes/small-light-glass.toml", 4, false}}) {
+        for (const int width : {61, 3}) {
+            for (const Heuristic h : {Heuristic::Power, Heuristic::Balance}) {
+                Scene scene = load_scene(c.file);
+                scene.camera.width = width;
+                scene.camera.height = 23;
+                scene.render.max_path_length = c.max_path_length;
+                scene.render.russian_roulette = c.russian_roulette;
+                scene.prepare();
+                const Camera camera(scene.camera);
+                BdptSettings settings;
+                settings.heuristic = h;
+                const BdptContext bc(scene, camera, settings);
+                RenderOptions options;
+                options.passes = 4;
+                options.threads = 2;
+                const PixelEstimator both = bdpt_estimator(bc);
+                REQUIRE(both.row());
+                const PixelEstimator one_at_a_time = [&](int px, int py, SampleContext& ctx) {
+                    return bdpt_pixel(bc, px, py, ctx);
+                };
+                const RenderResult rows = render_passes(width, 23, options, both);
+                const RenderResult pixels = render_passes(width, 23, options, one_at_a_time);
+                CAPTURE(c.file);
+                CAPTURE(c.max_path_length);
+                CAPTURE(width);
+                const auto& a = rows.film.mean().pixels;
+                const auto& b = pixels.film.mean().pixels;
+                REQUIRE(a.size() == b.size());
+                int differ = 0;
+                for (std::size_t i = 0; i < a.size(); ++i) differ += !(a[i] == b[i]);
+                CHECK(differ == 0);
+                CHECK(rows.counters.rays == pixels.counters.rays);
+                CHECK(rows.counters.lens_samples == pixels.counters.lens_samples);
+                CHECK(rows.counters.samples == pixels.counters.samples);
+                CHECK(rows.counters.non_finite == 0);
+                CHECK(rows.counters.rays > 5 * rows.counters.samples);  // subpaths and connections
+            }
+        }
+    }
+}

@@ -32,10 +32,7 @@ public:
         o.seed = scene_.render.seed;
         o.threads = settings_.threads;
         o.strategies = strategy_film_.get();  // a cancelled pass leaves part of one: thrown away at restart
-        const BdptContext* bc = context_.get();
-        return render_one_pass(camera_, o, pass, cancel,
-                               [bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(*bc, px, py, ctx); },
-                               film_, counters_);
+        return render_one_pass(camera_, o, pass, cancel, bdpt_estimator(*context_), film_, counters_);
     }
     // ANCHOR_END: bdpt_pass
     std::int64_t passes() const override { return film_.passes(); }

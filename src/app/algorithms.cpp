@@ -48,7 +48,8 @@ PixelEstimator make_estimator(const std::string& name, const Scene& scene, const
         BdptSettings settings;
         settings.heuristic = options.heuristic;
         auto bc = std::make_shared<BdptContext>(scene, camera, settings);
-        return [bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(*bc, px, py, ctx); };
+        return PixelEstimator([bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(*bc, px, py, ctx); },
+                              [bc](RowContext& row, Vec3* out) { bdpt_pixels_of_row(*bc, row, out); });
     }
     throw std::invalid_argument("unknown algorithm \"" + name + "\"");
 }

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "core/material.h"
+#include "core/surface_lanes.h"
 #include "probability/pdf_conversion.h"
 
 namespace edubpt {
@@ -235,16 +236,24 @@ void extend_subpath(const Scene& scene, const Camera& camera, SampleContext& ctx
     }
 }
 
+// Where a subpath goes on from its first vertex: direction, its pdf (solid
+// angle) and the throughput, for extend_subpath (or the four lanes' loop).
+struct SubpathStart {
+    Vec3 dir;
+    double pdf_w;
+    Vec3 beta;
+};
+
 // ANCHOR: eye_subpath
 // x0 on the lens, x_I in the pixel; the throughput of x1 is the path tracer's
 // weight, while the pdf of x1 uses the whole sensor's density (see the chapter).
-void eye_subpath(const BdptContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& v,
-                 std::size_t max_vertices) {
+SubpathStart start_eye_subpath(const BdptContext& bc, int px, int py, Rng& rng, SampleCounters& counters,
+                               std::vector<Vertex>& v) {
     const Camera& camera = bc.camera;
-    const Vec3 x_sensor = camera.sensor_point(px + ctx.rng.uniform(), py + ctx.rng.uniform());
+    const Vec3 x_sensor = camera.sensor_point(px + rng.uniform(), py + rng.uniform());
     Vertex x0;
-    x0.p = camera.sample_lens(ctx.rng);
-    if (!camera.is_pinhole()) ++ctx.counters.lens_samples;
+    x0.p = camera.sample_lens(rng);
+    if (!camera.is_pinhole()) ++counters.lens_samples;
     x0.n = camera.axis();
     x0.role = VertexRole::Lens;
     x0.pdf_fwd = camera.lens_pdf_a();
@@ -261,8 +270,13 @@ void eye_subpath(const BdptContext& bc, int px, int py, SampleContext& ctx, std:
                           camera.pixel_area() / camera.lens_pdf_a();
     Camera::Projection proj;
     proj.cos_scene = dot(dir, camera.axis());
-    const double pdf_w = camera.direction_pdf_w(proj, 1.0 / camera.sensor_area());
-    extend_subpath<SubpathKind::Eye>(bc.scene, camera, ctx, v, dir, pdf_w, Vec3(weight), max_vertices,
+    return {dir, camera.direction_pdf_w(proj, 1.0 / camera.sensor_area()), Vec3(weight)};
+}
+
+void eye_subpath(const BdptContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& v,
+                 std::size_t max_vertices) {
+    const SubpathStart x = start_eye_subpath(bc, px, py, ctx.rng, ctx.counters, v);
+    extend_subpath<SubpathKind::Eye>(bc.scene, bc.camera, ctx, v, x.dir, x.pdf_w, x.beta, max_vertices,
                                      [](auto&&...) {});
 }
 // ANCHOR_END: eye_subpath
@@ -276,13 +290,12 @@ struct LensHit {
 };
 
 // ANCHOR: light_subpath
-void light_subpath(const BdptContext& bc, SampleContext& ctx, std::vector<Vertex>& v,
-                   std::vector<LensHit>& lens_hits, std::size_t max_vertices) {
+SubpathStart start_light_subpath(const BdptContext& bc, Rng& rng, std::vector<Vertex>& v,
+                                 std::vector<LensHit>& lens_hits) {
     const Scene& scene = bc.scene;
-    const Camera& camera = bc.camera;
     v.clear();
     lens_hits.clear();
-    const LightPoint y = sample_light_point(scene, bc.lights, ctx.rng);
+    const LightPoint y = sample_light_point(scene, bc.lights, rng);
     Vertex y0;
     y0.p = y.p;
     y0.n = y.n;
@@ -294,17 +307,30 @@ void light_subpath(const BdptContext& bc, SampleContext& ctx, std::vector<Vertex
     y0.beta_f = y0.beta * scene.spheres[y.sphere].emission;
     y0.connectible = !is_black(y0.beta_f);
     v.push_back(y0);
-    const Vec3 local = sample_cosine_hemisphere(ctx.rng.uniform(), ctx.rng.uniform());
+    const Vec3 local = sample_cosine_hemisphere(rng.uniform(), rng.uniform());
     const Vec3 dir = Frame(y.n_emit).to_world(local);
     const Vec3 beta = scene.spheres[y.sphere].emission * (kPi / y.pdf_a);  // Le cos / (p_A p_w)
-    const bool lens_reachable = !camera.is_pinhole();
+    return {dir, cosine_hemisphere_pdf_w(local.z), beta};
+}
+
+// The segment from the light subpath's last vertex along d, t_hit long, with
+// throughput beta and pdf_w: if it crosses the lens, strategy t = 0.
+void record_lens_crossing(const Camera& camera, const std::vector<Vertex>& v, std::vector<LensHit>& lens_hits,
+                          const Vec3& d, double t_hit, const Vec3& beta, double pdf_w) {
+    if (camera.is_pinhole()) return;
+    const Vertex& from = v.back();
+    if (const auto x0 = camera.intersect_lens(from.p, d, t_hit))
+        lens_hits.push_back({*x0, beta, to_area_pdf(pdf_w, from.p, *x0, camera.axis()),
+                             static_cast<int>(v.size()) - 1});
+}
+
+void light_subpath(const BdptContext& bc, SampleContext& ctx, std::vector<Vertex>& v,
+                   std::vector<LensHit>& lens_hits, std::size_t max_vertices) {
+    const SubpathStart y = start_light_subpath(bc, ctx.rng, v, lens_hits);
     extend_subpath<SubpathKind::Light>(
-        scene, camera, ctx, v, dir, cosine_hemisphere_pdf_w(local.z), beta, max_vertices,
-        [&](const Vertex& from, const Vec3& d, double t_hit, const Vec3& b, double pdf_w) {
-            if (!lens_reachable) return;
-            if (const auto x0 = camera.intersect_lens(from.p, d, t_hit))
-                lens_hits.push_back({*x0, b, to_area_pdf(pdf_w, from.p, *x0, camera.axis()),
-                                     static_cast<int>(v.size()) - 1});
+        bc.scene, bc.camera, ctx, v, y.dir, y.pdf_w, y.beta, max_vertices,
+        [&](const Vertex&, const Vec3& d, double t_hit, const Vec3& b, double pdf_w) {
+            record_lens_crossing(bc.camera, v, lens_hits, d, t_hit, b, pdf_w);
         });
 }
 // ANCHOR_END: light_subpath
@@ -460,22 +486,40 @@ void inspect(const BdptContext& bc, int s, int t, const std::vector<Vertex>& lig
 
 namespace {
 // The heuristic is a template parameter, so that its terms compile to r, r^2 or [r > 0].
+// Subpath lengths that can still take part in a path of at most max_length
+// segments: t <= K + 1 eye vertices, s <= K light vertices (and t = 0 lens
+// crossings from the last of them).
+std::size_t max_eye_vertices(const Scene& scene) {
+    const int max_length = scene.render.max_path_length;  // 0: none
+    return max_length > 0 ? std::size_t(max_length) + 1 : std::size_t(-1);
+}
+std::size_t max_light_vertices(const Scene& scene) {
+    const int max_length = scene.render.max_path_length;
+    return max_length > 0 ? std::size_t(max_length) : std::size_t(-1);
+}
+
+template <Heuristic h>
+Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& eye,
+                      std::vector<Vertex>& light, const std::vector<LensHit>& lens_hits);
+
 template <Heuristic h>
 Vec3 bdpt_sample(const BdptContext& bc, int px, int py, SampleContext& ctx) {
+    Scratch& sc = scratch();
+    eye_subpath(bc, px, py, ctx, sc.eye, max_eye_vertices(bc.scene));
+    if (bc.lights.empty()) return {};
+    light_subpath(bc, ctx, sc.light, sc.lens_hits, max_light_vertices(bc.scene));
+    return connect_subpaths<h>(bc, px, py, ctx, sc.eye, sc.light, sc.lens_hits);
+}
+
+// Every connection of one sample's subpaths (the heuristic as a template
+// parameter, so that its terms compile to r, r^2 or [r > 0]).
+template <Heuristic h>
+Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& eye,
+                      std::vector<Vertex>& light, const std::vector<LensHit>& lens_hits) {
     const Scene& scene = bc.scene;
     const Camera& camera = bc.camera;
     const int max_length = scene.render.max_path_length;  // 0: none
     Scratch& sc = scratch();
-    std::vector<Vertex>& eye = sc.eye;
-    std::vector<Vertex>& light = sc.light;
-
-    // Subpath lengths that can still take part in a path of at most max_length
-    // segments: t <= K + 1 eye vertices, s <= K light vertices (and t = 0 lens
-    // crossings from the last of them).
-    const std::size_t no_limit = std::size_t(-1);
-    eye_subpath(bc, px, py, ctx, eye, max_length > 0 ? std::size_t(max_length) + 1 : no_limit);
-    if (bc.lights.empty()) return {};
-    light_subpath(bc, ctx, light, sc.lens_hits, max_length > 0 ? std::size_t(max_length) : no_limit);
     mis_partial_sums<h>(eye);
     mis_partial_sums<h>(light);
 
@@ -507,7 +551,7 @@ Vec3 bdpt_sample(const BdptContext& bc, int px, int py, SampleContext& ctx) {
     // ANCHOR: strategy_t0
     // t = 0: the light subpath crossed the lens (strategy s = from + 2); all its
     // other strategies lie on the "light side".
-    for (const LensHit& hit : sc.lens_hits) {
+    for (const LensHit& hit : lens_hits) {
         const int s = hit.from + 2;
         if (max_length > 0 && s - 1 > max_length) continue;
         const Vertex& y = light[hit.from];
@@ -597,6 +641,190 @@ Vec3 bdpt_sample(const BdptContext& bc, int px, int py, SampleContext& ctx) {
 }
 }  // namespace
 
+// ---------------------------------------------------------------------------
+// Four samples in flight (chapter "bdpt", section "Four samples in flight")
+
+namespace {
+
+// One lane's sample: its subpaths so far, and which of them the lane is tracing.
+struct LaneSample {
+    std::vector<Vertex> eye, light;
+    std::vector<LensHit> lens_hits;
+    int px = -1;
+    bool light_phase = false;
+    std::vector<Vertex>& path() { return light_phase ? light : eye; }
+};
+
+// ANCHOR: bdpt_row
+// A row's samples, four at a time: lane k traces one sample's eye subpath, then,
+// from where its stream stands, its light subpath, as bdpt_sample() does; each
+// step intersects the four lanes' rays at once (Scene::nearest_hits) and builds
+// their vertices lane by lane in the registers, with extend_subpath()'s
+// arithmetic, so that every vertex has the same bits. A sample whose light
+// subpath has ended is connected (connect_subpaths, one sample at a time) and
+// its lane takes the next pixel. Its splats wait in its pixel's buffer, so that
+// they join the row's in pixel order, as one sample at a time adds them (sums in
+// another order would round differently).
+template <Heuristic h>
+void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
+    const Scene& scene = bc.scene;
+    const Camera& camera = bc.camera;
+    if (bc.lights.empty()) {  // bdpt_sample() returns after the eye subpath
+        SampleContext ctx{Rng(0), row.counters, row.splats, row.thread, row.strategies};
+        for (int px = 0; px < row.width; ++px) {
+            ctx.rng = row.pixel_rng(px);
+            out[px] = bdpt_sample<h>(bc, px, row.py, ctx);
+        }
+        return;
+    }
+    thread_local std::vector<SplatBuffer> pixel_splats;
+    if (pixel_splats.size() < std::size_t(row.width)) pixel_splats.resize(row.width);
+    thread_local std::vector<SurfaceRow> rows;
+    rows = surface_rows(scene);
+    const bool roulette = scene.render.russian_roulette;
+    const std::size_t eye_max = max_eye_vertices(scene), light_max = max_light_vertices(scene);
+    thread_local LaneSample samples[4];
+
+    // Each lane's subpath: the last vertex's point, sphere and normal, whether a
+    // path may end on it (reachable), the direction on, its pdf, the throughput.
+    LaneVec3 origin{}, last_n{}, dir{}, beta{};
+    Lanes from{}, pdf_w{};
+    LaneMask last_reachable{}, active{}, light_lanes{};
+    LaneRng rng{};
+    int next_pixel = 0, in_flight = 0;
+    auto begin = [&](int k, const SubpathStart& st, const std::vector<Vertex>& v, const Rng& stream) {
+        const Vertex& x = v.back();
+        set_lane(origin, k, x.p), set_lane(last_n, k, x.n), set_lane(from, k, x.sphere);
+        last_reachable = select_mask(lane_mask(k), LaneMask{} - reachable(camera, x), last_reachable);
+        set_lane(dir, k, st.dir), set_lane(pdf_w, k, st.pdf_w), set_lane(beta, k, st.beta);
+        set_lane_stream(rng, k, stream);
+    };
+    auto start = [&](int k) {  // the next pixel's eye subpath in lane k
+        LaneSample& ls = samples[k];
+        if (next_pixel == row.width) {
+            ls.px = -1;
+            active &= ~lane_mask(k);
+            return;
+        }
+        ls.px = next_pixel++;
+        ls.light_phase = false;
+        Rng stream = row.pixel_rng(ls.px);
+        begin(k, start_eye_subpath(bc, ls.px, row.py, stream, row.counters, ls.eye), ls.eye, stream);
+        active |= lane_mask(k);
+        light_lanes &= ~lane_mask(k);
+        ++in_flight;
+    };
+    auto subpath_ended = [&](int k) {  // the light subpath next, or the connections
+        LaneSample& ls = samples[k];
+        if (!ls.light_phase) {
+            ls.light_phase = true;
+            Rng stream = lane_rng_stream(rng, k);
+            begin(k, start_light_subpath(bc, stream, ls.light, ls.lens_hits), ls.light, stream);
+            light_lanes |= lane_mask(k);
+            return;
+        }
+        SplatBuffer& splats = pixel_splats[ls.px];
+        splats.clear();
+        SampleContext ctx{Rng(0), row.counters, splats, row.thread, row.strategies};  // no draws
+        out[ls.px] = connect_subpaths<h>(bc, ls.px, row.py, ctx, ls.eye, ls.light, ls.lens_hits);
+        --in_flight;
+        start(k);
+    };
+    for (int k = 0; k < 4; ++k) start(k);
+
+    while (in_flight > 0) {
+        row.counters.rays += in_flight;
+        Lanes t, sphere;
+        scene.nearest_hits(origin, dir, from, t, sphere);
+        LaneMask ended = (sphere < 0) | ~active;
+        for (int k = 0; k < 4; ++k) {
+            if (!active[k]) continue;
+            LaneSample& ls = samples[k];
+            if (ls.light_phase)  // t = 0: segments that cross the lens
+                record_lens_crossing(camera, ls.light, ls.lens_hits, lane(dir, k), sphere[k] < 0 ? INFINITY : t[k],
+                                     lane(beta, k), pdf_w[k]);
+            if (ls.path().size() >= (ls.light_phase ? light_max : eye_max)) ended |= lane_mask(k);
+        }
+        sphere = select(sphere < 0, splat(0.0), sphere);  // a row to read, unused
+        int sphere_of[4];
+        for (int k = 0; k < 4; ++k) sphere_of[k] = static_cast<int>(sphere[k]);
+        Lanes geometry[4], surface[4], rho[4];
+        read_rows(rows, sphere_of, 0, geometry);  // cx, cy, cz, radius
+        read_rows(rows, sphere_of, 4, surface);   // inv_r, q, emits, specular
+        read_rows(rows, sphere_of, 12, rho);      // reflectance
+        const auto [position, n] = lane_make_hit(origin, dir, t, geometry, surface[0], ended);
+
+        // The new vertex x, as extend_subpath() makes it.
+        const Lanes q = roulette ? surface[1] : splat(1.0);
+        const LaneMask specular = surface[3] > 0;
+        const LaneVec3 wo = negate(dir);
+        const Lanes inv_t2 = 1.0 / (t * t);
+        const Lanes pdf_fwd = pdf_w * inv_t2 * lane_abs(dot(n, dir));
+        const Lanes cos_x = dot(wo, n);
+        const Lanes prev_rev =
+            select(last_reachable, lane_abs(cos_x) * kInvPi * q * inv_t2 * lane_abs(dot(last_n, dir)), splat(0.0));
+        const LaneVec3 n_side = select3(cos_x > 0, n, negate(n));
+        const LaneVec3 beta_f{beta.x * rho[0] * kInvPi, beta.y * rho[1] * kInvPi, beta.z * rho[2] * kInvPi};
+        for (int k = 0; k < 4; ++k) {
+            if (ended[k]) continue;
+            LaneSample& ls = samples[k];
+            Vertex& x = ls.path().emplace_back();
+            x.p = lane(position, k);
+            x.n = lane(n, k);
+            x.wo = lane(wo, k);
+            x.beta = lane(beta, k);
+            x.pdf_fwd = pdf_fwd[k];
+            x.sphere = sphere_of[k];
+            x.specular = specular[k];
+            x.q = q[k];
+            if (!x.specular) {
+                x.prev_rev = prev_rev[k];
+                x.n_side = lane(n_side, k);
+                x.beta_f = lane(beta_f, k);
+                x.connectible = !is_black(x.beta_f);
+            }
+            if (!ls.light_phase && ls.eye.size() >= eye_max) ended |= lane_mask(k);
+        }
+
+        // Russian roulette, then the next direction: diffuse in every lane, mirror
+        // and glass one lane at a time.
+        ended |= uniform_where(rng, ~ended) >= q;
+        const LaneMask going = ~ended;
+        const Lanes u1 = uniform_where(rng, going), u2 = uniform_where(rng, going), u3 = uniform_where(rng, going);
+        const LaneVec3 local = sample_cosine_hemisphere(u1, u2);
+        LaneVec3 wi = to_world_around(n_side, local);
+        Lanes bs_pdf = select(local.z > 0, local.z / kPi, splat(0.0));
+        LaneVec3 weight{rho[0], rho[1], rho[2]};
+        for (int k = 0; k < 4; ++k) {
+            if (!going[k]) continue;
+            std::vector<Vertex>& v = samples[k].path();
+            if (specular[k]) {
+                const BsdfSample bs = sample_bsdf(scene.spheres[sphere_of[k]], lane(n, k), lane(wo, k), u1[k], u2[k],
+                                                  u3[k], samples[k].light_phase ? SubpathKind::Light : SubpathKind::Eye);
+                set_lane(wi, k, bs.wi), set_lane(weight, k, bs.weight), set_lane(bs_pdf, k, bs.pdf_w);
+            }
+            if (!(bs_pdf[k] > 0)) continue;
+            Vertex& prev = v[v.size() - 2];
+            prev.pdf_rev = specular[k] ? reverse_area_pdf(camera, v.back(), prev, bs_pdf[k] * q[k]) : prev_rev[k];
+        }
+        ended |= ~(bs_pdf > 0);
+        const Lanes inv_q = 1.0 / q;
+        beta = {beta.x * (weight.x * inv_q), beta.y * (weight.y * inv_q), beta.z * (weight.z * inv_q)};
+        ended |= (beta.x == 0) & (beta.y == 0) & (beta.z == 0);
+        origin = position, last_n = n, from = sphere, dir = wi, pdf_w = bs_pdf * q;
+        last_reachable = ~LaneMask{};
+
+        ended &= active;
+        if (any(ended))
+            for (int k = 0; k < 4; ++k)
+                if (ended[k]) subpath_ended(k);
+    }
+    for (int px = 0; px < row.width; ++px) row.splats.append(pixel_splats[px]);
+}
+// ANCHOR_END: bdpt_row
+
+}  // namespace
+
 Vec3 bdpt_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx) {
     switch (bc.settings.heuristic) {
     case Heuristic::Power: return bdpt_sample<Heuristic::Power>(bc, px, py, ctx);
@@ -605,6 +833,21 @@ Vec3 bdpt_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx) {
     case Heuristic::Maximum: break;
     }
     throw std::invalid_argument("BDPT: the maximum heuristic has no ratio form; use power, balance or uniform");
+}
+
+void bdpt_pixels_of_row(const BdptContext& bc, RowContext& row, Vec3* out) {
+    switch (bc.settings.heuristic) {
+    case Heuristic::Power: return bdpt_row<Heuristic::Power>(bc, row, out);
+    case Heuristic::Balance: return bdpt_row<Heuristic::Balance>(bc, row, out);
+    case Heuristic::Uniform: return bdpt_row<Heuristic::Uniform>(bc, row, out);
+    case Heuristic::Maximum: break;
+    }
+    throw std::invalid_argument("BDPT: the maximum heuristic has no ratio form; use power, balance or uniform");
+}
+
+PixelEstimator bdpt_estimator(const BdptContext& bc) {
+    return PixelEstimator([&bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(bc, px, py, ctx); },
+                          [&bc](RowContext& row, Vec3* out) { bdpt_pixels_of_row(bc, row, out); });
 }
 
 // ---------------------------------------------------------------------------
@@ -624,10 +867,8 @@ bool BdptRenderer::run(const RenderOptions& o, const std::function<void(const Pr
     options.seed = scene_.render.seed;
     options.first_pass = film_.passes();
     options.strategies = strategy_film_.get();
-    const BdptContext* bc = context_.get();
-    const RenderResult r = render_passes(
-        camera_.width(), camera_.height(), options,
-        [bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(*bc, px, py, ctx); }, progress);
+    const RenderResult r =
+        render_passes(camera_.width(), camera_.height(), options, bdpt_estimator(*context_), progress);
     film_.merge(r.film);
     counters_ += r.counters;
     seconds_ += r.seconds;

@@ -123,6 +123,11 @@ struct BdptContext {
 // contributions (t >= 2), splats the others (t <= 1) divided by the number of
 // light subpaths per pass. Feeds ctx.strategies when it is set.
 Vec3 bdpt_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx);
+// The same for a whole row, four samples in flight (one per AVX lane): out[px]
+// and the splats bit for bit bdpt_pixel()'s, for every pixel of the row.
+void bdpt_pixels_of_row(const BdptContext& bc, RowContext& row, Vec3* out);
+// Both forms, for render_passes (which uses the row form); bc must outlive it.
+PixelEstimator bdpt_estimator(const BdptContext& bc);
 
 // Progressive BDPT for the viewer and the command line (see the top of this file).
 class BdptRenderer {

@@ -5,10 +5,10 @@
 //
 // The scalar overloads let one template serve double and Lanes alike (see
 // sampling.h), so that the four-lane code computes exactly what the scalar code
-// computes: the same operations in the same order, the same bits. One rule keeps
-// it so: the compiler fuses a * b + c into one rounding (FMA), and in a sum of two
-// products it may pick a different one to fuse for double and for Lanes when one
-// product's factors are both constants: precompute such a product.
+// computes: the same operations in the same order, the same bits. That needs every
+// operation rounded as written: the build turns off fusing a * b + c into one
+// rounding (-ffp-contract=off, CMakeLists.txt), which the compiler would otherwise
+// do in different places for double and for Lanes.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -66,6 +66,9 @@ inline double lane_copysign(double magnitude, double sign) { return std::copysig
 inline Lanes with_sign_of(Lanes magnitude, Lanes sign) {
     return (Lanes)((LaneMask)magnitude | ((LaneMask)sign & (LaneMask)splat(-0.0)));
 }
+
+// std::abs in each lane: the sign bit cleared.
+inline Lanes lane_abs(Lanes v) { return (Lanes)((LaneMask)v & ~(LaneMask)splat(-0.0)); }
 
 // std::nearbyint in each lane (round to nearest, ties to even).
 inline Lanes lane_round(Lanes v) {

@@ -55,8 +55,9 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
             SampleCounters& counters = thread_counters[t];
             splats[c].clear();
             for (int py = c * kRowsPerChunk; py < std::min(height, (c + 1) * kRowsPerChunk); ++py) {
-                if (estimator.row() && !options.strategies) {
-                    RowContext row{py, width, options.seed, options.first_pass + p, counters};
+                if (estimator.row()) {
+                    RowContext row{py, width, options.seed, options.first_pass + p, counters, splats[c], t,
+                                   options.strategies};
                     Vec3* out = &pass[static_cast<size_t>(py) * width];
                     estimator.row()(row, out);
                     for (int px = 0; px < width; ++px) {

@@ -28,6 +28,11 @@ public:
         entries_.clear();
         strategy_entries_.clear();
     }
+    void append(const SplatBuffer& other) {
+        entries_.insert(entries_.end(), other.entries_.begin(), other.entries_.end());
+        strategy_entries_.insert(strategy_entries_.end(), other.strategy_entries_.begin(),
+                                 other.strategy_entries_.end());
+    }
     struct Entry { int px, py; Vec3 value; };
     struct StrategyEntry { int px, py, slot; double weight; Vec3 weighted, unweighted; };
     const std::vector<Entry>& entries() const { return entries_; }
@@ -91,12 +96,16 @@ int resolve_threads(int requested);
 // The process's CPU time so far, all threads together (for rates per CPU second).
 double process_cpu_seconds();
 
-// What a row estimator gets: one row of one pass, each pixel with its own stream.
+// What a row estimator gets: one row of one pass, each pixel with its own stream,
+// and what SampleContext has besides the stream.
 struct RowContext {
     int py, width;
     std::uint64_t seed;
     std::int64_t pass;
     SampleCounters& counters;
+    SplatBuffer& splats;
+    int thread;
+    StrategyFilm* strategies = nullptr;
     // The random stream of pixel (px, py) in this pass, as SampleContext::rng has it.
     Rng pixel_rng(int px) const {
         return Rng(seed, pixel_stream(pass, static_cast<std::uint64_t>(py) * width + px));
@@ -105,7 +114,8 @@ struct RowContext {
 
 // One pixel sample: returns the value for pixel (px, py) and may splat.
 // Optionally also a row form, for speed: all of a row's samples at once, each
-// out[px] bit for bit the value the per-pixel form returns (the path tracer's).
+// out[px] bit for bit the value the per-pixel form returns, and the same splats
+// (the path tracer's four paths and the BDPT's four samples in flight).
 class PixelEstimator {
 public:
     using One = std::function<Vec3(int px, int py, SampleContext&)>;

@@ -17,8 +17,10 @@ public:
     // Uniform in [0, 1): the top 53 bits make every double exactly representable.
     double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
 
-    // The counter, for four streams in one register (LaneRng, core/lanes.h).
+    // The counter, for four streams in one register (LaneRng, core/lanes.h), and a
+    // stream that continues from a counter.
     std::uint64_t state() const { return state_; }
+    static Rng with_state(std::uint64_t state) { return Rng(FromState{}, state); }
     static constexpr std::uint64_t kIncrement = 0x9e3779b97f4a7c15ULL;
 
     static std::uint64_t mix(std::uint64_t z) {
@@ -28,6 +30,8 @@ public:
     }
 
 private:
+    struct FromState {};
+    Rng(FromState, std::uint64_t state) : state_(state) {}
     std::uint64_t state_;
 };
 

@@ -5,50 +5,10 @@
 // "four paths in flight ..." in tests/test_path_tracing.cpp checks it.
 #include <vector>
 
-#include "core/material.h"
+#include "core/surface_lanes.h"
 #include "path_tracing/path_tracer.h"
 
 namespace edubpt {
-namespace {
-
-// Per sphere, what a path needs at its hit, in rows of four: a lane reads its
-// sphere's row, and transpose() turns four lanes' rows into four Lanes.
-struct SurfaceRow {
-    double cx, cy, cz, radius;
-    double inv_r, q, emits, specular;  // emits: +1 to the outside, -1 to the inside, 0 none
-    double le_x, le_y, le_z, unused0;
-    double rho_x, rho_y, rho_z, unused1;
-};
-std::vector<SurfaceRow> surface_rows(const Scene& scene) {
-    std::vector<SurfaceRow> rows;
-    for (const Sphere& s : scene.spheres)
-        rows.push_back({s.center.x, s.center.y, s.center.z, s.radius,
-                        1.0 / s.radius, continuation_probability(s),
-                        !s.is_emitter() ? 0.0 : s.emits_inward ? -1.0 : 1.0, s.is_specular() ? 1.0 : 0.0,
-                        s.emission.x, s.emission.y, s.emission.z, 0.0,
-                        s.reflectance.x, s.reflectance.y, s.reflectance.z, 0.0});
-    return rows;
-}
-// Columns `first` .. `first + 3` of the rows of the lanes' spheres.
-void read_rows(const std::vector<SurfaceRow>& rows, const int sphere[4], int first, Lanes out[4]) {
-    const double* at[4];
-    for (int k = 0; k < 4; ++k) at[k] = &rows[sphere[k]].cx + first;
-    transpose(at, out);
-}
-
-Vec3 lane(const LaneVec3& v, int k) { return {v.x[k], v.y[k], v.z[k]}; }
-// Lane k of v set to x, in registers: storing one double into a vector in memory and
-// then loading the whole vector would stall the processor (store forwarding).
-LaneMask lane_mask(int k) { return LaneMask{0, 1, 2, 3} == k; }
-void set_lane(Lanes& v, int k, double x) { v = select(lane_mask(k), splat(x), v); }
-void set_lane(LaneVec3& v, int k, const Vec3& value) {
-    set_lane(v.x, k, value.x), set_lane(v.y, k, value.y), set_lane(v.z, k, value.z);
-}
-LaneVec3 select3(LaneMask m, const LaneVec3& a, const LaneVec3& b) {
-    return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
-}
-
-}  // namespace
 
 // ANCHOR: path_trace_row
 void path_trace_row(const Scene& scene, const Camera& camera, RowContext& row, Vec3* out) {
@@ -105,19 +65,8 @@ void path_trace_row(const Scene& scene, const Camera& camera, RowContext& row, V
         read_rows(rows, sphere_of, 4, surface);   // inv_r, q, emits, specular
 
         // make_hit(), lane by lane: the normal by one Newton step, the point on the sphere.
-        const LaneVec3 center{geometry[0], geometry[1], geometry[2]};
-        const LaneVec3 v{(origin.x - center.x) + dir.x * t, (origin.y - center.y) + dir.y * t,
-                         (origin.z - center.z) + dir.z * t};
         const Lanes inv_r = surface[0];
-        const Lanes e2 = (v.x * v.x + v.y * v.y + v.z * v.z) * (inv_r * inv_r) - 1.0;
-        const Lanes newton = inv_r * (1.0 - 0.5 * e2);
-        LaneVec3 n{v.x * newton, v.y * newton, v.z * newton};
-        const LaneMask far_off = ~ended & ~((e2 < 1e-6) & (e2 > -1e-6));
-        if (any(far_off))
-            for (int k = 0; k < 4; ++k)
-                if (far_off[k]) set_lane(n, k, normalize(lane(v, k)));
-        const Lanes r = geometry[3];
-        const LaneVec3 position{center.x + n.x * r, center.y + n.y * r, center.z + n.z * r};
+        const auto [position, n] = lane_make_hit(origin, dir, t, geometry, inv_r, ended);
 
         // continue_path(), lane by lane.
         segments += 1.0;
