@@ -165,7 +165,7 @@ TEST_CASE("each strategy alone, unweighted, agrees with the path tracer's transp
     const int K = 5;  // paths of up to 6 vertices, as in the grid
     BdptSettings settings;
     settings.strategy_max_length = K;
-    const BdptBatches bd = bdpt_batches(scene, settings, 24, 48, 500);
+    const BdptBatches bd = bdpt_batches(scene, settings, 24, 96, 500);
     std::map<int, Batches> pt_length;
     Batches previous;
     for (int k = 1; k <= K; ++k) {

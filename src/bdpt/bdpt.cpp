@@ -4,6 +4,7 @@
 
 #include "core/material.h"
 #include "core/surface_lanes.h"
+#include "path_tracing/path_tracer.h"
 #include "probability/pdf_conversion.h"
 
 namespace edubpt {
@@ -245,14 +246,14 @@ struct SubpathStart {
 };
 
 // ANCHOR: eye_subpath
-// x0 on the lens, x_I in the pixel; the throughput of x1 is the path tracer's
-// weight, while the pdf of x1 uses the whole sensor's density (see the chapter).
-SubpathStart start_eye_subpath(const BdptContext& bc, int px, int py, Rng& rng, SampleCounters& counters,
+// x0 on the lens, x_I in the pixel: the path tracer's camera ray (its throughput
+// at x1 is the path tracer's weight), while the pdf of x1 uses the whole
+// sensor's density (see the chapter).
+SubpathStart start_eye_subpath(const BdptContext& bc, const CameraRay& ray, SampleCounters& counters,
                                std::vector<Vertex>& v) {
     const Camera& camera = bc.camera;
-    const Vec3 x_sensor = camera.sensor_point(px + rng.uniform(), py + rng.uniform());
     Vertex x0;
-    x0.p = camera.sample_lens(rng);
+    x0.p = ray.origin;
     if (!camera.is_pinhole()) ++counters.lens_samples;
     x0.n = camera.axis();
     x0.role = VertexRole::Lens;
@@ -263,19 +264,15 @@ SubpathStart start_eye_subpath(const BdptContext& bc, int px, int py, Rng& rng, 
     x0.connectible = true;
     v.clear();
     v.push_back(x0);
-    const Vec3 dir = normalize(camera.focus_point(x_sensor) - x0.p);
-    const Vec3 to_lens = x0.p - x_sensor;
-    const double cos_theta = dot(normalize(to_lens), camera.axis());
-    const double weight = camera.sensitivity() * cos_theta * cos_theta / length_squared(to_lens) *
-                          camera.pixel_area() / camera.lens_pdf_a();
     Camera::Projection proj;
-    proj.cos_scene = dot(dir, camera.axis());
-    return {dir, camera.direction_pdf_w(proj, 1.0 / camera.sensor_area()), Vec3(weight)};
+    proj.cos_scene = dot(ray.dir, camera.axis());
+    return {ray.dir, camera.direction_pdf_w(proj, 1.0 / camera.sensor_area()), Vec3(ray.weight)};
 }
 
 void eye_subpath(const BdptContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& v,
                  std::size_t max_vertices) {
-    const SubpathStart x = start_eye_subpath(bc, px, py, ctx.rng, ctx.counters, v);
+    const CameraRay ray = sample_camera_ray(bc.camera, double(px), double(py), ctx.rng);
+    const SubpathStart x = start_eye_subpath(bc, ray, ctx.counters, v);
     extend_subpath<SubpathKind::Eye>(bc.scene, bc.camera, ctx, v, x.dir, x.pdf_w, x.beta, max_vertices,
                                      [](auto&&...) {});
 }
@@ -699,6 +696,11 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
         set_lane(dir, k, st.dir), set_lane(pdf_w, k, st.pdf_w), set_lane(beta, k, st.beta);
         set_lane_stream(rng, k, stream);
     };
+    // Camera rays are made four pixels at a time, as the path tracer's, then handed
+    // out one by one to the lanes that take a new pixel.
+    CameraRayOf<Lanes> cameras;
+    LaneRng camera_rng;
+    int cameras_first = 0;  // pixel of cameras' lane 0
     auto start = [&](int k) {  // the next pixel's eye subpath in lane k
         LaneSample& ls = samples[k];
         if (next_pixel == row.width) {
@@ -706,10 +708,16 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
             active &= ~lane_mask(k);
             return;
         }
+        if (next_pixel % 4 == 0) {
+            cameras_first = next_pixel;
+            for (int j = 0; j < 4; ++j) camera_rng.state[j] = row.pixel_rng(next_pixel + j).state();
+            cameras = sample_camera_ray(camera, splat(next_pixel) + Lanes{0, 1, 2, 3}, splat(row.py), camera_rng);
+        }
+        const int j = next_pixel - cameras_first;  // this pixel's lane in `cameras`
         ls.px = next_pixel++;
         ls.light_phase = false;
-        Rng stream = row.pixel_rng(ls.px);
-        begin(k, start_eye_subpath(bc, ls.px, row.py, stream, row.counters, ls.eye), ls.eye, stream);
+        const CameraRay ray{lane(cameras.origin, j), lane(cameras.dir, j), cameras.weight[j]};
+        begin(k, start_eye_subpath(bc, ray, row.counters, ls.eye), ls.eye, lane_rng_stream(camera_rng, j));
         active |= lane_mask(k);
         light_lanes &= ~lane_mask(k);
         ++in_flight;
