@@ -686,7 +686,7 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
     // path may end on it (reachable), the direction on, its pdf, the throughput.
     LaneVec3 origin{}, last_n{}, dir{}, beta{};
     Lanes from{}, pdf_w{};
-    LaneMask last_reachable{}, active{}, light_lanes{};
+    LaneMask last_reachable{}, active{};
     LaneRng rng{};
     int next_pixel = 0, in_flight = 0;
     auto begin = [&](int k, const SubpathStart& st, const std::vector<Vertex>& v, const Rng& stream) {
@@ -719,7 +719,6 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
         const CameraRay ray{lane(cameras.origin, j), lane(cameras.dir, j), cameras.weight[j]};
         begin(k, start_eye_subpath(bc, ray, row.counters, ls.eye), ls.eye, lane_rng_stream(camera_rng, j));
         active |= lane_mask(k);
-        light_lanes &= ~lane_mask(k);
         ++in_flight;
     };
     auto subpath_ended = [&](int k) {  // the light subpath next, or the connections
@@ -728,7 +727,6 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
             ls.light_phase = true;
             Rng stream = lane_rng_stream(rng, k);
             begin(k, start_light_subpath(bc, stream, ls.light, ls.lens_hits), ls.light, stream);
-            light_lanes |= lane_mask(k);
             return;
         }
         SplatBuffer& splats = pixel_splats[ls.px];

@@ -30,10 +30,10 @@
 // render() blocks; run it on a worker thread and call it again for more passes.
 // The accessors must not be called while render() runs on another thread.
 //
-// Underneath, one pass is render_passes() with the estimator bdpt_pixel() on a
-// BdptContext, RenderOptions::first_pass = passes so far (the random streams
-// continue) and RenderOptions::strategies = a StrategyFilm of
-// strategy_slot_count(K) slots (src/bdpt/strategies.h names them). A caller
+// Underneath, one pass is render_passes() with bdpt_estimator() on a BdptContext
+// (its row form: four samples in flight), RenderOptions::first_pass = passes so
+// far (the random streams continue) and RenderOptions::strategies = a StrategyFilm
+// of strategy_slot_count(K) slots (src/bdpt/strategies.h names them). A caller
 // that needs to stop mid-pass (RenderOptions::cancel) drives that loop itself;
 // after a cancelled pass the StrategyFilm holds part of it and must be discarded.
 // ---------------------------------------------------------------------------
