@@ -378,7 +378,7 @@ double side_sum(const std::vector<Vertex>& v, int i, double rev_last, double rev
 // ANCHOR_END: mis_partial_sums
 
 // ANCHOR: connection_geometry
-// What both connection loops of bdpt_sample compute of the segment d = x.p - y.p,
+// What both connection loops of connect_subpaths compute of the segment d = x.p - y.p,
 // from |d| cos at each end: the cosines and 1/|d|^2, one division and one sqrt
 // for G and both area pdfs (to_area_pdf and geometry_factor with the distance shared).
 struct ConnectionGeometry {
@@ -676,8 +676,7 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
     }
     thread_local std::vector<SplatBuffer> pixel_splats;
     if (pixel_splats.size() < std::size_t(row.width)) pixel_splats.resize(row.width);
-    thread_local std::vector<SurfaceRow> rows;
-    rows = surface_rows(scene);
+    const std::vector<SurfaceRow> rows = surface_rows(scene);
     const bool roulette = scene.render.russian_roulette;
     const std::size_t eye_max = max_eye_vertices(scene), light_max = max_light_vertices(scene);
     thread_local LaneSample samples[4];
@@ -698,9 +697,7 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
     };
     // Camera rays are made four pixels at a time, as the path tracer's, then handed
     // out one by one to the lanes that take a new pixel.
-    CameraRayOf<Lanes> cameras;
-    LaneRng camera_rng;
-    int cameras_first = 0;  // pixel of cameras' lane 0
+    RowCameraRays cameras(camera, row);
     auto start = [&](int k) {  // the next pixel's eye subpath in lane k
         LaneSample& ls = samples[k];
         if (next_pixel == row.width) {
@@ -708,16 +705,10 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
             active &= ~lane_mask(k);
             return;
         }
-        if (next_pixel % 4 == 0) {
-            cameras_first = next_pixel;
-            for (int j = 0; j < 4; ++j) camera_rng.state[j] = row.pixel_rng(next_pixel + j).state();
-            cameras = sample_camera_ray(camera, splat(next_pixel) + Lanes{0, 1, 2, 3}, splat(row.py), camera_rng);
-        }
-        const int j = next_pixel - cameras_first;  // this pixel's lane in `cameras`
         ls.px = next_pixel++;
         ls.light_phase = false;
-        const CameraRay ray{lane(cameras.origin, j), lane(cameras.dir, j), cameras.weight[j]};
-        begin(k, start_eye_subpath(bc, ray, row.counters, ls.eye), ls.eye, lane_rng_stream(camera_rng, j));
+        const auto [ray, stream] = cameras.next(ls.px);
+        begin(k, start_eye_subpath(bc, ray, row.counters, ls.eye), ls.eye, stream);
         active |= lane_mask(k);
         ++in_flight;
     };

@@ -24,7 +24,6 @@ Camera::Camera(const CameraSettings& s)
 // ANCHOR: sensor_point
 template <class T>  // double, or Lanes: four points at once (chapter "path tracing")
 Vec3Of<T> Camera::sensor_point_of(T fx, T fy) const {
-    // (One product per sum: the compiler then fuses the same one for double and Lanes.)
     return sensor_center_ + right_ * (half_sensor_width_ - fx * pixel_width_) +
            up_ * (fy * pixel_height_ - half_sensor_height_);
 }

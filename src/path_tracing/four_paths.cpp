@@ -21,32 +21,24 @@ void path_trace_row(const Scene& scene, const Camera& camera, RowContext& row, V
     LaneMask active{};
     int pixel_of[4];
     int next_pixel = 0, in_flight = 0;
-    // Camera rays are made four pixels at a time (sample_camera_ray in lanes), then
-    // handed out one by one to the lanes whose paths have ended.
-    CameraRayOf<Lanes> cameras;
-    LaneRng camera_rng;
-    int cameras_first = 0;  // pixel of cameras' lane 0
+    // Camera rays are made four pixels at a time, then handed out one by one to
+    // the lanes whose paths have ended.
+    RowCameraRays cameras(camera, row);
     auto start = [&](int k) {  // the next pixel's camera path in lane k
         if (next_pixel == row.width) {
             pixel_of[k] = -1;
             active &= ~lane_mask(k);
             return;
         }
-        if (next_pixel % 4 == 0) {
-            cameras_first = next_pixel;
-            for (int j = 0; j < 4; ++j) camera_rng.state[j] = row.pixel_rng(next_pixel + j).state();
-            const Lanes px = splat(next_pixel) + Lanes{0, 1, 2, 3};
-            cameras = sample_camera_ray(camera, px, splat(row.py), camera_rng);
-        }
-        const int j = next_pixel - cameras_first;  // this pixel's lane in `cameras`
+        const auto [ray, stream] = cameras.next(next_pixel);
         pixel_of[k] = next_pixel++;
         if (!camera.is_pinhole()) ++row.counters.lens_samples;
-        set_lane(origin, k, lane(cameras.origin, j));
-        set_lane(dir, k, lane(cameras.dir, j));
-        set_lane(throughput, k, Vec3(cameras.weight[j]));
+        set_lane(origin, k, ray.origin);
+        set_lane(dir, k, ray.dir);
+        set_lane(throughput, k, Vec3(ray.weight));
         set_lane(radiance, k, Vec3());
         set_lane(from, k, -1.0), set_lane(segments, k, 0.0);
-        rng.state = (LaneBits)select(lane_mask(k), (Lanes)(LaneBits{} + camera_rng.state[j]), (Lanes)rng.state);
+        set_lane_stream(rng, k, stream);
         active |= lane_mask(k);
         ++in_flight;
     };

@@ -4,6 +4,7 @@
 #pragma once
 #include "camera/camera.h"
 #include "core/render_loop.h"
+#include "core/surface_lanes.h"
 
 namespace edubpt {
 
@@ -42,6 +43,36 @@ CameraRayOf<T> sample_camera_ray(const Camera& camera, T px, T py, R& rng) {
     return {x0, dir, weight};
 }
 // ANCHOR_END: sample_camera_ray
+
+// A row's camera rays, pixel after pixel, made four pixels at a time with
+// sample_camera_ray<Lanes> (each lane from its pixel's own stream) and handed out
+// one by one: for the four-lane loops of the path tracer and the BDPT.
+class RowCameraRays {
+public:
+    RowCameraRays(const Camera& camera, const RowContext& row) : camera_(camera), row_(row) {}
+    // The ray of pixel px, the next pixel of the row after the last one asked for
+    // (0 first), and the pixel's stream as it stands after the ray's draws.
+    struct Start {
+        CameraRay ray;
+        Rng stream;
+    };
+    Start next(int px) {
+        if (px % 4 == 0) {
+            first_ = px;
+            for (int j = 0; j < 4; ++j) rng_.state[j] = row_.pixel_rng(px + j).state();
+            rays_ = sample_camera_ray(camera_, splat(px) + Lanes{0, 1, 2, 3}, splat(row_.py), rng_);
+        }
+        const int j = px - first_;  // this pixel's lane
+        return {{lane(rays_.origin, j), lane(rays_.dir, j), rays_.weight[j]}, lane_rng_stream(rng_, j)};
+    }
+
+private:
+    const Camera& camera_;
+    const RowContext& row_;
+    CameraRayOf<Lanes> rays_{};
+    LaneRng rng_{};
+    int first_ = 0;  // pixel of lane 0 of rays_
+};
 
 // The path in PathState form, counting its lens sample.
 PathState start_camera_path(const Camera& camera, int px, int py, Rng& rng, SampleCounters& counters);
