@@ -1,9 +1,11 @@
 // Ray-sphere intersection on the lecture's radius-1e5 walls (chapter "hard cases").
+#include <bit>
 #include <doctest/doctest.h>
 
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "core/scene_file.h"
+#include "core/surface_lanes.h"
 
 #include <optional>
 
@@ -156,8 +158,8 @@ bool visible_by_roots(const Scene& scene, const Vec3& p, int a, const Vec3& q, i
 TEST_CASE("visibility is symmetric, also between two points of one huge wall, and four at a time the same") {
     const Scene scene = load_scene("scenes/cornell.toml");
     Rng rng(21);
-    int pairs = 0, blocked = 0;
-    std::vector<Scene::Segment> segments;
+    int pairs = 0, blocked = 0, skipped = 0;
+    std::vector<Scene::Segment> segments, with_enclosing;
     for (int i = 0; i < 100000; ++i) {
         const int a = static_cast<int>(rng.uniform() * scene.spheres.size());
         const int b = rng.uniform() < 0.5 ? a : static_cast<int>(rng.uniform() * scene.spheres.size());
@@ -175,20 +177,50 @@ TEST_CASE("visibility is symmetric, also between two points of one huge wall, an
         // visible() decides by signs only; the definition finds the roots.
         CHECK(scene.visible(p, a, q, b) == visible_by_roots(scene, p, a, q, b));
         ++pairs;
-        // Four at a time: the same answer, whichever lane the segment is in.
+        // Four at a time: the same answer, whichever lane the segment is in, also
+        // when the spheres that hold both ends are skipped.
         segments.push_back({p, a, q, b});
+        const std::uint64_t enclosing = scene.enclosing_spheres(p, a) & scene.enclosing_spheres(q, b);
+        with_enclosing.push_back({p, a, q, b, enclosing});
+        skipped += std::popcount(enclosing);
         if (segments.size() == 7) {  // not a multiple of four lanes
-            bool lanes[7];
+            bool lanes[7], lanes_skipping[7];
             scene.visible_segments(segments.data(), 7, lanes);
+            scene.visible_segments(with_enclosing.data(), 7, lanes_skipping);
             for (int k = 0; k < 7; ++k) {
                 const bool one = scene.visible(segments[k].p, segments[k].a, segments[k].q, segments[k].b);
                 CHECK(lanes[k] == one);
+                CHECK(lanes_skipping[k] == one);
                 blocked += !one;
             }
             segments.clear();
+            with_enclosing.clear();
         }
     }
     CHECK(pairs == 100000);
     CHECK(blocked > 1000);  // both answers occur
     CHECK(blocked < 99000);
+    CHECK(skipped > 100000 * 3);  // the walls hold most ends: the skipping is exercised
+}
+
+TEST_CASE("the spheres that hold a point: the room lies inside all six walls, four points at once the same") {
+    const Scene scene = load_scene("scenes/cornell.toml");
+    // Spheres 1..6 are the walls; 0 the light, 7..9 the balls (scenes/cornell.toml).
+    const std::uint64_t walls = 0b1111110;
+    CHECK(scene.enclosing_spheres({50, 40, 100}, -1) == walls);
+    CHECK(scene.enclosing_spheres({50, 20, 50}, -1) == (walls | 1u << 7));   // the green ball's centre
+    CHECK(scene.enclosing_spheres({50, 40, 300}, -1) == (walls & ~(1u << 4)));  // behind the front wall
+    CHECK(scene.enclosing_spheres({50, 40, 300}, 4) == walls);  // a point said to be on it counts
+    Rng rng(5);
+    for (int i = 0; i < 1000; ++i) {
+        LaneVec3 p;
+        Lanes on;
+        for (int k = 0; k < 4; ++k) {
+            set_lane(p, k, Vec3{rng.uniform() * 120 - 10, rng.uniform() * 100 - 10, rng.uniform() * 280 - 10});
+            on[k] = std::floor(rng.uniform() * 11) - 1;  // -1 .. 9
+        }
+        const LaneBits four = scene.enclosing_spheres(p, on);
+        for (int k = 0; k < 4; ++k)
+            CHECK(four[k] == scene.enclosing_spheres(lane(p, k), static_cast<int>(on[k])));
+    }
 }

@@ -34,6 +34,14 @@ inline Lanes load_lanes(const double* p) {
 }
 inline Lanes splat(double x) { return Lanes{x, x, x, x}; }
 inline bool any(LaneMask m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+// Bit k set where lane k of m is.
+inline std::uint64_t lane_bits(LaneMask m) {
+#ifdef __AVX__
+    return static_cast<std::uint64_t>(_mm256_movemask_pd((__m256d)m));
+#else
+    return (m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8);
+#endif
+}
 
 // a where m, else b.
 inline Lanes select(LaneMask m, Lanes a, Lanes b) { return m ? a : b; }

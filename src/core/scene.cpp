@@ -79,14 +79,16 @@ M sphere_blocks_segment(T fx, T fy, T fz, const V& dir, T c_p, T c_q, T dist, T 
     const M crosses = c_p * c_q < 0;
     const M passes = (c_p > 0) & (c_q > 0) & (b > 0) & (b < t_end) & (b * b > c_p);
     // A segment between two points of one sphere is a chord: never blocked by it.
-    return select_mask(on_a, and_not(from_a, on_b), select_mask(on_b, to_b, crosses | passes));
+    const M blocks = select_mask(on_a, and_not(from_a, on_b), select_mask(on_b, to_b, crosses | passes));
+    // A ball is convex: if it holds both ends, it holds the segment.
+    return and_not(blocks, ((c_p <= 0) | on_a) & ((c_q <= 0) | on_b));
 }
 // ANCHOR_END: sphere_blocks_segment
 
 // A point's sphere offset |v - centre|^2 - r^2 from f = v - centre, for
 // sphere_blocks_segment: the same for double and Lanes.
-template <class T>
-T sphere_offset(T fx, T fy, T fz, double r2) {
+template <class T, class R>
+T sphere_offset(T fx, T fy, T fz, R r2) {
     return (fx * fx + fy * fy + fz * fz) - r2;
 }
 
@@ -252,6 +254,29 @@ void Scene::intersect_rays(const Ray* const* rays, Hit* hits) const {
     }
 }
 
+std::uint64_t Scene::enclosing_spheres(const Vec3& p, int on) const {
+    std::uint64_t bits = on >= 0 && on < 64 ? std::uint64_t(1) << on : 0;
+    const int n = std::min(static_cast<int>(lanes.cx.size()), 64);
+    for (int i = 0; i < n; i += kLanes) {  // the padding's r^2 = -1: never holds p
+        const Lanes fx = splat(p.x) - load_lanes(&lanes.cx[i]), fy = splat(p.y) - load_lanes(&lanes.cy[i]),
+                    fz = splat(p.z) - load_lanes(&lanes.cz[i]);
+        bits |= lane_bits(sphere_offset(fx, fy, fz, load_lanes(&lanes.r2[i])) <= 0) << i;
+    }
+    return bits;
+}
+
+LaneBits Scene::enclosing_spheres(const LaneVec3& p, Lanes on) const {
+    LaneBits bits{};
+    const int n = std::min(static_cast<int>(spheres.size()), 64);
+    for (int i = 0; i < n; ++i) {  // as the one-point form, sphere by sphere
+        const Vec3& c = spheres[i].center;
+        const double r2 = spheres[i].radius * spheres[i].radius;
+        const LaneMask holds = (sphere_offset(p.x - c.x, p.y - c.y, p.z - c.z, r2) <= 0) | (on == double(i));
+        bits |= (LaneBits)holds & (std::uint64_t(1) << i);
+    }
+    return bits;
+}
+
 bool Scene::visible(const Vec3& p, int a, const Vec3& q, int b) const {
     const Vec3 d = q - p;
     const double dist = length(d);
@@ -286,8 +311,11 @@ void Scene::visible_segments(const Segment* segments, int n, bool* result) const
         const LaneVec3 dir{d.x * inv_dist, d.y * inv_dist, d.z * inv_dist};
         const Lanes t_end = dist * (1.0 - 1e-9);
         LaneMask blocked = ~(dist > 0);
+        std::uint64_t enclosing = ~std::uint64_t(0);  // spheres that hold all four segments
+        for (int k = 0; k < 4; ++k) enclosing &= segments[std::min(first + k, n - 1)].enclosing;
         Lanes index = splat(0.0);
         for (int i = 0; i < static_cast<int>(spheres.size()); ++i, index += 1.0) {
+            if (i < 64 && (enclosing >> i & 1)) continue;
             const Vec3& center = spheres[i].center;
             const double r2 = spheres[i].radius * spheres[i].radius;
             const Lanes fx = p.x - center.x, fy = p.y - center.y, fz = p.z - center.z;

@@ -116,7 +116,10 @@ struct Scene {
         int a;
         Vec3 q;
         int b;
+        std::uint64_t enclosing = 0;  // spheres that hold both ends: enclosing_spheres(p, a) & (q, b)
     };
+    std::uint64_t enclosing_spheres(const Vec3& p, int on) const;
+    LaneBits enclosing_spheres(const LaneVec3& p, Lanes on) const;  // four points, the same bits
     void visible_segments(const Segment* segments, int n, bool* result) const;
 };
 
