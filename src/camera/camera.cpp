@@ -13,6 +13,8 @@ Camera::Camera(const CameraSettings& s)
     pixel_width_ = sensor_width_ / width_;
     pixel_height_ = sensor_height_ / height_;
     pixel_area_ = pixel_width_ * pixel_height_;
+    inv_pixel_width_ = 1.0 / pixel_width_;
+    inv_pixel_height_ = 1.0 / pixel_height_;
     half_sensor_width_ = 0.5 * sensor_width_;
     half_sensor_height_ = 0.5 * sensor_height_;
     W_ = sensitivity_ / pixel_area_;
@@ -57,20 +59,21 @@ LaneVec3 Camera::focus_point(const LaneVec3& x_sensor) const { return focus_poin
 
 // ANCHOR: project
 std::optional<Camera::Projection> Camera::project(const Vec3& x0, const Vec3& x1) const {
-    const Vec3 dir = normalize(x1 - x0);
-    const double cos_scene = dot(dir, axis_);
-    if (!(cos_scene > 0)) return std::nullopt;  // behind the lens
-    const Vec3 x_focus = x0 + dir * (A_ / cos_scene);  // on the object plane
+    const Vec3 d = x1 - x0;
+    const double axial = dot(d, axis_);  // |d| cos theta_1
+    if (!(axial > 0)) return std::nullopt;  // behind the lens
+    const Vec3 x_focus = x0 + d * (A_ / axial);  // on the object plane, A / cos theta_1 from x0
     Projection p;
     p.sensor_point = lens_center_ + (lens_center_ - x_focus) * B_over_A_;
+    // sensor_point_of() backwards: the pixel coordinates of x_I.
     const Vec3 local = p.sensor_point - sensor_center_;
-    const double fx = (0.5 - dot(local, right_) / sensor_width_) * width_;
-    const double fy = (dot(local, up_) / sensor_height_ + 0.5) * height_;
+    const double fx = (half_sensor_width_ - dot(local, right_)) * inv_pixel_width_;
+    const double fy = (dot(local, up_) + half_sensor_height_) * inv_pixel_height_;
     if (!(fx >= 0 && fx < width_ && fy >= 0 && fy < height_)) return std::nullopt;
     p.px = std::min(static_cast<int>(fx), width_ - 1);
     p.py = std::min(static_cast<int>(fy), height_ - 1);
-    p.cos_sensor = dot(normalize(x0 - p.sensor_point), axis_);
-    p.cos_scene = cos_scene;
+    p.cos_scene = axial / length(d);
+    p.cos_sensor = B_ / length(x0 - p.sensor_point);  // |x0 - x_I| = B / cos theta_I
     return p;
 }
 // ANCHOR_END: project

@@ -83,6 +83,7 @@ private:
     double sensor_width_, sensor_height_;
     double B_, A_, lens_radius_, sensitivity_;
     double pixel_width_, pixel_height_, pixel_area_, lens_pdf_a_;
+    double inv_pixel_width_, inv_pixel_height_;  // for project()
     double half_sensor_width_, half_sensor_height_;
     double W_, A_over_B_, B_over_A_;  // sensitivity_ / pixel_area_, A / B, B / A
 };
