@@ -164,6 +164,7 @@ struct Vertex {
     Vec3 beta_f;
     double q = 1;
     int sphere = -1;
+    std::uint64_t enclosing = 0;  // the spheres that hold p: no shadow ray tests them (chapter 9)
     VertexRole role = VertexRole::Surface;
     bool specular = false;
     bool connectible = false;
@@ -209,7 +210,9 @@ void extend_subpath(const Scene& scene, const Camera& camera, SampleContext& ctx
         x.wo = -dir;
         x.beta = beta;
         x.pdf_fwd = pdf_w * inv_t2 * std::abs(dot(x.n, dir));
+        x.inv_pdf_fwd = 1.0 / x.pdf_fwd;
         x.sphere = hit->sphere;
+        x.enclosing = scene.enclosing_spheres(x.p, x.sphere);
         x.specular = s.is_specular();
         x.q = q;
         if (!x.specular) {
@@ -256,8 +259,10 @@ SubpathStart start_eye_subpath(const BdptContext& bc, const CameraRay& ray, Samp
     x0.p = ray.origin;
     if (!camera.is_pinhole()) ++counters.lens_samples;
     x0.n = camera.axis();
+    x0.enclosing = bc.scene.enclosing_spheres(x0.p, -1);
     x0.role = VertexRole::Lens;
     x0.pdf_fwd = camera.lens_pdf_a();
+    x0.inv_pdf_fwd = 1.0 / x0.pdf_fwd;
     x0.beta = Vec3(1.0 / camera.lens_pdf_a());
     x0.n_side = camera.axis();
     x0.beta_f = x0.beta;
@@ -297,8 +302,10 @@ SubpathStart start_light_subpath(const BdptContext& bc, Rng& rng, std::vector<Ve
     y0.p = y.p;
     y0.n = y.n;
     y0.sphere = y.sphere;
+    y0.enclosing = scene.enclosing_spheres(y0.p, y0.sphere);
     y0.role = VertexRole::Light;
     y0.pdf_fwd = y.pdf_a;
+    y0.inv_pdf_fwd = 1.0 / y0.pdf_fwd;
     y0.beta = Vec3(1.0 / y.pdf_a);  // the light's "BSDF" is Le, applied at connection
     y0.n_side = y.n_emit;
     y0.beta_f = y0.beta * scene.spheres[y.sphere].emission;
@@ -356,7 +363,6 @@ template <Heuristic h>
 void mis_partial_sums(std::vector<Vertex>& v) {
     for (int i = 0; i < static_cast<int>(v.size()); ++i) {
         Vertex& x = v[i];
-        x.inv_pdf_fwd = 1.0 / x.pdf_fwd;
         if (i == 0) {
             x.mis = 1.0;
         } else {
@@ -379,18 +385,16 @@ double side_sum(const std::vector<Vertex>& v, int i, double rev_last, double rev
 
 // ANCHOR: connection_geometry
 // What both connection loops of connect_subpaths compute of the segment d = x.p - y.p,
-// from |d| cos at each end: the cosines and 1/|d|^2, one division and one sqrt
-// for G and both area pdfs (to_area_pdf and geometry_factor with the distance shared).
+// from |d| cos at each end, with one division and no sqrt: G = cos_y cos_x / |d|^2,
+// and the area pdf with which a diffuse end (or the light) makes the other end:
+// its direction pdf cos / pi times q, moved by to_area_pdf, which is G q / pi.
 struct ConnectionGeometry {
-    double cos_y, cos_x, inv_dist2;
+    double inv_dist2, g;
     ConnectionGeometry(const Vec3& d, double cos_y_dist, double cos_x_dist) {
         inv_dist2 = 1.0 / dot(d, d);
-        const double inv_dist = std::sqrt(inv_dist2);
-        cos_y = cos_y_dist * inv_dist, cos_x = cos_x_dist * inv_dist;
+        g = cos_y_dist * cos_x_dist * inv_dist2 * inv_dist2;
     }
-    double g() const { return cos_y * cos_x * inv_dist2; }
-    // A direction pdf at one end moved to the other end, whose cosine is cos_there.
-    double area_pdf(double pdf_w, double cos_there) const { return pdf_w * cos_there * inv_dist2; }
+    double cosine_area_pdf(double q) const { return g * q * kInvPi; }
 };
 
 // The MIS weight of connecting y with x, given their area pdfs as the other side
@@ -417,8 +421,7 @@ struct Scratch {
     std::vector<LensHit> lens_hits;
     std::vector<Connection> connections;
     std::vector<Scene::Segment> segments;  // connections[i]'s segment
-    std::unique_ptr<bool[]> visible;
-    std::size_t visible_capacity = 0;
+    std::unique_ptr<bool[]> visible;       // whether it is, as many as connections
 };
 Scratch& scratch() {
     thread_local Scratch s;
@@ -438,11 +441,8 @@ struct Sink {
     void add(int s, int t, const Vec3& c, double w, bool splat, int px, int py) {
         Vec3 unweighted = c;
         Vec3 weighted = c * w;
+        // c non-finite makes c w non-finite too (inf 0 is NaN): one check covers both.
         if (!accept_contribution(weighted, ctx.counters)) return;
-        if (!is_finite(unweighted)) {
-            ++ctx.counters.non_finite;
-            return;
-        }
         if (splat) {
             weighted *= inv_subpaths;
             unweighted *= inv_subpaths;
@@ -574,8 +574,16 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     // t = 1, x the lens: W' instead of a BSDF, onto whichever pixel y images. Each
     // connection's contribution and weight first, its visibility after: all of them
     // at once, four segments per AVX register (Scene::visible_segments).
-    sc.connections.clear();
-    sc.segments.clear();
+    // At most n_light (t = 1) plus n_light per eye vertex (t >= 2); the buffers only grow.
+    const std::size_t most = std::size_t(n_light) * std::size_t(n_eye);
+    if (sc.connections.size() < most) {
+        sc.connections.resize(2 * most);
+        sc.segments.resize(2 * most);
+        sc.visible = std::make_unique<bool[]>(2 * most);
+    }
+    Connection* const connections = sc.connections.data();
+    Scene::Segment* const segments = sc.segments.data();
+    int n_connections = 0;
     const Vertex& lens = eye[0];
     for (int s = 1; s <= n_light; ++s) {
         if (max_length > 0 && s > max_length) break;
@@ -589,14 +597,15 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
         const std::optional<Camera::Projection> proj = camera.project(lens.p, y.p);
         if (!proj) continue;
         const ConnectionGeometry geo(d, cos_y_dist, -dot(d, lens.n_side));  // > 0 at the lens once projected
-        const Vec3 c = y.beta_f * lens.beta_f * (geo.g() * camera.importance(*proj));
+        const Vec3 c = y.beta_f * lens.beta_f * (geo.g * camera.importance(*proj));
         if (is_black(c)) continue;
-        // MIS: y as the lens would make it (the sensor's direction pdf), the lens
-        // point as y would (the light's or the BRDF's cosine; a pinhole: never).
-        const double pdf_y = geo.area_pdf(camera.direction_pdf_w(*proj, sensor_pdf_a), geo.cos_y);
-        const double pdf_x = reachable(camera, lens) ? geo.area_pdf(geo.cos_y * kInvPi * y.q, geo.cos_x) : 0.0;
-        sc.connections.push_back({s, 1, c, connection_weight<h>(y, pdf_y, lens, pdf_x), true, proj->px, proj->py});
-        sc.segments.push_back({y.p, y.sphere, lens.p, lens.sphere});
+        // MIS: y as the lens would make it (the sensor's direction pdf, moved to y
+        // by to_area_pdf), the lens point as y would (a pinhole: never).
+        const double cos_y = cos_y_dist * std::sqrt(geo.inv_dist2);
+        const double pdf_y = camera.direction_pdf_w(*proj, sensor_pdf_a) * cos_y * geo.inv_dist2;
+        const double pdf_x = reachable(camera, lens) ? geo.cosine_area_pdf(y.q) : 0.0;
+        connections[n_connections] = {s, 1, c, connection_weight<h>(y, pdf_y, lens, pdf_x), true, proj->px, proj->py};
+        segments[n_connections++] = {y.p, y.sphere, lens.p, lens.sphere, y.enclosing & lens.enclosing};
     }
     // t >= 2: x a diffuse surface, f = rho / pi at both ends (or Le at y0), both
     // direction pdfs the cosine's.
@@ -611,25 +620,21 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
             const double cos_y_dist = dot(d, y.n_side), cos_x_dist = -dot(d, x.n_side);
             if (!(cos_y_dist > 0 && cos_x_dist > 0)) continue;
             const ConnectionGeometry geo(d, cos_y_dist, cos_x_dist);
-            const Vec3 c = y.beta_f * x.beta_f * geo.g();
+            const Vec3 c = y.beta_f * x.beta_f * geo.g;
             if (is_black(c)) continue;
-            const double pdf_y = geo.area_pdf(geo.cos_x * kInvPi * x.q, geo.cos_y);  // the eye side makes y
-            const double pdf_x = geo.area_pdf(geo.cos_y * kInvPi * y.q, geo.cos_x);  // the light side makes x
-            sc.connections.push_back({s, t, c, connection_weight<h>(y, pdf_y, x, pdf_x), false, px, py});
-            sc.segments.push_back({y.p, y.sphere, x.p, x.sphere});
+            const double pdf_y = geo.cosine_area_pdf(x.q);  // the eye side makes y
+            const double pdf_x = geo.cosine_area_pdf(y.q);  // the light side makes x
+            connections[n_connections] = {s, t, c, connection_weight<h>(y, pdf_y, x, pdf_x), false, px, py};
+            segments[n_connections++] = {y.p, y.sphere, x.p, x.sphere, y.enclosing & x.enclosing};
         }
     }
     // The shadow rays, four segments per AVX register.
-    const int n_connections = static_cast<int>(sc.connections.size());
-    if (sc.visible_capacity < sc.connections.size()) {
-        sc.visible_capacity = 2 * sc.connections.size();
-        sc.visible = std::make_unique<bool[]>(sc.visible_capacity);
-    }
+    bool* const visible = sc.visible.get();
     ctx.counters.rays += n_connections;
-    scene.visible_segments(sc.segments.data(), n_connections, sc.visible.get());
+    scene.visible_segments(segments, n_connections, visible);
     for (int i = 0; i < n_connections; ++i) {
-        if (!sc.visible[i]) continue;
-        const Connection& k = sc.connections[i];
+        if (!visible[i]) continue;
+        const Connection& k = connections[i];
         if (bc.settings.inspect) inspect(bc, k.s, k.t, light, eye, nullptr, k.c, k.w);
         sink.add(k.s, k.t, k.c, k.w, k.to_lens, k.px, k.py);
     }
@@ -734,10 +739,11 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
         Lanes t, sphere;
         scene.nearest_hits(origin, dir, from, t, sphere);
         LaneMask ended = (sphere < 0) | ~active;
+        const LaneMask toward_lens = dot(dir, camera.axis()) < 0;  // as intersect_lens() tests first
         for (int k = 0; k < 4; ++k) {
             if (!active[k]) continue;
             LaneSample& ls = samples[k];
-            if (ls.light_phase)  // t = 0: segments that cross the lens
+            if (ls.light_phase && toward_lens[k])  // t = 0: segments that cross the lens
                 record_lens_crossing(camera, ls.light, ls.lens_hits, lane(dir, k), sphere[k] < 0 ? INFINITY : t[k],
                                      lane(beta, k), pdf_w[k]);
             if (ls.path().size() >= (ls.light_phase ? light_max : eye_max)) ended |= lane_mask(k);
@@ -757,6 +763,8 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
         const LaneVec3 wo = negate(dir);
         const Lanes inv_t2 = 1.0 / (t * t);
         const Lanes pdf_fwd = pdf_w * inv_t2 * lane_abs(dot(n, dir));
+        const Lanes inv_pdf_fwd = 1.0 / pdf_fwd;
+        const LaneBits enclosing = scene.enclosing_spheres(position, sphere);
         const Lanes cos_x = dot(wo, n);
         const Lanes prev_rev =
             select(last_reachable, lane_abs(cos_x) * kInvPi * q * inv_t2 * lane_abs(dot(last_n, dir)), splat(0.0));
@@ -771,7 +779,9 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
             x.wo = lane(wo, k);
             x.beta = lane(beta, k);
             x.pdf_fwd = pdf_fwd[k];
+            x.inv_pdf_fwd = inv_pdf_fwd[k];
             x.sphere = sphere_of[k];
+            x.enclosing = enclosing[k];
             x.specular = specular[k];
             x.q = q[k];
             if (!x.specular) {

@@ -2,12 +2,16 @@
 
 namespace edubpt {
 
-void Film::add_pass(const std::vector<Vec3>& pass) {
-    for (size_t i = 0; i < pass.size(); ++i) {
+void Film::add_pixels(const std::vector<Vec3>& pass, std::size_t begin, std::size_t end) {
+    for (size_t i = begin; i < end; ++i) {
         sum_[i] += pass[i];
         sum_sq_[i] += pass[i] * pass[i];
     }
-    ++passes_;
+}
+
+void Film::add_pass(const std::vector<Vec3>& pass) {
+    add_pixels(pass, 0, pass.size());
+    end_pass();
 }
 
 void Film::merge(const Film& other) {

@@ -99,10 +99,12 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
                         if (e.py >= first_row && e.py < end_row)
                             options.strategies->add(static_cast<size_t>(e.py) * width + e.px, e.slot, e.weighted,
                                                     e.unweighted, e.weight);
+            // The finished band into the film, by the same thread.
+            result.film.add_pixels(pass, static_cast<size_t>(first_row) * width, static_cast<size_t>(end_row) * width);
         }
         if (options.strategies) options.strategies->end_pass();
+        result.film.end_pass();
         // ANCHOR_END: merge_splats
-        result.film.add_pass(pass);
         if (progress) {
             SampleCounters sum;
             for (const auto& c : thread_counters) sum += c;
