@@ -1,6 +1,7 @@
 #include "bdpt/bdpt.h"
 
 #include <memory>
+#include <type_traits>
 
 #include "core/material.h"
 #include "core/surface_lanes.h"
@@ -263,7 +264,7 @@ SubpathStart start_eye_subpath(const BdptContext& bc, const CameraRay& ray, Samp
     x0.role = VertexRole::Lens;
     x0.pdf_fwd = camera.lens_pdf_a();
     x0.inv_pdf_fwd = 1.0 / x0.pdf_fwd;
-    x0.beta = Vec3(1.0 / camera.lens_pdf_a());
+    x0.beta = Vec3(x0.inv_pdf_fwd);
     x0.n_side = camera.axis();
     x0.beta_f = x0.beta;
     x0.connectible = true;
@@ -306,7 +307,7 @@ SubpathStart start_light_subpath(const BdptContext& bc, Rng& rng, std::vector<Ve
     y0.role = VertexRole::Light;
     y0.pdf_fwd = y.pdf_a;
     y0.inv_pdf_fwd = 1.0 / y0.pdf_fwd;
-    y0.beta = Vec3(1.0 / y.pdf_a);  // the light's "BSDF" is Le, applied at connection
+    y0.beta = Vec3(y0.inv_pdf_fwd);  // the light's "BSDF" is Le, applied at connection
     y0.n_side = y.n_emit;
     y0.beta_f = y0.beta * scene.spheres[y.sphere].emission;
     y0.connectible = !is_black(y0.beta_f);
@@ -482,7 +483,6 @@ void inspect(const BdptContext& bc, int s, int t, const std::vector<Vertex>& lig
 // Connections (lecture Part 6)
 
 namespace {
-// The heuristic is a template parameter, so that its terms compile to r, r^2 or [r > 0].
 // Subpath lengths that can still take part in a path of at most max_length
 // segments: t <= K + 1 eye vertices, s <= K light vertices (and t = 0 lens
 // crossings from the last of them).
@@ -832,24 +832,26 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
 
 }  // namespace
 
-Vec3 bdpt_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx) {
-    switch (bc.settings.heuristic) {
-    case Heuristic::Power: return bdpt_sample<Heuristic::Power>(bc, px, py, ctx);
-    case Heuristic::Balance: return bdpt_sample<Heuristic::Balance>(bc, px, py, ctx);
-    case Heuristic::Uniform: return bdpt_sample<Heuristic::Uniform>(bc, px, py, ctx);
+namespace {
+// f(constant<h>) with the settings' heuristic h as a compile-time constant.
+template <class F>
+decltype(auto) with_heuristic(Heuristic h, F&& f) {
+    switch (h) {
+    case Heuristic::Power: return f(std::integral_constant<Heuristic, Heuristic::Power>{});
+    case Heuristic::Balance: return f(std::integral_constant<Heuristic, Heuristic::Balance>{});
+    case Heuristic::Uniform: return f(std::integral_constant<Heuristic, Heuristic::Uniform>{});
     case Heuristic::Maximum: break;
     }
     throw std::invalid_argument("BDPT: the maximum heuristic has no ratio form; use power, balance or uniform");
 }
+}  // namespace
+
+Vec3 bdpt_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx) {
+    return with_heuristic(bc.settings.heuristic, [&](auto h) { return bdpt_sample<h()>(bc, px, py, ctx); });
+}
 
 void bdpt_pixels_of_row(const BdptContext& bc, RowContext& row, Vec3* out) {
-    switch (bc.settings.heuristic) {
-    case Heuristic::Power: return bdpt_row<Heuristic::Power>(bc, row, out);
-    case Heuristic::Balance: return bdpt_row<Heuristic::Balance>(bc, row, out);
-    case Heuristic::Uniform: return bdpt_row<Heuristic::Uniform>(bc, row, out);
-    case Heuristic::Maximum: break;
-    }
-    throw std::invalid_argument("BDPT: the maximum heuristic has no ratio form; use power, balance or uniform");
+    with_heuristic(bc.settings.heuristic, [&](auto h) { bdpt_row<h()>(bc, row, out); });
 }
 
 PixelEstimator bdpt_estimator(const BdptContext& bc) {
