@@ -414,6 +414,11 @@ struct Connection {
     double w;
     bool to_lens;  // t = 1: splatted onto pixel (px, py)
     int px, py;
+    // Field by field: an aggregate built on the stack and copied whole waited for
+    // its last store (the weight's division) to be forwarded, 6 % of a sample.
+    void set(int s_, int t_, const Vec3& c_, double w_, bool to_lens_, int px_, int py_) {
+        s = s_, t = t_, c = c_, w = w_, to_lens = to_lens_, px = px_, py = py_;
+    }
 };
 
 // Per-thread scratch space, reused from sample to sample.
@@ -604,7 +609,7 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
         const double cos_y = cos_y_dist * std::sqrt(geo.inv_dist2);
         const double pdf_y = camera.direction_pdf_w(*proj, sensor_pdf_a) * cos_y * geo.inv_dist2;
         const double pdf_x = reachable(camera, lens) ? geo.cosine_area_pdf(y.q) : 0.0;
-        connections[n_connections] = {s, 1, c, connection_weight<h>(y, pdf_y, lens, pdf_x), true, proj->px, proj->py};
+        connections[n_connections].set(s, 1, c, connection_weight<h>(y, pdf_y, lens, pdf_x), true, proj->px, proj->py);
         segments[n_connections++] = {y.p, y.sphere, lens.p, lens.sphere, y.enclosing & lens.enclosing};
     }
     // t >= 2: x a diffuse surface, f = rho / pi at both ends (or Le at y0), both
@@ -624,7 +629,7 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
             if (is_black(c)) continue;
             const double pdf_y = geo.cosine_area_pdf(x.q);  // the eye side makes y
             const double pdf_x = geo.cosine_area_pdf(y.q);  // the light side makes x
-            connections[n_connections] = {s, t, c, connection_weight<h>(y, pdf_y, x, pdf_x), false, px, py};
+            connections[n_connections].set(s, t, c, connection_weight<h>(y, pdf_y, x, pdf_x), false, px, py);
             segments[n_connections++] = {y.p, y.sphere, x.p, x.sphere, y.enclosing & x.enclosing};
         }
     }
