@@ -60,24 +60,26 @@ double sphere_chord(const Sphere& s, const Vec3& origin, const Vec3& dir) {
 
 // ANCHOR: sphere_blocks_segment
 // Whether sphere i blocks the segment from p to q: origin p at f = p - centre,
-// unit dir, t_end = dist (1 - 1e-9). c_p and c_q are the ends' sphere offsets
-// |v - centre|^2 - r^2 (< 0 inside). on_a / on_b: p / q lies on this sphere.
-// Along the line the sphere's roots sum to 2 b, b = (centre - p).dir. So:
-//  - p on it: the other root is 2 b (the chord), q on it: 2 b - dist;
+// d = q - p (not normalised), len2 = |d|^2, end = len2 (1 - 1e-9). c_p and c_q
+// are the ends' sphere offsets |v - centre|^2 - r^2 (< 0 inside). on_a / on_b:
+// p / q lies on this sphere. Along the line the sphere's roots t (in units of
+// |d|) sum to 2 b / |d|, b = (centre - p).d; every length below is multiplied
+// by |d|, so that no sqrt and no division is needed:
+//  - p on it: the other root is 2 b (the chord), q on it: 2 b - len2;
 //  - otherwise the segment crosses the surface if one end is inside and the
 //    other outside, or, both outside, if its closest point to the centre lies
-//    between p and q and inside (disc = b^2 - c_p > 0).
-// Only signs are needed: no root, so no sqrt and no division. The same for
-// double and Lanes (visible() and visible_segments() agree bit for bit).
+//    between p and q and inside (b^2 / len2 > c_p).
+// Only signs are needed. The same for double and Lanes (visible() and
+// visible_segments() agree bit for bit).
 template <class T, class V, class M>
-M sphere_blocks_segment(T fx, T fy, T fz, const V& dir, T c_p, T c_q, T dist, T t_end, M on_a, M on_b) {
-    const T b = -(fx * dir.x + fy * dir.y + fz * dir.z);
-    const T margin = dist - t_end;  // q itself, and p itself, are no occluders
-    const T chord_from_p = b + b, chord_to_q = chord_from_p - dist;
-    const M from_a = (chord_from_p > margin) & (chord_from_p < t_end);
-    const M to_b = (chord_to_q > margin) & (chord_to_q < t_end);
+M sphere_blocks_segment(T fx, T fy, T fz, const V& d, T c_p, T c_q, T len2, T end, M on_a, M on_b) {
+    const T b = -(fx * d.x + fy * d.y + fz * d.z);
+    const T margin = len2 - end;  // q itself, and p itself, are no occluders
+    const T chord_from_p = b + b, chord_to_q = chord_from_p - len2;
+    const M from_a = (chord_from_p > margin) & (chord_from_p < end);
+    const M to_b = (chord_to_q > margin) & (chord_to_q < end);
     const M crosses = c_p * c_q < 0;
-    const M passes = (c_p > 0) & (c_q > 0) & (b > 0) & (b < t_end) & (b * b > c_p);
+    const M passes = (c_p > 0) & (c_q > 0) & (b > 0) & (b < end) & (b * b > c_p * len2);
     // A segment between two points of one sphere is a chord: never blocked by it.
     const M blocks = select_mask(on_a, and_not(from_a, on_b), select_mask(on_b, to_b, crosses | passes));
     // A ball is convex: if it holds both ends, it holds the segment.
@@ -279,16 +281,15 @@ LaneBits Scene::enclosing_spheres(const LaneVec3& p, Lanes on) const {
 
 bool Scene::visible(const Vec3& p, int a, const Vec3& q, int b) const {
     const Vec3 d = q - p;
-    const double dist = length(d);
-    if (!(dist > 0)) return false;
-    const Vec3 dir = d / dist;
+    const double len2 = dot(d, d);
+    if (!(len2 > 0)) return false;
     // q itself is not an occluder; 1e-9 covers the rounding of a chord of radius 1e5.
-    const double t_end = dist * (1.0 - 1e-9);
+    const double end = len2 * (1.0 - 1e-9);
     for (int i = 0; i < static_cast<int>(spheres.size()); ++i) {
         const double r2 = spheres[i].radius * spheres[i].radius;
         const Vec3 f = p - spheres[i].center, g = q - spheres[i].center;
-        if (sphere_blocks_segment(f.x, f.y, f.z, dir, sphere_offset(f.x, f.y, f.z, r2),
-                                  sphere_offset(g.x, g.y, g.z, r2), dist, t_end, i == a, i == b))
+        if (sphere_blocks_segment(f.x, f.y, f.z, d, sphere_offset(f.x, f.y, f.z, r2),
+                                  sphere_offset(g.x, g.y, g.z, r2), len2, end, i == a, i == b))
             return false;
     }
     return true;
@@ -306,11 +307,9 @@ void Scene::visible_segments(const Segment* segments, int n, bool* result) const
             q.x[k] = seg.q.x, q.y[k] = seg.q.y, q.z[k] = seg.q.z, b[k] = seg.b;
         }
         const LaneVec3 d = q - p;
-        const Lanes dist = lane_sqrt(dot(d, d));
-        const Lanes inv_dist = 1.0 / dist;  // as d / dist in visible()
-        const LaneVec3 dir{d.x * inv_dist, d.y * inv_dist, d.z * inv_dist};
-        const Lanes t_end = dist * (1.0 - 1e-9);
-        LaneMask blocked = ~(dist > 0);
+        const Lanes len2 = dot(d, d);
+        const Lanes end = len2 * (1.0 - 1e-9);
+        LaneMask blocked = ~(len2 > 0);
         std::uint64_t enclosing = ~std::uint64_t(0);  // spheres that hold all four segments
         for (int k = 0; k < 4; ++k) enclosing &= segments[std::min(first + k, n - 1)].enclosing;
         Lanes index = splat(0.0);
@@ -320,8 +319,8 @@ void Scene::visible_segments(const Segment* segments, int n, bool* result) const
             const double r2 = spheres[i].radius * spheres[i].radius;
             const Lanes fx = p.x - center.x, fy = p.y - center.y, fz = p.z - center.z;
             const Lanes gx = q.x - center.x, gy = q.y - center.y, gz = q.z - center.z;
-            blocked |= sphere_blocks_segment(fx, fy, fz, dir, sphere_offset(fx, fy, fz, r2),
-                                             sphere_offset(gx, gy, gz, r2), dist, t_end, LaneMask(index == a),
+            blocked |= sphere_blocks_segment(fx, fy, fz, d, sphere_offset(fx, fy, fz, r2),
+                                             sphere_offset(gx, gy, gz, r2), len2, end, LaneMask(index == a),
                                              LaneMask(index == b));
         }
         for (int k = 0; k < 4 && first + k < n; ++k) result[first + k] = !blocked[k];
