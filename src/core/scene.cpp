@@ -268,15 +268,16 @@ std::uint64_t Scene::enclosing_spheres(const Vec3& p, int on) const {
 }
 
 LaneBits Scene::enclosing_spheres(const LaneVec3& p, Lanes on) const {
+    // Sphere by sphere from the last, each one's bit shifted in; then the point's
+    // own sphere, as the one-point form.
     LaneBits bits{};
-    const int n = std::min(static_cast<int>(spheres.size()), 64);
-    for (int i = 0; i < n; ++i) {  // as the one-point form, sphere by sphere
-        const Vec3& c = spheres[i].center;
-        const double r2 = spheres[i].radius * spheres[i].radius;
-        const LaneMask holds = (sphere_offset(p.x - c.x, p.y - c.y, p.z - c.z, r2) <= 0) | (on == double(i));
-        bits |= (LaneBits)holds & (std::uint64_t(1) << i);
+    for (int i = std::min(lanes.count, 64) - 1; i >= 0; --i) {
+        const Lanes fx = p.x - lanes.cx[i], fy = p.y - lanes.cy[i], fz = p.z - lanes.cz[i];
+        bits = (bits << 1) | ((LaneBits)(sphere_offset(fx, fy, fz, lanes.r2[i]) <= 0) & 1);
     }
-    return bits;
+    const LaneMask own = (on >= 0) & (on < 64);
+    const LaneBits shift = (LaneBits)__builtin_convertvector(select(own, on, splat(0.0)), LaneMask);
+    return bits | (((LaneBits{} + 1) << shift) & (LaneBits)own);
 }
 
 bool Scene::visible(const Vec3& p, int a, const Vec3& q, int b) const {
