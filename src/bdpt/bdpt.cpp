@@ -1,5 +1,6 @@
 #include "bdpt/bdpt.h"
 
+#include <bit>
 #include <memory>
 #include <type_traits>
 
@@ -660,8 +661,22 @@ struct LaneSample {
     std::vector<Vertex> eye, light;
     std::vector<LensHit> lens_hits;
     int px = -1;
-    bool light_phase = false;
-    std::vector<Vertex>& path() { return light_phase ? light : eye; }
+};
+
+// The lanes set in m, lowest first: for (int k : set_lanes(m)). A loop over the
+// lanes that need something, instead of a branch per lane that the processor
+// would mispredict (whether a lane has ended is a coin toss).
+struct set_lanes {
+    std::uint64_t bits;
+    explicit set_lanes(LaneMask m) : bits(lane_bits(m)) {}
+    struct iterator {
+        std::uint64_t bits;
+        int operator*() const { return std::countr_zero(bits); }
+        iterator& operator++() { bits &= bits - 1; return *this; }
+        bool operator!=(const iterator& o) const { return bits != o.bits; }
+    };
+    iterator begin() const { return {bits}; }
+    iterator end() const { return {0}; }
 };
 
 // ANCHOR: bdpt_row
@@ -697,7 +712,9 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
     // path may end on it (reachable), the direction on, its pdf, the throughput.
     LaneVec3 origin{}, last_n{}, dir{}, beta{};
     Lanes from{}, pdf_w{};
-    LaneMask last_reachable{}, active{};
+    LaneMask last_reachable{}, active{}, light_phase{};  // light_phase: tracing the light subpath
+    std::vector<Vertex>* path[4];                         // the subpath each lane is tracing
+    const bool limited = scene.render.max_path_length > 0;
     LaneRng rng{};
     int next_pixel = 0, in_flight = 0;
     auto begin = [&](int k, const SubpathStart& st, const std::vector<Vertex>& v, const Rng& stream) {
@@ -718,7 +735,8 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
             return;
         }
         ls.px = next_pixel++;
-        ls.light_phase = false;
+        light_phase &= ~lane_mask(k);
+        path[k] = &ls.eye;
         const auto [ray, stream] = cameras.next(ls.px);
         begin(k, start_eye_subpath(bc, ray, row.counters, ls.eye), ls.eye, stream);
         active |= lane_mask(k);
@@ -726,8 +744,9 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
     };
     auto subpath_ended = [&](int k) {  // the light subpath next, or the connections
         LaneSample& ls = samples[k];
-        if (!ls.light_phase) {
-            ls.light_phase = true;
+        if (!light_phase[k]) {
+            light_phase |= lane_mask(k);
+            path[k] = &ls.light;
             Rng stream = lane_rng_stream(rng, k);
             begin(k, start_light_subpath(bc, stream, ls.light, ls.lens_hits), ls.light, stream);
             return;
@@ -746,15 +765,15 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
         Lanes t, sphere;
         scene.nearest_hits(origin, dir, from, t, sphere);
         LaneMask ended = (sphere < 0) | ~active;
-        const LaneMask toward_lens = dot(dir, camera.axis()) < 0;  // as intersect_lens() tests first
-        for (int k = 0; k < 4; ++k) {
-            if (!active[k]) continue;
-            LaneSample& ls = samples[k];
-            if (ls.light_phase && toward_lens[k])  // t = 0: segments that cross the lens
-                record_lens_crossing(camera, ls.light, ls.lens_hits, lane(dir, k), sphere[k] < 0 ? INFINITY : t[k],
-                                     lane(beta, k), pdf_w[k]);
-            if (ls.path().size() >= (ls.light_phase ? light_max : eye_max)) ended |= lane_mask(k);
+        if (!camera.is_pinhole()) {  // t = 0: light subpath segments that cross the lens
+            const LaneMask toward_lens = dot(dir, camera.axis()) < 0;  // as intersect_lens() tests first
+            for (int k : set_lanes(active & light_phase & toward_lens))
+                record_lens_crossing(camera, samples[k].light, samples[k].lens_hits, lane(dir, k),
+                                     sphere[k] < 0 ? INFINITY : t[k], lane(beta, k), pdf_w[k]);
         }
+        if (limited)
+            for (int k : set_lanes(active))
+                if (path[k]->size() >= (light_phase[k] ? light_max : eye_max)) ended |= lane_mask(k);
         sphere = select(sphere < 0, splat(0.0), sphere);  // a row to read, unused
         int sphere_of[4];
         for (int k = 0; k < 4; ++k) sphere_of[k] = static_cast<int>(sphere[k]);
@@ -777,10 +796,9 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
             select(last_reachable, lane_abs(cos_x) * kInvPi * q * inv_t2 * lane_abs(dot(last_n, dir)), splat(0.0));
         const LaneVec3 n_side = select3(cos_x > 0, n, negate(n));
         const LaneVec3 beta_f{beta.x * rho[0] * kInvPi, beta.y * rho[1] * kInvPi, beta.z * rho[2] * kInvPi};
-        for (int k = 0; k < 4; ++k) {
-            if (ended[k]) continue;
-            LaneSample& ls = samples[k];
-            Vertex& x = ls.path().emplace_back();
+        const LaneMask connectible = ~specular & ~((beta_f.x == 0) & (beta_f.y == 0) & (beta_f.z == 0));
+        for (int k : set_lanes(~ended)) {
+            Vertex& x = path[k]->emplace_back();
             x.p = lane(position, k);
             x.n = lane(n, k);
             x.wo = lane(wo, k);
@@ -791,14 +809,16 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
             x.enclosing = enclosing[k];
             x.specular = specular[k];
             x.q = q[k];
-            if (!x.specular) {
+            if (!x.specular) {  // most hits: a branch the processor guesses right
                 x.prev_rev = prev_rev[k];
                 x.n_side = lane(n_side, k);
                 x.beta_f = lane(beta_f, k);
-                x.connectible = !is_black(x.beta_f);
+                x.connectible = connectible[k];
             }
-            if (!ls.light_phase && ls.eye.size() >= eye_max) ended |= lane_mask(k);
         }
+        if (limited)
+            for (int k : set_lanes(~ended & ~light_phase))
+                if (samples[k].eye.size() >= eye_max) ended |= lane_mask(k);
 
         // Russian roulette, then the next direction: diffuse in every lane, mirror
         // and glass one lane at a time.
@@ -809,15 +829,13 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
         LaneVec3 wi = to_world_around(n_side, local);
         Lanes bs_pdf = select(local.z > 0, local.z / kPi, splat(0.0));
         LaneVec3 weight{rho[0], rho[1], rho[2]};
-        for (int k = 0; k < 4; ++k) {
-            if (!going[k]) continue;
-            std::vector<Vertex>& v = samples[k].path();
-            if (specular[k]) {
-                const BsdfSample bs = sample_bsdf(scene.spheres[sphere_of[k]], lane(n, k), lane(wo, k), u1[k], u2[k],
-                                                  u3[k], samples[k].light_phase ? SubpathKind::Light : SubpathKind::Eye);
-                set_lane(wi, k, bs.wi), set_lane(weight, k, bs.weight), set_lane(bs_pdf, k, bs.pdf_w);
-            }
-            if (!(bs_pdf[k] > 0)) continue;
+        for (int k : set_lanes(going & specular)) {
+            const BsdfSample bs = sample_bsdf(scene.spheres[sphere_of[k]], lane(n, k), lane(wo, k), u1[k], u2[k], u3[k],
+                                              light_phase[k] ? SubpathKind::Light : SubpathKind::Eye);
+            set_lane(wi, k, bs.wi), set_lane(weight, k, bs.weight), set_lane(bs_pdf, k, bs.pdf_w);
+        }
+        for (int k : set_lanes(going & (bs_pdf > 0))) {
+            std::vector<Vertex>& v = *path[k];
             Vertex& prev = v[v.size() - 2];
             prev.pdf_rev = specular[k] ? reverse_area_pdf(camera, v.back(), prev, bs_pdf[k] * q[k]) : prev_rev[k];
         }
@@ -828,10 +846,7 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
         origin = position, last_n = n, from = sphere, dir = wi, pdf_w = bs_pdf * q;
         last_reachable = ~LaneMask{};
 
-        ended &= active;
-        if (any(ended))
-            for (int k = 0; k < 4; ++k)
-                if (ended[k]) subpath_ended(k);
+        for (int k : set_lanes(ended & active)) subpath_ended(k);
     }
     for (int px = 0; px < row.width; ++px) row.splats.append(pixel_splats[px]);
 }
