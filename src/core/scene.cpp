@@ -300,13 +300,17 @@ void Scene::visible_segments(const Segment* segments, int n, bool* result) const
     // The loop of visible() in each lane, without its early exits: a segment is
     // blocked if any sphere blocks it.
     for (int first = 0; first < n; first += 4) {
-        LaneVec3 p, q;
-        Lanes a, b;
+        const double* p_rows[4];
+        const double* q_rows[4];
         for (int k = 0; k < 4; ++k) {
             const Segment& seg = segments[std::min(first + k, n - 1)];  // the last one again as padding
-            p.x[k] = seg.p.x, p.y[k] = seg.p.y, p.z[k] = seg.p.z, a[k] = seg.a;
-            q.x[k] = seg.q.x, q.y[k] = seg.q.y, q.z[k] = seg.q.z, b[k] = seg.b;
+            p_rows[k] = &seg.p.x, q_rows[k] = &seg.q.x;
         }
+        Lanes pa[4], qb[4];
+        transpose(p_rows, pa);  // x, y, z, sphere of the four segments' first ends
+        transpose(q_rows, qb);
+        const LaneVec3 p{pa[0], pa[1], pa[2]}, q{qb[0], qb[1], qb[2]};
+        const Lanes a = pa[3], b = qb[3];
         const LaneVec3 d = q - p;
         const Lanes len2 = dot(d, d);
         const Lanes end = len2 * (1.0 - 1e-9);

@@ -1,6 +1,7 @@
 // The scene: spheres (the lecture's only shape), the camera's settings and the
 // render settings, as read from a scene file (src/core/scene_file.h).
 #pragma once
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -111,13 +112,20 @@ struct Scene {
     // visible() for n segments, four at a time in the lanes of an AVX register:
     // result[i] is exactly visible(segments[i].p, .a, .q, .b). For the BDPT's
     // connections, which are all known before any of them is tested.
+    // The sphere indices are stored as doubles, so that each end is a row of four
+    // doubles (x, y, z, sphere) that visible_segments() reads by transposing.
     struct Segment {
         Vec3 p;
-        int a;
+        double a;
         Vec3 q;
-        int b;
+        double b;
         std::uint64_t enclosing = 0;  // spheres that hold both ends: enclosing_spheres(p, a) & (q, b)
+        Segment() = default;
+        Segment(const Vec3& p_, int a_, const Vec3& q_, int b_, std::uint64_t enclosing_ = 0)
+            : p(p_), a(a_), q(q_), b(b_), enclosing(enclosing_) {}
     };
+    static_assert(offsetof(Segment, a) == offsetof(Segment, p) + 3 * sizeof(double) &&
+                  offsetof(Segment, b) == offsetof(Segment, q) + 3 * sizeof(double));
     std::uint64_t enclosing_spheres(const Vec3& p, int on) const;
     LaneBits enclosing_spheres(const LaneVec3& p, Lanes on) const;  // four points, the same bits
     void visible_segments(const Segment* segments, int n, bool* result) const;
