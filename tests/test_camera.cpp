@@ -111,11 +111,14 @@ TEST_CASE("the area pdf at x1 is the Jacobian of the map from x1 to the sensor")
         const double pdf_sensor_a = 1.0 / camera.pixel_area();
         const double pdf_a = to_area_pdf(camera.direction_pdf_w(*p, pdf_sensor_a), x0, x1, normal);
         CHECK(pdf_a / pdf_sensor_a == doctest::Approx(jacobian).epsilon(1e-5));
+        // area_pdf, the BDPT's form without a square root, is the same density.
+        const double cos_x1_dist = std::abs(dot(x1 - x0, normal));
+        CHECK(camera.area_pdf(*p, pdf_sensor_a, cos_x1_dist) == doctest::Approx(pdf_a).epsilon(1e-12));
         // And W' G / (p_lens p_A) equals the sensor form W cos^4 / B^2 / (p_lens p_sensor).
         const double lens_normal_g = geometry_factor(x0, camera.axis(), x1, normal);
         const double path_form = camera.importance(*p) * lens_normal_g / pdf_a;
         const double B = camera.sensor_to_lens();
-        const double sensor_form = camera.sensitivity() * std::pow(p->cos_sensor, 4) / (B * B) / pdf_sensor_a;
+        const double sensor_form = camera.sensitivity() * std::pow(B * B / p->sensor_dist2, 2) / (B * B) / pdf_sensor_a;
         CHECK(path_form == doctest::Approx(sensor_form).epsilon(1e-9));
     }
 }

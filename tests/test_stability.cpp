@@ -204,7 +204,7 @@ TEST_CASE("tiny light: radius 1e-3, emission 1e8, seen by light tracing and the 
     const double ratio = light.radius * light.radius / d2;
     const double solid_angle = 2 * kPi * ratio / (1 + std::sqrt(1 - ratio));
     CHECK(solid_angle == doctest::Approx(kPi * ratio).epsilon(1e-9));
-    const double flux = camera.sensitivity() * proj->cos_scene * light.emission.x * solid_angle;
+    const double flux = camera.sensitivity() * proj->cos_scene() * light.emission.x * solid_angle;
     // Compare the floor without the 3x3 pixels around the light, then that window's sum.
     std::vector<char> mask(camera.pixel_count(), 1);
     for (int y = proj->py - 1; y <= proj->py + 1; ++y)

@@ -272,7 +272,7 @@ SubpathStart start_eye_subpath(const BdptContext& bc, const CameraRay& ray, Samp
     v.clear();
     v.push_back(x0);
     Camera::Projection proj;
-    proj.cos_scene = dot(ray.dir, camera.axis());
+    proj.axial = dot(ray.dir, camera.axis());  // ray.dir is a unit vector: dist2 = 1
     return {ray.dir, camera.direction_pdf_w(proj, 1.0 / camera.sensor_area()), Vec3(ray.weight)};
 }
 
@@ -607,10 +607,9 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
         const ConnectionGeometry geo(d, cos_y_dist, -dot(d, lens.n_side));  // > 0 at the lens once projected
         const Vec3 c = y.beta_f * lens.beta_f * (geo.g * camera.importance(*proj));
         if (is_black(c)) continue;
-        // MIS: y as the lens would make it (the sensor's direction pdf, moved to y
-        // by to_area_pdf), the lens point as y would (a pinhole: never).
-        const double cos_y = cos_y_dist * std::sqrt(geo.inv_dist2);
-        const double pdf_y = camera.direction_pdf_w(*proj, sensor_pdf_a) * cos_y * geo.inv_dist2;
+        // MIS: y as the lens would make it (the sensor's direction pdf moved to y's
+        // area, Camera::area_pdf), the lens point as y would (a pinhole: never).
+        const double pdf_y = camera.area_pdf(*proj, sensor_pdf_a, cos_y_dist);
         const double pdf_x = reachable(camera, lens) ? geo.cosine_area_pdf(y.q) : 0.0;
         connections[n_connections].set(s, 1, c, connection_weight<h>(y, pdf_y, lens, pdf_x), true, proj->px, proj->py);
         segments[n_connections++] = {y.p, y.sphere, lens.p, lens.sphere, y.enclosing & lens.enclosing};

@@ -72,20 +72,28 @@ std::optional<Camera::Projection> Camera::project(const Vec3& x0, const Vec3& x1
     if (!(fx >= 0 && fx < width_ && fy >= 0 && fy < height_)) return std::nullopt;
     p.px = std::min(static_cast<int>(fx), width_ - 1);
     p.py = std::min(static_cast<int>(fy), height_ - 1);
-    p.cos_scene = axial / length(d);
-    p.cos_sensor = B_ / length(x0 - p.sensor_point);  // |x0 - x_I| = B / cos theta_I
+    p.axial = axial;
+    p.dist2 = dot(d, d);
+    p.sensor_dist2 = length_squared(x0 - p.sensor_point);  // |x0 - x_I| = B / cos theta_I
     return p;
 }
 // ANCHOR_END: project
 
 // ANCHOR: importance
 double Camera::importance(const Projection& p) const {
-    const double ratio = (p.cos_sensor * p.cos_sensor) / (p.cos_scene * p.cos_scene);
+    // cos^2 theta_I / cos^2 theta_1 = (B^2 / |x0 - x_I|^2) / (axial^2 / |x1 - x0|^2)
+    const double ratio = (B_ * B_ * p.dist2) / (p.sensor_dist2 * (p.axial * p.axial));
     return sensitivity() * ratio * ratio;
 }
 
 double Camera::direction_pdf_w(const Projection& p, double pdf_sensor_a) const {
-    return pdf_sensor_a * B_ * B_ / (p.cos_scene * p.cos_scene * p.cos_scene);
+    const double cos_scene = p.cos_scene();
+    return pdf_sensor_a * B_ * B_ / (cos_scene * cos_scene * cos_scene);
+}
+
+double Camera::area_pdf(const Projection& p, double pdf_sensor_a, double cos_x1_dist) const {
+    // direction_pdf_w * cos_x1 / |d|^2 = pdf B^2 |d|^3 / axial^3 * (cos_x1_dist / |d|) / |d|^2
+    return pdf_sensor_a * B_ * B_ * cos_x1_dist / (p.axial * p.axial * p.axial);
 }
 // ANCHOR_END: importance
 

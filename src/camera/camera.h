@@ -51,11 +51,16 @@ public:
     LaneVec3 focus_point(const LaneVec3& sensor_point) const;
 
     // Where a path that leaves the lens point x0 towards x1 images on the sensor.
+    // The angles as lengths, so that no square root is taken where only squares of
+    // the cosines are needed: cos theta_1 = axial / |x1 - x0| (the angle of x1 - x0
+    // to the axis) and cos theta_I = B / |x0 - x_I| (the angle of x0 - x_I).
     struct Projection {
         Vec3 sensor_point;   // x_I
         int px = 0, py = 0;  // its pixel
-        double cos_sensor;   // cos theta_I: angle of x0 - x_I to the axis
-        double cos_scene;    // cos theta_1: angle of x1 - x0 to the axis
+        double axial = 1;         // (x1 - x0) . axis = |x1 - x0| cos theta_1
+        double dist2 = 1;         // |x1 - x0|^2
+        double sensor_dist2 = 1;  // |x0 - x_I|^2
+        double cos_scene() const { return axial / std::sqrt(dist2); }
     };
     std::optional<Projection> project(const Vec3& x0, const Vec3& x1) const;
 
@@ -66,6 +71,9 @@ public:
     // Solid-angle pdf at x0 of the direction towards x1, for sensor points drawn
     // with area density pdf_sensor_a: pdf_sensor_a * B^2 / cos^3(theta_1).
     double direction_pdf_w(const Projection& p, double pdf_sensor_a) const;
+    // The same moved to the area at x1 (to_area_pdf), given cos_x1_dist = |x1 - x0|
+    // cos at x1: pdf_sensor_a B^2 cos_x1_dist / axial^3, without a square root.
+    double area_pdf(const Projection& p, double pdf_sensor_a, double cos_x1_dist) const;
 
     // A ray from the scene that crosses the lens from the front before t_max:
     // the lens point x0 (for light tracing, strategy t = 0). Never for a pinhole.
