@@ -31,6 +31,12 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
     std::vector<SplatBuffer> splats(chunks);
     std::vector<SampleCounters> thread_counters(threads);
     std::vector<Vec3> pass(static_cast<size_t>(width) * height);
+    // The merge's bands of rows (see merge_splats): 16 rows each, so that the pixels
+    // a band's splats land on stay in the core's cache.
+    constexpr int kRowsPerBand = 16;
+    const int bands = (height + kRowsPerBand - 1) / kRowsPerBand;
+    std::vector<int> band_of_row(height);
+    for (int py = 0; py < height; ++py) band_of_row[py] = py / kRowsPerBand;
     RenderResult result{Film(width, height), {}, 0, false};
     auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
 
@@ -75,6 +81,7 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
                     pass[pixel] = accept_contribution(v, counters) ? v : Vec3{};
                 }
             }
+            splats[c].group_by_band(band_of_row, bands);  // while they are in this core's cache
         }
         if (stopped) {  // a partial pass is discarded: every pixel keeps the same count
             result.interrupted = true;
@@ -82,23 +89,22 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
         }
         // ANCHOR: merge_splats
         // Splats, chunk after chunk: the same order whatever the thread count. Each
-        // thread takes a band of rows and adds the splats that land in it, so that
-        // no two threads touch one pixel (the merge was 3 % of the BDPT's time
-        // on one thread while the other waited).
-#pragma omp parallel for schedule(static, 1) num_threads(threads)
-        for (int band = 0; band < threads; ++band) {
-            const int first_row = band * height / threads, end_row = (band + 1) * height / threads;
+        // thread takes a band of 16 rows at a time and adds the splats that land in
+        // it, so that no two threads touch one pixel, and the band's pixels stay in
+        // the core's cache; each chunk has grouped its splats by band already.
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+        for (int band = 0; band < bands; ++band) {
+            const int first_row = band * kRowsPerBand, end_row = std::min(height, first_row + kRowsPerBand);
             SampleCounters& counters = thread_counters[omp_get_thread_num()];
             for (const SplatBuffer& b : splats)
-                for (const auto& e : b.entries())
-                    if (e.py >= first_row && e.py < end_row && accept_contribution(e.value, counters))
+                for (const auto& e : b.band_entries(band))
+                    if (accept_contribution(e.value, counters))
                         pass[static_cast<size_t>(e.py) * width + e.px] += e.value;
             if (options.strategies)
                 for (const SplatBuffer& b : splats)
-                    for (const auto& e : b.strategy_entries())
-                        if (e.py >= first_row && e.py < end_row)
-                            options.strategies->add(static_cast<size_t>(e.py) * width + e.px, e.slot, e.weighted,
-                                                    e.unweighted, e.weight);
+                    for (const auto& e : b.band_strategy_entries(band))
+                        options.strategies->add(static_cast<size_t>(e.py) * width + e.px, e.slot, e.weighted,
+                                                e.unweighted, e.weight);
             // The finished band into the film, by the same thread.
             result.film.add_pixels(pass, static_cast<size_t>(first_row) * width, static_cast<size_t>(end_row) * width);
         }
