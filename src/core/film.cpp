@@ -9,11 +9,6 @@ void Film::add_pixels(const std::vector<Vec3>& pass, std::size_t begin, std::siz
     }
 }
 
-void Film::add_pass(const std::vector<Vec3>& pass) {
-    add_pixels(pass, 0, pass.size());
-    end_pass();
-}
-
 void Film::merge(const Film& other) {
     for (size_t i = 0; i < sum_.size(); ++i) {
         sum_[i] += other.sum_[i];

@@ -42,9 +42,8 @@ public:
     int height() const { return height_; }
     std::int64_t passes() const { return passes_; }
 
-    void add_pass(const std::vector<Vec3>& pass);
-    // The same in pieces: pixels [begin, end) of a pass (threads may add disjoint
-    // pieces at once), then end_pass() once the whole pass is in.
+    // A pass in pieces: pixels [begin, end) of it (threads may add disjoint pieces
+    // at once), then end_pass() once the whole pass is in.
     void add_pixels(const std::vector<Vec3>& pass, std::size_t begin, std::size_t end);
     void end_pass() { ++passes_; }
     // Add another film's passes (same size): rendering in pieces sums the same.

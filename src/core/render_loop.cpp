@@ -35,8 +35,6 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
     // a band's splats land on stay in the core's cache.
     constexpr int kRowsPerBand = 16;
     const int bands = (height + kRowsPerBand - 1) / kRowsPerBand;
-    std::vector<int> band_of_row(height);
-    for (int py = 0; py < height; ++py) band_of_row[py] = py / kRowsPerBand;
     RenderResult result{Film(width, height), {}, 0, false};
     auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
 
@@ -81,7 +79,7 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
                     pass[pixel] = accept_contribution(v, counters) ? v : Vec3{};
                 }
             }
-            splats[c].group_by_band(band_of_row, bands);  // while they are in this core's cache
+            splats[c].group_by_band(kRowsPerBand, bands);  // while they are in this core's cache
         }
         if (stopped) {  // a partial pass is discarded: every pixel keeps the same count
             result.interrupted = true;

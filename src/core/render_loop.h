@@ -39,12 +39,12 @@ public:
     const std::vector<Entry>& entries() const { return entries_; }
     const std::vector<StrategyEntry>& strategy_entries() const { return strategy_entries_; }
 
-    // The entries reordered by the band of rows they land in (band_of_row[py]), each
-    // band's in the order they were added, so that the thread that merges a band
-    // reads only its own: band_entries(b). Until the next add() or clear().
-    void group_by_band(const std::vector<int>& band_of_row, int bands) {
-        group(entries_, band_begin_, band_of_row, bands);
-        group(strategy_entries_, strategy_band_begin_, band_of_row, bands);
+    // The entries reordered by the band of rows they land in (band py / rows_per_band
+    // of `bands`), each band's in the order they were added, so that the thread that
+    // merges a band reads only its own: band_entries(b). Until the next add() or clear().
+    void group_by_band(int rows_per_band, int bands) {
+        group(entries_, band_begin_, rows_per_band, bands);
+        group(strategy_entries_, strategy_band_begin_, rows_per_band, bands);
     }
     std::span<const Entry> band_entries(int band) const { return band_span(entries_, band_begin_, band); }
     std::span<const StrategyEntry> band_strategy_entries(int band) const {
@@ -54,16 +54,15 @@ public:
 private:
     // A stable counting sort by band; begin[b] .. begin[b + 1] is band b.
     template <class E>
-    static void group(std::vector<E>& v, std::vector<std::size_t>& begin, const std::vector<int>& band_of_row,
-                      int bands) {
+    static void group(std::vector<E>& v, std::vector<std::size_t>& begin, int rows_per_band, int bands) {
         begin.assign(bands + 1, 0);
-        for (const E& e : v) ++begin[band_of_row[e.py] + 1];
+        for (const E& e : v) ++begin[e.py / rows_per_band + 1];
         for (int b = 0; b < bands; ++b) begin[b + 1] += begin[b];
         if (bands == 1) return;
         std::vector<std::size_t> at(begin.begin(), begin.end() - 1);
         thread_local std::vector<E> sorted;
         sorted.resize(v.size());
-        for (const E& e : v) sorted[at[band_of_row[e.py]]++] = e;
+        for (const E& e : v) sorted[at[e.py / rows_per_band]++] = e;
         v.swap(sorted);
     }
     template <class E>

@@ -302,9 +302,11 @@ void Scene::visible_segments(const Segment* segments, int n, bool* result) const
     for (int first = 0; first < n; first += 4) {
         const double* p_rows[4];
         const double* q_rows[4];
+        std::uint64_t enclosing = ~std::uint64_t(0);  // spheres that hold all four segments
         for (int k = 0; k < 4; ++k) {
             const Segment& seg = segments[std::min(first + k, n - 1)];  // the last one again as padding
             p_rows[k] = &seg.p.x, q_rows[k] = &seg.q.x;
+            enclosing &= seg.enclosing;
         }
         Lanes pa[4], qb[4];
         transpose(p_rows, pa);  // x, y, z, sphere of the four segments' first ends
@@ -315,8 +317,6 @@ void Scene::visible_segments(const Segment* segments, int n, bool* result) const
         const Lanes len2 = dot(d, d);
         const Lanes end = len2 * (1.0 - 1e-9);
         LaneMask blocked = ~(len2 > 0);
-        std::uint64_t enclosing = ~std::uint64_t(0);  // spheres that hold all four segments
-        for (int k = 0; k < 4; ++k) enclosing &= segments[std::min(first + k, n - 1)].enclosing;
         Lanes index = splat(0.0);
         for (int i = 0; i < static_cast<int>(spheres.size()); ++i, index += 1.0) {
             if (i < 64 && (enclosing >> i & 1)) continue;
