@@ -1,5 +1,7 @@
 #include "core/scene.h"
 
+#include <bit>
+
 #include "core/lanes.h"
 
 namespace edubpt {
@@ -317,17 +319,22 @@ void Scene::visible_segments(const Segment* segments, int n, bool* result) const
         const Lanes len2 = dot(d, d);
         const Lanes end = len2 * (1.0 - 1e-9);
         LaneMask blocked = ~(len2 > 0);
-        Lanes index = splat(0.0);
-        for (int i = 0; i < static_cast<int>(spheres.size()); ++i, index += 1.0) {
-            if (i < 64 && (enclosing >> i & 1)) continue;
+        auto test = [&](int i) {
             const Vec3& center = spheres[i].center;
             const double r2 = spheres[i].radius * spheres[i].radius;
             const Lanes fx = p.x - center.x, fy = p.y - center.y, fz = p.z - center.z;
             const Lanes gx = q.x - center.x, gy = q.y - center.y, gz = q.z - center.z;
+            const Lanes index = splat(double(i));
             blocked |= sphere_blocks_segment(fx, fy, fz, d, sphere_offset(fx, fy, fz, r2),
                                              sphere_offset(gx, gy, gz, r2), len2, end, LaneMask(index == a),
                                              LaneMask(index == b));
-        }
+        };
+        // Only the spheres that do not hold all four (in a box of walls, the few
+        // inside it): their set bits, lowest first, as the loop of visible().
+        const int n_spheres = static_cast<int>(spheres.size());
+        const std::uint64_t all = n_spheres >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << n_spheres) - 1;
+        for (std::uint64_t bits = all & ~enclosing; bits != 0; bits &= bits - 1) test(std::countr_zero(bits));
+        for (int i = 64; i < n_spheres; ++i) test(i);
         for (int k = 0; k < 4 && first + k < n; ++k) result[first + k] = !blocked[k];
     }
 }
