@@ -2,6 +2,7 @@
 #include <bit>
 #include <doctest/doctest.h>
 
+#include "camera/camera.h"
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "core/scene_file.h"
@@ -223,4 +224,33 @@ TEST_CASE("the spheres that hold a point: the room lies inside all six walls, fo
         for (int k = 0; k < 4; ++k)
             CHECK(four[k] == scene.enclosing_spheres(lane(p, k), static_cast<int>(on[k])));
     }
+}
+
+TEST_CASE("one mask for a whole ball: the light sphere and the lens, and none where a surface passes near") {
+    Scene scene = load_scene("scenes/cornell.toml");
+    scene.prepare();
+    const std::uint64_t walls = 0b1111110;
+    const Camera camera(scene.camera);
+    const auto lens = scene.enclosing_ball(camera.lens_center(), camera.lens_radius(), -1);
+    const auto light = scene.enclosing_ball(scene.spheres[0].center, scene.spheres[0].radius, 0);
+    REQUIRE(lens);
+    REQUIRE(light);
+    CHECK(*lens == walls);
+    CHECK(*light == (walls | 1u));
+    // The mask is what enclosing_spheres() finds at every point of them.
+    Rng rng(8);
+    int differ = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const Vec3 on_lens = camera.sample_lens(rng);
+        const Vec3 on_light = scene.spheres[0].center + sample_uniform_sphere(rng.uniform(), rng.uniform()) * scene.spheres[0].radius;
+        differ += scene.enclosing_spheres(on_lens, -1) != *lens;
+        differ += scene.enclosing_spheres(on_light, 0) != *light;
+    }
+    CHECK(differ == 0);
+    // A ball across the floor (its surface at y = 0), or just touching it: no single mask.
+    CHECK_FALSE(scene.enclosing_ball({50, 0.5, 80}, 1.0, -1));
+    CHECK_FALSE(scene.enclosing_ball({50, 1.0, 80}, 1.0, -1));
+    // Inside the green ball, and wholly outside the room behind the front wall.
+    CHECK(scene.enclosing_ball({50, 20, 50}, 1.0, -1) == (walls | 1u << 7));
+    CHECK(scene.enclosing_ball({50, 40, 300}, 10.0, -1) == (walls & ~(1u << 4)));
 }

@@ -261,7 +261,7 @@ SubpathStart start_eye_subpath(const BdptContext& bc, const CameraRay& ray, Samp
     x0.p = ray.origin;
     if (!camera.is_pinhole()) ++counters.lens_samples;
     x0.n = camera.axis();
-    x0.enclosing = bc.scene.enclosing_spheres(x0.p, -1);
+    x0.enclosing = bc.lens_enclosing ? *bc.lens_enclosing : bc.scene.enclosing_spheres(x0.p, -1);
     x0.role = VertexRole::Lens;
     x0.pdf_fwd = camera.lens_pdf_a();
     x0.inv_pdf_fwd = 1.0 / x0.pdf_fwd;
@@ -304,7 +304,8 @@ SubpathStart start_light_subpath(const BdptContext& bc, Rng& rng, std::vector<Ve
     y0.p = y.p;
     y0.n = y.n;
     y0.sphere = y.sphere;
-    y0.enclosing = scene.enclosing_spheres(y0.p, y0.sphere);
+    const std::optional<std::uint64_t>& known = bc.light_enclosing[y.sphere];
+    y0.enclosing = known ? *known : scene.enclosing_spheres(y0.p, y0.sphere);
     y0.role = VertexRole::Light;
     y0.pdf_fwd = y.pdf_a;
     y0.inv_pdf_fwd = 1.0 / y0.pdf_fwd;
@@ -878,6 +879,13 @@ void bdpt_pixels_of_row(const BdptContext& bc, RowContext& row, Vec3* out) {
 PixelEstimator bdpt_estimator(const BdptContext& bc) {
     return PixelEstimator([&bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(bc, px, py, ctx); },
                           [&bc](RowContext& row, Vec3* out) { bdpt_pixels_of_row(bc, row, out); });
+}
+
+BdptContext::BdptContext(const Scene& s, const Camera& c, BdptSettings st)
+    : scene(s), camera(c), lights(s), settings(std::move(st)),
+      lens_enclosing(s.enclosing_ball(c.lens_center(), c.lens_radius(), -1)),
+      light_enclosing(s.spheres.size()) {
+    for (int i : s.emitters) light_enclosing[i] = s.enclosing_ball(s.spheres[i].center, s.spheres[i].radius, i);
 }
 
 // ---------------------------------------------------------------------------

@@ -41,6 +41,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "bdpt/strategies.h"
@@ -114,8 +115,12 @@ struct BdptContext {
     const Camera& camera;
     LightSampler lights;
     BdptSettings settings;
-    BdptContext(const Scene& s, const Camera& c, BdptSettings st)
-        : scene(s), camera(c), lights(s), settings(std::move(st)) {}
+    // The spheres that hold every point of the lens, and of each light sphere (by
+    // index), when that is one mask (Scene::enclosing_ball): the subpaths' first
+    // vertices then need no Scene::enclosing_spheres() of their own.
+    std::optional<std::uint64_t> lens_enclosing;
+    std::vector<std::optional<std::uint64_t>> light_enclosing;
+    BdptContext(const Scene& s, const Camera& c, BdptSettings st);
 };
 
 // One BDPT sample for pixel (px, py): its eye subpath starts in that pixel; the

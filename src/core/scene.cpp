@@ -269,6 +269,22 @@ std::uint64_t Scene::enclosing_spheres(const Vec3& p, int on) const {
     return bits;
 }
 
+std::optional<std::uint64_t> Scene::enclosing_ball(const Vec3& center, double radius, int on) const {
+    std::uint64_t bits = on >= 0 && on < 64 ? std::uint64_t(1) << on : 0;
+    for (int i = 0; i < std::min(static_cast<int>(spheres.size()), 64); ++i) {
+        if (i == on) continue;
+        const double dist = length(center - spheres[i].center), r = spheres[i].radius;
+        // enclosing_spheres() rounds |p - centre|^2 - r^2 to a few ulps of r^2:
+        // a relative 1e-9 of the lengths covers that, and p's own rounding, many times.
+        const double margin = 1e-9 * (dist + r + radius) + 1e-12;
+        if (dist + radius + margin < r)
+            bits |= std::uint64_t(1) << i;  // holds all of it
+        else if (!(dist - radius - margin > r))
+            return std::nullopt;  // neither all nor none
+    }
+    return bits;
+}
+
 LaneBits Scene::enclosing_spheres(const LaneVec3& p, Lanes on) const {
     // Sphere by sphere from the last, each one's bit shifted in; then the point's
     // own sphere, as the one-point form.

@@ -127,6 +127,11 @@ struct Scene {
     static_assert(offsetof(Segment, a) == offsetof(Segment, p) + 3 * sizeof(double) &&
                   offsetof(Segment, b) == offsetof(Segment, q) + 3 * sizeof(double));
     std::uint64_t enclosing_spheres(const Vec3& p, int on) const;
+    // enclosing_spheres(p, on) for every p within `radius` of `center`, when that is
+    // one mask: each sphere holds all of the ball or none of it, with a margin far
+    // wider than rounding. nullopt if a sphere's surface passes near the ball. For
+    // points that are sampled anew for every path: the lens, a light.
+    std::optional<std::uint64_t> enclosing_ball(const Vec3& center, double radius, int on) const;
     LaneBits enclosing_spheres(const LaneVec3& p, Lanes on) const;  // four points, the same bits
     void visible_segments(const Segment* segments, int n, bool* result) const;
 };
