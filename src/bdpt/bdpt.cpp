@@ -326,7 +326,7 @@ void record_lens_crossing(const Camera& camera, const std::vector<Vertex>& v, st
                           const Vec3& d, double t_hit, const Vec3& beta, double pdf_w) {
     if (camera.is_pinhole()) return;
     const Vertex& from = v.back();
-    if (const auto x0 = camera.intersect_lens(from.p, d, t_hit))
+    if (const auto x0 = camera.intersect_lens(from.p, d, t_hit)) [[unlikely]]
         lens_hits.push_back({*x0, beta, to_area_pdf(pdf_w, from.p, *x0, camera.axis()),
                              static_cast<int>(v.size()) - 1});
 }
@@ -460,7 +460,7 @@ struct Sink {
         } else {
             own_value += weighted;
         }
-        if (!ctx.strategies) return;
+        if (!ctx.strategies) [[likely]] return;
         const int K = bc.settings.strategy_max_length;
         const int slot = s + t - 1 <= K ? strategy_slot(s, t) : longer_paths_slot(K);
         if (splat)
@@ -549,7 +549,7 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
         const double pdf_prev =
             reverse_area_pdf(camera, x, prev, cosine_hemisphere_pdf_w(dot(x.wo, emitting_normal(e, x.n))));
         const double w = 1.0 / (1.0 + side_sum<h>(eye, t - 1, pdf_x, pdf_prev, !prev.specular));
-        if (bc.settings.inspect) inspect(bc, 0, t, light, eye, nullptr, c, w);
+        if (bc.settings.inspect) [[unlikely]] inspect(bc, 0, t, light, eye, nullptr, c, w);
         sink.add(0, t, c, w, false, px, py);
     }
     // ANCHOR_END: strategy_s0
@@ -570,7 +570,7 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
         const double a_lens = heuristic_term(h, camera.lens_pdf_a() / hit.pdf_light);
         const double possible = !y.specular ? 1.0 : 0.0;
         const double w = 1.0 / (1.0 + a_lens * (possible + heuristic_term(h, pdf_y / y.pdf_fwd) * y.mis));
-        if (bc.settings.inspect) {
+        if (bc.settings.inspect) [[unlikely]] {
             const PathPoint lens{hit.x0, camera.axis(), -1, VertexRole::Lens};
             inspect(bc, s, 0, light, eye, &lens, c, w);
         }
@@ -585,7 +585,7 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     // at once, four segments per AVX register (Scene::visible_segments).
     // At most n_light (t = 1) plus n_light per eye vertex (t >= 2); the buffers only grow.
     const std::size_t most = std::size_t(n_light) * std::size_t(n_eye);
-    if (sc.connections.size() < most) {
+    if (sc.connections.size() < most) [[unlikely]] {
         sc.connections.resize(2 * most);
         sc.segments.resize(2 * most);
         sc.visible = std::make_unique<bool[]>(2 * most);
@@ -643,7 +643,7 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     for (int i = 0; i < n_connections; ++i) {
         if (!visible[i]) continue;
         const Connection& k = connections[i];
-        if (bc.settings.inspect) inspect(bc, k.s, k.t, light, eye, nullptr, k.c, k.w);
+        if (bc.settings.inspect) [[unlikely]] inspect(bc, k.s, k.t, light, eye, nullptr, k.c, k.w);
         sink.add(k.s, k.t, k.c, k.w, k.to_lens, k.px, k.py);
     }
     // ANCHOR_END: strategy_connect

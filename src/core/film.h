@@ -28,8 +28,8 @@ struct alignas(64) SampleCounters {  // own cache line: threads' ++rays never sh
 
 // Whether a contribution may be added; counts it otherwise.
 inline bool accept_contribution(const Vec3& v, SampleCounters& counters) {
-    if (!is_finite(v)) { ++counters.non_finite; return false; }
-    if (v.x < 0 || v.y < 0 || v.z < 0) { ++counters.negative; return false; }
+    if (!is_finite(v)) [[unlikely]] { ++counters.non_finite; return false; }
+    if (v.x < 0 || v.y < 0 || v.z < 0) [[unlikely]] { ++counters.negative; return false; }
     return true;
 }
 
