@@ -57,3 +57,31 @@ def include_output(path):
     with open(os.path.join(ROOT, path), encoding="utf-8") as f:
         for line in f.read().rstrip("\n").split("\n"):
             cog.outl(line)
+
+
+def bench_table(path):
+    """Chapter 10's table of speeds, from the lines `edubpt bench` printed (saved
+    by tools/make-results.sh), so that no figure is typed by hand."""
+    names = {"pt": "path tracer", "lt": "light tracer (`lt`)",
+             "lt-connect": "light tracer with connections", "bdpt": "BDPT"}
+    rate = re.compile(r"^(\S+)\s+([\d.]+) M (.+?)/s\s+([\d.]+) M rays/s\s+\(.*; ([\d.]+) M per CPU second\)")
+    bare = re.compile(r"^bare (rays4?)\s+([\d.]+) M rays/s")
+    share = re.compile(r"^(\S+)\s+ray rate =\s*([\d.]+) % of the bare rate( \(four at once\))?")
+    rows, bares, shares = [], {}, {}
+    with open(os.path.join(ROOT, path), encoding="utf-8") as f:
+        for line in f:
+            if m := rate.match(line):
+                rows.append(m.groups())
+            elif m := bare.match(line):
+                bares[m[1]] = m[2]
+            elif m := share.match(line):
+                shares[m[1]] = f"{float(m[2]):.0f} %" + (" (four at once)" if m[3] else "")
+    if not rows or len(bares) != 2:
+        cog.error(f"{path}: not the output of `edubpt bench`")
+    cog.outl("| | per second | per CPU second | rays per second | of the bare ray rate |")
+    cog.outl("|---|---|---|---|---|")
+    for name, per_second, unit, rays, per_cpu in rows:
+        cog.outl(f"| {names.get(name, name)} | {float(per_second):.3g} M {unit} | {float(per_cpu):.3g} M "
+                 f"| {float(rays):.1f} M | {shares.get(name, '')} |")
+    cog.outl(f"| bare `Scene::intersect` | | | {float(bares['rays']):.1f} M | 100 % |")
+    cog.outl(f"| bare `Scene::intersect_rays`, four at once | | | {float(bares['rays4']):.1f} M | 100 % |")
