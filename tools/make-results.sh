@@ -42,5 +42,6 @@ for scene in cornell small-light-glass; do
 done
 "$EDUBPT" bench scenes/cornell.toml > chapters/results/bench.txt
 cat chapters/results/bench.txt
+tools/excerpts sync >/dev/null  # chapter 10's speed table is made from bench.txt
 du -ch chapters/images/results-* | tail -1
 echo "tools/make-results.sh: reports in out/results/*/report.md, figures in chapters/images/results-*, numbers in chapters/results/"
