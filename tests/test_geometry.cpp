@@ -242,7 +242,8 @@ TEST_CASE("one mask for a whole ball: the light sphere and the lens, and none wh
     int differ = 0;
     for (int i = 0; i < 20000; ++i) {
         const Vec3 on_lens = camera.sample_lens(rng);
-        const Vec3 on_light = scene.spheres[0].center + sample_uniform_sphere(rng.uniform(), rng.uniform()) * scene.spheres[0].radius;
+        const Vec3 on_light =
+            scene.spheres[0].center + sample_uniform_sphere(rng.uniform(), rng.uniform()) * scene.spheres[0].radius;
         differ += scene.enclosing_spheres(on_lens, -1) != *lens;
         differ += scene.enclosing_spheres(on_light, 0) != *light;
     }
