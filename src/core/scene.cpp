@@ -258,8 +258,13 @@ void Scene::intersect_rays(const Ray* const* rays, Hit* hits) const {
     }
 }
 
+namespace {
+// The bit of the sphere a point lies on (none for -1, or beyond the mask's 64).
+std::uint64_t own_sphere_bit(int on) { return on >= 0 && on < 64 ? std::uint64_t(1) << on : 0; }
+}  // namespace
+
 std::uint64_t Scene::enclosing_spheres(const Vec3& p, int on) const {
-    std::uint64_t bits = on >= 0 && on < 64 ? std::uint64_t(1) << on : 0;
+    std::uint64_t bits = own_sphere_bit(on);
     const int n = std::min(static_cast<int>(lanes.cx.size()), 64);
     for (int i = 0; i < n; i += kLanes) {  // the padding's r^2 = -1: never holds p
         const Lanes fx = splat(p.x) - load_lanes(&lanes.cx[i]), fy = splat(p.y) - load_lanes(&lanes.cy[i]),
@@ -270,7 +275,7 @@ std::uint64_t Scene::enclosing_spheres(const Vec3& p, int on) const {
 }
 
 std::optional<std::uint64_t> Scene::enclosing_ball(const Vec3& center, double radius, int on) const {
-    std::uint64_t bits = on >= 0 && on < 64 ? std::uint64_t(1) << on : 0;
+    std::uint64_t bits = own_sphere_bit(on);
     for (int i = 0; i < std::min(static_cast<int>(spheres.size()), 64); ++i) {
         if (i == on) continue;
         const double dist = length(center - spheres[i].center), r = spheres[i].radius;
@@ -317,6 +322,8 @@ bool Scene::visible(const Vec3& p, int a, const Vec3& q, int b) const {
 void Scene::visible_segments(const Segment* segments, int n, bool* result) const {
     // The loop of visible() in each lane, without its early exits: a segment is
     // blocked if any sphere blocks it.
+    const int n_spheres = static_cast<int>(spheres.size());
+    const std::uint64_t all = n_spheres >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << n_spheres) - 1;
     for (int first = 0; first < n; first += 4) {
         const double* p_rows[4];
         const double* q_rows[4];
@@ -347,8 +354,6 @@ void Scene::visible_segments(const Segment* segments, int n, bool* result) const
         };
         // Only the spheres that do not hold all four (in a box of walls, the few
         // inside it): their set bits, lowest first, as the loop of visible().
-        const int n_spheres = static_cast<int>(spheres.size());
-        const std::uint64_t all = n_spheres >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << n_spheres) - 1;
         for (std::uint64_t bits = all & ~enclosing; bits != 0; bits &= bits - 1) test(std::countr_zero(bits));
         for (int i = 64; i < n_spheres; ++i) test(i);
         for (int k = 0; k < 4 && first + k < n; ++k) result[first + k] = !blocked[k];
