@@ -90,6 +90,45 @@ TEST_CASE("sensor points map back to their pixel") {
     }
 }
 
+TEST_CASE("four points projected at once give, lane by lane, the bits of project()") {
+    const Camera camera(load_scene("scenes/cornell.toml").camera);
+    Rng rng(23);
+    int on = 0, off = 0, behind = 0;
+    for (int k = 0; k < 5000; ++k) {
+        const Vec3 x0 = random_lens_point(camera, rng);
+        LaneVec3 x1;
+        Vec3 points[4];
+        for (int lane = 0; lane < 4; ++lane) {
+            // Points around the room and behind the lens, many of them off the sensor.
+            points[lane] = {rng.uniform() * 300 - 100, rng.uniform() * 200 - 60, rng.uniform() * 400 - 100};
+            x1.x[lane] = points[lane].x, x1.y[lane] = points[lane].y, x1.z[lane] = points[lane].z;
+        }
+        const Camera::LaneProjection four = camera.project(x0, x1);
+        const Lanes cos_x1_dist = {1, 2, 3, 4};
+        const Lanes w = camera.importance(four), pdf = camera.area_pdf(four, 0.5, cos_x1_dist);
+        for (int lane = 0; lane < 4; ++lane) {
+            const auto one = camera.project(x0, points[lane]);
+            REQUIRE(bool(four.on_sensor[lane]) == one.has_value());
+            if (!one) {
+                ++(dot(points[lane] - x0, camera.axis()) > 0 ? off : behind);
+                continue;
+            }
+            ++on;
+            CHECK(four.px[lane] == one->px);
+            CHECK(four.py[lane] == one->py);
+            CHECK(four.axial[lane] == one->axial);
+            CHECK(four.dist2[lane] == one->dist2);
+            CHECK(four.sensor_dist2[lane] == one->sensor_dist2);
+            CHECK(w[lane] == camera.importance(*one));
+            CHECK(pdf[lane] == camera.area_pdf(*one, 0.5, cos_x1_dist[lane]));
+        }
+    }
+    // All three cases were tried many times.
+    CHECK(on > 1000);
+    CHECK(off > 1000);
+    CHECK(behind > 1000);
+}
+
 TEST_CASE("the area pdf at x1 is the Jacobian of the map from x1 to the sensor") {
     // Lecture Part 4: dA(x_I) = (B/A)^2 dA(x_V) and x_V -> x1 through the solid
     // angle at x0. Check p_A(x1) / p_sensor against a finite-difference Jacobian.

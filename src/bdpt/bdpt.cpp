@@ -386,26 +386,79 @@ double side_sum(const std::vector<Vertex>& v, int i, double rev_last, double rev
 }
 // ANCHOR_END: mis_partial_sums
 
+// The lanes set in m, lowest first: for (int k : set_lanes(m)). A loop over the
+// lanes that need something, instead of a branch per lane that the processor
+// would mispredict (whether a lane has ended is a coin toss).
+struct set_lanes {
+    std::uint64_t bits;
+    explicit set_lanes(LaneMask m) : bits(lane_bits(m)) {}
+    struct iterator {
+        std::uint64_t bits;
+        int operator*() const { return std::countr_zero(bits); }
+        iterator& operator++() { bits &= bits - 1; return *this; }
+        bool operator!=(const iterator& o) const { return bits != o.bits; }
+    };
+    iterator begin() const { return {bits}; }
+    iterator end() const { return {0}; }
+};
+
+// heuristic_term() in each lane.
+template <Heuristic h>
+Lanes lane_heuristic_term(Lanes r) {
+    if constexpr (h == Heuristic::Uniform) return select(r > 0, splat(1.0), splat(0.0));
+    else if constexpr (h == Heuristic::Balance) return r;
+    else return r * r;
+}
+
+// Four light vertices, one per lane, for the connection loops of connect_subpaths:
+// the fields of Vertex they read.
+struct LightGroup {
+    LaneVec3 p, n_side, beta_f;
+    Lanes q, inv_pdf_fwd, inner;
+    LaneMask connectible;
+};
+
+// Light vertex i into lane i % 4 of groups[i / 4]. The lanes past the last vertex
+// are unconnectible; what else they hold (an earlier sample's vertices) is never used.
+void fill_light_groups(const std::vector<Vertex>& light, LightGroup* groups) {
+    const int n = static_cast<int>(light.size());
+    for (int g = 0; 4 * g < n; ++g) {
+        LightGroup& lg = groups[g];
+        lg.connectible = LaneMask{};
+        for (int k = 0; k < 4 && 4 * g + k < n; ++k) {
+            const Vertex& y = light[4 * g + k];
+            lg.p.x[k] = y.p.x, lg.p.y[k] = y.p.y, lg.p.z[k] = y.p.z;
+            lg.n_side.x[k] = y.n_side.x, lg.n_side.y[k] = y.n_side.y, lg.n_side.z[k] = y.n_side.z;
+            lg.beta_f.x[k] = y.beta_f.x, lg.beta_f.y[k] = y.beta_f.y, lg.beta_f.z[k] = y.beta_f.z;
+            lg.q[k] = y.q, lg.inv_pdf_fwd[k] = y.inv_pdf_fwd, lg.inner[k] = y.inner;
+            lg.connectible[k] = y.connectible ? -1 : 0;
+        }
+    }
+}
+
 // ANCHOR: connection_geometry
-// What both connection loops of connect_subpaths compute of the segment d = x.p - y.p,
-// from |d| cos at each end, with one division and no sqrt: G = cos_y cos_x / |d|^2,
-// and the area pdf with which a diffuse end (or the light) makes the other end:
-// its direction pdf cos / pi times q, moved by to_area_pdf, which is G q / pi.
+// What both connection loops of connect_subpaths compute of the segments d = x.p - y.p
+// from one eye vertex x to four light vertices y, from |d| cos at each end, with one
+// division and no sqrt: G = cos_y cos_x / |d|^2, and the area pdf with which a
+// diffuse end (or the light) makes the other end: its direction pdf cos / pi times
+// q, moved by to_area_pdf, which is G q / pi.
 struct ConnectionGeometry {
-    double inv_dist2, g;
-    ConnectionGeometry(const Vec3& d, double cos_y_dist, double cos_x_dist) {
+    Lanes inv_dist2, g;
+    ConnectionGeometry(const LaneVec3& d, Lanes cos_y_dist, Lanes cos_x_dist) {
         inv_dist2 = 1.0 / dot(d, d);
         g = cos_y_dist * cos_x_dist * inv_dist2 * inv_dist2;
     }
-    double cosine_area_pdf(double q) const { return g * q * kInvPi; }
+    template <class Q>  // one q (the eye vertex's) or four (the light vertices')
+    Lanes cosine_area_pdf(Q q) const { return g * q * kInvPi; }
 };
 
-// The MIS weight of connecting y with x, given their area pdfs as the other side
-// would make them; the vertices before them are in `inner` (mis_partial_sums).
+// The MIS weights of connecting the light vertices y with x, given their area pdfs
+// as the other side would make them; the vertices before them are in `inner`
+// (mis_partial_sums).
 template <Heuristic h>
-double connection_weight(const Vertex& y, double pdf_y, const Vertex& x, double pdf_x) {
-    return 1.0 / (1.0 + heuristic_term(h, pdf_y * y.inv_pdf_fwd) * y.inner +
-                  heuristic_term(h, pdf_x * x.inv_pdf_fwd) * x.inner);
+Lanes connection_weight(const LightGroup& y, Lanes pdf_y, const Vertex& x, Lanes pdf_x) {
+    return 1.0 / (1.0 + lane_heuristic_term<h>(pdf_y * y.inv_pdf_fwd) * y.inner +
+                  lane_heuristic_term<h>(pdf_x * x.inv_pdf_fwd) * x.inner);
 }
 // ANCHOR_END: connection_geometry
 
@@ -425,6 +478,7 @@ struct Connection {
 
 // Per-thread scratch space, reused from sample to sample.
 struct Scratch {
+    std::vector<LightGroup> light_groups;
     std::vector<Vertex> eye, light;
     std::vector<LensHit> lens_hits;
     std::vector<Connection> connections;
@@ -579,10 +633,11 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     // ANCHOR_END: strategy_t0
 
     // ANCHOR: strategy_connect
-    // s >= 1, t >= 1: connect light vertex y = y_{s-1} with eye vertex x = x_{t-1}.
-    // t = 1, x the lens: W' instead of a BSDF, onto whichever pixel y images. Each
-    // connection's contribution and weight first, its visibility after: all of them
-    // at once, four segments per AVX register (Scene::visible_segments).
+    // s >= 1, t >= 1: connect light vertex y = y_{s-1} with eye vertex x = x_{t-1},
+    // four light vertices at once, one per lane (LightGroup). t = 1, x the lens: W'
+    // instead of a BSDF, onto whichever pixel y images. Each connection's contribution
+    // and weight first, its visibility after: all of them at once, four segments per
+    // AVX register (Scene::visible_segments).
     // At most n_light (t = 1) plus n_light per eye vertex (t >= 2); the buffers only grow.
     const std::size_t most = std::size_t(n_light) * std::size_t(n_eye);
     if (sc.connections.size() < most) [[unlikely]] {
@@ -593,47 +648,65 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     Connection* const connections = sc.connections.data();
     Scene::Segment* const segments = sc.segments.data();
     int n_connections = 0;
+    // The light vertices four at a time, one per lane.
+    const int n_groups = (n_light + 3) / 4;
+    if (sc.light_groups.size() < std::size_t(n_groups)) [[unlikely]] sc.light_groups.resize(2 * n_groups);
+    LightGroup* const groups = sc.light_groups.data();
+    fill_light_groups(light, groups);
+    // Each connection that adds something (set bit k of group g: s = 4 g + k + 1),
+    // with its segment for the shadow ray.
+    auto keep = [&](LaneMask adds, int g, int t, const LaneVec3& c, Lanes w, const Vertex& x,
+                    const Camera::LaneProjection* proj) {
+        for (int k : set_lanes(adds)) {
+            const int s = 4 * g + k + 1;
+            const Vertex& y = light[s - 1];
+            connections[n_connections].set(s, t, lane(c, k), w[k], proj != nullptr, proj ? int(proj->px[k]) : px,
+                                           proj ? int(proj->py[k]) : py);
+            segments[n_connections++] = {y.p, y.sphere, x.p, x.sphere, y.enclosing & x.enclosing};
+        }
+    };
+    // The groups of light vertices y_0 .. y_{s_end - 1}: a lane past s_end is off.
+    auto in_range = [](int g, int s_end) { return LaneMask(Lanes{0, 1, 2, 3} < double(s_end - 4 * g)); };
     const Vertex& lens = eye[0];
-    for (int s = 1; s <= n_light; ++s) {
-        if (max_length > 0 && s > max_length) break;
-        const Vertex& y = light[s - 1];
-        if (!y.connectible) continue;
-        const Vec3 d = lens.p - y.p;
+    const int s_end_lens = max_length > 0 ? std::min(n_light, max_length) : n_light;
+    for (int g = 0; 4 * g < s_end_lens; ++g) {
+        const LightGroup& y = groups[g];
+        const LaneVec3 d = lens.p - y.p;
         // Both ends must face each other on their connectible sides:
         // |d| cos at y and at the lens.
-        const double cos_y_dist = dot(d, y.n_side);
-        if (!(cos_y_dist > 0)) continue;
-        const std::optional<Camera::Projection> proj = camera.project(lens.p, y.p);
-        if (!proj) continue;
+        const Lanes cos_y_dist = dot(d, y.n_side);
+        const LaneMask facing = y.connectible & in_range(g, s_end_lens) & (cos_y_dist > 0);
+        if (!lane_bits(facing)) continue;
+        const Camera::LaneProjection proj = camera.project(lens.p, y.p);
         const ConnectionGeometry geo(d, cos_y_dist, -dot(d, lens.n_side));  // > 0 at the lens once projected
-        const Vec3 c = y.beta_f * lens.beta_f * (geo.g * camera.importance(*proj));
-        if (is_black(c)) continue;
+        const Lanes g_w = geo.g * camera.importance(proj);
+        const LaneVec3 c{y.beta_f.x * lens.beta_f.x * g_w, y.beta_f.y * lens.beta_f.y * g_w,
+                         y.beta_f.z * lens.beta_f.z * g_w};
         // MIS: y as the lens would make it (the sensor's direction pdf moved to y's
         // area, Camera::area_pdf), the lens point as y would (a pinhole: never).
-        const double pdf_y = camera.area_pdf(*proj, sensor_pdf_a, cos_y_dist);
-        const double pdf_x = reachable(camera, lens) ? geo.cosine_area_pdf(y.q) : 0.0;
-        connections[n_connections].set(s, 1, c, connection_weight<h>(y, pdf_y, lens, pdf_x), true, proj->px, proj->py);
-        segments[n_connections++] = {y.p, y.sphere, lens.p, lens.sphere, y.enclosing & lens.enclosing};
+        const Lanes pdf_y = camera.area_pdf(proj, sensor_pdf_a, cos_y_dist);
+        const Lanes pdf_x = reachable(camera, lens) ? geo.cosine_area_pdf(y.q) : splat(0.0);
+        keep(facing & proj.on_sensor & ~is_black(c), g, 1, c, connection_weight<h>(y, pdf_y, lens, pdf_x),
+             lens, &proj);
     }
     // t >= 2: x a diffuse surface, f = rho / pi at both ends (or Le at y0), both
     // direction pdfs the cosine's.
     for (int t = 2; t <= n_eye; ++t) {
         const Vertex& x = eye[t - 1];
         if (!x.connectible) continue;  // specular or black
-        for (int s = 1; s <= n_light; ++s) {
-            if (max_length > 0 && s + t - 1 > max_length) break;
-            const Vertex& y = light[s - 1];
-            if (!y.connectible) continue;
-            const Vec3 d = x.p - y.p;
-            const double cos_y_dist = dot(d, y.n_side), cos_x_dist = -dot(d, x.n_side);
-            if (!(cos_y_dist > 0 && cos_x_dist > 0)) continue;
+        const int s_end = max_length > 0 ? std::min(n_light, max_length - t + 1) : n_light;
+        for (int g = 0; 4 * g < s_end; ++g) {
+            const LightGroup& y = groups[g];
+            const LaneVec3 d = x.p - y.p;
+            const Lanes cos_y_dist = dot(d, y.n_side), cos_x_dist = -dot(d, x.n_side);
+            const LaneMask facing = y.connectible & in_range(g, s_end) & (cos_y_dist > 0) & (cos_x_dist > 0);
+            if (!lane_bits(facing)) continue;
             const ConnectionGeometry geo(d, cos_y_dist, cos_x_dist);
-            const Vec3 c = y.beta_f * x.beta_f * geo.g;
-            if (is_black(c)) continue;
-            const double pdf_y = geo.cosine_area_pdf(x.q);  // the eye side makes y
-            const double pdf_x = geo.cosine_area_pdf(y.q);  // the light side makes x
-            connections[n_connections].set(s, t, c, connection_weight<h>(y, pdf_y, x, pdf_x), false, px, py);
-            segments[n_connections++] = {y.p, y.sphere, x.p, x.sphere, y.enclosing & x.enclosing};
+            const LaneVec3 c{y.beta_f.x * x.beta_f.x * geo.g, y.beta_f.y * x.beta_f.y * geo.g,
+                             y.beta_f.z * x.beta_f.z * geo.g};
+            const Lanes pdf_y = geo.cosine_area_pdf(x.q);  // the eye side makes y
+            const Lanes pdf_x = geo.cosine_area_pdf(y.q);  // the light side makes x
+            keep(facing & ~is_black(c), g, t, c, connection_weight<h>(y, pdf_y, x, pdf_x), x, nullptr);
         }
     }
     // The shadow rays, four segments per AVX register.
@@ -663,21 +736,6 @@ struct LaneSample {
     int px = -1;
 };
 
-// The lanes set in m, lowest first: for (int k : set_lanes(m)). A loop over the
-// lanes that need something, instead of a branch per lane that the processor
-// would mispredict (whether a lane has ended is a coin toss).
-struct set_lanes {
-    std::uint64_t bits;
-    explicit set_lanes(LaneMask m) : bits(lane_bits(m)) {}
-    struct iterator {
-        std::uint64_t bits;
-        int operator*() const { return std::countr_zero(bits); }
-        iterator& operator++() { bits &= bits - 1; return *this; }
-        bool operator!=(const iterator& o) const { return bits != o.bits; }
-    };
-    iterator begin() const { return {bits}; }
-    iterator end() const { return {0}; }
-};
 
 // ANCHOR: bdpt_row
 // A row's samples, four at a time: lane k traces one sample's eye subpath, then,
@@ -796,7 +854,7 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
             select(last_reachable, lane_abs(cos_x) * kInvPi * q * inv_t2 * lane_abs(dot(last_n, dir)), splat(0.0));
         const LaneVec3 n_side = select3(cos_x > 0, n, negate(n));
         const LaneVec3 beta_f{beta.x * rho[0] * kInvPi, beta.y * rho[1] * kInvPi, beta.z * rho[2] * kInvPi};
-        const LaneMask connectible = ~specular & ~((beta_f.x == 0) & (beta_f.y == 0) & (beta_f.z == 0));
+        const LaneMask connectible = ~specular & ~is_black(beta_f);
         for (int k : set_lanes(~ended)) {
             Vertex& x = path[k]->emplace_back();
             x.p = lane(position, k);
@@ -842,7 +900,7 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
         ended |= ~(bs_pdf > 0);
         const Lanes inv_q = 1.0 / q;
         beta = {beta.x * (weight.x * inv_q), beta.y * (weight.y * inv_q), beta.z * (weight.z * inv_q)};
-        ended |= (beta.x == 0) & (beta.y == 0) & (beta.z == 0);
+        ended |= is_black(beta);
         origin = position, last_n = n, from = sphere, dir = wi, pdf_w = bs_pdf * q;
         last_reachable = ~LaneMask{};
 

@@ -58,31 +58,47 @@ Vec3 Camera::focus_point(const Vec3& x_sensor) const { return focus_point_of(x_s
 LaneVec3 Camera::focus_point(const LaneVec3& x_sensor) const { return focus_point_of(x_sensor); }
 
 // ANCHOR: project
-std::optional<Camera::Projection> Camera::project(const Vec3& x0, const Vec3& x1) const {
-    const Vec3 d = x1 - x0;
-    const double axial = dot(d, axis_);  // |d| cos theta_1
-    if (!(axial > 0)) return std::nullopt;  // behind the lens
-    const Vec3 x_focus = x0 + d * (A_ / axial);  // on the object plane, A / cos theta_1 from x0
-    Projection p;
-    p.sensor_point = lens_center_ + (lens_center_ - x_focus) * B_over_A_;
+template <class V>  // Vec3, or LaneVec3: four scene points seen from one lens point
+auto Camera::project_of(const Vec3& x0, const V& x1) const -> ProjectionOf<decltype(x1.x)> {
+    using T = decltype(x1.x);
+    const V d = x1 - x0;
+    ProjectionOf<T> p;
+    p.axial = dot(d, axis_);  // |d| cos theta_1; behind the lens if not > 0
+    const V x_focus = x0 + d * (A_ / p.axial);  // on the object plane, A / cos theta_1 from x0
+    const V sensor_point = lens_center_ + (lens_center_ - x_focus) * B_over_A_;
     // sensor_point_of() backwards: the pixel coordinates of x_I.
-    const Vec3 local = p.sensor_point - sensor_center_;
-    const double fx = (half_sensor_width_ - dot(local, right_)) * inv_pixel_width_;
-    const double fy = (dot(local, up_) + half_sensor_height_) * inv_pixel_height_;
-    if (!(fx >= 0 && fx < width_ && fy >= 0 && fy < height_)) return std::nullopt;
-    p.px = std::min(static_cast<int>(fx), width_ - 1);
-    p.py = std::min(static_cast<int>(fy), height_ - 1);
-    p.axial = axial;
+    const V local = sensor_point - sensor_center_;
+    p.fx = (half_sensor_width_ - dot(local, right_)) * inv_pixel_width_;
+    p.fy = (dot(local, up_) + half_sensor_height_) * inv_pixel_height_;
+    p.on_sensor = (p.axial > 0) & (p.fx >= 0) & (p.fx < double(width_)) & (p.fy >= 0) & (p.fy < double(height_));
+    p.sensor_point = sensor_point;
     p.dist2 = dot(d, d);
-    p.sensor_dist2 = length_squared(x0 - p.sensor_point);  // |x0 - x_I| = B / cos theta_I
+    p.sensor_dist2 = length_squared(x0 - sensor_point);  // |x0 - x_I| = B / cos theta_I
     return p;
+}
+
+std::optional<Camera::Projection> Camera::project(const Vec3& x0, const Vec3& x1) const {
+    const ProjectionOf<double> p = project_of(x0, x1);
+    if (!p.on_sensor) return std::nullopt;
+    return Projection{p.sensor_point, std::min(static_cast<int>(p.fx), width_ - 1),
+                      std::min(static_cast<int>(p.fy), height_ - 1), p.axial, p.dist2, p.sensor_dist2};
 }
 // ANCHOR_END: project
 
+Camera::LaneProjection Camera::project(const Vec3& x0, const LaneVec3& x1) const {
+    const ProjectionOf<Lanes> p = project_of(x0, x1);
+    // Pixel indices as project() truncates them, 0 where off the sensor.
+    const LaneMask px = __builtin_convertvector(select(p.on_sensor, p.fx, splat(0.0)), LaneMask);
+    const LaneMask py = __builtin_convertvector(select(p.on_sensor, p.fy, splat(0.0)), LaneMask);
+    const LaneMask last_x = LaneMask{} + (width_ - 1), last_y = LaneMask{} + (height_ - 1);
+    return {p.on_sensor, px < last_x ? px : last_x, py < last_y ? py : last_y, p.axial, p.dist2, p.sensor_dist2};
+}
+
 // ANCHOR: importance
-double Camera::importance(const Projection& p) const {
+template <class P>  // Projection, or LaneProjection: four at once
+auto Camera::importance_of(const P& p) const {
     // cos^2 theta_I / cos^2 theta_1 = (B^2 / |x0 - x_I|^2) / (axial^2 / |x1 - x0|^2)
-    const double ratio = (B_ * B_ * p.dist2) / (p.sensor_dist2 * (p.axial * p.axial));
+    const auto ratio = (B_ * B_ * p.dist2) / (p.sensor_dist2 * (p.axial * p.axial));
     return sensitivity() * ratio * ratio;
 }
 
@@ -91,11 +107,21 @@ double Camera::direction_pdf_w(const Projection& p, double pdf_sensor_a) const {
     return pdf_sensor_a * B_ * B_ / (cos_scene * cos_scene * cos_scene);
 }
 
-double Camera::area_pdf(const Projection& p, double pdf_sensor_a, double cos_x1_dist) const {
+template <class P, class T>
+T Camera::area_pdf_of(const P& p, double pdf_sensor_a, T cos_x1_dist) const {
     // direction_pdf_w * cos_x1 / |d|^2 = pdf B^2 |d|^3 / axial^3 * (cos_x1_dist / |d|) / |d|^2
     return pdf_sensor_a * B_ * B_ * cos_x1_dist / (p.axial * p.axial * p.axial);
 }
 // ANCHOR_END: importance
+
+double Camera::importance(const Projection& p) const { return importance_of(p); }
+Lanes Camera::importance(const LaneProjection& p) const { return importance_of(p); }
+double Camera::area_pdf(const Projection& p, double pdf_sensor_a, double cos_x1_dist) const {
+    return area_pdf_of(p, pdf_sensor_a, cos_x1_dist);
+}
+Lanes Camera::area_pdf(const LaneProjection& p, double pdf_sensor_a, Lanes cos_x1_dist) const {
+    return area_pdf_of(p, pdf_sensor_a, cos_x1_dist);
+}
 
 std::optional<Vec3> Camera::intersect_lens(const Vec3& origin, const Vec3& dir,
                                            double t_max) const {

@@ -63,10 +63,19 @@ public:
         double cos_scene() const { return axial / std::sqrt(dist2); }
     };
     std::optional<Projection> project(const Vec3& x0, const Vec3& x1) const;
+    // project() of four scene points from one lens point at once: lane k is what
+    // project(x0, lane k of x1) gives where on_sensor, and unused elsewhere.
+    struct LaneProjection {
+        LaneMask on_sensor;
+        LaneMask px, py;
+        Lanes axial, dist2, sensor_dist2;
+    };
+    LaneProjection project(const Vec3& x0, const LaneVec3& x1) const;
 
     // W'(x0 -> x1) = W cos^4(theta_I) / cos^4(theta_1): the sensitivity moved from
     // the sensor to the scene vertex x1 (lecture Part 4). Use with G(x0 <-> x1).
     double importance(const Projection& p) const;
+    Lanes importance(const LaneProjection& p) const;
 
     // Solid-angle pdf at x0 of the direction towards x1, for sensor points drawn
     // with area density pdf_sensor_a: pdf_sensor_a * B^2 / cos^3(theta_1).
@@ -74,6 +83,7 @@ public:
     // The same moved to the area at x1 (to_area_pdf), given cos_x1_dist = |x1 - x0|
     // cos at x1: pdf_sensor_a B^2 cos_x1_dist / axial^3, without a square root.
     double area_pdf(const Projection& p, double pdf_sensor_a, double cos_x1_dist) const;
+    Lanes area_pdf(const LaneProjection& p, double pdf_sensor_a, Lanes cos_x1_dist) const;
 
     // A ray from the scene that crosses the lens from the front before t_max:
     // the lens point x0 (for light tracing, strategy t = 0). Never for a pinhole.
@@ -84,6 +94,16 @@ private:
     template <class T> Vec3Of<T> sensor_point_of(T fx, T fy) const;
     template <class R> auto sample_lens_of(R& rng) const -> Vec3Of<decltype(rng.uniform())>;
     template <class V> V focus_point_of(const V& x_sensor) const;
+    // project()'s arithmetic, before it is checked and turned into pixels.
+    template <class T>
+    struct ProjectionOf {
+        Vec3Of<T> sensor_point;
+        T fx, fy, axial, dist2, sensor_dist2;
+        decltype(T{} > 0) on_sensor;
+    };
+    template <class V> auto project_of(const Vec3& x0, const V& x1) const -> ProjectionOf<decltype(x1.x)>;
+    template <class P> auto importance_of(const P& p) const;
+    template <class P, class T> T area_pdf_of(const P& p, double pdf_sensor_a, T cos_x1_dist) const;
 
     int width_, height_;
     Vec3 axis_, right_, up_;

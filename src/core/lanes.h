@@ -106,12 +106,14 @@ inline LaneVec3 operator+(const LaneVec3& a, const LaneVec3& b) { return {a.x + 
 inline LaneVec3 operator+(const Vec3& a, const LaneVec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline LaneVec3 operator-(const LaneVec3& a, const LaneVec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 inline LaneVec3 operator-(const Vec3& a, const LaneVec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline LaneVec3 operator-(const LaneVec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 inline LaneVec3 operator*(const Vec3& v, Lanes s) { return {v.x * s, v.y * s, v.z * s}; }
 inline LaneVec3 operator*(const LaneVec3& v, Lanes s) { return {v.x * s, v.y * s, v.z * s}; }
 inline LaneVec3 operator*(const LaneVec3& v, double s) { return {v.x * s, v.y * s, v.z * s}; }
 inline Lanes dot(const LaneVec3& a, const LaneVec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline Lanes dot(const LaneVec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline Lanes length_squared(const LaneVec3& v) { return dot(v, v); }
+inline LaneMask is_black(const LaneVec3& v) { return (v.x == 0) & (v.y == 0) & (v.z == 0); }
 inline LaneVec3 normalize(const LaneVec3& v) {
     const Lanes inv = 1.0 / lane_sqrt(dot(v, v));  // as Vec3's v / length(v)
     return {v.x * inv, v.y * inv, v.z * inv};
