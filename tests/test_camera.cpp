@@ -18,6 +18,7 @@ using edubpt::testing::uniform_radiance_response;
 namespace {
 
 Vec3 random_lens_point(const Camera& camera, Rng& rng) { return camera.sample_lens(rng); }
+Vec3 lane_of(const LaneVec3& v, int k) { return {v.x[k], v.y[k], v.z[k]}; }
 
 // A scene where the camera sits inside one big sphere that emits Le = 1
 // everywhere and reflects nothing: every ray sees radiance 1.
@@ -127,6 +128,34 @@ TEST_CASE("four points projected at once give, lane by lane, the bits of project
     CHECK(on > 1000);
     CHECK(off > 1000);
     CHECK(behind > 1000);
+}
+
+TEST_CASE("four rays tested against the lens at once cross it where intersect_lens() says") {
+    const Camera camera(load_scene("scenes/cornell.toml").camera);
+    Rng rng(29);
+    int crossing = 0, missing = 0;
+    for (int k = 0; k < 5000; ++k) {
+        LaneVec3 origin, dir;
+        Lanes t_max;
+        for (int lane = 0; lane < 4; ++lane) {
+            // From the room towards points around the lens (radius 5): about half cross it,
+            // some stop short (t_max), some come from behind.
+            const Vec3 o{rng.uniform() * 100, rng.uniform() * 80, rng.uniform() * 300 - 50};
+            const Vec3 aim = camera.lens_center() + Vec3{rng.uniform() * 16 - 8, rng.uniform() * 16 - 8, 0};
+            const Vec3 d = normalize(aim - o);
+            t_max[lane] = rng.uniform() < 0.2 ? length(aim - o) * rng.uniform() : INFINITY;
+            origin.x[lane] = o.x, origin.y[lane] = o.y, origin.z[lane] = o.z;
+            dir.x[lane] = d.x, dir.y[lane] = d.y, dir.z[lane] = d.z;
+        }
+        const LaneMask four = camera.crosses_lens(origin, dir, t_max);
+        for (int lane = 0; lane < 4; ++lane) {
+            const bool one = camera.intersect_lens(lane_of(origin, lane), lane_of(dir, lane), t_max[lane]).has_value();
+            REQUIRE(bool(four[lane]) == one);
+            ++(one ? crossing : missing);
+        }
+    }
+    CHECK(crossing > 2000);
+    CHECK(missing > 2000);
 }
 
 TEST_CASE("the area pdf at x1 is the Jacobian of the map from x1 to the sensor") {

@@ -824,10 +824,10 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
         scene.nearest_hits(origin, dir, from, t, sphere);
         LaneMask ended = (sphere < 0) | ~active;
         if (!camera.is_pinhole()) {  // t = 0: light subpath segments that cross the lens
-            const LaneMask toward_lens = dot(dir, camera.axis()) < 0;  // as intersect_lens() tests first
-            for (int k : set_lanes(active & light_phase & toward_lens))
-                record_lens_crossing(camera, samples[k].light, samples[k].lens_hits, lane(dir, k),
-                                     sphere[k] < 0 ? INFINITY : t[k], lane(beta, k), pdf_w[k]);
+            const Lanes t_max = select(sphere < 0, splat(INFINITY), t);
+            for (int k : set_lanes(active & light_phase & camera.crosses_lens(origin, dir, t_max)))
+                record_lens_crossing(camera, samples[k].light, samples[k].lens_hits, lane(dir, k), t_max[k],
+                                     lane(beta, k), pdf_w[k]);
         }
         if (limited)
             for (int k : set_lanes(active))

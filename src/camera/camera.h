@@ -88,6 +88,8 @@ public:
     // A ray from the scene that crosses the lens from the front before t_max:
     // the lens point x0 (for light tracing, strategy t = 0). Never for a pinhole.
     std::optional<Vec3> intersect_lens(const Vec3& origin, const Vec3& dir, double t_max) const;
+    // Four rays at once: the lanes where intersect_lens() finds a lens point.
+    LaneMask crosses_lens(const LaneVec3& origin, const LaneVec3& dir, Lanes t_max) const;
 
 private:
     // The formulas, once for double and Lanes.
@@ -103,6 +105,12 @@ private:
     };
     template <class V> auto project_of(const Vec3& x0, const V& x1) const -> ProjectionOf<decltype(x1.x)>;
     template <class P> auto importance_of(const P& p) const;
+    template <class T>
+    struct LensCrossingOf {
+        decltype(T{} > 0) crosses;
+        Vec3Of<T> x0;
+    };
+    template <class V, class T> auto intersect_lens_of(const V& origin, const V& dir, T t_max) const -> LensCrossingOf<T>;
     template <class P, class T> T area_pdf_of(const P& p, double pdf_sensor_a, T cos_x1_dist) const;
 
     int width_, height_;
