@@ -257,7 +257,10 @@ struct SubpathStart {
 SubpathStart start_eye_subpath(const BdptContext& bc, const CameraRay& ray, SampleCounters& counters,
                                std::vector<Vertex>& v) {
     const Camera& camera = bc.camera;
-    Vertex x0;
+    // Built in place: a copy would read it back with wide loads that wait for its
+    // narrow stores (store forwarding fails), half the time of this function.
+    v.clear();
+    Vertex& x0 = v.emplace_back();
     x0.p = ray.origin;
     if (!camera.is_pinhole()) ++counters.lens_samples;
     x0.n = camera.axis();
@@ -269,8 +272,6 @@ SubpathStart start_eye_subpath(const BdptContext& bc, const CameraRay& ray, Samp
     x0.n_side = camera.axis();
     x0.beta_f = x0.beta;
     x0.connectible = true;
-    v.clear();
-    v.push_back(x0);
     Camera::Projection proj;
     proj.axial = dot(ray.dir, camera.axis());  // ray.dir is a unit vector: dist2 = 1
     return {ray.dir, camera.direction_pdf_w(proj, 1.0 / camera.sensor_area()), Vec3(ray.weight)};
@@ -300,7 +301,7 @@ SubpathStart start_light_subpath(const BdptContext& bc, Rng& rng, std::vector<Ve
     v.clear();
     lens_hits.clear();
     const LightPoint y = sample_light_point(scene, bc.lights, rng);
-    Vertex y0;
+    Vertex& y0 = v.emplace_back();  // in place, as x0 in start_eye_subpath
     y0.p = y.p;
     y0.n = y.n;
     y0.sphere = y.sphere;
@@ -313,7 +314,6 @@ SubpathStart start_light_subpath(const BdptContext& bc, Rng& rng, std::vector<Ve
     y0.n_side = y.n_emit;
     y0.beta_f = y0.beta * scene.spheres[y.sphere].emission;
     y0.connectible = !is_black(y0.beta_f);
-    v.push_back(y0);
     const Vec3 local = sample_cosine_hemisphere(rng.uniform(), rng.uniform());
     const Vec3 dir = Frame(y.n_emit).to_world(local);
     const Vec3 beta = scene.spheres[y.sphere].emission * (kPi / y.pdf_a);  // Le cos / (p_A p_w)
