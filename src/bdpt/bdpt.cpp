@@ -736,7 +736,6 @@ struct LaneSample {
     int px = -1;
 };
 
-
 // ANCHOR: bdpt_row
 // A row's samples, four at a time: lane k traces one sample's eye subpath, then,
 // from where its stream stands, its light subpath, as bdpt_sample() does; each
