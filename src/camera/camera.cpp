@@ -78,6 +78,7 @@ auto Camera::project_of(const Vec3& x0, const V& x1) const -> ProjectionOf<declt
 }
 
 std::optional<Camera::Projection> Camera::project(const Vec3& x0, const Vec3& x1) const {
+    if (!(dot(x1 - x0, axis_) > 0)) return std::nullopt;  // behind the lens: nothing to compute
     const ProjectionOf<double> p = project_of(x0, x1);
     if (!p.on_sensor) return std::nullopt;
     return Projection{p.sensor_point, std::min(static_cast<int>(p.fx), width_ - 1),
@@ -123,27 +124,26 @@ Lanes Camera::area_pdf(const LaneProjection& p, double pdf_sensor_a, Lanes cos_x
     return area_pdf_of(p, pdf_sensor_a, cos_x1_dist);
 }
 
-template <class V, class T>  // Vec3 and double, or four rays: LaneVec3 and Lanes
-auto Camera::intersect_lens_of(const V& origin, const V& dir, T t_max) const -> LensCrossingOf<T> {
-    const T facing = dot(dir, axis_);  // only light arriving from the front
-    const T t = dot(lens_center_ - origin, axis_) / facing;
-    const V x0 = origin + dir * t;
-    LensCrossingOf<T> c;
-    c.crosses = (facing < 0) & (t > 0) & (t < t_max) & (length_squared(x0 - lens_center_) <= lens_radius_ * lens_radius_);
-    c.x0 = x0;
-    return c;
-}
-
-std::optional<Vec3> Camera::intersect_lens(const Vec3& origin, const Vec3& dir, double t_max) const {
+std::optional<Vec3> Camera::intersect_lens(const Vec3& origin, const Vec3& dir,
+                                           double t_max) const {
     if (is_pinhole()) return std::nullopt;
-    const LensCrossingOf<double> c = intersect_lens_of(origin, dir, t_max);
-    if (!c.crosses) return std::nullopt;
-    return c.x0;
+    const double facing = dot(dir, axis_);
+    if (!(facing < 0)) return std::nullopt;  // only light arriving from the front
+    const double t = dot(lens_center_ - origin, axis_) / facing;
+    if (!(t > 0 && t < t_max)) return std::nullopt;
+    const Vec3 x0 = origin + dir * t;
+    if (length_squared(x0 - lens_center_) > lens_radius_ * lens_radius_) return std::nullopt;
+    return x0;
 }
 
 LaneMask Camera::crosses_lens(const LaneVec3& origin, const LaneVec3& dir, Lanes t_max) const {
+    // intersect_lens()'s arithmetic in each lane, without its early exits.
     if (is_pinhole()) return LaneMask{};
-    return intersect_lens_of(origin, dir, t_max).crosses;
+    const Lanes facing = dot(dir, axis_);
+    const Lanes t = dot(lens_center_ - origin, axis_) / facing;
+    const LaneVec3 x0 = origin + dir * t;
+    return (facing < 0) & (t > 0) & (t < t_max) &
+           ~(length_squared(x0 - lens_center_) > lens_radius_ * lens_radius_);
 }
 
 }  // namespace edubpt

@@ -105,12 +105,6 @@ private:
     };
     template <class V> auto project_of(const Vec3& x0, const V& x1) const -> ProjectionOf<decltype(x1.x)>;
     template <class P> auto importance_of(const P& p) const;
-    template <class T>
-    struct LensCrossingOf {
-        decltype(T{} > 0) crosses;
-        Vec3Of<T> x0;
-    };
-    template <class V, class T> auto intersect_lens_of(const V& origin, const V& dir, T t_max) const -> LensCrossingOf<T>;
     template <class P, class T> T area_pdf_of(const P& p, double pdf_sensor_a, T cos_x1_dist) const;
 
     int width_, height_;
