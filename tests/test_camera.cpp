@@ -6,6 +6,7 @@
 #include "app/algorithms.h"
 #include "camera/camera.h"
 #include "core/scene_file.h"
+#include "core/surface_lanes.h"
 #include "probability/pdf_conversion.h"
 #include "support/camera_quadrature.h"
 #include "support/estimates.h"
@@ -18,7 +19,6 @@ using edubpt::testing::uniform_radiance_response;
 namespace {
 
 Vec3 random_lens_point(const Camera& camera, Rng& rng) { return camera.sample_lens(rng); }
-Vec3 lane_of(const LaneVec3& v, int k) { return {v.x[k], v.y[k], v.z[k]}; }
 
 // A scene where the camera sits inside one big sphere that emits Le = 1
 // everywhere and reflects nothing: every ray sees radiance 1.
@@ -97,12 +97,12 @@ TEST_CASE("four points projected at once give, lane by lane, the bits of project
     int on = 0, off = 0, behind = 0;
     for (int k = 0; k < 5000; ++k) {
         const Vec3 x0 = random_lens_point(camera, rng);
-        LaneVec3 x1;
+        LaneVec3 x1{};
         Vec3 points[4];
         for (int lane = 0; lane < 4; ++lane) {
             // Points around the room and behind the lens, many of them off the sensor.
             points[lane] = {rng.uniform() * 300 - 100, rng.uniform() * 200 - 60, rng.uniform() * 400 - 100};
-            x1.x[lane] = points[lane].x, x1.y[lane] = points[lane].y, x1.z[lane] = points[lane].z;
+            set_lane(x1, lane, points[lane]);
         }
         const Camera::LaneProjection four = camera.project(x0, x1);
         const Lanes cos_x1_dist = {1, 2, 3, 4};
@@ -134,23 +134,22 @@ TEST_CASE("four rays tested against the lens at once cross it where intersect_le
     const Camera camera(load_scene("scenes/cornell.toml").camera);
     Rng rng(29);
     int crossing = 0, missing = 0;
-    for (int k = 0; k < 5000; ++k) {
-        LaneVec3 origin, dir;
+    for (int i = 0; i < 5000; ++i) {
+        LaneVec3 origin{}, dir{};
         Lanes t_max;
-        for (int lane = 0; lane < 4; ++lane) {
+        for (int k = 0; k < 4; ++k) {
             // From the room towards points around the lens (radius 5): about half cross it,
             // some stop short (t_max), some come from behind.
             const Vec3 o{rng.uniform() * 100, rng.uniform() * 80, rng.uniform() * 300 - 50};
             const Vec3 aim = camera.lens_center() + Vec3{rng.uniform() * 16 - 8, rng.uniform() * 16 - 8, 0};
             const Vec3 d = normalize(aim - o);
-            t_max[lane] = rng.uniform() < 0.2 ? length(aim - o) * rng.uniform() : INFINITY;
-            origin.x[lane] = o.x, origin.y[lane] = o.y, origin.z[lane] = o.z;
-            dir.x[lane] = d.x, dir.y[lane] = d.y, dir.z[lane] = d.z;
+            t_max[k] = rng.uniform() < 0.2 ? length(aim - o) * rng.uniform() : INFINITY;
+            set_lane(origin, k, o), set_lane(dir, k, d);
         }
         const LaneMask four = camera.crosses_lens(origin, dir, t_max);
-        for (int lane = 0; lane < 4; ++lane) {
-            const bool one = camera.intersect_lens(lane_of(origin, lane), lane_of(dir, lane), t_max[lane]).has_value();
-            REQUIRE(bool(four[lane]) == one);
+        for (int k = 0; k < 4; ++k) {
+            const bool one = camera.intersect_lens(lane(origin, k), lane(dir, k), t_max[k]).has_value();
+            REQUIRE(bool(four[k]) == one);
             ++(one ? crossing : missing);
         }
     }
