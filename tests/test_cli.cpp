@@ -158,7 +158,7 @@ TEST_CASE("Ctrl-C stops the render and saves the image so far, never half-writte
     fs::remove_all(dir);
 }
 
-TEST_CASE("bench prints each algorithm's rate, the per-strategy buffers' cost and the bare ray rates") {
+TEST_CASE("bench prints each algorithm's rate, the per-strategy buffers' cost, the bare ray rates and the BDPT's rays per sample") {
     const fs::path out = scratch_dir("bench") / "bench.txt";
     const std::string cmd = kEdubpt + " bench --seconds 0.2 --algos pt,bdpt >" + out.string() + " 2>&1";
     const int raw = std::system(cmd.c_str());
@@ -177,6 +177,15 @@ TEST_CASE("bench prints each algorithm's rate, the per-strategy buffers' cost an
             if (words >> value) rate[name + " " + second] = value;
             continue;
         }
+        // "bdpt       rays per sample: 7.82 + 14.56 shadow rays; ... take 30 % of its time: at most 4.4 M ..."
+        if (const auto at = line.find("rays per sample:"); name == "bdpt" && at != std::string::npos) {
+            std::istringstream budget(line.substr(at + 16));
+            std::string plus;
+            budget >> rate["bdpt own rays"] >> plus >> rate["bdpt shadow rays"];
+            const auto share = line.find("they take ");
+            if (share != std::string::npos) rate["bdpt ray share"] = std::strtod(line.c_str() + share + 10, nullptr);
+            continue;
+        }
         char* end = nullptr;
         const double value = std::strtod(second.c_str(), &end);
         if (end == second.c_str()) continue;  // "pt  ray rate = ...": not a rate line
@@ -191,5 +200,11 @@ TEST_CASE("bench prints each algorithm's rate, the per-strategy buffers' cost an
     CHECK(buffers_priced);
     CHECK(rate["bare rays"] > 0);
     CHECK(rate["bare rays4"] > 0);
+    CHECK(rate["bare shadow"] > 0);
+    // Every sample casts its camera ray, and in the Cornell box most connect: both
+    // kinds of rays per sample, and the share of the time they take at the bare rates.
+    CHECK(rate["bdpt own rays"] >= 1);
+    CHECK(rate["bdpt shadow rays"] > 0);
+    CHECK(rate["bdpt ray share"] > 0);
     fs::remove_all(out.parent_path());
 }

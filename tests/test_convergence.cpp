@@ -268,3 +268,11 @@ TEST_CASE("bare ray rate: random rays through the scene, a positive rate") {
     CAPTURE(rate);
     CHECK(rate > 1e5);
 }
+
+TEST_CASE("bare shadow ray rate: random segments in the room, a positive rate") {
+    Scene s = load_scene("scenes/cornell.toml");
+    s.prepare();
+    const double rate = bare_shadow_ray_rate(s, 2, 0.2);
+    CAPTURE(rate);
+    CHECK(rate > 1e5);
+}

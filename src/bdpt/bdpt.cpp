@@ -712,6 +712,7 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     // The shadow rays, four segments per AVX register.
     bool* const visible = sc.visible.get();
     ctx.counters.rays += n_connections;
+    ctx.counters.shadow_rays += n_connections;
     scene.visible_segments(segments, n_connections, visible);
     for (int i = 0; i < n_connections; ++i) {
         if (!visible[i]) continue;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -416,50 +417,102 @@ std::vector<CropRegion> crop_regions(const Scene& scene) {
 }
 
 // ANCHOR: bare_ray_rate
-double bare_ray_rate(const Scene& scene, int threads, double seconds, bool four_at_once) {
-    // The box around the scene's small spheres and the lens: rays start inside the room.
-    const Camera camera(scene.camera);
-    Vec3 lo = camera.lens_center(), hi = camera.lens_center();
-    for (const Sphere& s : scene.spheres) {
-        if (s.radius > 1e3) continue;  // the walls of the box
-        lo = Vec3{std::min(lo.x, s.center.x - s.radius), std::min(lo.y, s.center.y - s.radius),
-                  std::min(lo.z, s.center.z - s.radius)};
-        hi = Vec3{std::max(hi.x, s.center.x + s.radius), std::max(hi.y, s.center.y + s.radius),
-                  std::max(hi.z, s.center.z + s.radius)};
+namespace {
+// The box around the scene's small spheres and the lens: rays start inside the room.
+struct RoomBox {
+    Vec3 lo, hi;
+    explicit RoomBox(const Scene& scene) {
+        const Camera camera(scene.camera);
+        lo = hi = camera.lens_center();
+        for (const Sphere& s : scene.spheres) {
+            if (s.radius > 1e3) continue;  // the walls of the box
+            lo = Vec3{std::min(lo.x, s.center.x - s.radius), std::min(lo.y, s.center.y - s.radius),
+                      std::min(lo.z, s.center.z - s.radius)};
+            hi = Vec3{std::max(hi.x, s.center.x + s.radius), std::max(hi.y, s.center.y + s.radius),
+                      std::max(hi.z, s.center.z + s.radius)};
+        }
     }
+    Vec3 point(Rng& rng) const {
+        return {lo.x + (hi.x - lo.x) * rng.uniform(), lo.y + (hi.y - lo.y) * rng.uniform(),
+                lo.z + (hi.z - lo.z) * rng.uniform()};
+    }
+};
+
+// Each thread makes its batch with make(rng, batch), then casts it with
+// cast(batch, out) again and again for `seconds`, `out` its own kBatch results:
+// only the casting is timed. Returns the batch items cast per second over all
+// threads, and the sum of cast()'s counts in `found` (so that none is optimised away).
+template <class Item, class Out, class Make, class Cast>
+double cast_rate(int threads, double seconds, Make&& make, Cast&& cast, std::uint64_t& found) {
+    constexpr int kBatch = 4096;  // a multiple of four; as a sample's vertices, in the cache
     const int n = threads > 0 ? threads : omp_get_num_procs();
     using clock = std::chrono::steady_clock;
-    const auto start = clock::now();
-    std::uint64_t total = 0, hits = 0;
-    double elapsed = 0;
-#pragma omp parallel num_threads(n) reduction(+ : total, hits)
+    clock::time_point start;
+    std::uint64_t total = 0, sum = 0;
+#pragma omp parallel num_threads(n) reduction(+ : total, sum)
     {
         Rng rng(0xbe7c4, static_cast<std::uint64_t>(omp_get_thread_num()));
-        constexpr int kBatch = 4096;
-        std::vector<Ray> rays(kBatch);
-        std::vector<Hit> four(kBatch);
+        std::vector<Item> batch(kBatch);
+        const std::unique_ptr<Out[]> out(new Out[kBatch]);
+        make(rng, batch);
+#pragma omp barrier
+#pragma omp single
+        start = clock::now();  // (its implicit barrier: all threads start together)
         while (std::chrono::duration<double>(clock::now() - start).count() < seconds) {
-            for (Ray& r : rays) {
-                r.origin = {lo.x + (hi.x - lo.x) * rng.uniform(), lo.y + (hi.y - lo.y) * rng.uniform(),
-                            lo.z + (hi.z - lo.z) * rng.uniform()};
-                r.dir = sample_uniform_sphere(rng.uniform(), rng.uniform());
-            }
-            for (int i = 0; i < kBatch; i += Scene::kRayLanes) {
-                if (four_at_once) {
-                    const Ray* lanes[Scene::kRayLanes] = {&rays[i], &rays[i + 1], &rays[i + 2], &rays[i + 3]};
-                    scene.intersect_rays(lanes, &four[i]);
-                    for (int k = 0; k < Scene::kRayLanes; ++k) hits += four[i + k].sphere >= 0;
-                } else {
-                    for (int k = 0; k < Scene::kRayLanes; ++k)
-                        if (scene.intersect(rays[i + k].origin, rays[i + k].dir, -1)) ++hits;
-                }
-            }
+            sum += cast(batch, out.get());
             total += kBatch;
         }
     }
-    elapsed = std::chrono::duration<double>(clock::now() - start).count();
-    if (hits == 0 && total > 0) std::fprintf(stderr, "bare_ray_rate: no ray hit anything\n");
+    const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
+    found = sum;
     return double(total) / elapsed;
+}
+}  // namespace
+
+double bare_ray_rate(const Scene& scene, int threads, double seconds, bool four_at_once) {
+    const RoomBox box(scene);
+    auto make = [&](Rng& rng, std::vector<Ray>& rays) {
+        for (Ray& r : rays) {
+            r.origin = box.point(rng);
+            r.dir = sample_uniform_sphere(rng.uniform(), rng.uniform());
+        }
+    };
+    auto cast = [&](const std::vector<Ray>& rays, Hit* four) {
+        std::uint64_t hits = 0;
+        for (std::size_t i = 0; i < rays.size(); i += Scene::kRayLanes) {
+            if (four_at_once) {
+                const Ray* lanes[Scene::kRayLanes] = {&rays[i], &rays[i + 1], &rays[i + 2], &rays[i + 3]};
+                scene.intersect_rays(lanes, &four[i]);
+                for (int k = 0; k < Scene::kRayLanes; ++k) hits += four[i + k].sphere >= 0;
+            } else {
+                for (int k = 0; k < Scene::kRayLanes; ++k)
+                    if (scene.intersect(rays[i + k].origin, rays[i + k].dir, -1)) ++hits;
+            }
+        }
+        return hits;
+    };
+    std::uint64_t hits = 0;
+    const double rate = cast_rate<Ray, Hit>(threads, seconds, make, cast, hits);
+    if (hits == 0) std::fprintf(stderr, "bare_ray_rate: no ray hit anything\n");
+    return rate;
+}
+
+double bare_shadow_ray_rate(const Scene& scene, int threads, double seconds) {
+    const RoomBox box(scene);
+    auto make = [&](Rng& rng, std::vector<Scene::Segment>& segments) {
+        for (Scene::Segment& s : segments) {
+            const Vec3 p = box.point(rng), q = box.point(rng);
+            s = {p, -1, q, -1, scene.enclosing_spheres(p, -1) & scene.enclosing_spheres(q, -1)};
+        }
+    };
+    auto cast = [&](const std::vector<Scene::Segment>& segments, bool* visible) {
+        scene.visible_segments(segments.data(), static_cast<int>(segments.size()), visible);
+        return static_cast<std::uint64_t>(std::count(visible, visible + segments.size(), true));
+    };
+    std::uint64_t visible = 0;
+    const double rate = cast_rate<Scene::Segment, bool>(threads, seconds, make, cast, visible);
+    if (visible == 0) std::fprintf(stderr, "bare_shadow_ray_rate: every segment blocked\n");
+    return rate;
 }
 // ANCHOR_END: bare_ray_rate
 

@@ -17,10 +17,11 @@ struct alignas(64) SampleCounters {  // own cache line: threads' ++rays never sh
     std::uint64_t negative = 0;      // contributions with a negative component (not added)
     std::uint64_t lens_samples = 0;  // lens points drawn (0 for a pinhole)
     std::uint64_t rays = 0;          // rays cast, shadow rays included
+    std::uint64_t shadow_rays = 0;   // of them, the visibility tests of connections
 
     SampleCounters& operator+=(const SampleCounters& o) {
         samples += o.samples; non_finite += o.non_finite; negative += o.negative;
-        lens_samples += o.lens_samples; rays += o.rays;
+        lens_samples += o.lens_samples; rays += o.rays; shadow_rays += o.shadow_rays;
         return *this;
     }
     std::uint64_t rejected() const { return non_finite + negative; }

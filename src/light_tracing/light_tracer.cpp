@@ -123,6 +123,7 @@ Vec3 light_trace_connect(const Scene& scene, const Camera& camera, const LightSa
         const Vec3 c = beta * f * (g * camera.importance(*proj) * beta_x0 / n_subpaths);
         if (is_black(c)) return;
         ++ctx.counters.rays;
+        ++ctx.counters.shadow_rays;
         if (!scene.visible(y, sphere, x0, -1)) return;
         if (accept_contribution(c, ctx.counters)) ctx.splats.add(proj->px, proj->py, c);
     };
