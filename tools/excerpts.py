@@ -61,27 +61,44 @@ def include_output(path):
 
 def bench_table(path):
     """Chapter 10's table of speeds, from the lines `edubpt bench` printed (saved
-    by tools/make-results.sh), so that no figure is typed by hand."""
+    by tools/make-results.sh), so that no figure is typed by hand: the machine, the
+    table, and the BDPT's rays per sample with the share of its time they take."""
     names = {"pt": "path tracer", "lt": "light tracer (`lt`)",
              "lt-connect": "light tracer with connections", "bdpt": "BDPT"}
+    machine = re.compile(r"^machine: (.*)$")
     rate = re.compile(r"^(\S+)\s+([\d.]+) M (.+?)/s\s+([\d.]+) M rays/s\s+\(.*; ([\d.]+) M per CPU second\)")
-    bare = re.compile(r"^bare (rays4?)\s+([\d.]+) M rays/s")
+    bare = re.compile(r"^bare (rays4?|shadow)\s+([\d.]+) M rays/s")
     share = re.compile(r"^(\S+)\s+ray rate =\s*([\d.]+) % of the bare rate( \(four at once\))?")
-    rows, bares, shares = [], {}, {}
+    budget = re.compile(r"^bdpt\s+rays per sample: ([\d.]+) \+ ([\d.]+) shadow rays; at the bare rates they "
+                        r"take ([\d.]+) % of its time: at most ([\d.]+) M samples/s")
+    rows, bares, shares, where, rays = [], {}, {}, None, None
     with open(os.path.join(ROOT, path), encoding="utf-8") as f:
         for line in f:
-            if m := rate.match(line):
+            if m := machine.match(line):
+                where = m[1]
+            elif m := rate.match(line):
                 rows.append(m.groups())
             elif m := bare.match(line):
                 bares[m[1]] = m[2]
             elif m := share.match(line):
                 shares[m[1]] = f"{float(m[2]):.0f} %" + (" (four at once)" if m[3] else "")
-    if not rows or len(bares) != 2:
+            elif m := budget.match(line):
+                rays = m.groups()
+    if not rows or len(bares) != 3 or not where or not rays:
         cog.error(f"{path}: not the output of `edubpt bench`")
+    cog.outl(f"Measured on: {where}.")
+    cog.outl("")
     cog.outl("| | per second | per CPU second | rays per second | of the bare ray rate |")
     cog.outl("|---|---|---|---|---|")
-    for name, per_second, unit, rays, per_cpu in rows:
+    shares["bdpt"] = f"its rays: {float(rays[2]):.0f} % of its time (below)"
+    for name, per_second, unit, rays_per_second, per_cpu in rows:
         cog.outl(f"| {names.get(name, name)} | {float(per_second):.3g} M {unit} | {float(per_cpu):.3g} M "
-                 f"| {float(rays):.1f} M | {shares.get(name, '')} |")
+                 f"| {float(rays_per_second):.1f} M | {shares.get(name, '')} |")
     cog.outl(f"| bare `Scene::intersect` | | | {float(bares['rays']):.1f} M | 100 % |")
     cog.outl(f"| bare `Scene::intersect_rays`, four at once | | | {float(bares['rays4']):.1f} M | 100 % |")
+    cog.outl(f"| bare `Scene::visible_segments`, four at once | | | {float(bares['shadow']):.1f} M | 100 % |")
+    own, shadow, percent, most = rays
+    cog.outl("")
+    cog.outl(f"A BDPT sample casts {own} rays of its own and {shadow} shadow rays. At the bare rates (its own "
+             f"four at once, its shadow rays as `visible_segments`) they take {percent} % of its time: however "
+             f"fast everything else became, the rays alone would allow at most {most} M samples a second.")
