@@ -261,18 +261,12 @@ TEST_CASE("crop regions come from the scene: the small-light scene has no mirror
     CHECK(s[0].y > small.camera.height / 2);
 }
 
-TEST_CASE("bare ray rate: random rays through the scene, a positive rate") {
+TEST_CASE("bare ray rates: random rays and random segments through the scene, positive rates") {
     Scene s = load_scene("scenes/cornell.toml");
     s.prepare();
-    const double rate = bare_ray_rate(s, 2, 0.2);
-    CAPTURE(rate);
-    CHECK(rate > 1e5);
-}
-
-TEST_CASE("bare shadow ray rate: random segments in the room, a positive rate") {
-    Scene s = load_scene("scenes/cornell.toml");
-    s.prepare();
-    const double rate = bare_shadow_ray_rate(s, 2, 0.2);
-    CAPTURE(rate);
-    CHECK(rate > 1e5);
+    const double rays = bare_ray_rate(s, 2, 0.2), shadow_rays = bare_shadow_ray_rate(s, 2, 0.2);
+    CAPTURE(rays);
+    CAPTURE(shadow_rays);
+    CHECK(rays > 1e5);
+    CHECK(shadow_rays > 1e5);
 }
