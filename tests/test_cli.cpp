@@ -178,12 +178,13 @@ TEST_CASE("bench prints each algorithm's rate, the per-strategy buffers' cost, t
             continue;
         }
         // "bdpt       rays per sample: 7.82 + 14.56 shadow rays; ... take 30 % of its time: at most 4.4 M ..."
-        if (const auto at = line.find("rays per sample:"); name == "bdpt" && at != std::string::npos) {
-            std::istringstream budget(line.substr(at + 16));
+        const std::string per_sample = "rays per sample:", take = "they take ";
+        if (const auto at = line.find(per_sample); name == "bdpt" && at != std::string::npos) {
+            std::istringstream budget(line.substr(at + per_sample.size()));
             std::string plus;
             budget >> rate["bdpt own rays"] >> plus >> rate["bdpt shadow rays"];
-            const auto share = line.find("they take ");
-            if (share != std::string::npos) rate["bdpt ray share"] = std::strtod(line.c_str() + share + 10, nullptr);
+            if (const auto share = line.find(take); share != std::string::npos)
+                rate["bdpt ray share"] = std::strtod(line.c_str() + share + take.size(), nullptr);
             continue;
         }
         char* end = nullptr;

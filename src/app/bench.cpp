@@ -1,7 +1,6 @@
 #include "app/bench.h"
 
 #include <fstream>
-#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -44,7 +43,8 @@ int run_bench(const BenchArgs& a) {
     std::stringstream list(a.algos);
     std::string name;
     std::vector<std::pair<std::string, double>> ray_rates;  // for the bare-rate comparison below
-    std::optional<RenderResult> bdpt;                        // for its ray budget, below
+    SampleCounters bdpt_counters;                            // for the BDPT's ray budget, below
+    double bdpt_seconds = 0;
     while (std::getline(list, name, ',')) {
         const AlgorithmInfo* info = find_algorithm(name);
         if (!info) throw std::invalid_argument("--algos: unknown algorithm \"" + name + "\"");
@@ -59,9 +59,11 @@ int run_bench(const BenchArgs& a) {
         std::printf("%-10s %10.3f M %s/s   %8.1f M rays/s   (%lld passes in %.2f s; %.3f M per CPU second)\n",
                     name.c_str(), per_second / 1e6, info->unit.c_str(), double(r.counters.rays) / r.seconds / 1e6,
                     static_cast<long long>(r.film.passes()), r.seconds, double(r.counters.samples) / cpu / 1e6);
-        ray_rates.emplace_back(name, double(r.counters.rays) / r.seconds);
-        if (name == "bdpt") {
-            bdpt = r;
+        if (name != "bdpt") {
+            ray_rates.emplace_back(name, double(r.counters.rays) / r.seconds);
+        } else {  // its rays are of two kinds: its ray budget, below
+            bdpt_counters = r.counters;
+            bdpt_seconds = r.seconds;
             // One BDPT sample: one eye subpath, one light subpath, all their
             // connections. Now with every strategy's buffers filled as well.
             BdptSettings settings;
@@ -88,22 +90,21 @@ int run_bench(const BenchArgs& a) {
     std::printf("%-10s %10s   %8.1f M rays/s   (Scene::visible_segments, random segments in the room, four at once)\n",
                 "bare shadow", "", bare_shadow / 1e6);
     for (const auto& [algo, rate] : ray_rates) {
-        if (algo == "bdpt") continue;  // its two kinds of rays: below
         const bool four = algo == "pt";  // the path tracer casts four rays at once
         std::printf("%-10s ray rate = %5.1f %% of the bare rate%s\n", algo.c_str(),
                     100.0 * rate / (four ? bare4 : bare), four ? " (four at once)" : "");
     }
-    if (bdpt && bdpt->counters.samples > 0) {
+    if (bdpt_counters.samples > 0) {
         // The BDPT's rays alone, cast at the bare rates (its own rays four at once as
         // intersect_rays, its connections as visible_segments): a bound on its rate
         // that no bookkeeping around the rays can pass.
-        const SampleCounters& c = bdpt->counters;
+        const SampleCounters& c = bdpt_counters;
         const double samples = double(c.samples);
         const double per_sample = double(c.rays - c.shadow_rays) / samples, shadow = double(c.shadow_rays) / samples;
         const double seconds = per_sample / bare4 + shadow / bare_shadow;  // per sample, all threads
         std::printf("bdpt       rays per sample: %.2f + %.2f shadow rays; at the bare rates they take %.0f %% of its "
                     "time: at most %.2f M samples/s\n",
-                    per_sample, shadow, 100.0 * seconds * samples / bdpt->seconds, 1e-6 / seconds);
+                    per_sample, shadow, 100.0 * seconds * samples / bdpt_seconds, 1e-6 / seconds);
     }
     return 0;
 }
