@@ -2,6 +2,7 @@
 // same image for any thread count, Ctrl-C saves what it has.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -208,4 +209,43 @@ TEST_CASE("bench prints each algorithm's rate, the per-strategy buffers' cost, t
     CHECK(rate["bdpt shadow rays"] > 0);
     CHECK(rate["bdpt ray share"] > 0);
     fs::remove_all(out.parent_path());
+}
+
+TEST_CASE("bench-original times the original code and edubpt in turns and prints their ratio") {
+    // A stand-in for the original (tests/support/original_stub): the real one is not
+    // part of the project. Run from the source directory (tests/CMakeLists.txt).
+    const fs::path out = scratch_dir("bench-original") / "out.txt";
+    const std::string cmd = "tools/bench-original tests/support/original_stub --rounds 1 --seconds 0.2 --spp 2 >" +
+                            out.string() + " 2>&1";
+    const int raw = std::system(cmd.c_str());
+    REQUIRE(WIFEXITED(raw));
+    CHECK(WEXITSTATUS(raw) == 0);
+    std::ifstream in(out);
+    std::string line;
+    int rounds = 0, medians = 0;
+    while (std::getline(in, line)) {
+        // "round 1: bdpt  original 2.612 M samples/s  edubpt 1.213 M samples/s  ratio 0.46"
+        char algo[8] = {};
+        double original = 0, ours = 0, ratio = 0;
+        if (std::sscanf(line.c_str(), "round 1: %7s original %lf M %*s edubpt %lf M %*s ratio %lf", algo, &original,
+                        &ours, &ratio) == 4) {
+            ++rounds;
+            CHECK(original > 0);
+            CHECK(ours > 0);
+            CHECK(std::abs(ratio - ours / original) <= 0.006);  // printed with 2 decimals
+        }
+        if (line.find("edubpt / original: median") != std::string::npos) ++medians;
+    }
+    CHECK(rounds == 2);  // bdpt and pt
+    CHECK(medians == 2);
+    fs::remove_all(out.parent_path());
+    // Not a checkout of the original: exit status 2, and the file it looked for.
+    const fs::path err = fs::temp_directory_path() / "edubpt-bench-original.err";
+    const int bad = std::system(("tools/bench-original /nonexistent 2>" + err.string()).c_str());
+    REQUIRE(WIFEXITED(bad));
+    CHECK(WEXITSTATUS(bad) == 2);
+    std::ifstream err_in(err);
+    std::getline(err_in, line);
+    CHECK(line.find("/nonexistent/render.h") != std::string::npos);
+    fs::remove(err);
 }

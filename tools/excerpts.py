@@ -59,6 +59,37 @@ def include_output(path):
             cog.outl(line)
 
 
+def original_table(path):
+    """Chapter 10's comparison with the lecture's original code, from the lines
+    tools/bench-original printed: the machine, and each round's rates and ratio."""
+    machine = re.compile(r"^machine: (.*)$")
+    round_line = re.compile(r"^round (\d+): (bdpt|pt)\s+original ([\d.]+) M (\S+)/s\s+edubpt ([\d.]+) M \S+/s\s+"
+                            r"ratio ([\d.]+)")
+    median = re.compile(r"^(bdpt|pt)\s+edubpt / original: median ([\d.]+) \(range ([\d.]+)-([\d.]+)")
+    where, rounds, medians = None, [], {}
+    with open(os.path.join(ROOT, path), encoding="utf-8") as f:
+        for line in f:
+            if m := machine.match(line):
+                where = m[1]
+            elif m := round_line.match(line):
+                rounds.append(m.groups())
+            elif m := median.match(line):
+                medians[m[1]] = m.groups()[1:]
+    if not where or not rounds or set(medians) != {"bdpt", "pt"}:
+        cog.error(f"{path}: not the output of tools/bench-original")
+    names = {"bdpt": "BDPT", "pt": "path tracer"}
+    cog.outl(f"Measured on: {where}, {len(rounds) // 2} rounds.")
+    cog.outl("")
+    cog.outl("| round | | the original | edubpt | edubpt / original |")
+    cog.outl("|---|---|---|---|---|")
+    for number, algo, original, unit, ours, ratio in rounds:
+        cog.outl(f"| {number} | {names[algo]} | {float(original):.3g} M {unit} | {float(ours):.3g} M {unit} "
+                 f"| {ratio} |")
+    for algo in ("bdpt", "pt"):
+        mid, low, high = medians[algo]
+        cog.outl(f"| median | {names[algo]} | | | **{mid}** ({low}–{high}) |")
+
+
 def bench_table(path):
     """Chapter 10's table of speeds, from the lines `edubpt bench` printed (saved
     by tools/make-results.sh), so that no figure is typed by hand: the machine, the

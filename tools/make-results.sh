@@ -9,6 +9,8 @@
 # Time is CPU time / threads (--clock cpu), so a busy machine gives the same numbers,
 # only later. With the defaults: 12 + 10 runs of 3 s and 3 references of 24 s, about
 # 2.5 min on 2 free cores. The benchmark (build/edubpt bench) measures wall time.
+# EDUBPT_ORIGINAL=DIR, a checkout of https://github.com/githole/edubpt, also times the
+# lecture's original code against this one (tools/bench-original, 5 rounds, about 3 min).
 set -eu
 cd "$(dirname "$0")/.."
 SECONDS_PER_RUN=${1:-3}
@@ -42,6 +44,11 @@ for scene in cornell small-light-glass; do
 done
 "$EDUBPT" bench scenes/cornell.toml > chapters/results/bench.txt
 cat chapters/results/bench.txt
+# With a checkout of the lecture's original code (EDUBPT_ORIGINAL=DIR), both timed in turns.
+if [ -n "${EDUBPT_ORIGINAL:-}" ]; then
+  tools/bench-original "$EDUBPT_ORIGINAL" --rounds 5 > chapters/results/bench-original.txt
+  cat chapters/results/bench-original.txt
+fi
 tools/excerpts sync >/dev/null  # chapter 10's speed table is made from bench.txt
 du -ch chapters/images/results-* | tail -1
 echo "tools/make-results.sh: reports in out/results/*/report.md, figures in chapters/images/results-*, numbers in chapters/results/"
