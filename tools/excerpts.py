@@ -59,6 +59,19 @@ def include_output(path):
             cog.outl(line)
 
 
+def matching_lines(path, **patterns):
+    """The lines of the file `path` (from the top of the repository) that match one of
+    `patterns` (name=regex, tried in order, first match wins): {name: [match, ...]}."""
+    found = {name: [] for name in patterns}
+    with open(os.path.join(ROOT, path), encoding="utf-8") as f:
+        for line in f:
+            for name, pattern in patterns.items():
+                if m := pattern.match(line):
+                    found[name].append(m)
+                    break
+    return found
+
+
 def original_table(path):
     """Chapter 10's comparison with the lecture's original code, from the lines
     tools/bench-original printed: the machine, and each round's rates and ratio."""
@@ -66,15 +79,10 @@ def original_table(path):
     round_line = re.compile(r"^round (\d+): (bdpt|pt)\s+original ([\d.]+) M (\S+)/s\s+edubpt ([\d.]+) M \S+/s\s+"
                             r"ratio ([\d.]+)")
     median = re.compile(r"^(bdpt|pt)\s+edubpt / original: median ([\d.]+) \(range ([\d.]+)-([\d.]+)")
-    where, rounds, medians = None, [], {}
-    with open(os.path.join(ROOT, path), encoding="utf-8") as f:
-        for line in f:
-            if m := machine.match(line):
-                where = m[1]
-            elif m := round_line.match(line):
-                rounds.append(m.groups())
-            elif m := median.match(line):
-                medians[m[1]] = m.groups()[1:]
+    found = matching_lines(path, machine=machine, round=round_line, median=median)
+    where = found["machine"][-1][1] if found["machine"] else None
+    rounds = [m.groups() for m in found["round"]]
+    medians = {m[1]: m.groups()[1:] for m in found["median"]}
     if not where or not rounds or set(medians) != {"bdpt", "pt"}:
         cog.error(f"{path}: not the output of tools/bench-original")
     names = {"bdpt": "BDPT", "pt": "path tracer"}
@@ -102,19 +110,12 @@ def bench_table(path):
     share = re.compile(r"^(\S+)\s+ray rate =\s*([\d.]+) % of the bare rate( \(four at once\))?")
     budget = re.compile(r"^bdpt\s+rays per sample: ([\d.]+) \+ ([\d.]+) shadow rays; at the bare rates they "
                         r"take ([\d.]+) % of its time: at most ([\d.]+) M samples/s")
-    rows, bares, shares, where, rays = [], {}, {}, None, None
-    with open(os.path.join(ROOT, path), encoding="utf-8") as f:
-        for line in f:
-            if m := machine.match(line):
-                where = m[1]
-            elif m := rate.match(line):
-                rows.append(m.groups())
-            elif m := bare.match(line):
-                bares[m[1]] = m[2]
-            elif m := share.match(line):
-                shares[m[1]] = f"{float(m[2]):.0f} %" + (" (four at once)" if m[3] else "")
-            elif m := budget.match(line):
-                rays = m.groups()
+    found = matching_lines(path, machine=machine, rate=rate, bare=bare, share=share, budget=budget)
+    where = found["machine"][-1][1] if found["machine"] else None
+    rows = [m.groups() for m in found["rate"]]
+    bares = {m[1]: m[2] for m in found["bare"]}
+    shares = {m[1]: f"{float(m[2]):.0f} %" + (" (four at once)" if m[3] else "") for m in found["share"]}
+    rays = found["budget"][-1].groups() if found["budget"] else None
     if not rows or len(bares) != 3 or not where or not rays:
         cog.error(f"{path}: not the output of `edubpt bench`")
     cog.outl(f"Measured on: {where}.")
