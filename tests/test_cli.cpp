@@ -26,10 +26,10 @@ struct Run {
     std::string err;
 };
 
-// Run edubpt with `args` (a shell word list), capturing stderr.
-Run run(const std::string& args) {
+// Run `command` (a shell command line), capturing stderr.
+Run run_command(const std::string& command) {
     const fs::path err = fs::temp_directory_path() / ("edubpt-cli-" + std::to_string(::getpid()) + ".err");
-    const std::string cmd = kEdubpt + " " + args + " 2>" + err.string() + " >/dev/null";
+    const std::string cmd = command + " 2>" + err.string() + " >/dev/null";
     const int raw = std::system(cmd.c_str());
     std::ifstream in(err);
     std::stringstream text;
@@ -37,6 +37,9 @@ Run run(const std::string& args) {
     fs::remove(err);
     return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, text.str()};
 }
+
+// Run edubpt with `args` (a shell word list), capturing stderr.
+Run run(const std::string& args) { return run_command(kEdubpt + " " + args); }
 
 fs::path scratch_dir(const std::string& name) {
     const fs::path dir = fs::temp_directory_path() / ("edubpt-test-" + name + "-" + std::to_string(::getpid()));
@@ -240,12 +243,7 @@ TEST_CASE("bench-original times the original code and edubpt in turns and prints
     CHECK(medians == 2);
     fs::remove_all(out.parent_path());
     // Not a checkout of the original: exit status 2, and the file it looked for.
-    const fs::path err = fs::temp_directory_path() / "edubpt-bench-original.err";
-    const int bad = std::system(("tools/bench-original /nonexistent 2>" + err.string()).c_str());
-    REQUIRE(WIFEXITED(bad));
-    CHECK(WEXITSTATUS(bad) == 2);
-    std::ifstream err_in(err);
-    std::getline(err_in, line);
-    CHECK(line.find("/nonexistent/render.h") != std::string::npos);
-    fs::remove(err);
+    const Run bad = run_command("tools/bench-original /nonexistent");
+    CHECK(bad.status == 2);
+    CHECK(bad.err.find("/nonexistent/render.h") != std::string::npos);
 }
