@@ -28,6 +28,11 @@ const AlgorithmInfo* find_algorithm(const std::string& name) {
 
 PixelEstimator make_estimator(const std::string& name, const Scene& scene, const Camera& camera,
                               const AlgorithmOptions& options) {
+    const bool lesson = options.engine == Engine::Lesson;
+    if (name == "pt" && lesson)
+        return [&scene, &camera](int px, int py, SampleContext& ctx) {
+            return path_trace_pixel(scene, camera, px, py, ctx);
+        };
     if (name == "pt")
         return PixelEstimator(
             [&scene, &camera](int px, int py, SampleContext& ctx) {
@@ -47,9 +52,15 @@ PixelEstimator make_estimator(const std::string& name, const Scene& scene, const
     if (name == "bdpt") {
         BdptSettings settings;
         settings.heuristic = options.heuristic;
+        settings.engine = options.engine;
         auto bc = std::make_shared<BdptContext>(scene, camera, settings);
-        return PixelEstimator([bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(*bc, px, py, ctx); },
-                              [bc](RowContext& row, Vec3* out) { bdpt_pixels_of_row(*bc, row, out); });
+        PixelEstimator estimator = bdpt_estimator(*bc);
+        // The estimator holds bc by reference: keep it alive with the estimator.
+        return PixelEstimator([bc, estimator](int px, int py, SampleContext& ctx) { return estimator(px, py, ctx); },
+                              estimator.row() ? PixelEstimator::Row([bc, estimator](RowContext& row, Vec3* out) {
+                                  estimator.row()(row, out);
+                              })
+                                              : PixelEstimator::Row());
     }
     throw std::invalid_argument("unknown algorithm \"" + name + "\"");
 }

@@ -21,6 +21,7 @@ const AlgorithmInfo* find_algorithm(const std::string& name);
 // Settings some algorithms take.
 struct AlgorithmOptions {
     Heuristic heuristic = Heuristic::Power;  // bdpt
+    Engine engine = Engine::Fast;            // every algorithm: the lesson's code or the engine's
 };
 
 // The pixel estimator of algorithm `name` for a scene; the scene and camera must

@@ -36,6 +36,7 @@ struct RenderArgs {
     bool quiet = false;
     bool spp_given = false, seconds_given = false, seed_given = false, max_path_length_given = false;
     std::string heuristic = "power";
+    std::string engine = "fast";
     std::string strategies_dir;
     int strategy_max_length = 5;
 };
@@ -104,6 +105,8 @@ int run_render(const RenderArgs& a) {
     if (scene.render.max_path_length > 0)
         strategy_max_length = std::min(strategy_max_length, scene.render.max_path_length);
 
+    const Engine engine = a.engine == "lesson" ? Engine::Lesson : Engine::Fast;
+
     RenderOptions options;
     options.seed = scene.render.seed;
     options.threads = a.threads;
@@ -111,9 +114,9 @@ int run_render(const RenderArgs& a) {
     options.passes = a.seconds > 0 ? 0 : (a.spp > 0 ? a.spp : 16);
 
     if (!a.quiet) {
-        std::fprintf(stderr, "edubpt: %s, %dx%d, %s, %d threads, seed %llu\n", a.scene.c_str(),
-                     camera.width(), camera.height(), algo->name.c_str(), resolve_threads(a.threads),
-                     static_cast<unsigned long long>(options.seed));
+        std::fprintf(stderr, "edubpt: %s, %dx%d, %s (%s code), %d threads, seed %llu\n", a.scene.c_str(),
+                     camera.width(), camera.height(), algo->name.c_str(), engine_name(engine),
+                     resolve_threads(a.threads), static_cast<unsigned long long>(options.seed));
         for (const auto& line : describe_effects(scene)) std::fprintf(stderr, "  %s\n", line.c_str());
     }
     std::signal(SIGINT, on_sigint);
@@ -128,6 +131,7 @@ int run_render(const RenderArgs& a) {
         // The progressive renderer: the same image, and the per-strategy buffers.
         BdptSettings settings;
         settings.heuristic = heuristic;
+        settings.engine = engine;
         if (!a.strategies_dir.empty()) settings.strategy_max_length = strategy_max_length;
         BdptRenderer renderer(scene, settings);
         if (!a.quiet && renderer.has_strategies())
@@ -148,6 +152,7 @@ int run_render(const RenderArgs& a) {
     } else {
         AlgorithmOptions ao;
         ao.heuristic = heuristic;
+        ao.engine = engine;
         const RenderResult r = render_passes(camera.width(), camera.height(), options,
                                              make_estimator(a.algo, scene, camera, ao), on_progress);
         bar.finish();
@@ -201,6 +206,11 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     render->add_flag("-q,--quiet", ra.quiet, "no progress bar");
     render->add_option("--heuristic", ra.heuristic, "bdpt: MIS heuristic, power (beta = 2), balance or uniform")
+        ->capture_default_str();
+    render->add_option("--engine", ra.engine,
+                       "fast: the engine (lanes, rows, caches); lesson: the plain code the chapters quote, "
+                       "one sample at a time (slower, the same image to 1e-9)")
+        ->check(CLI::IsMember({"fast", "lesson"}))
         ->capture_default_str();
     render->add_option("--strategies", ra.strategies_dir,
                        "bdpt: write every strategy's weighted, unweighted and mean-weight image (linear EXR) "

@@ -101,6 +101,7 @@ struct ConnectionRecord {
 
 struct BdptSettings {
     Heuristic heuristic = Heuristic::Power;
+    Engine engine = Engine::Fast;  // the lesson's code or the engine's, the same image
     // Per-strategy buffers for path lengths 1 .. strategy_max_length; 0: off.
     int strategy_max_length = 0;
     // Called for every non-zero connection (tests only; slows rendering down),
@@ -131,7 +132,12 @@ Vec3 bdpt_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx);
 // The same for a whole row, four samples in flight (one per AVX lane): out[px]
 // and the splats bit for bit bdpt_pixel()'s, for every pixel of the row.
 void bdpt_pixels_of_row(const BdptContext& bc, RowContext& row, Vec3* out);
-// Both forms, for render_passes (which uses the row form); bc must outlive it.
+// The lesson's BDPT sample (src/bdpt/lesson.cpp): the same estimate as
+// bdpt_pixel, from plain scalar code that follows the lecture.
+Vec3 bdpt_lesson_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx);
+// The estimator of bc.settings.engine, for render_passes: the lesson's one
+// sample at a time, or the engine's both forms (render_passes uses the row
+// form). bc must outlive it.
 PixelEstimator bdpt_estimator(const BdptContext& bc);
 
 // Progressive BDPT for the viewer and the command line (see the top of this file).

@@ -144,6 +144,12 @@ struct RowContext {
     }
 };
 
+// Which layer renders: the lesson (plain scalar code, one sample at a time, the
+// code the chapters quote) or the engine (the same algorithm made fast: lanes,
+// rows, caches; chapter "Making it fast"). Both give the same image to 1e-9.
+enum class Engine { Fast, Lesson };
+inline const char* engine_name(Engine e) { return e == Engine::Lesson ? "lesson" : "fast"; }
+
 // One pixel sample: returns the value for pixel (px, py) and may splat.
 // Optionally also a row form, for speed: all of a row's samples at once, each
 // out[px] bit for bit the value the per-pixel form returns, and the same splats

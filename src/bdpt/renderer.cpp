@@ -1,0 +1,86 @@
+// The progressive BDPT (src/bdpt/bdpt.h): passes added one call after another,
+// the per-strategy buffers kept beside the image.
+#include "bdpt/bdpt.h"
+
+namespace edubpt {
+
+BdptRenderer::BdptRenderer(const Scene& scene, BdptSettings settings)
+    : scene_(scene), camera_((scene_.prepare(), scene_.camera)),
+      film_(camera_.width(), camera_.height()) {
+    if (settings.strategy_max_length > 0)
+        strategy_film_ = std::make_unique<StrategyFilm>(camera_.width(), camera_.height(),
+                                                        strategy_slot_count(settings.strategy_max_length));
+    context_ = std::make_unique<BdptContext>(scene_, camera_, std::move(settings));
+}
+
+bool BdptRenderer::run(const RenderOptions& o, const std::function<void(const ProgressInfo&)>& progress) {
+    RenderOptions options = o;
+    options.seed = scene_.render.seed;
+    options.first_pass = film_.passes();
+    options.strategies = strategy_film_.get();
+    const RenderResult r =
+        render_passes(camera_.width(), camera_.height(), options, bdpt_estimator(*context_), progress);
+    film_.merge(r.film);
+    counters_ += r.counters;
+    seconds_ += r.seconds;
+    return !r.interrupted;
+}
+
+bool BdptRenderer::render(std::int64_t passes, int threads,
+                          const std::function<void(const ProgressInfo&)>& progress) {
+    RenderOptions options;
+    options.passes = passes;
+    options.threads = threads;
+    return run(options, progress);
+}
+
+bool BdptRenderer::render_for(double seconds, int threads,
+                              const std::function<void(const ProgressInfo&)>& progress) {
+    RenderOptions options;
+    options.passes = 0;
+    options.seconds = seconds;
+    options.threads = threads;
+    return run(options, progress);
+}
+
+std::vector<Strategy> BdptRenderer::strategies() const {
+    std::vector<Strategy> list;
+    for (int k = 1; k <= strategy_max_length(); ++k)
+        for (int s = 0; s <= k + 1; ++s) list.push_back({s, k + 1 - s});
+    return list;
+}
+
+Image BdptRenderer::weighted(Strategy st) const {
+    return strategy_film_ ? strategy_film_->weighted(strategy_slot(st.s, st.t)) : Image();
+}
+Image BdptRenderer::unweighted(Strategy st) const {
+    return strategy_film_ ? strategy_film_->unweighted(strategy_slot(st.s, st.t)) : Image();
+}
+Image BdptRenderer::mean_weight(Strategy st) const {
+    return strategy_film_ ? strategy_film_->mean_weight(strategy_slot(st.s, st.t)) : Image();
+}
+Image BdptRenderer::longer_paths() const {
+    return strategy_film_ ? strategy_film_->weighted(longer_paths_slot(strategy_max_length())) : Image();
+}
+
+std::vector<BdptRenderer::PixelStrategy> BdptRenderer::pixel_strategies(int px, int py) const {
+    std::vector<PixelStrategy> out;
+    if (!strategy_film_) return out;
+    for (Strategy st : strategies()) {
+        const int slot = strategy_slot(st.s, st.t);
+        out.push_back({st, strategy_film_->weighted_at(slot, px, py), strategy_film_->unweighted_at(slot, px, py),
+                       strategy_film_->mean_weight_at(slot, px, py), strategy_film_->count_at(slot, px, py)});
+    }
+    return out;
+}
+
+void BdptRenderer::reset() {
+    film_ = Film(camera_.width(), camera_.height());
+    if (strategy_film_)
+        strategy_film_ = std::make_unique<StrategyFilm>(camera_.width(), camera_.height(),
+                                                        strategy_slot_count(strategy_max_length()));
+    counters_ = {};
+    seconds_ = 0;
+}
+
+}  // namespace edubpt
