@@ -4,140 +4,13 @@
 #include <memory>
 #include <type_traits>
 
+#include "bdpt/contribution_sink.h"
 #include "core/material.h"
 #include "core/surface_lanes.h"
 #include "path_tracing/path_tracer.h"
 #include "probability/pdf_conversion.h"
 
 namespace edubpt {
-
-// ---------------------------------------------------------------------------
-// MIS weights (lecture Part 6)
-
-bool strategy_possible(const PathPdfs& pdfs, int s) {
-    // Strategy s connects z_{s-1} with z_s; s = 0 and s = k + 1 connect nothing.
-    const int k = pdfs.length();
-    if (s <= 0 || s >= k + 1) return true;
-    return !pdfs.specular[s - 1] && !pdfs.specular[s];
-}
-
-// ANCHOR: mis_weight
-double mis_weight(const PathPdfs& pdfs, int s, Heuristic h) {
-    const int k = pdfs.length();
-    const double* light = pdfs.light.data();
-    const double* eye = pdfs.eye.data();
-    // r_i = p_i / p_s. Going from i + 1 to i moves z_i from the light subpath to
-    // the eye subpath: r_i = r_{i+1} * eye[i] / light[i]. Going from i to i + 1
-    // moves it back: r_{i+1} = r_i * light[i] / eye[i]. The denominators are pdfs
-    // of vertices this sample really made, so they are never 0.
-    double sum = 1.0;  // the term of strategy s itself
-    double r = 1.0;
-    for (int i = s - 1; i >= 0; --i) {
-        r *= eye[i] / light[i];
-        if (strategy_possible(pdfs, i)) sum += heuristic_term(h, r);
-    }
-    r = 1.0;
-    for (int i = s; i <= k; ++i) {
-        r *= light[i] / eye[i];
-        if (strategy_possible(pdfs, i + 1)) sum += heuristic_term(h, r);
-    }
-    return 1.0 / sum;
-}
-// ANCHOR_END: mis_weight
-
-double mis_weight_explicit(const PathPdfs& pdfs, int s, Heuristic h) {
-    const int k = pdfs.length();
-    // log p_i, so that a long path's product of k + 1 small pdfs (and its square
-    // in the power heuristic) does not underflow; the weights do not change when
-    // every p_i is divided by the same number, here the largest.
-    std::vector<double> log_p(k + 2, -INFINITY);
-    double largest = -INFINITY;
-    for (int i = 0; i <= k + 1; ++i) {
-        if (!strategy_possible(pdfs, i)) continue;  // p_i = 0
-        double sum = 0;
-        for (int j = 0; j < i; ++j) sum += std::log(pdfs.light[j]);
-        for (int j = i; j <= k; ++j) sum += std::log(pdfs.eye[j]);
-        log_p[i] = sum;
-        largest = std::max(largest, sum);
-    }
-    if (largest == -INFINITY) return 0.0;  // no strategy can make this path
-    std::vector<double> p(k + 2, 0.0);
-    for (int i = 0; i <= k + 1; ++i) p[i] = std::exp(log_p[i] - largest);
-    return heuristic_weight(h, p, static_cast<std::size_t>(s));
-}
-
-// ---------------------------------------------------------------------------
-// Densities of single vertices
-
-namespace {
-
-// Solid-angle pdf of leaving a surface towards wi when it was reached from wo;
-// for a specular surface, the probability of its discrete choice (lecture Part 5).
-double surface_pdf_w(const Sphere& s, const Vec3& n, const Vec3& wo, const Vec3& wi) {
-    switch (s.material) {
-    case Material::Diffuse: return diffuse_pdf_w(n, wo, wi);
-    case Material::Mirror: return 1.0;
-    case Material::Glass: return glass_choice_probability(s, n, wo, wi);
-    }
-    return 0.0;
-}
-
-bool is_specular_point(const Scene& scene, const PathPoint& z) {
-    return z.role == VertexRole::Surface && scene.spheres[z.sphere].is_specular();
-}
-
-// ANCHOR: pdf_area
-// The lecture's calc_pdf_A(from, next, prev): the area density with which the
-// subpath at `from` (reached from `prev`) makes the vertex `to`. The direction
-// pdf at `from` is the sensor's for the lens (whole-sensor density, see the
-// chapter), the cosine for a light, the BSDF's for a surface times its Russian
-// roulette probability; then to_area_pdf moves it to `to`. No light path can
-// reach a pinhole.
-double pdf_area(const Scene& scene, const Camera& camera, const PathPoint& from,
-                const PathPoint* prev, const PathPoint& to) {
-    if (to.role == VertexRole::Lens && camera.is_pinhole()) return 0.0;
-    double pdf_w = 0;
-    switch (from.role) {
-    case VertexRole::Lens: {
-        const auto proj = camera.project(from.p, to.p);
-        if (!proj) return 0.0;  // not imaged on the sensor
-        pdf_w = camera.direction_pdf_w(*proj, 1.0 / camera.sensor_area());
-        break;
-    }
-    case VertexRole::Light: {
-        const Sphere& s = scene.spheres[from.sphere];
-        pdf_w = cosine_hemisphere_pdf_w(dot(normalize(to.p - from.p), emitting_normal(s, from.n)));
-        break;
-    }
-    case VertexRole::Surface: {
-        const Sphere& s = scene.spheres[from.sphere];
-        pdf_w = surface_pdf_w(s, from.n, normalize(prev->p - from.p), normalize(to.p - from.p)) *
-                roulette_probability(scene, s);
-        break;
-    }
-    }
-    return to_area_pdf(pdf_w, from.p, to.p, to.n);
-}
-// ANCHOR_END: pdf_area
-
-}  // namespace
-
-PathPdfs path_pdfs(const Scene& scene, const Camera& camera, const LightSampler& lights,
-                   const std::vector<PathPoint>& z) {
-    const int k = static_cast<int>(z.size()) - 1;
-    PathPdfs out;
-    out.light.resize(k + 1);
-    out.eye.resize(k + 1);
-    out.specular.resize(k + 1);
-    out.light[0] = lights.position_pdf_a(z[0].sphere);
-    for (int i = 1; i <= k; ++i)
-        out.light[i] = pdf_area(scene, camera, z[i - 1], i >= 2 ? &z[i - 2] : nullptr, z[i]);
-    out.eye[k] = camera.lens_pdf_a();
-    for (int i = k - 1; i >= 0; --i)
-        out.eye[i] = pdf_area(scene, camera, z[i + 1], i + 2 <= k ? &z[i + 2] : nullptr, z[i]);
-    for (int i = 0; i <= k; ++i) out.specular[i] = is_specular_point(scene, z[i]);
-    return out;
-}
 
 // ---------------------------------------------------------------------------
 // Subpaths (lecture Part 5)
@@ -227,7 +100,7 @@ void extend_subpath(const Scene& scene, const Camera& camera, SampleContext& ctx
         }
         if (kind == SubpathKind::Eye && v.size() >= max_vertices) return;
 
-        if (ctx.rng.uniform() >= q) return;
+        if (!roulette_step(q, ctx.rng, beta)) return;
         const double u1 = ctx.rng.uniform(), u2 = ctx.rng.uniform(), u3 = ctx.rng.uniform();
         const BsdfSample bs = sample_bsdf(s, x.n, x.wo, u1, u2, u3, kind);
         if (!(bs.pdf_w > 0)) return;
@@ -235,7 +108,7 @@ void extend_subpath(const Scene& scene, const Camera& camera, SampleContext& ctx
         // probability, the same in both directions (src/core/material.h).
         Vertex& prev = v[v.size() - 2];
         prev.pdf_rev = x.specular ? reverse_area_pdf(camera, v.back(), prev, bs.pdf_w * q) : x.prev_rev;
-        beta *= bs.weight * (1.0 / q);
+        beta *= bs.weight;
         if (is_black(beta)) return;
         dir = bs.wi;
         pdf_w = bs.pdf_w * q;
@@ -490,40 +363,6 @@ Scratch& scratch() {
     return s;
 }
 
-// A finished contribution of strategy (s, t): to the pixel's own value, or
-// splatted (t <= 1, divided by the light subpaths per pass), and to the
-// per-strategy buffers when they are on.
-struct Sink {
-    const BdptContext& bc;
-    SampleContext& ctx;
-    std::size_t own_pixel;
-    Vec3 own_value;
-    double inv_subpaths;
-
-    // Inlined into its three loops: the call itself (registers saved, the stack
-    // aligned for AVX) was about a third of its instructions (+1.3 %).
-    [[gnu::always_inline]] void add(int s, int t, const Vec3& c, double w, bool splat, int px, int py) {
-        Vec3 unweighted = c;
-        Vec3 weighted = c * w;
-        // c non-finite makes c w non-finite too (inf 0 is NaN): one check covers both.
-        if (!accept_contribution(weighted, ctx.counters)) return;
-        if (splat) {
-            weighted *= inv_subpaths;
-            unweighted *= inv_subpaths;
-            ctx.splats.add(px, py, weighted);
-        } else {
-            own_value += weighted;
-        }
-        if (!ctx.strategies) [[likely]] return;
-        const int K = bc.settings.strategy_max_length;
-        const int slot = s + t - 1 <= K ? strategy_slot(s, t) : longer_paths_slot(K);
-        if (splat)
-            ctx.splats.add_strategy(px, py, slot, weighted, unweighted, w);
-        else
-            ctx.strategies->add(own_pixel, slot, weighted, unweighted, w);
-    }
-};
-
 // For BdptSettings::inspect: the path as geometry, and its pdfs from scratch.
 void inspect(const BdptContext& bc, int s, int t, const std::vector<Vertex>& light,
              const std::vector<Vertex>& eye, const PathPoint* lens, const Vec3& c, double w) {
@@ -583,7 +422,7 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     mis_partial_sums<h>(eye);
     mis_partial_sums<h>(light);
 
-    Sink sink{bc, ctx, std::size_t(py) * camera.width() + px, {}, 1.0 / camera.pixel_count()};
+    ContributionSink sink{bc, ctx, std::size_t(py) * camera.width() + px, {}, 1.0 / camera.pixel_count()};
     const int n_eye = static_cast<int>(eye.size());
     const int n_light = static_cast<int>(light.size());
     const double sensor_pdf_a = 1.0 / camera.sensor_area();
@@ -898,8 +737,8 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
             prev.pdf_rev = specular[k] ? reverse_area_pdf(camera, v.back(), prev, bs_pdf[k] * q[k]) : prev_rev[k];
         }
         ended |= ~(bs_pdf > 0);
-        const Lanes inv_q = 1.0 / q;
-        beta = {beta.x * (weight.x * inv_q), beta.y * (weight.y * inv_q), beta.z * (weight.z * inv_q)};
+        const Lanes inv_q = 1.0 / q;  // roulette_step()'s division, then the BSDF's weight
+        beta = {beta.x * inv_q * weight.x, beta.y * inv_q * weight.y, beta.z * inv_q * weight.z};
         ended |= is_black(beta);
         origin = position, last_n = n, from = sphere, dir = wi, pdf_w = bs_pdf * q;
         last_reachable = ~LaneMask{};

@@ -51,17 +51,29 @@ LightPoint sample_light_point(const Scene& scene, const LightSampler& lights, Rn
 }
 // ANCHOR_END: sample_light_point
 
+// ANCHOR: start_light_subpath
+LightSubpathStart start_light_subpath(const Scene& scene, const LightSampler& lights, Rng& rng) {
+    LightSubpathStart start;
+    start.y0 = sample_light_point(scene, lights, rng);
+    const Vec3 local = sample_cosine_hemisphere(rng.uniform(), rng.uniform());
+    start.dir = Frame(start.y0.n_emit).to_world(local);
+    start.pdf_w = cosine_hemisphere_pdf_w(local.z);
+    // Le cos / (p_A(y0) cos / pi): the cosines cancel.
+    start.throughput = scene.spheres[start.y0.sphere].emission * (kPi / start.y0.pdf_a);
+    return start;
+}
+// ANCHOR_END: start_light_subpath
+
 // ANCHOR: scatter_light_subpath
 // The light subpath goes on from `hit`: Russian roulette (lecture 1.1), then the
 // next direction from the surface, carrying the adjoint (no eta^2 at a
 // refraction). Updates dir and beta; false when the subpath ends.
 bool scatter_light_subpath(const Scene& scene, const Hit& hit, Vec3& dir, Vec3& beta, Rng& rng) {
     const Sphere& s = scene.spheres[hit.sphere];
-    const double q = roulette_probability(scene, s);
-    if (rng.uniform() >= q) return false;
+    if (!roulette_step(roulette_probability(scene, s), rng, beta)) return false;
     const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
     const BsdfSample bs = sample_bsdf(s, hit.normal, -dir, u1, u2, u3, SubpathKind::Light);
-    beta *= bs.weight * (1.0 / q);
+    beta *= bs.weight;
     dir = bs.wi;
     return !is_black(beta);
 }
@@ -73,13 +85,11 @@ Vec3 light_trace_lens_hits(const Scene& scene, const Camera& camera, const Light
     if (lights.empty()) return {};
     const double n_subpaths = camera.pixel_count();  // light subpaths per pass
     const int max_length = scene.render.max_path_length;
-    const LightPoint y0 = sample_light_point(scene, lights, ctx.rng);
-    // Cosine-distributed emission: Le cos / (p_A(y0) cos/pi) = Le pi / p_A(y0).
-    const Vec3 local = sample_cosine_hemisphere(ctx.rng.uniform(), ctx.rng.uniform());
-    Vec3 dir = Frame(y0.n_emit).to_world(local);
-    Vec3 beta = scene.spheres[y0.sphere].emission * (kPi / y0.pdf_a);
-    Vec3 origin = y0.p;
-    int from = y0.sphere;
+    const LightSubpathStart start = start_light_subpath(scene, lights, ctx.rng);
+    Vec3 dir = start.dir;
+    Vec3 beta = start.throughput;
+    Vec3 origin = start.y0.p;
+    int from = start.y0.sphere;
     for (int segments = 1;; ++segments) {
         ++ctx.counters.rays;
         const auto hit = scene.intersect(origin, dir, from);
@@ -128,14 +138,14 @@ Vec3 light_trace_connect(const Scene& scene, const Camera& camera, const LightSa
         if (accept_contribution(c, ctx.counters)) ctx.splats.add(proj->px, proj->py, c);
     };
 
-    const LightPoint y0 = sample_light_point(scene, lights, ctx.rng);
+    const LightSubpathStart start = start_light_subpath(scene, lights, ctx.rng);
+    const LightPoint& y0 = start.y0;
     const Sphere& e = scene.spheres[y0.sphere];
     const Vec3 beta0 = Vec3(1.0 / y0.pdf_a);
     connect(y0.p, y0.n, y0.sphere, beta0, [&](const Vec3& w) { return emitted_radiance(e, y0.n, w); });
 
-    const Vec3 local = sample_cosine_hemisphere(ctx.rng.uniform(), ctx.rng.uniform());
-    Vec3 dir = Frame(y0.n_emit).to_world(local);
-    Vec3 beta = e.emission * (kPi / y0.pdf_a);
+    Vec3 dir = start.dir;
+    Vec3 beta = start.throughput;
     Vec3 origin = y0.p;
     int from = y0.sphere;
     for (int segments = 1; max_length == 0 || segments < max_length; ++segments) {

@@ -13,6 +13,7 @@
 #include "camera/camera.h"
 #include "core/material.h"
 #include "core/render_loop.h"
+#include "russian_roulette/roulette_step.h"
 
 namespace edubpt {
 
@@ -48,17 +49,22 @@ struct LightPoint {
 };
 LightPoint sample_light_point(const Scene& scene, const LightSampler& lights, Rng& rng);
 
+// The start of every light subpath (light tracing and the BDPT alike): y0 on a
+// light, and the first direction, cosine-distributed about its emitting normal.
+struct LightSubpathStart {
+    LightPoint y0;
+    Vec3 dir;          // the first segment's direction
+    double pdf_w = 0;  // its solid-angle pdf, cos / pi
+    // The throughput on the first segment: Le cos / (p_A(y0) p_w) = Le pi / p_A(y0).
+    Vec3 throughput;
+};
+LightSubpathStart start_light_subpath(const Scene& scene, const LightSampler& lights, Rng& rng);
+
 // The normal on the emitting side of sphere s at outward normal n.
 inline Vec3 emitting_normal(const Sphere& s, const Vec3& n) { return s.emits_inward ? -n : n; }
 // Le(y0 -> w): the sphere's emission on its emitting side, 0 on the other.
 inline Vec3 emitted_radiance(const Sphere& s, const Vec3& n, const Vec3& w) {
     return dot(w, emitting_normal(s, n)) > 0 ? s.emission : Vec3{};
-}
-
-// Russian roulette continuation probability of a surface (lecture 1.1), 1 if
-// roulette is off. At y0 it is 1: the light subpath always leaves the light.
-inline double roulette_probability(const Scene& scene, const Sphere& s) {
-    return scene.render.russian_roulette ? continuation_probability(s) : 1.0;
 }
 
 // One step of a light subpath after it hit a surface: Russian roulette, then a

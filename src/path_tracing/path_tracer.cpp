@@ -1,6 +1,7 @@
 #include "path_tracing/path_tracer.h"
 
 #include "core/material.h"
+#include "russian_roulette/roulette_step.h"
 
 namespace edubpt {
 
@@ -44,11 +45,8 @@ bool continue_path(const Scene& scene, const Hit& hit, PathState& path, Rng& rng
         path.radiance += path.throughput * s.emission;  // Le(x -> previous vertex)
 
     if (settings.max_path_length > 0 && path.segments >= settings.max_path_length) return false;
-    if (settings.russian_roulette) {  // lecture 1.1: q = max reflectance
-        const double q = continuation_probability(s);
-        if (rng.uniform() >= q) return false;
-        path.throughput *= 1.0 / q;
-    }
+    // Russian roulette (lecture 1.1), q = the largest reflectance.
+    if (settings.russian_roulette && !roulette_step(continuation_probability(s), rng, path.throughput)) return false;
     const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
     const BsdfSample bs = sample_bsdf(s, hit.normal, -path.ray.dir, u1, u2, u3, SubpathKind::Eye);
     path.throughput *= bs.weight;

@@ -11,6 +11,7 @@
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "core/vec3.h"
+#include "russian_roulette/roulette_step.h"
 
 namespace edubpt {
 
@@ -61,8 +62,8 @@ inline RouletteEstimate furnace_estimate(const Furnace& furnace, double q, int m
         ++e.terms;
         if (x.z > 1 - 2 * furnace.emitting_fraction) e.value += throughput * furnace.emission;
         if (max_terms > 0 && e.terms == max_terms) break;
-        if (!(rng.uniform() < q)) break;    // stop with probability 1 - q
-        throughput *= furnace.albedo / q;  // (rho/pi) cos / (cos/pi) = rho, then / q
+        if (!roulette_step(q, rng, throughput)) break;  // stop with probability 1 - q, else / q
+        throughput *= furnace.albedo;                   // (rho/pi) cos / (cos/pi) = rho
     }
     return e;
 }

@@ -1,0 +1,48 @@
+// Chapter "bdpt": where a connection's contribution goes, for the lesson's BDPT
+// and the engine's alike: the pixel's own value, or a splat onto the pixel the
+// path images (t <= 1, divided by the number of light subpaths per pass, as in
+// light tracing), and the per-strategy buffers when they are on.
+#pragma once
+#include "bdpt/bdpt.h"
+#include "bdpt/strategies.h"
+#include "core/film.h"
+#include "core/render_loop.h"
+
+namespace edubpt {
+
+// ANCHOR: contribution_sink
+// A finished contribution of strategy (s, t): to the pixel's own value, or
+// splatted (t <= 1, divided by the light subpaths per pass), and to the
+// per-strategy buffers when they are on.
+struct ContributionSink {
+    const BdptContext& bc;
+    SampleContext& ctx;
+    std::size_t own_pixel;
+    Vec3 own_value;
+    double inv_subpaths;
+
+    // Inlined into the engine's connection loops (chapter "Making it fast").
+    [[gnu::always_inline]] void add(int s, int t, const Vec3& c, double w, bool splat, int px, int py) {
+        Vec3 unweighted = c;
+        Vec3 weighted = c * w;
+        // c non-finite makes c w non-finite too (inf 0 is NaN): one check covers both.
+        if (!accept_contribution(weighted, ctx.counters)) return;
+        if (splat) {
+            weighted *= inv_subpaths;
+            unweighted *= inv_subpaths;
+            ctx.splats.add(px, py, weighted);
+        } else {
+            own_value += weighted;
+        }
+        if (!ctx.strategies) [[likely]] return;
+        const int K = bc.settings.strategy_max_length;
+        const int slot = s + t - 1 <= K ? strategy_slot(s, t) : longer_paths_slot(K);
+        if (splat)
+            ctx.splats.add_strategy(px, py, slot, weighted, unweighted, w);
+        else
+            ctx.strategies->add(own_pixel, slot, weighted, unweighted, w);
+    }
+};
+// ANCHOR_END: contribution_sink
+
+}  // namespace edubpt

@@ -1,0 +1,142 @@
+// Chapter "bdpt" (MISの重み計算, lecture Part 6): the MIS weight of a strategy
+// for a complete path, from the area pdfs of its vertices. The lesson's BDPT
+// calls it for every connection; the engine caches its recurrence instead and
+// is tested against it (tests/test_engine.cpp).
+#include <cmath>
+#include <vector>
+
+#include "bdpt/bdpt.h"
+#include "core/material.h"
+#include "probability/pdf_conversion.h"
+
+namespace edubpt {
+
+// ---------------------------------------------------------------------------
+// MIS weights (lecture Part 6)
+
+bool strategy_possible(const PathPdfs& pdfs, int s) {
+    // Strategy s connects z_{s-1} with z_s; s = 0 and s = k + 1 connect nothing.
+    const int k = pdfs.length();
+    if (s <= 0 || s >= k + 1) return true;
+    return !pdfs.specular[s - 1] && !pdfs.specular[s];
+}
+
+// ANCHOR: mis_weight
+double mis_weight(const PathPdfs& pdfs, int s, Heuristic h) {
+    const int k = pdfs.length();
+    const double* light = pdfs.light.data();
+    const double* eye = pdfs.eye.data();
+    // r_i = p_i / p_s. Going from i + 1 to i moves z_i from the light subpath to
+    // the eye subpath: r_i = r_{i+1} * eye[i] / light[i]. Going from i to i + 1
+    // moves it back: r_{i+1} = r_i * light[i] / eye[i]. The denominators are pdfs
+    // of vertices this sample really made, so they are never 0.
+    double sum = 1.0;  // the term of strategy s itself
+    double r = 1.0;
+    for (int i = s - 1; i >= 0; --i) {
+        r *= eye[i] / light[i];
+        if (strategy_possible(pdfs, i)) sum += heuristic_term(h, r);
+    }
+    r = 1.0;
+    for (int i = s; i <= k; ++i) {
+        r *= light[i] / eye[i];
+        if (strategy_possible(pdfs, i + 1)) sum += heuristic_term(h, r);
+    }
+    return 1.0 / sum;
+}
+// ANCHOR_END: mis_weight
+
+double mis_weight_explicit(const PathPdfs& pdfs, int s, Heuristic h) {
+    const int k = pdfs.length();
+    // log p_i, so that a long path's product of k + 1 small pdfs (and its square
+    // in the power heuristic) does not underflow; the weights do not change when
+    // every p_i is divided by the same number, here the largest.
+    std::vector<double> log_p(k + 2, -INFINITY);
+    double largest = -INFINITY;
+    for (int i = 0; i <= k + 1; ++i) {
+        if (!strategy_possible(pdfs, i)) continue;  // p_i = 0
+        double sum = 0;
+        for (int j = 0; j < i; ++j) sum += std::log(pdfs.light[j]);
+        for (int j = i; j <= k; ++j) sum += std::log(pdfs.eye[j]);
+        log_p[i] = sum;
+        largest = std::max(largest, sum);
+    }
+    if (largest == -INFINITY) return 0.0;  // no strategy can make this path
+    std::vector<double> p(k + 2, 0.0);
+    for (int i = 0; i <= k + 1; ++i) p[i] = std::exp(log_p[i] - largest);
+    return heuristic_weight(h, p, static_cast<std::size_t>(s));
+}
+
+// ---------------------------------------------------------------------------
+// Densities of single vertices
+
+namespace {
+
+// Solid-angle pdf of leaving a surface towards wi when it was reached from wo;
+// for a specular surface, the probability of its discrete choice (lecture Part 5).
+double surface_pdf_w(const Sphere& s, const Vec3& n, const Vec3& wo, const Vec3& wi) {
+    switch (s.material) {
+    case Material::Diffuse: return diffuse_pdf_w(n, wo, wi);
+    case Material::Mirror: return 1.0;
+    case Material::Glass: return glass_choice_probability(s, n, wo, wi);
+    }
+    return 0.0;
+}
+
+bool is_specular_point(const Scene& scene, const PathPoint& z) {
+    return z.role == VertexRole::Surface && scene.spheres[z.sphere].is_specular();
+}
+
+// ANCHOR: pdf_area
+// The lecture's calc_pdf_A(from, next, prev): the area density with which the
+// subpath at `from` (reached from `prev`) makes the vertex `to`. The direction
+// pdf at `from` is the sensor's for the lens (whole-sensor density, see the
+// chapter), the cosine for a light, the BSDF's for a surface times its Russian
+// roulette probability; then to_area_pdf moves it to `to`. No light path can
+// reach a pinhole.
+double pdf_area(const Scene& scene, const Camera& camera, const PathPoint& from,
+                const PathPoint* prev, const PathPoint& to) {
+    if (to.role == VertexRole::Lens && camera.is_pinhole()) return 0.0;
+    double pdf_w = 0;
+    switch (from.role) {
+    case VertexRole::Lens: {
+        const auto proj = camera.project(from.p, to.p);
+        if (!proj) return 0.0;  // not imaged on the sensor
+        pdf_w = camera.direction_pdf_w(*proj, 1.0 / camera.sensor_area());
+        break;
+    }
+    case VertexRole::Light: {
+        const Sphere& s = scene.spheres[from.sphere];
+        pdf_w = cosine_hemisphere_pdf_w(dot(normalize(to.p - from.p), emitting_normal(s, from.n)));
+        break;
+    }
+    case VertexRole::Surface: {
+        const Sphere& s = scene.spheres[from.sphere];
+        pdf_w = surface_pdf_w(s, from.n, normalize(prev->p - from.p), normalize(to.p - from.p)) *
+                roulette_probability(scene, s);
+        break;
+    }
+    }
+    return to_area_pdf(pdf_w, from.p, to.p, to.n);
+}
+// ANCHOR_END: pdf_area
+
+}  // namespace
+
+PathPdfs path_pdfs(const Scene& scene, const Camera& camera, const LightSampler& lights,
+                   const std::vector<PathPoint>& z) {
+    const int k = static_cast<int>(z.size()) - 1;
+    PathPdfs out;
+    out.light.resize(k + 1);
+    out.eye.resize(k + 1);
+    out.specular.resize(k + 1);
+    out.light[0] = lights.position_pdf_a(z[0].sphere);
+    for (int i = 1; i <= k; ++i)
+        out.light[i] = pdf_area(scene, camera, z[i - 1], i >= 2 ? &z[i - 2] : nullptr, z[i]);
+    out.eye[k] = camera.lens_pdf_a();
+    for (int i = k - 1; i >= 0; --i)
+        out.eye[i] = pdf_area(scene, camera, z[i + 1], i + 2 <= k ? &z[i + 2] : nullptr, z[i]);
+    for (int i = 0; i <= k; ++i) out.specular[i] = is_specular_point(scene, z[i]);
+    return out;
+}
+
+}  // namespace edubpt
