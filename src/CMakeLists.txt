@@ -14,7 +14,7 @@ function(edubpt_chapter_program name source)
                         RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/chapters)
 endfunction()
 
-set(EDUBPT_CHAPTERS core probability camera path_tracing russian_roulette mis light_tracing bdpt convergence)
+set(EDUBPT_CHAPTERS core probability camera path_tracing russian_roulette mis light_tracing bdpt engine convergence)
 foreach(dir ${EDUBPT_CHAPTERS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

@@ -8,6 +8,7 @@
 
 #include "app/algorithms.h"
 #include "bdpt/bdpt.h"
+#include "engine/bdpt_engine.h"
 #include "core/scene_file.h"
 #include "support/camera_quadrature.h"
 #include "support/image_compare.h"

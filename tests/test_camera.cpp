@@ -6,7 +6,7 @@
 #include "app/algorithms.h"
 #include "camera/camera.h"
 #include "core/scene_file.h"
-#include "core/surface_lanes.h"
+#include "engine/surface_lanes.h"
 #include "probability/pdf_conversion.h"
 #include "support/camera_quadrature.h"
 #include "support/estimates.h"

@@ -10,6 +10,7 @@
 #include <map>
 
 #include "bdpt/bdpt.h"
+#include "engine/bdpt_engine.h"
 #include "support/test_scenes.h"
 
 using namespace edubpt;

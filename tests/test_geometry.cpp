@@ -6,7 +6,7 @@
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "core/scene_file.h"
-#include "core/surface_lanes.h"
+#include "engine/surface_lanes.h"
 
 #include <optional>
 

@@ -4,6 +4,7 @@
 
 #include "app/algorithms.h"
 #include "core/scene_file.h"
+#include "engine/four_paths.h"
 #include "path_tracing/path_tracer.h"
 #include "support/camera_quadrature.h"
 #include "support/estimates.h"

@@ -6,6 +6,7 @@
 
 #include "bdpt/bdpt.h"
 #include "light_tracing/light_tracer.h"
+#include "engine/four_paths.h"
 #include "path_tracing/path_tracer.h"
 
 namespace edubpt {

@@ -1,1 +1,1 @@
-target_sources(edubpt_lib PRIVATE bdpt.cpp lesson.cpp mis_weight.cpp renderer.cpp strategy_images.cpp)
+target_sources(edubpt_lib PRIVATE lesson.cpp mis_weight.cpp renderer.cpp strategy_images.cpp)

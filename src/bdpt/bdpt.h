@@ -124,16 +124,11 @@ struct BdptContext {
     BdptContext(const Scene& s, const Camera& c, BdptSettings st);
 };
 
-// One BDPT sample for pixel (px, py): its eye subpath starts in that pixel; the
-// light subpath is the pass's (py * width + px)-th. Returns the pixel's own
-// contributions (t >= 2), splats the others (t <= 1) divided by the number of
-// light subpaths per pass. Feeds ctx.strategies when it is set.
-Vec3 bdpt_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx);
-// The same for a whole row, four samples in flight (one per AVX lane): out[px]
-// and the splats bit for bit bdpt_pixel()'s, for every pixel of the row.
-void bdpt_pixels_of_row(const BdptContext& bc, RowContext& row, Vec3* out);
-// The lesson's BDPT sample (src/bdpt/lesson.cpp): the same estimate as
-// bdpt_pixel, from plain scalar code that follows the lecture.
+// One BDPT sample for pixel (px, py), the lesson's (src/bdpt/lesson.cpp): its
+// eye subpath starts in that pixel; the light subpath is the pass's
+// (py * width + px)-th. Returns the pixel's own contributions (t >= 2), splats
+// the others (t <= 1) divided by the number of light subpaths per pass. Feeds
+// ctx.strategies when it is set. The engine's is src/engine/bdpt_engine.h.
 Vec3 bdpt_lesson_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx);
 // The estimator of bc.settings.engine, for render_passes: the lesson's one
 // sample at a time, or the engine's both forms (render_passes uses the row

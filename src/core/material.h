@@ -104,7 +104,7 @@ inline double glass_choice_probability(const Sphere& s, const Vec3& n, const Vec
 // the division overlaps with m: fewer steps after the hit's normal is known.
 template <class V>
 V to_world_around(const V& n, const V& l) {
-    const auto s = lane_copysign(1.0, n.z);  // double or Lanes (core/lanes.h)
+    const auto s = lane_copysign(1.0, n.z);  // double or Lanes (engine/lanes.h)
     const auto a = -1.0 / (s + n.z);
     const auto m = s * n.x * l.x + n.y * l.y;
     const auto w = a * m + l.z;

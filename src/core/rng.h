@@ -17,7 +17,7 @@ public:
     // Uniform in [0, 1): the top 53 bits make every double exactly representable.
     double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
 
-    // The counter, for four streams in one register (LaneRng, core/lanes.h), and a
+    // The counter, for four streams in one register (LaneRng, engine/lanes.h), and a
     // stream that continues from a counter.
     std::uint64_t state() const { return state_; }
     static Rng with_state(std::uint64_t state) { return Rng(FromState{}, state); }

@@ -4,7 +4,7 @@
 #pragma once
 #include <numbers>
 
-#include "core/lanes.h"
+#include "engine/lanes.h"
 #include "core/vec3.h"
 
 namespace edubpt {
@@ -17,7 +17,7 @@ inline constexpr double kInvPi = 1.0 / kPi;
 // path in callgrind's branch simulation, ~10 % of the path tracer's time):
 // a quarter turn k = round(4u) is split off exactly, the rest, |a| <= pi/4, goes
 // through the minimax polynomials of fdlibm's __kernel_sin / __kernel_cos.
-// A template, so that the path tracer's four lanes (core/lanes.h) compute the same bits.
+// A template, so that the path tracer's four lanes (engine/lanes.h) compute the same bits.
 template <class T> struct CosSinOf { T cos, sin; };
 using CosSin = CosSinOf<double>;
 template <class T>

@@ -2,7 +2,7 @@
 
 #include <bit>
 
-#include "core/lanes.h"
+#include "engine/lanes.h"
 
 namespace edubpt {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/lanes.h"
+#include "engine/lanes.h"
 #include "core/vec3.h"
 
 namespace edubpt {

@@ -1,2 +1,2 @@
-target_sources(edubpt_lib PRIVATE path_tracer.cpp four_paths.cpp)
+target_sources(edubpt_lib PRIVATE path_tracer.cpp)
 edubpt_chapter_program(path_tracing demo.cpp)

@@ -16,6 +16,7 @@
 
 #include "app/algorithms.h"
 #include "bdpt/bdpt.h"
+#include "engine/bdpt_engine.h"
 #include "camera/camera.h"
 #include "core/render_loop.h"
 #include "core/scene_file.h"

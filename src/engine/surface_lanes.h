@@ -1,11 +1,11 @@
-// What four paths in flight (one per lane, core/lanes.h) need at their hits: the
+// What four paths in flight (one per lane, engine/lanes.h) need at their hits: the
 // path tracer's four paths (src/path_tracing/four_paths.cpp) and the BDPT's four
 // samples (src/bdpt/bdpt.cpp). Each lane computes exactly what the one-path code
 // computes, so that the images stay the same bit for bit.
 #pragma once
 #include <vector>
 
-#include "core/lanes.h"
+#include "engine/lanes.h"
 #include "core/material.h"
 
 namespace edubpt {

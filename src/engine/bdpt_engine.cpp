@@ -1,4 +1,11 @@
-#include "bdpt/bdpt.h"
+// The BDPT made fast (chapter "Making it fast"): the lesson's algorithm
+// (src/bdpt/lesson.cpp) with four samples of a row in flight, one per AVX lane
+// (bdpt_row), the connections of four light vertices at once (LightGroup), the
+// MIS recurrence cached on the vertices (mis_partial_sums), and the shadow rays
+// tested four at a time (Scene::visible_segments). tests/test_engine.cpp holds
+// it to the lesson connection by connection; tests/test_bdpt.cpp holds its row
+// form to its one-sample form bit for bit.
+#include "engine/bdpt_engine.h"
 
 #include <bit>
 #include <memory>
@@ -6,8 +13,8 @@
 
 #include "bdpt/contribution_sink.h"
 #include "core/material.h"
-#include "core/surface_lanes.h"
-#include "path_tracing/path_tracer.h"
+#include "engine/surface_lanes.h"
+#include "engine/four_paths.h"
 #include "probability/pdf_conversion.h"
 
 namespace edubpt {
@@ -168,12 +175,15 @@ struct LensHit {
 };
 
 // ANCHOR: light_subpath
-SubpathStart start_light_subpath(const BdptContext& bc, Rng& rng, std::vector<Vertex>& v,
+// The light subpath's first vertex, from the lesson's start (start_light_subpath):
+// y0 stored in place, the first direction handed on.
+SubpathStart begin_light_subpath(const BdptContext& bc, Rng& rng, std::vector<Vertex>& v,
                                  std::vector<LensHit>& lens_hits) {
     const Scene& scene = bc.scene;
     v.clear();
     lens_hits.clear();
-    const LightPoint y = sample_light_point(scene, bc.lights, rng);
+    const LightSubpathStart start = start_light_subpath(scene, bc.lights, rng);
+    const LightPoint& y = start.y0;
     Vertex& y0 = v.emplace_back();  // in place, as x0 in start_eye_subpath
     y0.p = y.p;
     y0.n = y.n;
@@ -187,10 +197,7 @@ SubpathStart start_light_subpath(const BdptContext& bc, Rng& rng, std::vector<Ve
     y0.n_side = y.n_emit;
     y0.beta_f = y0.beta * scene.spheres[y.sphere].emission;
     y0.connectible = !is_black(y0.beta_f);
-    const Vec3 local = sample_cosine_hemisphere(rng.uniform(), rng.uniform());
-    const Vec3 dir = Frame(y.n_emit).to_world(local);
-    const Vec3 beta = scene.spheres[y.sphere].emission * (kPi / y.pdf_a);  // Le cos / (p_A p_w)
-    return {dir, cosine_hemisphere_pdf_w(local.z), beta};
+    return {start.dir, start.pdf_w, start.throughput};
 }
 
 // The segment from the light subpath's last vertex along d, t_hit long, with
@@ -206,7 +213,7 @@ void record_lens_crossing(const Camera& camera, const std::vector<Vertex>& v, st
 
 void light_subpath(const BdptContext& bc, SampleContext& ctx, std::vector<Vertex>& v,
                    std::vector<LensHit>& lens_hits, std::size_t max_vertices) {
-    const SubpathStart y = start_light_subpath(bc, ctx.rng, v, lens_hits);
+    const SubpathStart y = begin_light_subpath(bc, ctx.rng, v, lens_hits);
     extend_subpath<SubpathKind::Light>(
         bc.scene, bc.camera, ctx, v, y.dir, y.pdf_w, y.beta, max_vertices,
         [&](const Vertex&, const Vec3& d, double t_hit, const Vec3& b, double pdf_w) {
@@ -645,7 +652,7 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
             light_phase |= lane_mask(k);
             path[k] = &ls.light;
             Rng stream = lane_rng_stream(rng, k);
-            begin(k, start_light_subpath(bc, stream, ls.light, ls.lens_hits), ls.light, stream);
+            begin(k, begin_light_subpath(bc, stream, ls.light, ls.lens_hits), ls.light, stream);
             return;
         }
         SplatBuffer& splats = pixel_splats[ls.px];
@@ -771,20 +778,6 @@ Vec3 bdpt_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx) {
 
 void bdpt_pixels_of_row(const BdptContext& bc, RowContext& row, Vec3* out) {
     with_heuristic(bc.settings.heuristic, [&](auto h) { bdpt_row<h()>(bc, row, out); });
-}
-
-PixelEstimator bdpt_estimator(const BdptContext& bc) {
-    if (bc.settings.engine == Engine::Lesson)
-        return [&bc](int px, int py, SampleContext& ctx) { return bdpt_lesson_pixel(bc, px, py, ctx); };
-    return PixelEstimator([&bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(bc, px, py, ctx); },
-                          [&bc](RowContext& row, Vec3* out) { bdpt_pixels_of_row(bc, row, out); });
-}
-
-BdptContext::BdptContext(const Scene& s, const Camera& c, BdptSettings st)
-    : scene(s), camera(c), lights(s), settings(std::move(st)),
-      lens_enclosing(s.enclosing_ball(c.lens_center(), c.lens_radius(), -1)),
-      light_enclosing(s.spheres.size()) {
-    for (int i : s.emitters) light_enclosing[i] = s.enclosing_ball(s.spheres[i].center, s.spheres[i].radius, i);
 }
 
 }  // namespace edubpt

@@ -1,12 +1,12 @@
 // Chapter "path tracing", section "Four paths in flight": the path tracer of
 // path_tracer.cpp for four pixels at once, one per lane of an AVX register
-// (core/lanes.h). Each lane does what trace_radiance() and continue_path() do,
+// (engine/lanes.h). Each lane does what trace_radiance() and continue_path() do,
 // operation for operation, so the image is bit for bit the same: the test
 // "four paths in flight ..." in tests/test_path_tracing.cpp checks it.
 #include <vector>
 
-#include "core/surface_lanes.h"
-#include "path_tracing/path_tracer.h"
+#include "engine/surface_lanes.h"
+#include "engine/four_paths.h"
 
 namespace edubpt {
 
