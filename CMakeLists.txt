@@ -26,6 +26,10 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 # Nothing traps on floating-point exceptions, so the compiler may compute an
 # operation before the branch that needs it (results unchanged; the BDPT +2.5 %).
 add_compile_options(-fno-math-errno -ffp-contract=off -fno-trapping-math)
+# GLM (Vec3 = glm::dvec3, src/core/vec3.h), configured alike in every translation
+# unit: Vec3 v; is (0, 0, 0); members x, y, z only (no unions of r, g, b / s, t, p).
+# No GLM_FORCE_INTRINSICS: lanes.h mirrors the order of GLM's plain C++ code.
+add_compile_definitions(GLM_FORCE_CTOR_INIT GLM_FORCE_XYZW_ONLY)
 if(EDUBPT_NATIVE)
   add_compile_options(-march=native)
 else()
@@ -40,6 +44,7 @@ find_package(OpenMP REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tinyexr CONFIG REQUIRED)
 find_package(doctest CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
