@@ -114,7 +114,7 @@ TEST_CASE("glass scatters radiance and importance differently, from either side"
     g.reflectance = Vec3(1.0);
     g.ior = 1.5;
     const Vec3 n{0, 0, 1};
-    for (const Vec3 wo : {normalize(Vec3{0.3, 0, 1}), normalize(Vec3{0.3, 0, -1})}) {
+    for (const Vec3& wo : {normalize(Vec3{0.3, 0, 1}), normalize(Vec3{0.3, 0, -1})}) {
         const bool entering = wo.z > 0;
         const double eta_o = entering ? 1.0 : 1.5, eta_t = entering ? 1.5 : 1.0;
         // u3 = 0.999: past the Fresnel term, so refraction is chosen.

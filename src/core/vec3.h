@@ -1,45 +1,37 @@
 // Three-component vector in double precision: positions, directions and RGB.
 // Double precision keeps the lecture's radius-1e5 walls exact enough (chapter
 // "hard cases"); every quantity in the renderer is a double.
+//
+// The lesson layer's vectors are GLM's: Vec3 is glm::dvec3, with glm::dot,
+// glm::cross, glm::normalize and glm::length (found unqualified through ADL).
+// Below only the helpers GLM lacks. GLM's configuration comes from the top
+// CMakeLists.txt (add_compile_definitions), the same for every translation unit.
 #pragma once
 #include <algorithm>
 #include <cmath>
 
+#ifndef GLM_FORCE_CTOR_INIT
+#error "GLM_FORCE_CTOR_INIT must be defined for every target (top CMakeLists.txt): Vec3 v; is (0, 0, 0)"
+#endif
+#ifndef GLM_FORCE_XYZW_ONLY
+#error "GLM_FORCE_XYZW_ONLY must be defined for every target (top CMakeLists.txt): one layout of Vec3"
+#endif
+#ifdef GLM_FORCE_INTRINSICS
+#error "GLM_FORCE_INTRINSICS is not used: lanes.h mirrors GLM's plain C++ code"
+#endif
+#include <glm/vec3.hpp>
+#include <glm/geometric.hpp>
+
 namespace edubpt {
 
-struct Vec3 {
-    double x = 0, y = 0, z = 0;
-    constexpr Vec3() = default;
-    constexpr Vec3(double x_, double y_, double z_) : x(x_), y(y_), z(z_) {}
-    constexpr explicit Vec3(double v) : x(v), y(v), z(v) {}
+// Component-wise arithmetic, as GLM defines it; v * w is the colour product.
+// Note v / s divides each component; where four-lane code (lanes.h) multiplies
+// by an inverse, the scalar side writes v * (1.0 / s) to compute the same bits.
+// glm::dot(a, b) is (a.x * b.x + a.y * b.y) + a.z * b.z, glm::normalize(v) is
+// v * (1.0 / sqrt(dot(v, v))): the order of LaneVec3's dot and normalize.
+using Vec3 = glm::dvec3;
 
-    constexpr Vec3 operator+(const Vec3& b) const { return {x + b.x, y + b.y, z + b.z}; }
-    constexpr Vec3 operator-(const Vec3& b) const { return {x - b.x, y - b.y, z - b.z}; }
-    constexpr Vec3 operator-() const { return {-x, -y, -z}; }
-    constexpr Vec3 operator*(double s) const { return {x * s, y * s, z * s}; }
-    // One division and three products (three divisions would queue on the divider).
-    constexpr Vec3 operator/(double s) const {
-        const double inv = 1.0 / s;
-        return {x * inv, y * inv, z * inv};
-    }
-    // Component-wise product: colour times colour.
-    constexpr Vec3 operator*(const Vec3& b) const { return {x * b.x, y * b.y, z * b.z}; }
-    constexpr Vec3& operator+=(const Vec3& b) { x += b.x; y += b.y; z += b.z; return *this; }
-    constexpr Vec3& operator*=(const Vec3& b) { x *= b.x; y *= b.y; z *= b.z; return *this; }
-    constexpr Vec3& operator*=(double s) { x *= s; y *= s; z *= s; return *this; }
-    constexpr double operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
-    constexpr double& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
-    constexpr bool operator==(const Vec3&) const = default;
-};
-
-constexpr Vec3 operator*(double s, const Vec3& v) { return v * s; }
-constexpr double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-inline double length(const Vec3& v) { return std::sqrt(dot(v, v)); }
-constexpr double length_squared(const Vec3& v) { return dot(v, v); }
-inline Vec3 normalize(const Vec3& v) { return v / length(v); }
+inline double length_squared(const Vec3& v) { return glm::dot(v, v); }
 constexpr double max_component(const Vec3& v) { return std::max(v.x, std::max(v.y, v.z)); }
 constexpr bool is_black(const Vec3& v) { return v.x == 0 && v.y == 0 && v.z == 0; }
 inline bool is_finite(const Vec3& v) {
@@ -59,7 +51,7 @@ struct Frame {
         b = {c, sign + n.y * n.y * a, -n.y};
     }
     Vec3 to_world(const Vec3& local) const { return t * local.x + b * local.y + n * local.z; }
-    Vec3 to_local(const Vec3& w) const { return {dot(w, t), dot(w, b), dot(w, n)}; }
+    Vec3 to_local(const Vec3& w) const { return {glm::dot(w, t), glm::dot(w, b), glm::dot(w, n)}; }
 };
 
 }  // namespace edubpt

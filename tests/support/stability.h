@@ -103,7 +103,7 @@ inline StabilityRun stability_render(const Scene& scene, const std::string& algo
         const RenderResult r = render_passes(run.width, run.height, options, tracked);
         run.counters += r.counters;
         run.batches.images.push_back(r.film.mean());
-        for (std::size_t i = 0; i < pixels; ++i) run.mean.pixels[i] += run.batches.images.back().pixels[i] / batches;
+        for (std::size_t i = 0; i < pixels; ++i) run.mean.pixels[i] += run.batches.images.back().pixels[i] / double(batches);
     }
     run.largest.assign(pixels, Vec3{});
     run.contributions.assign(pixels, 0);
