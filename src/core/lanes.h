@@ -101,7 +101,8 @@ struct LaneVec3 {
 template <class T>
 using Vec3Of = std::conditional_t<std::is_same_v<T, Lanes>, LaneVec3, Vec3>;
 
-// Vec3's arithmetic, lane by lane, in the same order (vec3.h).
+// Vec3's arithmetic (glm::dvec3, vec3.h), lane by lane, in GLM's order
+// (glm/detail/func_geometric.inl): dot is (a.x * b.x + a.y * b.y) + a.z * b.z.
 inline LaneVec3 operator+(const LaneVec3& a, const LaneVec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline LaneVec3 operator+(const Vec3& a, const LaneVec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline LaneVec3 operator-(const LaneVec3& a, const LaneVec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
@@ -115,7 +116,7 @@ inline Lanes dot(const LaneVec3& a, const Vec3& b) { return a.x * b.x + a.y * b.
 inline Lanes length_squared(const LaneVec3& v) { return dot(v, v); }
 inline LaneMask is_black(const LaneVec3& v) { return (v.x == 0) & (v.y == 0) & (v.z == 0); }
 inline LaneVec3 normalize(const LaneVec3& v) {
-    const Lanes inv = 1.0 / lane_sqrt(dot(v, v));  // as Vec3's v / length(v)
+    const Lanes inv = 1.0 / lane_sqrt(dot(v, v));  // as glm::normalize: v * inversesqrt(dot(v, v))
     return {v.x * inv, v.y * inv, v.z * inv};
 }
 // v in every lane (for T = Lanes), or v itself.
