@@ -292,6 +292,46 @@ TEST_CASE("the weighted per-strategy images add up to the final image, whatever 
 }
 
 
+TEST_CASE("a cancelled pass leaves nothing of itself: the passes before it stay, or with buffers all start over") {
+    Scene scene = small_scene("scenes/cornell.toml", 40, 30);
+    for (int K : {0, 3}) {
+        CAPTURE(K);
+        // Stopped in its first chunk (one thread: the first connection that reaches
+        // a pixel sets the flag, the other chunks are skipped): part of a pass.
+        std::atomic<bool> cancel{false};
+        bool arm = false;
+        BdptSettings settings;
+        settings.strategy_max_length = K;
+        settings.inspect = [&](const ConnectionRecord&) { if (arm) cancel = true; };
+        BdptRenderer r(scene, settings), fresh(scene, settings);
+        r.render(2, 1);
+        const Image before = r.image();
+        const std::uint64_t samples = r.counters().samples;
+        arm = true;
+        CHECK_FALSE(r.render_pass(&cancel, 1));
+        CHECK(cancel);
+        if (K == 0) {
+            CHECK(r.passes() == 2);
+            CHECK(r.image().pixels == before.pixels);
+            CHECK(r.counters().samples == samples);
+        } else {  // the stopped pass's own contributions were in the buffers: gone with them
+            CHECK(r.passes() == 0);
+            CHECK(r.strategy_film() == nullptr);
+            CHECK(r.counters().samples == 0);
+        }
+        // Rendering on gives the numbers of a renderer that was never stopped.
+        arm = false;
+        cancel = false;
+        const std::int64_t passes = r.passes() + 2;
+        while (r.passes() < passes) REQUIRE(r.render_pass(&cancel, 1));
+        fresh.render(passes, 1);
+        CHECK(r.image().pixels == fresh.image().pixels);
+        CHECK(r.counters().samples == fresh.counters().samples);
+        for (Strategy st : fresh.strategies()) CHECK(r.weighted(st).pixels == fresh.weighted(st).pixels);
+        if (K > 0) CHECK(r.longer_paths_at(20, 15) == fresh.longer_paths().at(20, 15));
+    }
+}
+
 TEST_CASE("the per-strategy buffers at 640x480 fit in 512 MiB") {
     const double mib = 1024.0 * 1024.0;
     // K = 5 (paths of up to 6 vertices): 25 strategies and the slot for longer paths.

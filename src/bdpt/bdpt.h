@@ -27,17 +27,19 @@
 //   auto values = r.pixel_strategies(px, py);  // the same numbers at one pixel
 //   r.counters().rejected();               // non-finite samples (must be 0)
 //
+//   std::atomic<bool> cancel{false};      // the viewer: one pass at a time, and
+//   r.render_pass(&cancel);                // a restart sets `cancel` to stop it at once
+//
 // render() blocks; run it on a worker thread and call it again for more passes.
 // The accessors must not be called while render() runs on another thread.
 //
 // Underneath, one pass is render_passes() with bdpt_estimator() on a BdptContext
 // (its row form: four samples in flight), RenderOptions::first_pass = passes so
 // far (the random streams continue) and RenderOptions::strategies = a StrategyFilm
-// of strategy_slot_count(K) slots (src/bdpt/strategies.h names them). A caller
-// that needs to stop mid-pass (RenderOptions::cancel) drives that loop itself;
-// after a cancelled pass the StrategyFilm holds part of it and must be discarded.
+// of strategy_slot_count(K) slots (src/bdpt/strategies.h names them).
 // ---------------------------------------------------------------------------
 #pragma once
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -158,6 +160,12 @@ public:
     // Render for about `seconds` (whole passes).
     bool render_for(double seconds, int threads = 0,
                     const std::function<void(const ProgressInfo&)>& progress = {});
+    // Render one more pass, stopped as soon as *cancel is set (RenderOptions::cancel):
+    // the viewer's restart never waits for a pass to end. Returns false if stopped;
+    // nothing of that pass is kept. Its own contributions are in the per-strategy
+    // buffers already and cannot be taken out: with the buffers on, a stopped pass
+    // forgets every pass (reset()), as the viewer's restart does anyway.
+    bool render_pass(std::atomic<bool>* cancel, int threads = 0);
 
     std::int64_t passes() const { return film_.passes(); }
     const Film& film() const { return film_; }
@@ -165,13 +173,14 @@ public:
     const SampleCounters& counters() const { return counters_; }
     double seconds() const { return seconds_; }
 
-    bool has_strategies() const { return strategy_film_ != nullptr; }
+    bool has_strategies() const { return strategy_max_length() > 0; }
     int strategy_max_length() const { return context_->settings.strategy_max_length; }
     std::vector<Strategy> strategies() const;  // every (s, t) with 1 <= s+t-1 <= K
     Image weighted(Strategy st) const;
     Image unweighted(Strategy st) const;
     Image mean_weight(Strategy st) const;
     Image longer_paths() const;  // weighted sum of all paths longer than K
+    Vec3 longer_paths_at(int px, int py) const;
     struct PixelStrategy {
         Strategy strategy;
         Vec3 weighted, unweighted;
@@ -179,15 +188,20 @@ public:
         std::uint32_t samples = 0;  // samples in which the strategy reached this pixel
     };
     std::vector<PixelStrategy> pixel_strategies(int px, int py) const;
+    // The buffers themselves (slots: src/bdpt/strategies.h); null after reset()
+    // until the next pass (the accessors above then give empty images).
     const StrategyFilm* strategy_film() const { return strategy_film_.get(); }
     // Memory of the per-strategy buffers, in bytes.
     std::size_t strategy_bytes() const { return strategy_film_ ? strategy_film_->bytes() : 0; }
 
     // Forget all passes (e.g. after the scene changed: make a new renderer instead).
+    // The per-strategy buffers are freed and made again, empty, by the next pass:
+    // making them costs more than a restart should wait for.
     void reset();
 
 private:
-    bool run(const RenderOptions& options, const std::function<void(const ProgressInfo&)>& progress);
+    RenderResult run(const RenderOptions& options, const std::function<void(const ProgressInfo&)>& progress);
+    void make_strategy_film();  // when they are on and not made yet
 
     Scene scene_;
     Camera camera_;

@@ -7,23 +7,28 @@ namespace edubpt {
 BdptRenderer::BdptRenderer(const Scene& scene, BdptSettings settings)
     : scene_(scene), camera_((scene_.prepare(), scene_.camera)),
       film_(camera_.width(), camera_.height()) {
-    if (settings.strategy_max_length > 0)
-        strategy_film_ = std::make_unique<StrategyFilm>(camera_.width(), camera_.height(),
-                                                        strategy_slot_count(settings.strategy_max_length));
     context_ = std::make_unique<BdptContext>(scene_, camera_, std::move(settings));
+    make_strategy_film();
 }
 
-bool BdptRenderer::run(const RenderOptions& o, const std::function<void(const ProgressInfo&)>& progress) {
+void BdptRenderer::make_strategy_film() {
+    if (has_strategies() && !strategy_film_)
+        strategy_film_ = std::make_unique<StrategyFilm>(camera_.width(), camera_.height(),
+                                                        strategy_slot_count(strategy_max_length()));
+}
+
+RenderResult BdptRenderer::run(const RenderOptions& o, const std::function<void(const ProgressInfo&)>& progress) {
+    make_strategy_film();
     RenderOptions options = o;
     options.seed = scene_.render.seed;
     options.first_pass = film_.passes();
     options.strategies = strategy_film_.get();
-    const RenderResult r =
+    RenderResult r =
         render_passes(camera_.width(), camera_.height(), options, bdpt_estimator(*context_), progress);
     film_.merge(r.film);
     counters_ += r.counters;
     seconds_ += r.seconds;
-    return !r.interrupted;
+    return r;
 }
 
 bool BdptRenderer::render(std::int64_t passes, int threads,
@@ -31,7 +36,7 @@ bool BdptRenderer::render(std::int64_t passes, int threads,
     RenderOptions options;
     options.passes = passes;
     options.threads = threads;
-    return run(options, progress);
+    return !run(options, progress).interrupted;
 }
 
 bool BdptRenderer::render_for(double seconds, int threads,
@@ -40,7 +45,23 @@ bool BdptRenderer::render_for(double seconds, int threads,
     options.passes = 0;
     options.seconds = seconds;
     options.threads = threads;
-    return run(options, progress);
+    return !run(options, progress).interrupted;
+}
+
+bool BdptRenderer::render_pass(std::atomic<bool>* cancel, int threads) {
+    RenderOptions options;
+    options.passes = 1;
+    options.threads = threads;
+    options.cancel = cancel;
+    const SampleCounters counters = counters_;
+    const double seconds = seconds_;
+    if (!run(options, {}).interrupted) return true;
+    counters_ = counters;  // the film took nothing of the stopped pass (render_passes)
+    seconds_ = seconds;
+    // Stopped by `cancel`, the buffers hold part of the pass (Ctrl-C stops only
+    // between passes while they are on: then nothing of it went in).
+    if (strategy_film_ && cancel && cancel->load()) reset();
+    return false;
 }
 
 std::vector<Strategy> BdptRenderer::strategies() const {
@@ -62,6 +83,9 @@ Image BdptRenderer::mean_weight(Strategy st) const {
 Image BdptRenderer::longer_paths() const {
     return strategy_film_ ? strategy_film_->weighted(longer_paths_slot(strategy_max_length())) : Image();
 }
+Vec3 BdptRenderer::longer_paths_at(int px, int py) const {
+    return strategy_film_ ? strategy_film_->weighted_at(longer_paths_slot(strategy_max_length()), px, py) : Vec3();
+}
 
 std::vector<BdptRenderer::PixelStrategy> BdptRenderer::pixel_strategies(int px, int py) const {
     std::vector<PixelStrategy> out;
@@ -76,9 +100,7 @@ std::vector<BdptRenderer::PixelStrategy> BdptRenderer::pixel_strategies(int px, 
 
 void BdptRenderer::reset() {
     film_ = Film(camera_.width(), camera_.height());
-    if (strategy_film_)
-        strategy_film_ = std::make_unique<StrategyFilm>(camera_.width(), camera_.height(),
-                                                        strategy_slot_count(strategy_max_length()));
+    strategy_film_.reset();  // made again by the next pass (make_strategy_film)
     counters_ = {};
     seconds_ = 0;
 }
