@@ -56,9 +56,7 @@ public:
     EstimatorBackend(const Scene& scene, const RenderSettings& st)
         : scene_(scene), camera_(scene_.camera), settings_(st),
           estimator_(make_estimator(st.algorithm, scene_, camera_)),
-          film_(camera_.width(), camera_.height()) {
-        if (const AlgorithmInfo* a = find_algorithm(st.algorithm)) unit_ = a->unit;
-    }
+          film_(camera_.width(), camera_.height()) {}
 
     bool render_pass(std::int64_t pass, std::atomic<bool>& cancel) override {
         RenderOptions o;
@@ -69,7 +67,6 @@ public:
     std::int64_t passes() const override { return film_.passes(); }
     Image mean() const override { return film_.mean(); }
     SampleCounters counters() const override { return counters_; }
-    std::string unit() const override { return unit_; }
 
 private:
     Scene scene_;
@@ -78,7 +75,6 @@ private:
     PixelEstimator estimator_;
     Film film_;
     SampleCounters counters_;
-    std::string unit_ = "samples";
 };
 
 }  // namespace

@@ -23,7 +23,6 @@ public:
     virtual std::int64_t passes() const = 0;
     virtual Image mean() const = 0;
     virtual SampleCounters counters() const = 0;
-    virtual std::string unit() const { return "samples"; }
 
     // Per-strategy images, for algorithms that have them.
     virtual bool has_strategies() const { return false; }

@@ -37,7 +37,6 @@ public:
     std::int64_t passes() const override { return renderer_.passes(); }
     Image mean() const override { return renderer_.image(); }
     SampleCounters counters() const override { return renderer_.counters(); }
-    std::string unit() const override { return "paths"; }
 
     bool has_strategies() const override { return true; }
     int max_length_shown() const override { return renderer_.strategy_max_length(); }

@@ -226,7 +226,7 @@ void Session::publish(Backend* backend, const Requests& req, bool done, const st
     s->probe_y = req.probe_y;
     s->tile_kind = req.kind;
     if (backend) {
-        s->algorithm_unit = backend->unit();
+        if (const AlgorithmInfo* a = find_algorithm(req.settings.algorithm)) s->algorithm_unit = a->unit;
         s->passes = backend->passes();
         s->counters = backend->counters();
         s->samples_per_second = seconds_ > 0 ? double(s->counters.samples) / seconds_ : 0;

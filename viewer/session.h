@@ -64,7 +64,7 @@ struct Snapshot {
     std::uint64_t generation = 0;  // increases at every restart
     std::uint64_t serial = 0;      // increases at every snapshot
     RenderSettings settings;
-    std::string algorithm_unit = "samples";
+    std::string algorithm_unit = "samples";  // what one pixel sample is: AlgorithmInfo::unit
     std::int64_t passes = 0;
     double seconds = 0;            // rendering time, pauses excluded
     double samples_per_second = 0;
