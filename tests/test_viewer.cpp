@@ -1,7 +1,8 @@
 // The progressive viewer (chapter 08), tested through its headless twin
 // build/edubpt-viewer-headless: what it draws, that its image is the command
 // line's, and that a click on the image (scripted, through ImGui's mouse input)
-// fills the pixel table with the per-strategy images' numbers.
+// fills the pixel table with the per-strategy images' numbers. Its render session
+// is driven in-process too, for its images in double precision.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -17,6 +18,10 @@
 
 #include "app/algorithms.h"
 #include "core/image.h"
+#ifdef EDUBPT_VIEWER_SESSION  // viewer/CMakeLists.txt links the session library
+#include "core/scene_file.h"
+#include "viewer/session.h"
+#endif
 
 using namespace edubpt;
 namespace fs = std::filesystem;
@@ -109,6 +114,32 @@ double region_stddev(const Png& png, int x0, int y0, int w, int h) {
     const double m = sum / n;
     return std::sqrt(std::max(0.0, sq / n - m * m));
 }
+
+// How many pixel values of two images (of one size) differ by more than `relative`.
+int values_apart(const Image& a, const Image& b, double relative) {
+    REQUIRE(a.pixels.size() == b.pixels.size());
+    int apart = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const double x = a.pixels[i][c], y = b.pixels[i][c];
+            if (!(std::abs(x - y) <= relative * std::max(std::abs(x), std::abs(y)))) ++apart;
+        }
+    return apart;
+}
+
+#ifdef EDUBPT_VIEWER_SESSION
+// The viewer's render session, in-process: its running image after `passes` passes.
+Image session_image(const Scene& scene, viewer::RenderSettings settings, std::int64_t passes) {
+    viewer::Session session(scene);
+    settings.target_passes = passes;
+    session.start(settings);
+    REQUIRE(session.wait_until_done(300));
+    const auto snap = session.snapshot();
+    REQUIRE(snap->error.empty());
+    REQUIRE(snap->passes == passes);
+    return snap->mean;
+}
+#endif
 
 }  // namespace
 
@@ -273,4 +304,40 @@ TEST_CASE("for every algorithm, the viewer's progressive image is the command li
             if (!(x.pixels[i] == y.pixels[i])) ++differ;
         CHECK(differ == 0);
     }
+}
+
+TEST_CASE("the lesson engine renders in the viewer: the engine's image, to a relative 1e-9") {
+    if (no_viewer()) return;
+    const fs::path scene = small_scene();
+    const fs::path dir = kWork / "engine";
+    fs::create_directories(dir);
+    // The program takes --engine and says which code renders.
+    std::map<std::string, Image> saved;
+    for (const std::string engine : {"fast", "lesson"}) {
+        const fs::path image = dir / (engine + ".pfm"), err = dir / (engine + ".err");
+        REQUIRE(run(headless() + " " + scene.string() + " --spp 3 --seed 5 --algo " + algo() + " --engine " + engine +
+                    " --width 640 --height 400 --save-image " + image.string() + " 2>" + err.string()) == 0);
+        CHECK(read_text(err).find(algo() + " (" + engine + " code)") != std::string::npos);
+        saved[engine] = read_image(image.string());
+    }
+    CHECK(values_apart(saved["fast"], saved["lesson"], 1e-6) == 0);  // PFM keeps floats: relative 1e-6
+#ifdef EDUBPT_VIEWER_SESSION
+    // The session's images themselves, in doubles, for every algorithm.
+    const Scene loaded = load_scene(scene.string());
+    for (const auto& a : algorithms()) {
+        CAPTURE(a.name);
+        viewer::RenderSettings settings = viewer::Session::defaults_for(loaded);
+        settings.algorithm = a.name;
+        settings.seed = 5;
+        const Image fast = session_image(loaded, settings, 3);
+        settings.engine = Engine::Lesson;
+        const Image lesson = session_image(loaded, settings, 3);
+        CHECK(values_apart(fast, lesson, 1e-9) == 0);
+        double sum = 0;
+        for (const Vec3& v : lesson.pixels) sum += v.x + v.y + v.z;
+        CHECK(sum > 0);
+    }
+#else
+    MESSAGE("the session's double-precision images were not compared: no viewer session library");
+#endif
 }

@@ -9,11 +9,14 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL)
 
 set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
 
-add_library(edubpt_viewer_ui STATIC
-  session.cpp backend.cpp bdpt_backend.cpp ui.cpp options.cpp app.cpp
-  ${IMGUI_BACKENDS}/imgui_impl_opengl2.cpp)
+# The render session and its backends draw nothing: tests/test_viewer.cpp drives them too.
+add_library(edubpt_viewer_session STATIC session.cpp backend.cpp bdpt_backend.cpp)
+target_include_directories(edubpt_viewer_session PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(edubpt_viewer_session PUBLIC edubpt_app)
+
+add_library(edubpt_viewer_ui STATIC ui.cpp options.cpp app.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl2.cpp)
 target_include_directories(edubpt_viewer_ui PUBLIC ${CMAKE_SOURCE_DIR} /usr/include/imgui/backends)
-target_link_libraries(edubpt_viewer_ui PUBLIC edubpt_app PkgConfig::IMGUI PRIVATE PkgConfig::STB)
+target_link_libraries(edubpt_viewer_ui PUBLIC edubpt_viewer_session PkgConfig::IMGUI PRIVATE PkgConfig::STB)
 # The ImGui backends are third-party code: no warnings of ours for them.
 set_source_files_properties(${IMGUI_BACKENDS}/imgui_impl_opengl2.cpp ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp
                             PROPERTIES COMPILE_OPTIONS "-w")
@@ -39,7 +42,9 @@ else()
 endif()
 set_tests_properties("viewer: the window program renders under xvfb-run" PROPERTIES LABELS viewer TIMEOUT 120)
 
-# tests/test_viewer.cpp runs the headless program.
+# tests/test_viewer.cpp runs the headless program, and the session in-process.
 if(TARGET test_viewer)
   add_dependencies(test_viewer edubpt-viewer-headless)
+  target_link_libraries(test_viewer PRIVATE edubpt_viewer_session)
+  target_compile_definitions(test_viewer PRIVATE EDUBPT_VIEWER_SESSION)
 endif()

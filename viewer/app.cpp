@@ -29,8 +29,9 @@ int run(const ViewerArgs& a, Platform& platform) {
     if (a.start_paused) session.set_paused(true);
     session.start(settings);
     if (!a.quiet)
-        std::fprintf(stderr, "edubpt-viewer%s: %s, %s, %d threads%s\n", headless ? "-headless" : "", a.scene.c_str(),
-                     settings.algorithm.c_str(), resolve_threads(settings.threads),
+        std::fprintf(stderr, "edubpt-viewer%s: %s, %s (%s code), %d threads%s\n", headless ? "-headless" : "",
+                     a.scene.c_str(), settings.algorithm.c_str(), engine_name(settings.engine),
+                     resolve_threads(settings.threads),
                      settings.target_passes > 0 ? (", until " + std::to_string(settings.target_passes) + " spp").c_str()
                                                 : "");
 

@@ -55,7 +55,7 @@ class EstimatorBackend : public Backend {
 public:
     EstimatorBackend(const Scene& scene, const RenderSettings& st)
         : scene_(scene), camera_(scene_.camera), settings_(st),
-          estimator_(make_estimator(st.algorithm, scene_, camera_)),
+          estimator_(make_estimator(st.algorithm, scene_, camera_, {st.heuristic, st.engine})),
           film_(camera_.width(), camera_.height()) {}
 
     bool render_pass(std::int64_t pass, std::atomic<bool>& cancel) override {

@@ -15,6 +15,7 @@ namespace {
 BdptSettings bdpt_settings(const Scene& scene, const RenderSettings& st) {
     BdptSettings bs;
     bs.heuristic = st.heuristic;
+    bs.engine = st.engine;
     // Paths longer than the scene allows would only give empty rows.
     bs.strategy_max_length = std::clamp(st.grid_length, 1, 8);
     if (scene.render.max_path_length > 0)

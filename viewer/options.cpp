@@ -21,6 +21,11 @@ void add_viewer_options(CLI::App& app, ViewerArgs& a, bool headless) {
     app.add_option("--algo", a.algorithm, algo_help);
     app.add_option("--heuristic", a.heuristic, "MIS heuristic of the BDPT: power, balance or uniform")
         ->capture_default_str();
+    app.add_option("--engine", a.engine,
+                   "fast: the engine (lanes, rows, caches); lesson: the plain code the chapters quote (slower, "
+                   "the same image to 1e-9)")
+        ->check(CLI::IsMember({"fast", "lesson"}))
+        ->capture_default_str();
     app.add_option("--max-path-length", a.max_path_length, "at most this many segments (0: no limit)");
     app.add_option("--focus-distance", a.focus_distance, "lens to the plane in focus (A); default: the scene's");
     app.add_option("--lens-radius", a.lens_radius, "lens radius (0: pinhole); default: the scene's");
@@ -77,6 +82,7 @@ RenderSettings initial_settings(const Scene& scene, const ViewerArgs& a) {
     }
     s.heuristic = parse_heuristic(a.heuristic);
     if (s.heuristic == Heuristic::Maximum) throw std::invalid_argument("--heuristic: power, balance or uniform");
+    s.engine = a.engine == "lesson" ? Engine::Lesson : Engine::Fast;
     if (a.max_path_length >= 0) s.max_path_length = a.max_path_length;
     if (a.focus_distance > 0) s.focus_distance = a.focus_distance;
     if (a.lens_radius >= 0) s.lens_radius = a.lens_radius;

@@ -17,6 +17,7 @@ struct ViewerArgs {
     std::string scene;
     std::string algorithm;  // empty: BDPT if built, else pt
     std::string heuristic = "power";
+    std::string engine = "fast";
     int max_path_length = -1;  // -1: the scene's
     double focus_distance = -1, lens_radius = -1;
     std::int64_t seed = -1;

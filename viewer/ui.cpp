@@ -272,6 +272,7 @@ ViewerUi::ViewerUi(Session& session, const RenderSettings& settings, const UiOpt
     for (size_t i = 0; i < algos_.size(); ++i)
         if (algos_[i] == settings_.algorithm) algo_index_ = int(i);
     heuristic_index_ = index_of(settings_.heuristic);
+    engine_index_ = settings_.engine == Engine::Lesson ? 1 : 0;
     std::snprintf(save_prefix_, sizeof save_prefix_, "%s", opt_.save_prefix.c_str());
     std::snprintf(reference_path_, sizeof reference_path_, "%s", opt_.reference.c_str());
     main_tex_ = std::make_unique<Texture>();
@@ -292,6 +293,7 @@ std::string ViewerUi::take_screenshot_request() {
 void ViewerUi::apply_settings_change() {
     settings_.algorithm = algos_[algo_index_];
     settings_.heuristic = heuristic_of(heuristic_index_);
+    settings_.engine = engine_index_ == 1 ? Engine::Lesson : Engine::Fast;
     session_.restart(settings_);
 }
 
@@ -373,6 +375,10 @@ void ViewerUi::controls_window() {
     ImGui::BeginDisabled(!Session::algorithm_has_strategies(algos_[algo_index_]));
     if (ImGui::Combo("MIS heuristic", &heuristic_index_, kHeuristics, 3)) apply_settings_change();
     ImGui::EndDisabled();
+    if (ImGui::Combo("engine", &engine_index_, "fast\0lesson\0")) apply_settings_change();
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("fast: the engine (lanes, rows, caches); lesson: the plain code\n"
+                          "the chapters quote, one sample at a time. The same image to 1e-9.");
     if (ImGui::SliderInt("max path length", &settings_.max_path_length, 0, 12,
                          settings_.max_path_length == 0 ? "no limit" : "%d"))
         apply_settings_change();
@@ -442,7 +448,8 @@ void ViewerUi::controls_window() {
     if (snap_) {
         ImGui::Text("%lld samples per pixel%s", static_cast<long long>(snap_->passes),
                     snap_->done ? " (done)" : snap_->paused ? " (paused)" : "");
-        ImGui::Text("%s%s/s", format_rate(snap_->samples_per_second).c_str(), snap_->algorithm_unit.c_str());
+        ImGui::Text("%s%s/s (%s code)", format_rate(snap_->samples_per_second).c_str(), snap_->algorithm_unit.c_str(),
+                    engine_name(snap_->settings.engine));
         ImGui::Text("rendering time %s", format_duration(snap_->seconds).c_str());
         ImGui::Text("snapshot %.1f ms", snap_->snapshot_ms);
         if (snap_->counters.rejected() > 0)
