@@ -144,6 +144,29 @@ TEST_CASE("reference-noise correction: a synthetic case with a known answer") {
     CHECK_THROWS_AS(measure_error(Image(4, 4), Image(), Image(5, 4), Image()), std::invalid_argument);
 }
 
+TEST_CASE("the per-pixel relative error (the viewer's map) is what the uncorrected relMSE averages") {
+    const Synthetic s = make_synthetic(0.02, 0.03, 0.02, 9);
+    CHECK(rel_mse_offset(s.reference) == doctest::Approx(rel_eps(s.reference)).epsilon(1e-12));
+    const Image map = relative_error_map(s.image, s.reference);
+    REQUIRE(map.width == s.image.width);
+    REQUIRE(map.height == s.image.height);
+    const double eps = rel_eps(s.reference);
+    double sum = 0, worst = 0;
+    for (std::size_t i = 0; i < map.pixels.size(); ++i) {
+        double e = 0;
+        for (int c = 0; c < 3; ++c) {
+            const double d = s.image.pixels[i][c] - s.reference.pixels[i][c], r = s.reference.pixels[i][c];
+            e += d * d / (r * r + eps) / 3;
+        }
+        worst = std::max(worst, std::abs(map.pixels[i].x - e) / e);
+        sum += map.pixels[i].x;
+    }
+    CHECK(worst < 1e-12);
+    const ErrorMetrics m = measure_error(s.image, Image(), s.reference, Image());
+    CHECK(sum / double(map.pixels.size()) == doctest::Approx(m.rel_mse_raw).epsilon(1e-12));
+    CHECK(m.rel_mse == m.rel_mse_raw);  // no variances, nothing taken out
+}
+
 TEST_CASE("the report: unbiased errors fall with slope -1/2, a path-length cut of 2 levels off") {
     // A real report, small: the Cornell box at 40x30, runs of 256 passes scored at
     // log-spaced pass counts (deterministic), against a path-traced reference of

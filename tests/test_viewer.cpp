@@ -19,6 +19,7 @@
 #include "app/algorithms.h"
 #include "core/image.h"
 #ifdef EDUBPT_VIEWER_SESSION  // viewer/CMakeLists.txt links the session library
+#include "convergence/convergence.h"
 #include "core/scene_file.h"
 #include "viewer/session.h"
 #endif
@@ -339,5 +340,33 @@ TEST_CASE("the lesson engine renders in the viewer: the engine's image, to a rel
     }
 #else
     MESSAGE("the session's double-precision images were not compared: no viewer session library");
+#endif
+}
+
+TEST_CASE("against a reference, the viewer's relMSE is the convergence report's") {
+#ifdef EDUBPT_VIEWER_SESSION
+    const Scene scene = load_scene(small_scene().string());
+    viewer::RenderSettings settings = viewer::Session::defaults_for(scene);
+    settings.algorithm = "pt";
+    settings.seed = 3;
+    const Image reference = session_image(scene, settings, 4);  // another seed: a noisy "reference"
+    settings.seed = 4;
+    settings.target_passes = 2;
+    viewer::Session session(scene);
+    session.set_reference(reference, "reference");
+    session.start(settings);
+    REQUIRE(session.wait_until_done(300));
+    const auto snap = session.snapshot();
+    REQUIRE(snap->error_history.size() >= 1);
+    const viewer::ErrorPoint& e = snap->error_history.back();
+    CHECK(e.passes == 2);
+    const ErrorMetrics m = measure_error(snap->mean, Image(), reference, Image());
+    CHECK(e.relmse == m.rel_mse);
+    CHECK(e.rmse == m.rmse);
+    CHECK(e.relmse > 0);
+    const Image map = relative_error_map(snap->mean, reference);
+    CHECK(snap->error_map.pixels == map.pixels);
+#else
+    MESSAGE("skipped: no viewer session library");
 #endif
 }

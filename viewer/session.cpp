@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 
 #include "app/algorithms.h"
+#include "convergence/convergence.h"
 #include "viewer/backend.h"
 
 namespace edubpt::viewer {
@@ -256,10 +256,8 @@ void Session::publish(Backend* backend, const Requests& req, bool done, const st
             if (ref.width == s->mean.width && ref.height == s->mean.height) {
                 if (s->passes > 0 &&
                     (history_.empty() || history_.back().passes != s->passes)) {
-                    ErrorPoint e = image_error(s->mean, ref);
-                    e.seconds = seconds_;
-                    e.passes = s->passes;
-                    history_.push_back(e);
+                    const ErrorMetrics e = measure_error(s->mean, {}, ref, {});
+                    history_.push_back({seconds_, s->passes, e.rel_mse, e.rmse});
                 }
                 s->error_map = relative_error_map(s->mean, ref);
             } else if (s->error.empty()) {
@@ -277,33 +275,6 @@ void Session::publish(Backend* backend, const Requests& req, bool done, const st
         snapshot_ = std::move(s);
     }
     snapshot_cv_.notify_all();
-}
-
-ErrorPoint image_error(const Image& image, const Image& ref) {
-    double rel = 0, sq = 0;
-    const size_t n = std::min(image.pixels.size(), ref.pixels.size());
-    for (size_t i = 0; i < n; ++i)
-        for (int c = 0; c < 3; ++c) {
-            const double d = image.pixels[i][c] - ref.pixels[i][c];
-            const double r = ref.pixels[i][c];
-            rel += d * d / (r * r + 0.01);
-            sq += d * d;
-        }
-    const double count = n > 0 ? 3.0 * double(n) : 1.0;
-    return {0, 0, rel / count, std::sqrt(sq / count)};
-}
-
-Image relative_error_map(const Image& image, const Image& ref) {
-    Image out(image.width, image.height);
-    for (size_t i = 0; i < out.pixels.size() && i < ref.pixels.size(); ++i) {
-        double e = 0;
-        for (int c = 0; c < 3; ++c) {
-            const double d = image.pixels[i][c] - ref.pixels[i][c];
-            e += d * d / (ref.pixels[i][c] * ref.pixels[i][c] + 0.01);
-        }
-        out.pixels[i] = Vec3{e / 3, e / 3, e / 3};
-    }
-    return out;
 }
 
 Image downsample(const Image& image, int width) {

@@ -55,6 +55,8 @@ struct StrategyTile {
     Image image;  // downsampled, of the requested TileKind
 };
 
+// relMSE and RMSE as `edubpt converge` measures them (measure_error, src/convergence/convergence.h),
+// against a reference without its variance.
 struct ErrorPoint {
     double seconds;
     std::int64_t passes;
@@ -160,10 +162,6 @@ private:
     std::chrono::steady_clock::duration last_publish_cost_{};
 };
 
-// Relative MSE (per channel, (x - r)^2 / (r^2 + 0.01), averaged) and RMSE.
-ErrorPoint image_error(const Image& image, const Image& reference);
-// Per-pixel relative squared error, averaged over the channels.
-Image relative_error_map(const Image& image, const Image& reference);
 // Box-filter an image down to `width` columns (keeping the aspect ratio).
 Image downsample(const Image& image, int width);
 

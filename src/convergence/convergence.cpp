@@ -27,10 +27,7 @@ ErrorMetrics measure_error(const Image& image, const Image& image_variance, cons
                                     std::to_string(image.height) + ", the reference " +
                                     std::to_string(reference.width) + "x" + std::to_string(reference.height));
     const bool has_iv = !image_variance.pixels.empty(), has_rv = !reference_variance.pixels.empty();
-    double mean_r = 0;
-    for (const Vec3& p : reference.pixels) mean_r += p.x + p.y + p.z;
-    mean_r /= 3.0 * double(std::max<std::size_t>(1, reference.pixels.size()));
-    const double eps = kRelMseEpsilon * (mean_r > 0 ? mean_r * mean_r : 1.0);
+    const double eps = rel_mse_offset(reference);
     double sq = 0, sq_raw = 0, rel = 0, rel_raw = 0, floor = 0, own = 0, excess = 0, excess_sq = 0;
     for (std::size_t i = 0; i < image.pixels.size(); ++i)
         for (int c = 0; c < 3; ++c) {
@@ -62,6 +59,27 @@ ErrorMetrics measure_error(const Image& image, const Image& image_variance, cons
     return m;
 }
 // ANCHOR_END: measure_error
+
+double rel_mse_offset(const Image& reference) {
+    double mean_r = 0;
+    for (const Vec3& p : reference.pixels) mean_r += p.x + p.y + p.z;
+    mean_r /= 3.0 * double(std::max<std::size_t>(1, reference.pixels.size()));
+    return kRelMseEpsilon * (mean_r > 0 ? mean_r * mean_r : 1.0);
+}
+
+Image relative_error_map(const Image& image, const Image& reference) {
+    const double eps = rel_mse_offset(reference);
+    Image out(image.width, image.height);
+    for (std::size_t i = 0; i < out.pixels.size() && i < reference.pixels.size(); ++i) {
+        double e = 0;
+        for (int c = 0; c < 3; ++c) {
+            const double I = image.pixels[i][c], R = reference.pixels[i][c];
+            e += (I - R) * (I - R) / (R * R + eps);
+        }
+        out.pixels[i] = Vec3(e / 3);
+    }
+    return out;
+}
 
 namespace {
 

@@ -42,6 +42,12 @@ struct ErrorMetrics {
 ErrorMetrics measure_error(const Image& image, const Image& image_variance, const Image& reference,
                            const Image& reference_variance);
 // ANCHOR_END: error_metrics
+// eps Rbar^2: what the relative error adds to R^2 (eps = kRelMseEpsilon; 1 for a black reference).
+double rel_mse_offset(const Image& reference);
+// Each pixel's relative squared error (I - R)^2 / (R^2 + eps Rbar^2), the mean over its
+// channels, no variance taken out: the terms whose mean is measure_error's rel_mse_raw
+// (the viewer's error map). Same size as `image`, which must be the reference's.
+Image relative_error_map(const Image& image, const Image& reference);
 
 // One run of the report: an algorithm of the registry and the choices it makes,
 // written "bdpt:heuristic=balance", "pt:max_path_length=2", "pt:rr=off:max_path_length=8",
