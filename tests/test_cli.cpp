@@ -162,7 +162,7 @@ TEST_CASE("Ctrl-C stops the render and saves the image so far, never half-writte
     fs::remove_all(dir);
 }
 
-TEST_CASE("bench prints each algorithm's rate, the per-strategy buffers' cost, the bare ray rates and the BDPT's rays per sample") {
+TEST_CASE("bench prints each algorithm's rate, the lesson's beside it, the per-strategy buffers' cost, the bare ray rates and the BDPT's rays per sample") {
     const fs::path out = scratch_dir("bench") / "bench.txt";
     const std::string cmd = kEdubpt + " bench --seconds 0.2 --algos pt,bdpt >" + out.string() + " 2>&1";
     const int raw = std::system(cmd.c_str());
@@ -179,6 +179,16 @@ TEST_CASE("bench prints each algorithm's rate, the per-strategy buffers' cost, t
         if (name == "bare") {  // "bare rays   37.5 M rays/s ..."
             double value = 0;
             if (words >> value) rate[name + " " + second] = value;
+            continue;
+        }
+        // "pt lesson   1.092 M paths/s   4.5 M rays/s   (... per CPU second)   fast / lesson = 1.77"
+        if (second == "lesson") {
+            double value = 0;
+            if (words >> value) rate[name + " lesson"] = value;
+            CHECK(line.find("per CPU second") != std::string::npos);
+            const std::string ratio = "fast / lesson = ";
+            if (const auto at = line.find(ratio); at != std::string::npos)
+                rate[name + " fast/lesson"] = std::strtod(line.c_str() + at + ratio.size(), nullptr);
             continue;
         }
         // "bdpt       rays per sample: 7.82 + 14.56 shadow rays; ... take 30 % of its time: at most 4.4 M ..."
@@ -201,6 +211,11 @@ TEST_CASE("bench prints each algorithm's rate, the per-strategy buffers' cost, t
     // Rates, not zeros or parse failures: both algorithms render something in 0.2 s.
     CHECK(rate["pt"] > 0);
     CHECK(rate["bdpt"] > 0);
+    // The lesson's code (--engines fast,lesson by default) and how much faster the engine is.
+    CHECK(rate["pt lesson"] > 0);
+    CHECK(rate["bdpt lesson"] > 0);
+    CHECK(rate["pt fast/lesson"] > 0);
+    CHECK(rate["bdpt fast/lesson"] > 0);
     CHECK(rate["bdpt+strat"] > 0);
     CHECK(buffers_priced);
     CHECK(rate["bare rays"] > 0);
@@ -212,6 +227,9 @@ TEST_CASE("bench prints each algorithm's rate, the per-strategy buffers' cost, t
     CHECK(rate["bdpt shadow rays"] > 0);
     CHECK(rate["bdpt ray share"] > 0);
     fs::remove_all(out.parent_path());
+    const Run bad = run("bench --engines fast,slow");
+    CHECK(bad.status == 2);
+    CHECK(bad.err.find("slow") != std::string::npos);
 }
 
 TEST_CASE("bench-original times the original code and edubpt in turns and prints their ratio") {

@@ -1,5 +1,6 @@
 #include "app/bench.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -20,6 +21,54 @@ std::string cpu_model() {
     return "unknown CPU";
 }
 
+namespace {
+
+// The engines of --engines, fast first whatever the order given.
+std::vector<Engine> parse_engines(const std::string& list) {
+    std::vector<Engine> engines;
+    std::stringstream in(list);
+    std::string name;
+    while (std::getline(in, name, ','))
+        if (name == "fast" || name == "lesson") engines.push_back(name == "lesson" ? Engine::Lesson : Engine::Fast);
+        else throw std::invalid_argument("unknown engine \"" + name + "\" (fast or lesson)");
+    if (engines.empty()) throw std::invalid_argument("no engine (fast, lesson or fast,lesson)");
+    std::sort(engines.begin(), engines.end());
+    engines.erase(std::unique(engines.begin(), engines.end()), engines.end());
+    return engines;
+}
+
+struct Measurement {
+    SampleCounters counters;
+    std::int64_t passes = 0;
+    double seconds = 0, cpu_seconds = 0;
+    double per_second() const { return double(counters.samples) / seconds; }
+};
+
+Measurement measure(const std::string& name, const Scene& scene, const Camera& camera, Engine engine,
+                    double seconds, int threads) {
+    RenderOptions options;
+    options.seconds = seconds;
+    options.threads = threads;
+    AlgorithmOptions ao;
+    ao.engine = engine;
+    const double cpu_start = process_cpu_seconds();
+    const RenderResult r =
+        render_passes(camera.width(), camera.height(), options, make_estimator(name, scene, camera, ao));
+    return {r.counters, r.film.passes(), r.seconds, process_cpu_seconds() - cpu_start};
+}
+
+// "pt   7.512 M paths/s   40.1 M rays/s   (... passes in 3.00 s; 3.756 M per CPU second)":
+// tools/excerpts.py (bench_table), tools/bench-original, tools/bench-compare and
+// tests/test_cli.cpp read these lines.
+void print_rate(const std::string& label, const std::string& unit, const Measurement& m, const std::string& tail) {
+    std::printf("%-10s %10.3f M %s/s   %8.1f M rays/s   (%lld passes in %.2f s; %.3f M per CPU second)%s\n",
+                label.c_str(), m.per_second() / 1e6, unit.c_str(), double(m.counters.rays) / m.seconds / 1e6,
+                static_cast<long long>(m.passes), m.seconds, double(m.counters.samples) / m.cpu_seconds / 1e6,
+                tail.c_str());
+}
+
+}  // namespace
+
 void add_bench_options(CLI::App& app, BenchArgs& a) {
     app.add_option("scene", a.scene, "scene file")->capture_default_str();
     app.add_option("--seconds", a.seconds, "time per measurement")->capture_default_str();
@@ -30,6 +79,19 @@ void add_bench_options(CLI::App& app, BenchArgs& a) {
         ->capture_default_str();
     app.add_option("--strategy-max-length", a.strategy_max_length,
                    "path lengths with their own buffers in the second bdpt run")
+        ->capture_default_str();
+    app.add_option("--engines", a.engines,
+                   "fast (the engine), lesson (the chapters' plain code) or both: each algorithm is measured "
+                   "with each, the lesson's line named NAME lesson with the engine's rate over the lesson's; "
+                   "the buffers' run, the ray shares and the BDPT's ray budget are the engine's")
+        ->check([](const std::string& list) {
+            try {
+                parse_engines(list);
+                return std::string();
+            } catch (const std::invalid_argument& e) {
+                return std::string(e.what());
+            }
+        })
         ->capture_default_str();
 }
 
@@ -45,25 +107,29 @@ int run_bench(const BenchArgs& a) {
     std::vector<std::pair<std::string, double>> ray_rates;  // for the bare-rate comparison below
     SampleCounters bdpt_counters;                            // for the BDPT's ray budget, below
     double bdpt_seconds = 0;
+    const std::vector<Engine> engines = parse_engines(a.engines);
     while (std::getline(list, name, ',')) {
         const AlgorithmInfo* info = find_algorithm(name);
         if (!info) throw std::invalid_argument("--algos: unknown algorithm \"" + name + "\"");
-        RenderOptions options;
-        options.seconds = a.seconds;
-        options.threads = threads;
-        const double cpu_start = process_cpu_seconds();
-        const RenderResult r = render_passes(camera.width(), camera.height(), options,
-                                             make_estimator(name, scene, camera));
-        const double cpu = process_cpu_seconds() - cpu_start;
-        const double per_second = double(r.counters.samples) / r.seconds;
-        std::printf("%-10s %10.3f M %s/s   %8.1f M rays/s   (%lld passes in %.2f s; %.3f M per CPU second)\n",
-                    name.c_str(), per_second / 1e6, info->unit.c_str(), double(r.counters.rays) / r.seconds / 1e6,
-                    static_cast<long long>(r.film.passes()), r.seconds, double(r.counters.samples) / cpu / 1e6);
-        if (name != "bdpt") {
-            ray_rates.emplace_back(name, double(r.counters.rays) / r.seconds);
-        } else {  // its rays are of two kinds: its ray budget, below
-            bdpt_counters = r.counters;
-            bdpt_seconds = r.seconds;
+        double fast_rate = 0;
+        for (Engine engine : engines) {
+            const Measurement m = measure(name, scene, camera, engine, a.seconds, threads);
+            if (engine == Engine::Lesson) {
+                char ratio[64] = "";
+                if (fast_rate > 0)
+                    std::snprintf(ratio, sizeof ratio, "   fast / lesson = %.2f", fast_rate / m.per_second());
+                print_rate(name + " lesson", info->unit, m, ratio);
+                continue;
+            }
+            print_rate(name, info->unit, m, "");
+            fast_rate = m.per_second();
+            if (name != "bdpt") {
+                ray_rates.emplace_back(name, double(m.counters.rays) / m.seconds);
+                continue;
+            }
+            // Its rays are of two kinds: its ray budget, below.
+            bdpt_counters = m.counters;
+            bdpt_seconds = m.seconds;
             // One BDPT sample: one eye subpath, one light subpath, all their
             // connections. Now with every strategy's buffers filled as well.
             BdptSettings settings;
@@ -73,7 +139,7 @@ int run_bench(const BenchArgs& a) {
             const double with = double(renderer.counters().samples) / renderer.seconds();
             std::printf("%-10s %10.3f M %s/s   with per-strategy buffers for lengths 1..%d (%.0f MiB): %+.0f %%\n",
                         "bdpt+strat", with / 1e6, info->unit.c_str(), a.strategy_max_length,
-                        double(renderer.strategy_bytes()) / (1024.0 * 1024.0), 100.0 * (with / per_second - 1.0));
+                        double(renderer.strategy_bytes()) / (1024.0 * 1024.0), 100.0 * (with / fast_rate - 1.0));
         }
     }
     // Bare ray casting (chapter results): Scene::intersect alone on random rays through
@@ -103,8 +169,9 @@ int run_bench(const BenchArgs& a) {
         const double per_sample = double(c.rays - c.shadow_rays) / samples, shadow = double(c.shadow_rays) / samples;
         const double seconds = per_sample / bare4 + shadow / bare_shadow;  // per sample, all threads
         std::printf("bdpt       rays per sample: %.2f + %.2f shadow rays; at the bare rates they take %.0f %% of its "
-                    "time: at most %.2f M samples/s\n",
-                    per_sample, shadow, 100.0 * seconds * samples / bdpt_seconds, 1e-6 / seconds);
+                    "time: at most %.2f M %s/s\n",
+                    per_sample, shadow, 100.0 * seconds * samples / bdpt_seconds, 1e-6 / seconds,
+                    find_algorithm("bdpt")->unit.c_str());
     }
     return 0;
 }

@@ -10,6 +10,7 @@ struct BenchArgs {
     double seconds = 3;
     int threads = 0;
     std::string algos = "pt,lt,lt-connect,bdpt";
+    std::string engines = "fast,lesson";  // each algorithm's engine and the lesson's code
     int strategy_max_length = 5;  // for the bdpt run with per-strategy buffers
 };
 
