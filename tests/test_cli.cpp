@@ -48,6 +48,36 @@ fs::path scratch_dir(const std::string& name) {
     return dir;
 }
 
+// Run `command` (a shell command line), which must succeed: what it printed, stdout and
+// stderr together, line by line.
+std::vector<std::string> output_lines(const std::string& command) {
+    const fs::path out = scratch_dir("output") / "out.txt";
+    const int raw = std::system((command + " >" + out.string() + " 2>&1").c_str());
+    REQUIRE(WIFEXITED(raw));
+    CHECK(WEXITSTATUS(raw) == 0);
+    std::ifstream in(out);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    fs::remove_all(out.parent_path());
+    return lines;
+}
+
+// Whether `line` is a timing script's first round, "round 1: ALGO  A 2.612 M unit/s  B
+// 1.213 M unit/s  RATIO 0.46" (A, B, RATIO: the labels given); if so, checks that both
+// rates are > 0 and the ratio is B / A, printed to within `tolerance`.
+bool check_round_line(const std::string& line, const std::string& a, const std::string& b, const std::string& ratio,
+                      double tolerance) {
+    char algo[16] = {};
+    double rate_a = 0, rate_b = 0, printed = 0;
+    const std::string format = "round 1: %15s " + a + " %lf M %*s " + b + " %lf M %*s " + ratio + " %lf";
+    if (std::sscanf(line.c_str(), format.c_str(), algo, &rate_a, &rate_b, &printed) != 4) return false;
+    CAPTURE(line);
+    CHECK(rate_a > 0);
+    CHECK(rate_b > 0);
+    CHECK(std::abs(printed - rate_b / rate_a) <= tolerance);
+    return true;
+}
+
 int count_lines(const std::string& s) {
     int n = 0;
     for (char c : s) n += c == '\n';
@@ -163,16 +193,9 @@ TEST_CASE("Ctrl-C stops the render and saves the image so far, never half-writte
 }
 
 TEST_CASE("bench prints each algorithm's rate, the lesson's beside it, the per-strategy buffers' cost, the bare ray rates and the BDPT's rays per sample") {
-    const fs::path out = scratch_dir("bench") / "bench.txt";
-    const std::string cmd = kEdubpt + " bench --seconds 0.2 --algos pt,bdpt >" + out.string() + " 2>&1";
-    const int raw = std::system(cmd.c_str());
-    REQUIRE(WIFEXITED(raw));
-    CHECK(WEXITSTATUS(raw) == 0);
-    std::ifstream in(out);
     std::map<std::string, double> rate;  // first number of each line, by its first word
-    std::string line;
     bool buffers_priced = false;
-    while (std::getline(in, line)) {
+    for (const std::string& line : output_lines(kEdubpt + " bench --seconds 0.2 --algos pt,bdpt")) {
         std::istringstream words(line);
         std::string name, second;
         if (!(words >> name >> second)) continue;
@@ -226,7 +249,6 @@ TEST_CASE("bench prints each algorithm's rate, the lesson's beside it, the per-s
     CHECK(rate["bdpt own rays"] >= 1);
     CHECK(rate["bdpt shadow rays"] > 0);
     CHECK(rate["bdpt ray share"] > 0);
-    fs::remove_all(out.parent_path());
     const Run bad = run("bench --engines fast,slow");
     CHECK(bad.status == 2);
     CHECK(bad.err.find("slow") != std::string::npos);
@@ -235,33 +257,55 @@ TEST_CASE("bench prints each algorithm's rate, the lesson's beside it, the per-s
 TEST_CASE("bench-original times the original code and edubpt in turns and prints their ratio") {
     // A stand-in for the original (tests/support/original_stub): the real one is not
     // part of the project. Run from the source directory (tests/CMakeLists.txt).
-    const fs::path out = scratch_dir("bench-original") / "out.txt";
-    const std::string cmd = "tools/bench-original tests/support/original_stub --rounds 1 --seconds 0.2 --spp 2 >" +
-                            out.string() + " 2>&1";
-    const int raw = std::system(cmd.c_str());
-    REQUIRE(WIFEXITED(raw));
-    CHECK(WEXITSTATUS(raw) == 0);
-    std::ifstream in(out);
-    std::string line;
     int rounds = 0, medians = 0;
-    while (std::getline(in, line)) {
+    for (const std::string& line :
+         output_lines("tools/bench-original tests/support/original_stub --rounds 1 --seconds 0.2 --spp 2")) {
         // "round 1: bdpt  original 2.612 M samples/s  edubpt 1.213 M samples/s  ratio 0.46"
-        char algo[8] = {};
-        double original = 0, ours = 0, ratio = 0;
-        if (std::sscanf(line.c_str(), "round 1: %7s original %lf M %*s edubpt %lf M %*s ratio %lf", algo, &original,
-                        &ours, &ratio) == 4) {
-            ++rounds;
-            CHECK(original > 0);
-            CHECK(ours > 0);
-            CHECK(std::abs(ratio - ours / original) <= 0.006);  // printed with 2 decimals
-        }
+        rounds += check_round_line(line, "original", "edubpt", "ratio", 0.006);  // printed with 2 decimals
         if (line.find("edubpt / original: median") != std::string::npos) ++medians;
     }
     CHECK(rounds == 2);  // bdpt and pt
     CHECK(medians == 2);
-    fs::remove_all(out.parent_path());
     // Not a checkout of the original: exit status 2, and the file it looked for.
     const Run bad = run_command("tools/bench-original /nonexistent");
     CHECK(bad.status == 2);
     CHECK(bad.err.find("/nonexistent/render.h") != std::string::npos);
+}
+
+TEST_CASE("bench-compare times two builds in turns and prints new / old per algorithm") {
+    // Two copies of this build: the ratios are about 1, and above all numbers.
+    const fs::path dir = scratch_dir("bench-compare");
+    for (const char* build : {"old", "new"}) {
+        fs::create_directories(dir / build);
+        fs::copy_file(kEdubpt, dir / build / "edubpt");
+        fs::permissions(dir / build / "edubpt", fs::perms::owner_exec, fs::perm_options::add);
+    }
+    const std::string old_dir = (dir / "old").string(), new_dir = (dir / "new").string();
+    int rounds = 0, medians = 0;
+    for (const std::string& line :
+         output_lines("tools/bench-compare " + old_dir + " " + new_dir + " --rounds 1 --seconds 0.2")) {
+        // "round 1: bdpt        old 1.213 M samples/s  new 1.220 M samples/s  new / old 1.006"
+        rounds += check_round_line(line, "old", "new", "new / old", 0.0006);  // printed with 3 decimals
+        // "pt          new / old: median 0.991 (range 0.976-1.006, 1 round)"
+        char algo[16] = {};
+        double median = 0;
+        if (std::sscanf(line.c_str(), "%15s new / old: median %lf", algo, &median) == 2) {
+            ++medians;
+            CHECK(median > 0);
+        }
+    }
+    CHECK(rounds == 2);  // pt and bdpt
+    CHECK(medians == 2);
+    // Bad arguments: one line, exit status 2.
+    for (const std::string& args : {old_dir + " /nonexistent", old_dir + " " + new_dir + " --rounds 0",
+                                    old_dir + " " + new_dir + " --seconds x", old_dir}) {
+        CAPTURE(args);
+        const Run bad = run_command("tools/bench-compare " + args);
+        CHECK(bad.status == 2);
+        CHECK(count_lines(bad.err) == 1);
+    }
+    CHECK(run_command("tools/bench-compare " + old_dir + " /nonexistent").err.find("/nonexistent/edubpt") !=
+          std::string::npos);
+    CHECK(run_command("tools/bench-compare --help").status == 0);
+    fs::remove_all(dir);
 }
