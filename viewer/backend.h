@@ -41,8 +41,9 @@ public:
 };
 
 // One pass, number `pass`, of `estimator` added to film and counters, with the
-// caller's seed, threads and per-strategy buffers in `options`; it stops as soon as
-// `cancel` is set. False if cancelled: then nothing was added to film and counters.
+// caller's seed and threads in `options`; it stops as soon as `cancel` is set.
+// False if cancelled: then nothing was added to film and counters. (The BDPT's
+// backend has BdptRenderer::render_pass, which minds its per-strategy buffers too.)
 bool render_one_pass(const Camera& camera, RenderOptions options, std::int64_t pass, std::atomic<bool>& cancel,
                      const PixelEstimator& estimator, Film& film, SampleCounters& counters);
 

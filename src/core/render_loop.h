@@ -100,8 +100,8 @@ struct RenderOptions {
     // Per-strategy buffers to accumulate into (BDPT), or null. They are kept
     // across calls, like first_pass. While they are on, Ctrl-C stops between
     // passes only, so that the buffers never hold part of a pass; `cancel` stops
-    // at once, and then the buffers do hold part of one: its caller (the viewer's
-    // restart) must discard them.
+    // at once, and then the buffers do hold part of one: its caller must discard
+    // them (BdptRenderer::render_pass does, for the viewer's restart).
     StrategyFilm* strategies = nullptr;
 };
 
