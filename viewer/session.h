@@ -15,6 +15,7 @@
 
 #include "core/film.h"
 #include "core/image.h"
+#include "core/render_loop.h"
 #include "core/scene.h"
 #include "mis/mis.h"
 
@@ -24,6 +25,7 @@ namespace edubpt::viewer {
 struct RenderSettings {
     std::string algorithm = "bdpt";
     Heuristic heuristic = Heuristic::Power;
+    Engine engine = Engine::Fast;  // the lesson's code or the engine's: the same image to 1e-9
     int max_path_length = 0;       // 0: no limit (Russian roulette only)
     double focus_distance = 140;   // A, lens to the plane in focus
     double lens_radius = 5;        // 0: pinhole
@@ -53,6 +55,8 @@ struct StrategyTile {
     Image image;  // downsampled, of the requested TileKind
 };
 
+// relMSE and RMSE as `edubpt converge` measures them (measure_error, src/convergence/convergence.h),
+// against a reference without its variance.
 struct ErrorPoint {
     double seconds;
     std::int64_t passes;
@@ -64,7 +68,7 @@ struct Snapshot {
     std::uint64_t generation = 0;  // increases at every restart
     std::uint64_t serial = 0;      // increases at every snapshot
     RenderSettings settings;
-    std::string algorithm_unit = "samples";
+    std::string algorithm_unit = "samples";  // what one pixel sample is: AlgorithmInfo::unit
     std::int64_t passes = 0;
     double seconds = 0;            // rendering time, pauses excluded
     double samples_per_second = 0;
@@ -158,10 +162,6 @@ private:
     std::chrono::steady_clock::duration last_publish_cost_{};
 };
 
-// Relative MSE (per channel, (x - r)^2 / (r^2 + 0.01), averaged) and RMSE.
-ErrorPoint image_error(const Image& image, const Image& reference);
-// Per-pixel relative squared error, averaged over the channels.
-Image relative_error_map(const Image& image, const Image& reference);
 // Box-filter an image down to `width` columns (keeping the aspect ratio).
 Image downsample(const Image& image, int width);
 
