@@ -170,7 +170,7 @@ void strategy_t0(const BdptContext& bc, const Subpath& light, const LensCrossing
 Vec3 end_f(const Scene& scene, const Vertex& v, const Vec3& to) {
     if (v.specular) return Vec3(0);
     const Sphere& s = scene.spheres[v.point.sphere];
-    const Vec3 wi = normalize(to - v.point.p);
+    const Vec3 wi = glm::normalize(to - v.point.p);
     if (v.point.role == VertexRole::Light) return emitted_radiance(s, v.point.n, wi);
     return diffuse_f(s, v.point.n, v.wo, wi);
 }

@@ -106,12 +106,12 @@ double pdf_area(const Scene& scene, const Camera& camera, const PathPoint& from,
     }
     case VertexRole::Light: {
         const Sphere& s = scene.spheres[from.sphere];
-        pdf_w = cosine_hemisphere_pdf_w(dot(normalize(to.p - from.p), emitting_normal(s, from.n)));
+        pdf_w = cosine_hemisphere_pdf_w(glm::dot(glm::normalize(to.p - from.p), emitting_normal(s, from.n)));
         break;
     }
     case VertexRole::Surface: {
         const Sphere& s = scene.spheres[from.sphere];
-        pdf_w = surface_pdf_w(s, from.n, normalize(prev->p - from.p), normalize(to.p - from.p)) *
+        pdf_w = surface_pdf_w(s, from.n, glm::normalize(prev->p - from.p), glm::normalize(to.p - from.p)) *
                 roulette_probability(scene, s);
         break;
     }

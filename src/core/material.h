@@ -34,7 +34,7 @@ inline double continuation_probability(const Sphere& s) {
 }
 // ANCHOR_END: continuation_probability
 
-inline Vec3 reflect(const Vec3& wo, const Vec3& n) { return n * (2.0 * dot(wo, n)) - wo; }
+inline Vec3 reflect(const Vec3& wo, const Vec3& n) { return n * (2.0 * glm::dot(wo, n)) - wo; }
 
 // Schlick's approximation of the Fresnel reflectance between media of indices
 // eta_a and eta_b, with cos_outer the cosine on the less dense side.
@@ -47,12 +47,12 @@ inline double schlick_fresnel(double eta_a, double eta_b, double cos_outer) {
 // Lambertian BRDF f = rho / pi for wo, wi on the same side of the surface
 // (spheres are two-sided: the lecture's walls are seen from inside).
 inline Vec3 diffuse_f(const Sphere& s, const Vec3& n, const Vec3& wo, const Vec3& wi) {
-    return dot(wo, n) * dot(wi, n) > 0 ? s.reflectance / kPi : Vec3{};
+    return glm::dot(wo, n) * glm::dot(wi, n) > 0 ? s.reflectance / kPi : Vec3{};
 }
 
 // Solid-angle pdf of sampling wi at a diffuse surface when arriving from wo.
 inline double diffuse_pdf_w(const Vec3& n, const Vec3& wo, const Vec3& wi) {
-    const double cos_o = dot(wo, n), cos_i = dot(wi, n);
+    const double cos_o = glm::dot(wo, n), cos_i = glm::dot(wi, n);
     return cos_o * cos_i > 0 ? std::abs(cos_i) / kPi : 0.0;
 }
 
@@ -68,11 +68,11 @@ struct GlassInterface {
 
 inline GlassInterface glass_interface(const Sphere& s, const Vec3& n, const Vec3& wo) {
     GlassInterface g;
-    const bool outside = dot(wo, n) > 0;
+    const bool outside = glm::dot(wo, n) > 0;
     g.eta_o = outside ? 1.0 : s.ior;
     g.eta_t = outside ? s.ior : 1.0;
     g.n_o = outside ? n : -n;
-    g.cos_o = std::abs(dot(wo, n));
+    g.cos_o = std::abs(glm::dot(wo, n));
     const double ratio = g.eta_o / g.eta_t;
     const double sin2_t = ratio * ratio * std::max(0.0, 1.0 - g.cos_o * g.cos_o);
     g.total_internal_reflection = sin2_t >= 1.0;
@@ -94,7 +94,7 @@ inline Vec3 refract(const Vec3& wo, const GlassInterface& g) {
 inline double glass_choice_probability(const Sphere& s, const Vec3& n, const Vec3& wo,
                                        const Vec3& wi) {
     const GlassInterface g = glass_interface(s, n, wo);
-    const bool reflection = dot(wo, n) * dot(wi, n) > 0;
+    const bool reflection = glm::dot(wo, n) * glm::dot(wi, n) > 0;
     return reflection ? g.fresnel : 1.0 - g.fresnel;
 }
 
@@ -117,7 +117,7 @@ inline BsdfSample sample_bsdf(const Sphere& s, const Vec3& n, const Vec3& wo, do
     BsdfSample bs;
     switch (s.material) {
     case Material::Diffuse: {
-        const Vec3 n_o = dot(wo, n) > 0 ? n : -n;
+        const Vec3 n_o = glm::dot(wo, n) > 0 ? n : -n;
         const Vec3 local = sample_cosine_hemisphere(u1, u2);
         bs.wi = to_world_around(n_o, local);  // = Frame(n_o).to_world(local)
         bs.pdf_w = cosine_hemisphere_pdf_w(local.z);

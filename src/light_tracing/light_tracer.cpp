@@ -127,7 +127,7 @@ Vec3 light_trace_connect(const Scene& scene, const Camera& camera, const LightSa
     auto connect = [&](const Vec3& y, const Vec3& n, int sphere, const Vec3& beta, auto&& f_towards) {
         const auto proj = camera.project(x0, y);
         if (!proj) return;  // not imaged on the sensor
-        const Vec3 f = f_towards(normalize(x0 - y));
+        const Vec3 f = f_towards(glm::normalize(x0 - y));
         if (is_black(f)) return;
         const double g = geometry_factor(y, n, x0, camera.axis());
         const Vec3 c = beta * f * (g * camera.importance(*proj) * beta_x0 / n_subpaths);

@@ -64,7 +64,7 @@ LightSubpathStart start_light_subpath(const Scene& scene, const LightSampler& li
 inline Vec3 emitting_normal(const Sphere& s, const Vec3& n) { return s.emits_inward ? -n : n; }
 // Le(y0 -> w): the sphere's emission on its emitting side, 0 on the other.
 inline Vec3 emitted_radiance(const Sphere& s, const Vec3& n, const Vec3& w) {
-    return dot(w, emitting_normal(s, n)) > 0 ? s.emission : Vec3{};
+    return glm::dot(w, emitting_normal(s, n)) > 0 ? s.emission : Vec3{};
 }
 
 // One step of a light subpath after it hit a surface: Russian roulette, then a

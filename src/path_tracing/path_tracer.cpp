@@ -40,7 +40,7 @@ bool continue_path(const Scene& scene, const Hit& hit, PathState& path, Rng& rng
     const RenderSettings& settings = scene.render;
     ++path.segments;
     const Sphere& s = scene.spheres[hit.sphere];
-    const bool from_outside = dot(path.ray.dir, hit.normal) < 0;
+    const bool from_outside = glm::dot(path.ray.dir, hit.normal) < 0;
     if (s.is_emitter() && from_outside != s.emits_inward)
         path.radiance += path.throughput * s.emission;  // Le(x -> previous vertex)
 

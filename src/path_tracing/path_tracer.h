@@ -29,12 +29,12 @@ inline CameraRay sample_camera_ray(const Camera& camera, double px, double py, R
     const double u = rng.uniform(), v = rng.uniform();
     const Vec3 x_sensor = camera.sensor_point(px + u, py + v);
     const Vec3 x0 = camera.sample_lens(rng);
-    const Vec3 dir = normalize(camera.focus_point(x_sensor) - x0);
+    const Vec3 dir = glm::normalize(camera.focus_point(x_sensor) - x0);
 
     // W cos^2(theta) / |x0 - x_I|^2 / (p_sensor p_lens)      (lecture Part 3)
     // with |x0 - x_I| cos(theta) = (x0 - x_I).axis, so no square root is needed.
     const Vec3 to_lens = x0 - x_sensor;
-    const double axial = dot(to_lens, camera.axis()), d2 = length_squared(to_lens);
+    const double axial = glm::dot(to_lens, camera.axis()), d2 = length_squared(to_lens);
     const double weight = camera.sensitivity() * (axial * axial) / (d2 * d2) * camera.pixel_area() /
                           camera.lens_pdf_a();
     return {x0, dir, weight};

@@ -12,8 +12,8 @@ namespace edubpt {
 // `normal_to` the surface normal at `to` (either orientation).
 inline double to_area_pdf(double pdf_w, const Vec3& from, const Vec3& to, const Vec3& normal_to) {
     const Vec3 d = to - from;
-    const double dist2 = dot(d, d);
-    return pdf_w * std::abs(dot(normal_to, d)) / (dist2 * std::sqrt(dist2));
+    const double dist2 = glm::dot(d, d);
+    return pdf_w * std::abs(glm::dot(normal_to, d)) / (dist2 * std::sqrt(dist2));
 }
 // ANCHOR_END: to_area_pdf
 
@@ -23,8 +23,8 @@ inline double to_area_pdf(double pdf_w, const Vec3& from, const Vec3& to, const 
 inline double geometry_factor(const Vec3& x, const Vec3& normal_x, const Vec3& y,
                               const Vec3& normal_y) {
     const Vec3 d = y - x;
-    const double dist2 = dot(d, d);
-    return std::abs(dot(normal_x, d)) * std::abs(dot(normal_y, d)) / (dist2 * dist2);
+    const double dist2 = glm::dot(d, d);
+    return std::abs(glm::dot(normal_x, d)) * std::abs(glm::dot(normal_y, d)) / (dist2 * dist2);
 }
 // ANCHOR_END: geometry_factor
 

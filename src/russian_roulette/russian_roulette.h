@@ -58,7 +58,7 @@ inline RouletteEstimate furnace_estimate(const Furnace& furnace, double q, int m
     while (true) {
         const Vec3 n = -x;
         const Vec3 d = Frame(n).to_world(sample_cosine_hemisphere(rng.uniform(), rng.uniform()));
-        x = normalize(x + d * (2 * dot(d, n)));  // the chord of the unit sphere
+        x = glm::normalize(x + d * (2 * glm::dot(d, n)));  // the chord of the unit sphere
         ++e.terms;
         if (x.z > 1 - 2 * furnace.emitting_fraction) e.value += throughput * furnace.emission;
         if (max_terms > 0 && e.terms == max_terms) break;
