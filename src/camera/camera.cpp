@@ -1,5 +1,7 @@
 #include "camera/camera.h"
 
+#include "probability/pdf_conversion.h"
+
 namespace edubpt {
 
 Camera::Camera(const CameraSettings& s)
@@ -110,8 +112,9 @@ double Camera::direction_pdf_w(const Projection& p, double pdf_sensor_a) const {
 
 template <class P, class T>
 T Camera::area_pdf_of(const P& p, double pdf_sensor_a, T cos_x1_dist) const {
-    // direction_pdf_w * cos_x1 / |d|^2 = pdf B^2 |d|^3 / axial^3 * (cos_x1_dist / |d|) / |d|^2
-    return pdf_sensor_a * B_ * B_ * cos_x1_dist / (p.axial * p.axial * p.axial);
+    // direction_pdf_w = pdf B^2 |d|^3 / axial^3 moved to the area at x1: passed as
+    // p_w / |d|^3 and |d| cos_x1, so that |d|^2 / |d|^2 = 1 is left over.
+    return area_pdf_from_solid_angle(pdf_sensor_a * B_ * B_ / (p.axial * p.axial * p.axial), cos_x1_dist, 1.0);
 }
 // ANCHOR_END: importance
 

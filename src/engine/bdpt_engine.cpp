@@ -91,7 +91,7 @@ void extend_subpath(const Scene& scene, const Camera& camera, SampleContext& ctx
         x.n = hit->normal;
         x.wo = -dir;
         x.beta = beta;
-        x.pdf_fwd = pdf_w * inv_t2 * std::abs(dot(x.n, dir));
+        x.pdf_fwd = area_pdf_from_solid_angle(pdf_w, std::abs(dot(x.n, dir)), inv_t2);
         x.inv_pdf_fwd = 1.0 / x.pdf_fwd;
         x.sphere = hit->sphere;
         x.enclosing = scene.enclosing_spheres(x.p, x.sphere);
@@ -100,7 +100,7 @@ void extend_subpath(const Scene& scene, const Camera& camera, SampleContext& ctx
         if (!x.specular) {
             const double cos_x = dot(x.wo, x.n);
             if (reachable(camera, from))
-                x.prev_rev = std::abs(cos_x) * kInvPi * q * inv_t2 * std::abs(dot(from.n, dir));
+                x.prev_rev = area_pdf_from_solid_angle(std::abs(cos_x) * kInvPi * q, std::abs(dot(from.n, dir)), inv_t2);
             x.n_side = cos_x > 0 ? x.n : -x.n;
             x.beta_f = beta * s.reflectance * kInvPi;
             x.connectible = !is_black(x.beta_f);
@@ -320,16 +320,21 @@ void fill_light_groups(const std::vector<Vertex>& light, LightGroup* groups) {
 // What both connection loops of connect_subpaths compute of the segments d = x.p - y.p
 // from one eye vertex x to four light vertices y, from |d| cos at each end, with one
 // division and no sqrt: G = cos_y cos_x / |d|^2, and the area pdf with which a
-// diffuse end (or the light) makes the other end: its direction pdf cos / pi times
-// q, moved by to_area_pdf, which is G q / pi.
+// diffuse end (or the light) makes the other end: its direction pdf q cos / pi
+// moved to the other end's area (area_pdf_from_solid_angle with both cosines
+// times |d|, so 1 / |d|^4 is left over), which is G q / pi either way.
 struct ConnectionGeometry {
-    Lanes inv_dist2, g;
-    ConnectionGeometry(const LaneVec3& d, Lanes cos_y_dist, Lanes cos_x_dist) {
-        inv_dist2 = 1.0 / dot(d, d);
-        g = cos_y_dist * cos_x_dist * inv_dist2 * inv_dist2;
+    Lanes cos_y_dist, cos_x_dist, inv_dist4, g;
+    ConnectionGeometry(const LaneVec3& d, Lanes cos_y_dist_, Lanes cos_x_dist_)
+        : cos_y_dist(cos_y_dist_), cos_x_dist(cos_x_dist_) {
+        const Lanes inv_dist2 = 1.0 / dot(d, d);
+        inv_dist4 = inv_dist2 * inv_dist2;
+        g = cos_y_dist * cos_x_dist * inv_dist4;
     }
     template <class Q>  // one q (the eye vertex's) or four (the light vertices')
-    Lanes cosine_area_pdf(Q q) const { return g * q * kInvPi; }
+    Lanes cosine_area_pdf(Q q) const {
+        return area_pdf_from_solid_angle(q * kInvPi * cos_y_dist, cos_x_dist, inv_dist4);
+    }
 };
 
 // The MIS weights of connecting the light vertices y with x, given their area pdfs
@@ -692,12 +697,14 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
         const LaneMask specular = surface[3] > 0;
         const LaneVec3 wo = negate(dir);
         const Lanes inv_t2 = 1.0 / (t * t);
-        const Lanes pdf_fwd = pdf_w * inv_t2 * lane_abs(dot(n, dir));
+        const Lanes pdf_fwd = area_pdf_from_solid_angle(pdf_w, lane_abs(dot(n, dir)), inv_t2);
         const Lanes inv_pdf_fwd = 1.0 / pdf_fwd;
         const LaneBits enclosing = scene.enclosing_spheres(position, sphere);
         const Lanes cos_x = dot(wo, n);
         const Lanes prev_rev =
-            select(last_reachable, lane_abs(cos_x) * kInvPi * q * inv_t2 * lane_abs(dot(last_n, dir)), splat(0.0));
+            select(last_reachable,
+                   area_pdf_from_solid_angle(lane_abs(cos_x) * kInvPi * q, lane_abs(dot(last_n, dir)), inv_t2),
+                   splat(0.0));
         const LaneVec3 n_side = select3(cos_x > 0, n, negate(n));
         const LaneVec3 beta_f{beta.x * rho[0] * kInvPi, beta.y * rho[1] * kInvPi, beta.z * rho[2] * kInvPi};
         const LaneMask connectible = ~specular & ~is_black(beta_f);

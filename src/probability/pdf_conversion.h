@@ -8,12 +8,23 @@ namespace edubpt {
 
 // ANCHOR: to_area_pdf
 // p_A(y) = p_w(x -> y) |cos theta_y| / |x - y|^2     (lecture 1.3)
-// `pdf_w` is the solid-angle density at `from` of the direction towards `to`,
-// `normal_to` the surface normal at `to` (either orientation).
+// The conversion itself, the one place every caller goes through: the lesson
+// with doubles, the engine also with four lanes at once (T = Lanes). Callers
+// that know p_w and the cosine only times powers of |x - y| (to spare a square
+// root) pass them so, with inv_dist2 the power that is left over.
+template <class T, class C, class D>
+T area_pdf_from_solid_angle(T pdf_w, C abs_cos_y, D inv_dist2) {
+    return pdf_w * inv_dist2 * abs_cos_y;
+}
+
+// The same from the points: `pdf_w` is the solid-angle density at `from` of the
+// direction towards `to`, `normal_to` the surface normal at `to` (either
+// orientation).
 inline double to_area_pdf(double pdf_w, const Vec3& from, const Vec3& to, const Vec3& normal_to) {
     const Vec3 d = to - from;
     const double dist2 = glm::dot(d, d);
-    return pdf_w * std::abs(glm::dot(normal_to, d)) / (dist2 * std::sqrt(dist2));
+    const double abs_cos_to = std::abs(glm::dot(normal_to, d)) / std::sqrt(dist2);
+    return area_pdf_from_solid_angle(pdf_w, abs_cos_to, 1.0 / dist2);
 }
 // ANCHOR_END: to_area_pdf
 
