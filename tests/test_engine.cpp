@@ -51,6 +51,18 @@ const ContractScene kScenes[] = {
     {"scenes/stability/furnace-099.toml", 3, 2},
 };
 const Heuristic kHeuristics[] = {Heuristic::Power, Heuristic::Balance, Heuristic::Uniform};
+
+// f(scene, heuristic, name) for every scene of the contract and every heuristic.
+template <class F>
+void for_each_case(F&& f) {
+    for (const ContractScene& cs : kScenes)
+        for (Heuristic h : kHeuristics) {
+            const std::string name = std::string(cs.file) + (cs.lens_radius >= 0 ? " (wide lens) " : " ") +
+                                     heuristic_name(h);
+            CAPTURE(name);
+            f(cs, contract_scene(cs), h, name);
+        }
+}
 constexpr double kTolerance = 1e-9;
 
 // |a - b| relative to the larger of the two (0 when both are 0).
@@ -182,26 +194,21 @@ ContractFigures run_contract(const Scene& scene, Heuristic h, int passes, std::u
 
 TEST_CASE("the engine's BDPT equals the lesson's, connection by connection") {
     long totals[4] = {};
-    for (const ContractScene& cs : kScenes)
-        for (Heuristic h : kHeuristics) {
-            const std::string name = std::string(cs.file) + (cs.lens_radius >= 0 ? " (wide lens) " : " ") +
-                                     heuristic_name(h);
-            CAPTURE(name);
-            const Scene scene = contract_scene(cs);
-            const ContractFigures f = run_contract(scene, h, 4, 7);
-            CHECK(f.samples == 4 * cs.width * cs.height);
-            CHECK(f.mismatched_samples == 0);
-            CHECK(f.connections > 0);
-            CHECK(f.position <= kTolerance);
-            CHECK(f.contribution <= kTolerance);
-            CHECK(f.weight <= kTolerance);
-            CHECK(f.value <= kTolerance);
-            CHECK(f.splat <= kTolerance);
-            for (int k = 0; k < 4; ++k) totals[k] += f.by_kind[k];
-            MESSAGE(name << ": " << f.connections << " connections, " << f.splats << " splats; worst relative "
-                         << "differences: contribution " << f.contribution << ", weight " << f.weight
-                         << ", position " << f.position << ", own value " << f.value << ", splat " << f.splat);
-        }
+    for_each_case([&](const ContractScene& cs, const Scene& scene, Heuristic h, const std::string& name) {
+        const ContractFigures f = run_contract(scene, h, 4, 7);
+        CHECK(f.samples == 4 * cs.width * cs.height);
+        CHECK(f.mismatched_samples == 0);
+        CHECK(f.connections > 0);
+        CHECK(f.position <= kTolerance);
+        CHECK(f.contribution <= kTolerance);
+        CHECK(f.weight <= kTolerance);
+        CHECK(f.value <= kTolerance);
+        CHECK(f.splat <= kTolerance);
+        for (int k = 0; k < 4; ++k) totals[k] += f.by_kind[k];
+        MESSAGE(name << ": " << f.connections << " connections, " << f.splats << " splats; worst relative "
+                     << "differences: contribution " << f.contribution << ", weight " << f.weight
+                     << ", position " << f.position << ", own value " << f.value << ", splat " << f.splat);
+    });
     // Every kind of strategy took part: s = 0, t = 0 (the lens scenes), t = 1, s, t >= 1.
     MESSAGE("connections compared: s = 0: " << totals[0] << ", t = 0: " << totals[1] << ", t = 1: " << totals[2]
                                             << ", s, t >= 1: " << totals[3]);
@@ -209,38 +216,33 @@ TEST_CASE("the engine's BDPT equals the lesson's, connection by connection") {
 }
 
 TEST_CASE("the engine's and the lesson's BDPT images agree pixel by pixel") {
-    for (const ContractScene& cs : kScenes)
-        for (Heuristic h : kHeuristics) {
-            const std::string name = std::string(cs.file) + (cs.lens_radius >= 0 ? " (wide lens) " : " ") +
-                                     heuristic_name(h);
-            CAPTURE(name);
-            const Scene scene = contract_scene(cs);
-            BdptSettings settings;
-            settings.heuristic = h;
-            settings.strategy_max_length = 3;
-            BdptRenderer fast(scene, settings);
-            settings.engine = Engine::Lesson;
-            BdptRenderer lesson(scene, settings);
-            fast.render(4, 2);  // the engine's row form, four samples in flight
-            lesson.render(4, 2);
-            const Image a = fast.image(), b = lesson.image();
-            double worst = 0, worst_strategy = 0;
-            int lit = 0;
-            for (int y = 0; y < a.height; ++y)
-                for (int x = 0; x < a.width; ++x) {
-                    worst = std::max(worst, relative(a.at(x, y), b.at(x, y)));
-                    lit += !is_black(a.at(x, y));
-                }
-            for (Strategy st : fast.strategies()) {
-                const Image wa = fast.weighted(st), wb = lesson.weighted(st);
-                for (int y = 0; y < a.height; ++y)
-                    for (int x = 0; x < a.width; ++x)
-                        worst_strategy = std::max(worst_strategy, relative(wa.at(x, y), wb.at(x, y)));
+    for_each_case([](const ContractScene&, const Scene& scene, Heuristic h, const std::string&) {
+        BdptSettings settings;
+        settings.heuristic = h;
+        settings.strategy_max_length = 3;
+        BdptRenderer fast(scene, settings);
+        settings.engine = Engine::Lesson;
+        BdptRenderer lesson(scene, settings);
+        fast.render(4, 2);  // the engine's row form, four samples in flight
+        lesson.render(4, 2);
+        const Image a = fast.image(), b = lesson.image();
+        double worst = 0, worst_strategy = 0;
+        int lit = 0;
+        for (int y = 0; y < a.height; ++y)
+            for (int x = 0; x < a.width; ++x) {
+                worst = std::max(worst, relative(a.at(x, y), b.at(x, y)));
+                lit += !is_black(a.at(x, y));
             }
-            CHECK(lit > 0);
-            CHECK(worst <= kTolerance);
-            CHECK(worst_strategy <= kTolerance);
-            CHECK(fast.counters().rejected() == 0);
-            CHECK(lesson.counters().rejected() == 0);
+        for (Strategy st : fast.strategies()) {
+            const Image wa = fast.weighted(st), wb = lesson.weighted(st);
+            for (int y = 0; y < a.height; ++y)
+                for (int x = 0; x < a.width; ++x)
+                    worst_strategy = std::max(worst_strategy, relative(wa.at(x, y), wb.at(x, y)));
         }
+        CHECK(lit > 0);
+        CHECK(worst <= kTolerance);
+        CHECK(worst_strategy <= kTolerance);
+        CHECK(fast.counters().rejected() == 0);
+        CHECK(lesson.counters().rejected() == 0);
+    });
 }
