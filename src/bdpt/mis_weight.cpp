@@ -14,14 +14,21 @@ namespace edubpt {
 // ---------------------------------------------------------------------------
 // MIS weights (lecture Part 6)
 
+// ANCHOR: strategy_possible
+// Strategy s can make the path unless its connection touches a mirror or glass
+// vertex, whose delta BSDF is zero in the connection's given direction (lecture
+// Part 6, スペキュラ処理).
 bool strategy_possible(const PathPdfs& pdfs, int s) {
     // Strategy s connects z_{s-1} with z_s; s = 0 and s = k + 1 connect nothing.
     const int k = pdfs.length();
     if (s <= 0 || s >= k + 1) return true;
     return !pdfs.specular[s - 1] && !pdfs.specular[s];
 }
+// ANCHOR_END: strategy_possible
 
 // ANCHOR: mis_weight
+// The weight of strategy s by the ratio recurrence (lecture Part 6,
+// MISの重みの効率的計算): no products, O(k) for a path of k segments.
 double mis_weight(const PathPdfs& pdfs, int s, Heuristic h) {
     const int k = pdfs.length();
     const double* light = pdfs.light.data();
@@ -45,6 +52,10 @@ double mis_weight(const PathPdfs& pdfs, int s, Heuristic h) {
 }
 // ANCHOR_END: mis_weight
 
+// ANCHOR: mis_weight_explicit
+// The weight of strategy s the plain way (lecture Part 6, MISの重み計算): p_i of
+// every split i as its product of area pdfs, then heuristic_weight (lecture
+// 1.5). O(k^2); the tests hold mis_weight to it.
 double mis_weight_explicit(const PathPdfs& pdfs, int s, Heuristic h) {
     const int k = pdfs.length();
     // log p_i, so that a long path's product of k + 1 small pdfs (and its square
@@ -65,12 +76,14 @@ double mis_weight_explicit(const PathPdfs& pdfs, int s, Heuristic h) {
     for (int i = 0; i <= k + 1; ++i) p[i] = std::exp(log_p[i] - largest);
     return heuristic_weight(h, p, static_cast<std::size_t>(s));
 }
+// ANCHOR_END: mis_weight_explicit
 
 // ---------------------------------------------------------------------------
 // Densities of single vertices
 
 namespace {
 
+// ANCHOR: surface_pdf_w
 // Solid-angle pdf of leaving a surface towards wi when it was reached from wo;
 // for a specular surface, the probability of its discrete choice (lecture Part 5).
 double surface_pdf_w(const Sphere& s, const Vec3& n, const Vec3& wo, const Vec3& wi) {
@@ -81,6 +94,7 @@ double surface_pdf_w(const Sphere& s, const Vec3& n, const Vec3& wo, const Vec3&
     }
     return 0.0;
 }
+// ANCHOR_END: surface_pdf_w
 
 bool is_specular_point(const Scene& scene, const PathPoint& z) {
     return z.role == VertexRole::Surface && scene.spheres[z.sphere].is_specular();
@@ -122,6 +136,10 @@ double pdf_area(const Scene& scene, const Camera& camera, const PathPoint& from,
 
 }  // namespace
 
+// ANCHOR: path_pdfs
+// Both area pdfs of every vertex of z (lecture Part 6): light[i] as z_{i-1}
+// makes z_i, eye[i] as z_{i+1} makes it; at the ends the light's position pdf
+// and the lens pdf.
 PathPdfs path_pdfs(const Scene& scene, const Camera& camera, const LightSampler& lights,
                    const std::vector<PathPoint>& z) {
     const int k = static_cast<int>(z.size()) - 1;
@@ -138,5 +156,6 @@ PathPdfs path_pdfs(const Scene& scene, const Camera& camera, const LightSampler&
     for (int i = 0; i <= k; ++i) out.specular[i] = is_specular_point(scene, z[i]);
     return out;
 }
+// ANCHOR_END: path_pdfs
 
 }  // namespace edubpt
