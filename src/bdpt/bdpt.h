@@ -55,7 +55,6 @@
 
 namespace edubpt {
 
-// ANCHOR: path_point
 // A vertex of a complete path as geometry only: where it is and what it is.
 // The lens vertex has sphere -1 and normal = the camera axis.
 enum class VertexRole : std::uint8_t { Lens, Light, Surface };
@@ -64,9 +63,7 @@ struct PathPoint {
     int sphere = -1;
     VertexRole role = VertexRole::Surface;
 };
-// ANCHOR_END: path_point
 
-// ANCHOR: path_pdfs_struct
 // The two area pdfs of every vertex z_i of a complete path z_0 = y0 ... z_k = x0
 // (lecture Part 6): light[i] = p_A(z_i) when the light side makes it (from
 // z_{i-1}, or the light's position pdf for i = 0); eye[i] = p_A(z_i) when the
@@ -77,7 +74,6 @@ struct PathPdfs {
     std::vector<unsigned char> specular;
     int length() const { return static_cast<int>(light.size()) - 1; }
 };
-// ANCHOR_END: path_pdfs_struct
 
 // Whether strategy s (s light vertices) can make the path at all: no connection
 // touches a specular vertex. Pdfs that are zero (a pinhole's lens) come on top.
@@ -97,7 +93,6 @@ double mis_weight_explicit(const PathPdfs& pdfs, int s, Heuristic h);
 PathPdfs path_pdfs(const Scene& scene, const Camera& camera, const LightSampler& lights,
                    const std::vector<PathPoint>& z);
 
-// ANCHOR: connection_record
 // What the renderer did for one connection, for tests (BdptSettings::inspect).
 struct ConnectionRecord {
     int s = 0, t = 0;
@@ -106,7 +101,6 @@ struct ConnectionRecord {
     Vec3 contribution;            // unweighted
     double weight = 0;            // the MIS weight it used
 };
-// ANCHOR_END: connection_record
 
 struct BdptSettings {
     Heuristic heuristic = Heuristic::Power;

@@ -83,7 +83,6 @@ double mis_weight_explicit(const PathPdfs& pdfs, int s, Heuristic h) {
 
 namespace {
 
-// ANCHOR: surface_pdf_w
 // Solid-angle pdf of leaving a surface towards wi when it was reached from wo;
 // for a specular surface, the probability of its discrete choice (lecture Part 5).
 double surface_pdf_w(const Sphere& s, const Vec3& n, const Vec3& wo, const Vec3& wi) {
@@ -94,7 +93,6 @@ double surface_pdf_w(const Sphere& s, const Vec3& n, const Vec3& wo, const Vec3&
     }
     return 0.0;
 }
-// ANCHOR_END: surface_pdf_w
 
 bool is_specular_point(const Scene& scene, const PathPoint& z) {
     return z.role == VertexRole::Surface && scene.spheres[z.sphere].is_specular();
