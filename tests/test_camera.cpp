@@ -6,6 +6,7 @@
 #include "app/algorithms.h"
 #include "camera/camera.h"
 #include "core/scene_file.h"
+#include "engine/camera_lanes.h"
 #include "engine/surface_lanes.h"
 #include "probability/pdf_conversion.h"
 #include "support/camera_quadrature.h"
@@ -104,9 +105,9 @@ TEST_CASE("four points projected at once give, lane by lane, the bits of project
             points[lane] = {rng.uniform() * 300 - 100, rng.uniform() * 200 - 60, rng.uniform() * 400 - 100};
             set_lane(x1, lane, points[lane]);
         }
-        const Camera::LaneProjection four = camera.project(x0, x1);
+        const CameraLanes::Projection four = CameraLanes::project(camera, x0, x1);
         const Lanes cos_x1_dist = {1, 2, 3, 4};
-        const Lanes w = camera.importance(four), pdf = camera.area_pdf(four, 0.5, cos_x1_dist);
+        const Lanes w = CameraLanes::importance(camera, four), pdf = CameraLanes::area_pdf(camera, four, 0.5, cos_x1_dist);
         for (int lane = 0; lane < 4; ++lane) {
             const auto one = camera.project(x0, points[lane]);
             REQUIRE(bool(four.on_sensor[lane]) == one.has_value());
@@ -146,7 +147,7 @@ TEST_CASE("four rays tested against the lens at once cross it where intersect_le
             t_max[k] = rng.uniform() < 0.2 ? length(aim - o) * rng.uniform() : INFINITY;
             set_lane(origin, k, o), set_lane(dir, k, d);
         }
-        const LaneMask four = camera.crosses_lens(origin, dir, t_max);
+        const LaneMask four = CameraLanes::crosses_lens(camera, origin, dir, t_max);
         for (int k = 0; k < 4; ++k) {
             const bool one = camera.intersect_lens(lane(origin, k), lane(dir, k), t_max[k]).has_value();
             REQUIRE(bool(four[k]) == one);

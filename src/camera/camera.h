@@ -36,19 +36,16 @@ public:
     // left and row fy from the top of the output image. The lens forms an
     // inverted image, so the image is read off the sensor turned by 180 degrees.
     Vec3 sensor_point(double fx, double fy) const;
-    LaneVec3 sensor_point(Lanes fx, Lanes fy) const;  // four at once, lane by lane the same
 
     // Uniform point on the lens: p_A = 1 / (pi r^2). A pinhole returns its centre
     // without drawing any random number.
     Vec3 sample_lens(Rng& rng) const;
-    LaneVec3 sample_lens(LaneRng& rng) const;
     // Area pdf of sample_lens. A pinhole's aperture counts as one unit of area:
     // its sensitivity is per unit aperture (chapter "camera").
     double lens_pdf_a() const { return lens_pdf_a_; }
 
     // x_V: the point of the object plane conjugate to the sensor point x_I.
     Vec3 focus_point(const Vec3& sensor_point) const;
-    LaneVec3 focus_point(const LaneVec3& sensor_point) const;
 
     // Where a path that leaves the lens point x0 towards x1 images on the sensor.
     // The angles as lengths, so that no square root is taken where only squares of
@@ -63,19 +60,10 @@ public:
         double cos_scene() const { return axial / std::sqrt(dist2); }
     };
     std::optional<Projection> project(const Vec3& x0, const Vec3& x1) const;
-    // project() of four scene points from one lens point at once: lane k is what
-    // project(x0, lane k of x1) gives where on_sensor, and unused elsewhere.
-    struct LaneProjection {
-        LaneMask on_sensor;
-        LaneMask px, py;
-        Lanes axial, dist2, sensor_dist2;
-    };
-    LaneProjection project(const Vec3& x0, const LaneVec3& x1) const;
 
     // W'(x0 -> x1) = W cos^4(theta_I) / cos^4(theta_1): the sensitivity moved from
     // the sensor to the scene vertex x1 (lecture Part 4). Use with G(x0 <-> x1).
     double importance(const Projection& p) const;
-    Lanes importance(const LaneProjection& p) const;
 
     // Solid-angle pdf at x0 of the direction towards x1, for sensor points drawn
     // with area density pdf_sensor_a: pdf_sensor_a * B^2 / cos^3(theta_1).
@@ -83,29 +71,15 @@ public:
     // The same moved to the area at x1 (to_area_pdf), given cos_x1_dist = |x1 - x0|
     // cos at x1: pdf_sensor_a B^2 cos_x1_dist / axial^3, without a square root.
     double area_pdf(const Projection& p, double pdf_sensor_a, double cos_x1_dist) const;
-    Lanes area_pdf(const LaneProjection& p, double pdf_sensor_a, Lanes cos_x1_dist) const;
 
     // A ray from the scene that crosses the lens from the front before t_max:
     // the lens point x0 (for light tracing, strategy t = 0). Never for a pinhole.
     std::optional<Vec3> intersect_lens(const Vec3& origin, const Vec3& dir, double t_max) const;
-    // Four rays at once: the lanes where intersect_lens() finds a lens point.
-    LaneMask crosses_lens(const LaneVec3& origin, const LaneVec3& dir, Lanes t_max) const;
 
 private:
-    // The formulas, once for double and Lanes.
-    template <class T> Vec3Of<T> sensor_point_of(T fx, T fy) const;
-    template <class R> auto sample_lens_of(R& rng) const -> Vec3Of<decltype(rng.uniform())>;
-    template <class V> V focus_point_of(const V& x_sensor) const;
-    // project()'s arithmetic, before it is checked and turned into pixels.
-    template <class T>
-    struct ProjectionOf {
-        Vec3Of<T> sensor_point;
-        T fx, fy, axial, dist2, sensor_dist2;
-        decltype(T{} > 0) on_sensor;
-    };
-    template <class V> auto project_of(const Vec3& x0, const V& x1) const -> ProjectionOf<decltype(x1.x)>;
-    template <class P> auto importance_of(const P& p) const;
-    template <class P, class T> T area_pdf_of(const P& p, double pdf_sensor_a, T cos_x1_dist) const;
+    // The engine's four-lane forms of these functions (src/engine/camera_lanes.h)
+    // read the same members.
+    friend struct CameraLanes;
 
     int width_, height_;
     Vec3 axis_, right_, up_;

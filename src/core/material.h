@@ -102,12 +102,11 @@ inline double glass_choice_probability(const Sphere& s, const Vec3& n, const Vec
 // a = -1/(s + n.z) and m = s n.x l.x + n.y l.y, it is
 // (l.x + n.x w, s l.y + n.y w, n.z l.z - m) with w = a m + l.z. Same directions, but
 // the division overlaps with m: fewer steps after the hit's normal is known.
-template <class V>
-V to_world_around(const V& n, const V& l) {
-    const auto s = lane_copysign(1.0, n.z);  // double or Lanes (engine/lanes.h)
-    const auto a = -1.0 / (s + n.z);
-    const auto m = s * n.x * l.x + n.y * l.y;
-    const auto w = a * m + l.z;
+inline Vec3 to_world_around(const Vec3& n, const Vec3& l) {
+    const double s = std::copysign(1.0, n.z);
+    const double a = -1.0 / (s + n.z);
+    const double m = s * n.x * l.x + n.y * l.y;
+    const double w = a * m + l.z;
     return {l.x + n.x * w, s * l.y + n.y * w, n.z * l.z - m};
 }
 

@@ -1,4 +1,4 @@
 # The engine (chapter "Making it fast"): the lesson's algorithms made fast, in
 # files of their own. Nothing in chapters 1-7 quotes them; tests/test_engine.cpp
 # holds them to the lesson.
-target_sources(edubpt_lib PRIVATE four_paths.cpp bdpt_engine.cpp)
+target_sources(edubpt_lib PRIVATE camera_lanes.cpp four_paths.cpp bdpt_engine.cpp)

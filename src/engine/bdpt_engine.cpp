@@ -14,6 +14,7 @@
 #include "bdpt/contribution_sink.h"
 #include "core/material.h"
 #include "engine/surface_lanes.h"
+#include "engine/camera_lanes.h"
 #include "engine/four_paths.h"
 #include "probability/pdf_conversion.h"
 
@@ -507,7 +508,7 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     // Each connection that adds something (set bit k of group g: s = 4 g + k + 1),
     // with its segment for the shadow ray.
     auto keep = [&](LaneMask adds, int g, int t, const LaneVec3& c, Lanes w, const Vertex& x,
-                    const Camera::LaneProjection* proj) {
+                    const CameraLanes::Projection* proj) {
         for (int k : set_lanes(adds)) {
             const int s = 4 * g + k + 1;
             const Vertex& y = light[s - 1];
@@ -528,14 +529,14 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
         const Lanes cos_y_dist = dot(d, y.n_side);
         const LaneMask facing = y.connectible & in_range(g, s_end_lens) & (cos_y_dist > 0);
         if (!lane_bits(facing)) continue;
-        const Camera::LaneProjection proj = camera.project(lens.p, y.p);
+        const CameraLanes::Projection proj = CameraLanes::project(camera, lens.p, y.p);
         const ConnectionGeometry geo(d, cos_y_dist, -dot(d, lens.n_side));  // > 0 at the lens once projected
-        const Lanes g_w = geo.g * camera.importance(proj);
+        const Lanes g_w = geo.g * CameraLanes::importance(camera, proj);
         const LaneVec3 c{y.beta_f.x * lens.beta_f.x * g_w, y.beta_f.y * lens.beta_f.y * g_w,
                          y.beta_f.z * lens.beta_f.z * g_w};
         // MIS: y as the lens would make it (the sensor's direction pdf moved to y's
         // area, Camera::area_pdf), the lens point as y would (a pinhole: never).
-        const Lanes pdf_y = camera.area_pdf(proj, sensor_pdf_a, cos_y_dist);
+        const Lanes pdf_y = CameraLanes::area_pdf(camera, proj, sensor_pdf_a, cos_y_dist);
         const Lanes pdf_x = reachable(camera, lens) ? geo.cosine_area_pdf(y.q) : splat(0.0);
         keep(facing & proj.on_sensor & ~is_black(c), g, 1, c, connection_weight<h>(y, pdf_y, lens, pdf_x),
              lens, &proj);
@@ -676,7 +677,7 @@ void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
         LaneMask ended = (sphere < 0) | ~active;
         if (!camera.is_pinhole()) {  // t = 0: light subpath segments that cross the lens
             const Lanes t_max = select(sphere < 0, splat(INFINITY), t);
-            for (int k : set_lanes(active & light_phase & camera.crosses_lens(origin, dir, t_max)))
+            for (int k : set_lanes(active & light_phase & CameraLanes::crosses_lens(camera, origin, dir, t_max)))
                 record_lens_crossing(camera, samples[k].light, samples[k].lens_hits, lane(dir, k), t_max[k],
                                      lane(beta, k), pdf_w[k]);
         }

@@ -3,6 +3,7 @@
 // path_trace_pixel() computes for its pixel, bit for bit.
 #pragma once
 #include "camera/camera.h"
+#include "engine/camera_lanes.h"
 #include "core/render_loop.h"
 #include "engine/surface_lanes.h"
 #include "path_tracing/path_tracer.h"
@@ -18,9 +19,9 @@ struct CameraRays {
 };
 inline CameraRays sample_camera_rays(const Camera& camera, Lanes px, Lanes py, LaneRng& rng) {
     const Lanes u = rng.uniform(), v = rng.uniform();
-    const LaneVec3 x_sensor = camera.sensor_point(px + u, py + v);
-    const LaneVec3 x0 = camera.sample_lens(rng);
-    const LaneVec3 dir = normalize(camera.focus_point(x_sensor) - x0);
+    const LaneVec3 x_sensor = CameraLanes::sensor_point(camera, px + u, py + v);
+    const LaneVec3 x0 = CameraLanes::sample_lens(camera, rng);
+    const LaneVec3 dir = normalize(CameraLanes::focus_point(camera, x_sensor) - x0);
     const LaneVec3 to_lens = x0 - x_sensor;
     const Lanes axial = dot(to_lens, camera.axis()), d2 = length_squared(to_lens);
     const Lanes weight = camera.sensitivity() * (axial * axial) / (d2 * d2) * camera.pixel_area() /

@@ -5,6 +5,7 @@
 #pragma once
 #include <vector>
 
+#include "engine/lane_sampling.h"
 #include "engine/lanes.h"
 #include "core/material.h"
 
