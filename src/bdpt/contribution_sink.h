@@ -21,8 +21,7 @@ struct ContributionSink {
     Vec3 own_value;
     double inv_subpaths;
 
-    // Inlined into the engine's connection loops (chapter "Making it fast").
-    [[gnu::always_inline]] void add(int s, int t, const Vec3& c, double w, bool splat, int px, int py) {
+    void add(int s, int t, const Vec3& c, double w, bool splat, int px, int py) {
         Vec3 unweighted = c;
         Vec3 weighted = c * w;
         // c non-finite makes c w non-finite too (inf 0 is NaN): one check covers both.
@@ -34,7 +33,7 @@ struct ContributionSink {
         } else {
             own_value += weighted;
         }
-        if (!ctx.strategies) [[likely]] return;
+        if (!ctx.strategies) return;
         const int K = bc.settings.strategy_max_length;
         const int slot = s + t - 1 <= K ? strategy_slot(s, t) : longer_paths_slot(K);
         if (splat)
