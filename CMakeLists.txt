@@ -11,7 +11,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(EDUBPT_NATIVE "Optimise for this machine's processor (-march=native)" ON)
 option(EDUBPT_VIEWER "Build the interactive viewer and its headless twin" ON)
-option(EDUBPT_LTO "Link-time optimisation in Release builds (the path tracer +6 %)" ON)
+option(EDUBPT_LTO "Link-time optimisation in Release builds" ON)
 if(EDUBPT_LTO AND CMAKE_BUILD_TYPE STREQUAL "Release")
   include(CheckIPOSupported)
   check_ipo_supported(RESULT edubpt_ipo_supported)
@@ -24,7 +24,7 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 # Every a * b + c rounds twice, as written, not fused into one FMA: the four-lane
 # code (src/core/lanes.h) then computes the same bits as the scalar code.
 # Nothing traps on floating-point exceptions, so the compiler may compute an
-# operation before the branch that needs it (results unchanged; the BDPT +2.5 %).
+# operation before the branch that needs it (results unchanged).
 add_compile_options(-fno-math-errno -ffp-contract=off -fno-trapping-math)
 # GLM (Vec3 = glm::dvec3, src/core/vec3.h), configured alike in every translation
 # unit: Vec3 v; is (0, 0, 0); members x, y, z only (no unions of r, g, b / s, t, p).

@@ -165,8 +165,8 @@ std::optional<Hit> Scene::intersect(const Vec3& origin, const Vec3& dir, int fro
         }
     } else {
         // The same loop, four spheres per step and without branches: the scalar
-        // loop's sqrt and division each waited for the previous sphere's (latency
-        // bound, ~65% of the path tracer's time); here they overlap.
+        // loop's sqrt and division each wait for the previous sphere's (latency
+        // bound); here they overlap.
         // Each step computes, lane by lane, exactly intersect_sphere() / sphere_chord().
         const Lanes ox = splat(origin.x), oy = splat(origin.y), oz = splat(origin.z);
         const Lanes dx = splat(dir.x), dy = splat(dir.y), dz = splat(dir.z);
@@ -207,7 +207,7 @@ std::optional<Hit> Scene::intersect(const Vec3& origin, const Vec3& dir, int fro
         t_nearest = best_t[0];
         nearest = static_cast<int>(best_index[0]);
         // make_hit() from the winner's v and e2, computed above while the winner was
-        // not yet known: fewer steps once it is (light tracing +17 %, BDPT +8 %).
+        // not yet known: fewer steps once it is.
         if (keep_lane_hits)
             return hit_from(spheres[nearest], nearest, t_nearest,
                             {vx_of[nearest], vy_of[nearest], vz_of[nearest]}, lanes.inv_r[nearest],

@@ -139,7 +139,7 @@ SubpathStart start_eye_subpath(const BdptContext& bc, const CameraRay& ray, Samp
                                std::vector<Vertex>& v) {
     const Camera& camera = bc.camera;
     // Built in place: a copy would read it back with wide loads that wait for its
-    // narrow stores (store forwarding fails), half the time of this function.
+    // narrow stores (store forwarding fails).
     v.clear();
     Vertex& x0 = v.emplace_back();
     x0.p = ray.origin;
@@ -355,8 +355,8 @@ struct Connection {
     double w;
     bool to_lens;  // t = 1: splatted onto pixel (px, py)
     int px, py;
-    // Field by field: an aggregate built on the stack and copied whole waited for
-    // its last store (the weight's division) to be forwarded, 6 % of a sample.
+    // Field by field: an aggregate built on the stack and copied whole waits for
+    // its last store (the weight's division) to be forwarded.
     void set(int s_, int t_, const Vec3& c_, double w_, bool to_lens_, int px_, int py_) {
         s = s_, t = t_, c = c_, w = w_, to_lens = to_lens_, px = px_, py = py_;
     }
