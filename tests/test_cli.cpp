@@ -126,7 +126,7 @@ TEST_CASE("bad flags: a clear message, exit 2, no output") {
     const fs::path dir = scratch_dir("bad-flags");
     const std::string out = (dir / "out.png").string();
     for (const char* flags : {"--spp -3", "--algo nope", "--threads -1", "--time -1", "--spp many",
-                                     "--no-russian-roulette", "--frobnicate"}) {
+                                     "--no-russian-roulette", "--frobnicate", "--engine turbo"}) {
         CAPTURE(flags);
         const Run r = run("render scenes/cornell.toml -q -o " + out + " " + flags);
         CHECK(r.status == 2);
@@ -164,6 +164,42 @@ TEST_CASE("the same seed and sample count give the same image for any thread cou
     CHECK(a.width == 80);
     CHECK(a.pixels == b.pixels);
     CHECK(a.pixels == c.pixels);  // EXR holds the same 32-bit floats as PFM
+    fs::remove_all(dir);
+}
+
+TEST_CASE("--engine lesson renders every algorithm with the lesson's code: the engine's image to float precision") {
+    const fs::path dir = scratch_dir("engines");
+    std::string text;
+    {
+        std::ifstream in("scenes/cornell.toml");
+        std::stringstream s;
+        s << in.rdbuf();
+        text = s.str();
+    }
+    text.replace(text.find("[640, 480]"), 10, "[32, 24]");
+    std::ofstream(dir / "small.toml") << text;
+    for (const char* algo : {"pt", "lt", "lt-connect", "bdpt"}) {
+        CAPTURE(algo);
+        const std::string base = "render " + (dir / "small.toml").string() + " --spp 2 --seed 3 --algo " + algo + " -o ";
+        const Run fast = run(base + (dir / "fast.pfm").string() + " --engine fast");
+        const Run lesson = run(base + (dir / "lesson.pfm").string() + " --engine lesson");
+        REQUIRE(fast.status == 0);
+        REQUIRE(lesson.status == 0);
+        CHECK(lesson.err.find("lesson code") != std::string::npos);
+        const auto a = edubpt::read_image((dir / "fast.pfm").string());
+        const auto b = edubpt::read_image((dir / "lesson.pfm").string());
+        REQUIRE(a.pixels.size() == b.pixels.size());
+        // The two agree to 1e-9 in double (tests/test_engine.cpp); the files hold floats.
+        double worst = 0, sum = 0;
+        for (std::size_t i = 0; i < a.pixels.size(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                const double x = a.pixels[i][c], y = b.pixels[i][c];
+                sum += x;
+                if (std::max(x, y) > 0) worst = std::max(worst, std::abs(x - y) / std::max(x, y));
+            }
+        CHECK(sum > 0);
+        CHECK(worst < 1e-6);
+    }
     fs::remove_all(dir);
 }
 
