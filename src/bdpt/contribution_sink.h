@@ -21,7 +21,8 @@ struct ContributionSink {
     Vec3 own_value;
     double inv_subpaths;
 
-    void add(int s, int t, const Vec3& c, double w, bool splat, int px, int py) {
+    // Forced inline: the engine's connection loops call it (chapter 11).
+    [[gnu::always_inline]] void add(int s, int t, const Vec3& c, double w, bool splat, int px, int py) {
         Vec3 unweighted = c;
         Vec3 weighted = c * w;
         // c non-finite makes c w non-finite too (inf 0 is NaN): one check covers both.
