@@ -1,11 +1,18 @@
 #!/bin/sh
-# Regenerate every figure of chapter 10 (results) and the benchmark numbers it quotes:
+# Regenerate every figure of chapter 10 (results) and the speed figures of chapters 10
+# and 11 (making it fast):
 #   tools/make-results.sh [SECONDS_PER_RUN] [RESOLUTION]    (default 3 s, 320x240)
+#   tools/make-results.sh speed    (the speed figures only: about 1.5 min)
 # Runs `edubpt converge` with every study on scenes/cornell.toml and
 # scenes/small-light-glass.toml (reports in out/results/SCENE/report.md, with every
 # plot and equal-time comparison), then copies the chapter's figures to
 # chapters/images/results-SCENE-*.png, and the CSVs and the benchmark's output (the
 # numbers the chapter quotes) to chapters/results/.
+# The speed figures: `edubpt bench` (each algorithm with the engine and with the
+# lesson's code) to chapters/results/bench.txt, and build/chapters/engine (each
+# technique of the engine against the code it replaces, src/engine/demo.cpp) to
+# chapters/results/engine-kernels.txt; the chapters take them in through cog
+# (tools/excerpts.py: bench_table, lesson_table, kernel_table, ...).
 # Time is CPU time / threads (--clock cpu), so a busy machine gives the same numbers,
 # only later. With the defaults: 12 + 10 runs of 3 s and 3 references of 24 s, about
 # 2.5 min on 2 free cores. The benchmark (build/edubpt bench) measures wall time.
@@ -13,15 +20,20 @@
 # lecture's original code against this one (tools/bench-original, 5 rounds, about 3 min).
 set -eu
 cd "$(dirname "$0")/.."
+SPEED_ONLY=
+if [ "${1:-}" = speed ]; then SPEED_ONLY=1; shift; fi
 SECONDS_PER_RUN=${1:-3}
 RESOLUTION=${2:-320x240}
 EDUBPT=${EDUBPT:-build/edubpt}
+ENGINE=${ENGINE:-build/chapters/engine}
 PYTHON=.venv/bin/python
 [ -x "$EDUBPT" ] || { echo "tools/make-results.sh: $EDUBPT not built (cmake --build build)" >&2; exit 2; }
+[ -x "$ENGINE" ] || { echo "tools/make-results.sh: $ENGINE not built (cmake --build build --target chapter_engine)" >&2; exit 2; }
 [ -x "$PYTHON" ] || { echo "tools/make-results.sh: no .venv (run tools/setup)" >&2; exit 2; }
 
 mkdir -p out/results chapters/images chapters/results
 for scene in cornell small-light-glass; do
+  [ -z "$SPEED_ONLY" ] || break
   case $scene in
     cornell) studies=all ;;
     # No mirror ball; the lens study is the same question as on the Cornell box.
@@ -42,13 +54,17 @@ for scene in cornell small-light-glass; do
   cp "out/results/$scene/summary.csv" "chapters/results/$scene-summary.csv"
   cp "out/results/$scene/convergence.csv" "chapters/results/$scene-convergence.csv"
 done
-"$EDUBPT" bench scenes/cornell.toml > chapters/results/bench.txt
+# Each algorithm with the engine and with the lesson's code (the NAME lesson lines).
+"$EDUBPT" bench scenes/cornell.toml --engines fast,lesson > chapters/results/bench.txt
 cat chapters/results/bench.txt
+# Each technique of the engine against the code it replaces, one thread, 5 rounds.
+"$ENGINE" --rounds 5 --seconds 0.2 > chapters/results/engine-kernels.txt
+cat chapters/results/engine-kernels.txt
 # With a checkout of the lecture's original code (EDUBPT_ORIGINAL=DIR), both timed in turns.
 if [ -n "${EDUBPT_ORIGINAL:-}" ]; then
   tools/bench-original "$EDUBPT_ORIGINAL" --rounds 5 > chapters/results/bench-original.txt
   cat chapters/results/bench-original.txt
 fi
-tools/excerpts sync >/dev/null  # chapter 10's speed table is made from bench.txt
-du -ch chapters/images/results-* | tail -1
+tools/excerpts sync >/dev/null  # the speed tables of chapters 10 and 11 are made from these files
+[ -n "$SPEED_ONLY" ] || du -ch chapters/images/results-* | tail -1
 echo "tools/make-results.sh: reports in out/results/*/report.md, figures in chapters/images/results-*, numbers in chapters/results/"

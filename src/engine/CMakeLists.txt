@@ -2,3 +2,5 @@
 # files of their own. Nothing in chapters 1-7 quotes them; tests/test_engine.cpp
 # holds them to the lesson.
 target_sources(edubpt_lib PRIVATE camera_lanes.cpp four_paths.cpp bdpt_engine.cpp)
+# build/chapters/engine: each technique timed against the code it replaces.
+edubpt_chapter_program(engine demo.cpp)
