@@ -84,6 +84,16 @@ int count_lines(const std::string& s) {
     return n;
 }
 
+// scenes/cornell.toml at another resolution ("[W, H]"), written to `path`.
+void write_small_cornell(const fs::path& path, const std::string& resolution) {
+    std::ifstream in("scenes/cornell.toml");
+    std::stringstream s;
+    s << in.rdbuf();
+    std::string text = s.str();
+    text.replace(text.find("[640, 480]"), 10, resolution);
+    std::ofstream(path) << text;
+}
+
 }  // namespace
 
 TEST_CASE("--help lists the commands and the render options") {
@@ -145,15 +155,7 @@ TEST_CASE("bad flags: a clear message, exit 2, no output") {
 TEST_CASE("the same seed and sample count give the same image for any thread count") {
     const fs::path dir = scratch_dir("threads");
     // A small copy of the Cornell box keeps this fast.
-    std::string text;
-    {
-        std::ifstream in("scenes/cornell.toml");
-        std::stringstream s;
-        s << in.rdbuf();
-        text = s.str();
-    }
-    text.replace(text.find("[640, 480]"), 10, "[80, 60]");
-    std::ofstream(dir / "small.toml") << text;
+    write_small_cornell(dir / "small.toml", "[80, 60]");
     const std::string base = "render " + (dir / "small.toml").string() + " --spp 4 --seed 7 -q ";
     REQUIRE(run(base + "--threads 1 -o " + (dir / "a.pfm").string()).status == 0);
     REQUIRE(run(base + "--threads 2 -o " + (dir / "b.pfm").string()).status == 0);
@@ -169,15 +171,7 @@ TEST_CASE("the same seed and sample count give the same image for any thread cou
 
 TEST_CASE("--engine lesson renders every algorithm with the lesson's code: the engine's image to float precision") {
     const fs::path dir = scratch_dir("engines");
-    std::string text;
-    {
-        std::ifstream in("scenes/cornell.toml");
-        std::stringstream s;
-        s << in.rdbuf();
-        text = s.str();
-    }
-    text.replace(text.find("[640, 480]"), 10, "[32, 24]");
-    std::ofstream(dir / "small.toml") << text;
+    write_small_cornell(dir / "small.toml", "[32, 24]");
     for (const char* algo : {"pt", "lt", "lt-connect", "bdpt"}) {
         CAPTURE(algo);
         const std::string base = "render " + (dir / "small.toml").string() + " --spp 2 --seed 3 --algo " + algo + " -o ";

@@ -13,14 +13,6 @@
 
 namespace edubpt {
 
-std::string cpu_model() {
-    std::ifstream in("/proc/cpuinfo");
-    std::string line;
-    while (std::getline(in, line))
-        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-    return "unknown CPU";
-}
-
 namespace {
 
 // The engines of --engines, fast first whatever the order given.

@@ -17,7 +17,5 @@ struct BenchArgs {
 void add_bench_options(CLI::App& app, BenchArgs& args);
 int run_bench(const BenchArgs& args);
 
-// The processor's model name from /proc/cpuinfo, for reports of speed.
-std::string cpu_model();
 
 }  // namespace edubpt

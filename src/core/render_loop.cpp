@@ -1,5 +1,7 @@
 #include "core/render_loop.h"
 
+#include <fstream>
+
 #include <omp.h>
 #include <time.h>
 
@@ -8,6 +10,14 @@ namespace edubpt {
 std::atomic<bool>& interrupt_flag() {
     static std::atomic<bool> flag{false};
     return flag;
+}
+
+std::string cpu_model() {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+    return "unknown CPU";
 }
 
 int resolve_threads(int requested) {

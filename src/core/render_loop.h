@@ -6,6 +6,7 @@
 #include <chrono>
 #include <functional>
 #include <span>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -124,6 +125,9 @@ struct RenderResult {
 std::atomic<bool>& interrupt_flag();
 
 int resolve_threads(int requested);
+
+// The processor's name (/proc/cpuinfo's "model name"), for benchmarks' output.
+std::string cpu_model();
 
 // The process's CPU time so far, all threads together (for rates per CPU second).
 double process_cpu_seconds();
