@@ -102,6 +102,22 @@ struct ConnectionRecord {
     double weight = 0;            // the MIS weight it used
 };
 
+// Subpath lengths a path of at most max_path_length = L segments can use (no
+// limit when L is 0): up to L + 1 eye vertices (s = 0), L light vertices (t = 1,
+// and t = 0 lens crossings from the last of them); and whether strategy (s, t)
+// makes a path longer than L. For both layers.
+inline std::size_t max_eye_vertices(const Scene& scene) {
+    const int max_length = scene.render.max_path_length;
+    return max_length > 0 ? std::size_t(max_length) + 1 : std::size_t(-1);
+}
+inline std::size_t max_light_vertices(const Scene& scene) {
+    const int max_length = scene.render.max_path_length;
+    return max_length > 0 ? std::size_t(max_length) : std::size_t(-1);
+}
+inline bool longer_than_allowed(const Scene& scene, int s, int t) {
+    return scene.render.max_path_length > 0 && s + t - 1 > scene.render.max_path_length;
+}
+
 struct BdptSettings {
     Heuristic heuristic = Heuristic::Power;
     Engine engine = Engine::Fast;  // the lesson's code or the engine's, the same image

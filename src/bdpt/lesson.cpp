@@ -76,16 +76,6 @@ void trace_subpath(const BdptContext& bc, SubpathKind kind, Vec3 dir, Vec3 throu
 }
 // ANCHOR_END: lesson_trace_subpath
 
-// Subpath lengths a path of at most max_path_length segments can use: up to
-// L + 1 eye vertices (s = 0) and L light vertices (t = 1); 0: no limit.
-std::size_t vertex_limit(const Scene& scene, int extra) {
-    const int max_length = scene.render.max_path_length;
-    return max_length > 0 ? std::size_t(max_length + extra) : std::size_t(-1);
-}
-bool too_long(const Scene& scene, int s, int t) {
-    return scene.render.max_path_length > 0 && s + t - 1 > scene.render.max_path_length;
-}
-
 // ANCHOR: lesson_subpaths
 // The eye subpath: x0 on the lens (p_A = lens_pdf_a), then the path tracer's
 // camera ray, whose weight is the throughput at x1 (chapter "path tracing").
@@ -94,7 +84,7 @@ void eye_subpath(const BdptContext& bc, int px, int py, SampleContext& ctx, Subp
     const CameraRay ray = sample_camera_ray(camera, double(px), double(py), ctx.rng);
     if (!camera.is_pinhole()) ++ctx.counters.lens_samples;
     eye.push_back({{ray.origin, camera.axis(), -1, VertexRole::Lens}, Vec3(0), Vec3(1.0 / camera.lens_pdf_a())});
-    trace_subpath(bc, SubpathKind::Eye, ray.dir, Vec3(ray.weight), vertex_limit(bc.scene, 1), ctx, eye, nullptr);
+    trace_subpath(bc, SubpathKind::Eye, ray.dir, Vec3(ray.weight), max_eye_vertices(bc.scene), ctx, eye, nullptr);
 }
 
 // The light subpath: y0 on a light (p_A = LightSampler's), then the light
@@ -103,7 +93,7 @@ void light_subpath(const BdptContext& bc, SampleContext& ctx, Subpath& light, st
     const LightSubpathStart start = start_light_subpath(bc.scene, bc.lights, ctx.rng);
     const LightPoint& y0 = start.y0;
     light.push_back({{y0.p, y0.n, y0.sphere, VertexRole::Light}, Vec3(0), Vec3(1.0 / y0.pdf_a)});
-    trace_subpath(bc, SubpathKind::Light, start.dir, start.throughput, vertex_limit(bc.scene, 0), ctx, light,
+    trace_subpath(bc, SubpathKind::Light, start.dir, start.throughput, max_light_vertices(bc.scene), ctx, light,
                   &crossings);
 }
 // ANCHOR_END: lesson_subpaths
@@ -151,7 +141,7 @@ void strategy_s0(const BdptContext& bc, const Subpath& eye, int t, ContributionS
 // on the pixel x0 and y_{s-2} image.
 void strategy_t0(const BdptContext& bc, const Subpath& light, const LensCrossing& crossing, ContributionSink& sink) {
     const int s = crossing.from + 2;
-    if (too_long(bc.scene, s, 0)) return;
+    if (longer_than_allowed(bc.scene, s, 0)) return;
     const Vertex& y = light[crossing.from];
     const auto proj = bc.camera.project(crossing.x0, y.point.p);
     if (!proj) return;
@@ -223,7 +213,7 @@ Vec3 bdpt_lesson_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx
     for (int t = 2; t <= n_eye; ++t) strategy_s0(bc, eye, t, sink, px, py);
     for (const LensCrossing& crossing : crossings) strategy_t0(bc, light, crossing, sink);
     for (int t = 1; t <= n_eye; ++t)
-        for (int s = 1; s <= n_light && !too_long(bc.scene, s, t); ++s)
+        for (int s = 1; s <= n_light && !longer_than_allowed(bc.scene, s, t); ++s)
             strategy_connect(bc, light, s, eye, t, sink, px, py);
     return sink.own_value;
 }

@@ -398,18 +398,6 @@ void inspect(const BdptContext& bc, int s, int t, const std::vector<Vertex>& lig
 // Connections (lecture Part 6)
 
 namespace {
-// Subpath lengths that can still take part in a path of at most max_length
-// segments: t <= K + 1 eye vertices, s <= K light vertices (and t = 0 lens
-// crossings from the last of them).
-std::size_t max_eye_vertices(const Scene& scene) {
-    const int max_length = scene.render.max_path_length;  // 0: none
-    return max_length > 0 ? std::size_t(max_length) + 1 : std::size_t(-1);
-}
-std::size_t max_light_vertices(const Scene& scene) {
-    const int max_length = scene.render.max_path_length;
-    return max_length > 0 ? std::size_t(max_length) : std::size_t(-1);
-}
-
 template <Heuristic h>
 Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& eye,
                       std::vector<Vertex>& light, const std::vector<LensHit>& lens_hits);
@@ -465,7 +453,7 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     // other strategies lie on the "light side".
     for (const LensHit& hit : lens_hits) {
         const int s = hit.from + 2;
-        if (max_length > 0 && s - 1 > max_length) continue;
+        if (longer_than_allowed(scene, s, 0)) continue;
         const Vertex& y = light[hit.from];
         const auto proj = camera.project(hit.x0, y.p);
         if (!proj) continue;
