@@ -29,17 +29,15 @@ const AlgorithmInfo* find_algorithm(const std::string& name) {
 
 PixelEstimator make_estimator(const std::string& name, const Scene& scene, const Camera& camera,
                               const AlgorithmOptions& options) {
-    const bool lesson = options.engine == Engine::Lesson;
-    if (name == "pt" && lesson)
-        return [&scene, &camera](int px, int py, SampleContext& ctx) {
+    if (name == "pt") {
+        PixelEstimator::One one = [&scene, &camera](int px, int py, SampleContext& ctx) {
             return path_trace_pixel(scene, camera, px, py, ctx);
         };
-    if (name == "pt")
-        return PixelEstimator(
-            [&scene, &camera](int px, int py, SampleContext& ctx) {
-                return path_trace_pixel(scene, camera, px, py, ctx);
-            },
-            [&scene, &camera](RowContext& row, Vec3* out) { path_trace_row(scene, camera, row, out); });
+        if (options.engine == Engine::Lesson) return PixelEstimator(one, {});  // one path at a time
+        return PixelEstimator(one, [&scene, &camera](RowContext& row, Vec3* out) {
+            path_trace_row(scene, camera, row, out);  // the engine: four paths in flight
+        });
+    }
     if (name == "lt" || name == "lt-connect") {
         auto lights = std::make_shared<LightSampler>(scene);
         if (name == "lt")
