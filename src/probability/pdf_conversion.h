@@ -9,7 +9,7 @@ namespace edubpt {
 // ANCHOR: to_area_pdf
 // p_A(y) = p_w(x -> y) |cos theta_y| / |x - y|^2     (lecture 1.3)
 // The conversion itself, the one place every caller goes through: the lesson
-// with doubles, the engine also with four lanes at once (T = Lanes). Callers
+// with doubles, the engine also with four values at once (chapter 11). Callers
 // that know p_w and the cosine only times powers of |x - y| (to spare a square
 // root) pass them so, with inv_dist2 the power that is left over.
 template <class T, class C, class D>
