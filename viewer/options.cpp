@@ -82,7 +82,7 @@ RenderSettings initial_settings(const Scene& scene, const ViewerArgs& a) {
     }
     s.heuristic = parse_heuristic(a.heuristic);
     if (s.heuristic == Heuristic::Maximum) throw std::invalid_argument("--heuristic: power, balance or uniform");
-    s.engine = a.engine == "lesson" ? Engine::Lesson : Engine::Fast;
+    s.engine = *parse_engine(a.engine);  // CLI11 checked the name
     if (a.max_path_length >= 0) s.max_path_length = a.max_path_length;
     if (a.focus_distance > 0) s.focus_distance = a.focus_distance;
     if (a.lens_radius >= 0) s.lens_radius = a.lens_radius;

@@ -21,7 +21,7 @@ std::vector<Engine> parse_engines(const std::string& list) {
     std::stringstream in(list);
     std::string name;
     while (std::getline(in, name, ','))
-        if (name == "fast" || name == "lesson") engines.push_back(name == "lesson" ? Engine::Lesson : Engine::Fast);
+        if (const auto engine = parse_engine(name)) engines.push_back(*engine);
         else throw std::invalid_argument("unknown engine \"" + name + "\" (fast or lesson)");
     if (engines.empty()) throw std::invalid_argument("no engine (fast, lesson or fast,lesson)");
     std::sort(engines.begin(), engines.end());

@@ -105,7 +105,7 @@ int run_render(const RenderArgs& a) {
     if (scene.render.max_path_length > 0)
         strategy_max_length = std::min(strategy_max_length, scene.render.max_path_length);
 
-    const Engine engine = a.engine == "lesson" ? Engine::Lesson : Engine::Fast;
+    const Engine engine = *parse_engine(a.engine);  // CLI11 checked the name
 
     RenderOptions options;
     options.seed = scene.render.seed;

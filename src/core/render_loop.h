@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <type_traits>
@@ -153,6 +154,12 @@ struct RowContext {
 // rows, caches; chapter "Making it fast"). Both give the same image to 1e-9.
 enum class Engine { Fast, Lesson };
 inline const char* engine_name(Engine e) { return e == Engine::Lesson ? "lesson" : "fast"; }
+// The engine named "fast" or "lesson"; nothing for any other name.
+inline std::optional<Engine> parse_engine(const std::string& name) {
+    if (name == "fast") return Engine::Fast;
+    if (name == "lesson") return Engine::Lesson;
+    return std::nullopt;
+}
 
 // One pixel sample: returns the value for pixel (px, py) and may splat.
 // Optionally also a row form, for speed: all of a row's samples at once, each
