@@ -6,7 +6,24 @@ target_link_libraries(edubpt_test_support PUBLIC edubpt_app doctest::doctest)
 target_compile_definitions(edubpt_test_support PUBLIC
   EDUBPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" EDUBPT_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
-include(doctest)
+# Each test case is registered after its program links (tests/cmake/discover_tests.py),
+# labelled by cost: `quick` and its chapter's label, or `slow` for the long statistical
+# runs (a test case in the doctest suite "slow"). `ctest -L quick`: every chapter's quick
+# claims; `ctest -L camera`: chapter camera's; `ctest -R "^camera: "`: all of camera's.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+function(edubpt_register_tests target label)
+  set(tests_file ${CMAKE_CURRENT_BINARY_DIR}/${target}_tests.cmake)
+  add_custom_command(TARGET ${target} POST_BUILD BYPRODUCTS ${tests_file}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/discover_tests.py
+            $<TARGET_FILE:${target}> ${label} ${CMAKE_SOURCE_DIR} ${tests_file}
+    VERBATIM)
+  set(include_file ${CMAKE_CURRENT_BINARY_DIR}/${target}_include.cmake)
+  file(WRITE ${include_file}
+    "if(EXISTS \"${tests_file}\")\n  include(\"${tests_file}\")\nelse()\n"
+    "  add_test(${target}_NOT_BUILT ${target}_NOT_BUILT)\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${include_file})
+endfunction()
+
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${test_sources})
   get_filename_component(stem ${source} NAME_WE)
@@ -14,23 +31,27 @@ foreach(source ${test_sources})
   string(REGEX REPLACE "^stability_.*" "stability" label ${label})  # test_stability_*.cpp: label stability
   add_executable(${stem} ${source})
   target_link_libraries(${stem} PRIVATE edubpt_test_support)
-  add_dependencies(${stem} edubpt)
-  # OMP_WAIT_POLICY=PASSIVE: threads that wait at the end of a pass sleep instead of
-  # spinning. With `ctest -j2` two test processes share the 2 cores, and spinning threads
-  # took the other process's core at every one of a test's thousands of small passes:
-  # `ctest -L "camera|bdpt" -j2` took 92 s with spinning, 17 s without.
-  doctest_discover_tests(${stem} TEST_PREFIX "${label}: " ADD_LABELS 0
-                         PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE
-                         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  # Programs that run build/edubpt or a chapter program need them built; the others
+  # relink alone, so that a chapter's test rebuilds quickly after an edit.
+  file(READ ${source} test_text)
+  if(test_text MATCHES "kEdubpt|spawn\\.h|EDUBPT_BINARY_DIR")
+    add_dependencies(${stem} edubpt)
+  endif()
+  # OMP_WAIT_POLICY=PASSIVE (set by discover_tests.py): threads that wait at the end of
+  # a pass sleep instead of spinning. With `ctest -j2` two test processes share the 2
+  # cores, and spinning threads took the other process's core at every one of a test's
+  # thousands of small passes: `ctest -L "camera|bdpt" -j2` took 92 s with spinning,
+  # 17 s without.
+  edubpt_register_tests(${stem} ${label})
 endforeach()
 
 # The book: every code excerpt in chapters/ matches the source it quotes.
 add_test(NAME "book: code excerpts match src/" COMMAND ${CMAKE_SOURCE_DIR}/tools/excerpts check)
-set_tests_properties("book: code excerpts match src/" PROPERTIES LABELS book)
+set_tests_properties("book: code excerpts match src/" PROPERTIES LABELS "book;quick")
 # The book: every link between chapters, code, tests and slides resolves.
 add_test(NAME "book: links resolve" COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/check_links.py)
-set_tests_properties("book: links resolve" PROPERTIES LABELS book)
+set_tests_properties("book: links resolve" PROPERTIES LABELS "book;quick")
 # The slides build into one offline HTML file (no external resource).
 add_test(NAME "book: slides build offline"
          COMMAND sh -c "tools/make-slides && ! grep -Eq '(src|href)=\"https?:' build/slides/lecture.html")
-set_tests_properties("book: slides build offline" PROPERTIES LABELS book WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties("book: slides build offline" PROPERTIES LABELS slow WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -51,7 +51,7 @@ BdptBatches bdpt_batches(Scene scene, BdptSettings settings, int batches, int pa
 
 }  // namespace
 
-TEST_CASE("MIS weights of the renderer's paths: sum to 1, recurrence = explicit pdfs = renderer") {
+TEST_CASE("MIS weights of the renderer's paths: sum to 1, recurrence = explicit pdfs = renderer" * doctest::test_suite("slow")) {
     for (const char* file : {"scenes/cornell.toml", "scenes/cornell-pinhole.toml", "scenes/small-light-glass.toml"}) {
         for (Heuristic h : {Heuristic::Power, Heuristic::Balance, Heuristic::Uniform}) {
             const std::string name = std::string(file) + " " + heuristic_name(h);
@@ -158,7 +158,7 @@ TEST_CASE("MIS weights of random paths: sum to 1 and the recurrence equals the e
     CHECK(worst_explicit < 1e-9);
 }
 
-TEST_CASE("each strategy alone, unweighted, agrees with the path tracer's transport of its length") {
+TEST_CASE("each strategy alone, unweighted, agrees with the path tracer's transport of its length" * doctest::test_suite("slow")) {
     // Without specular surfaces every strategy can make every path (t = 0 with
     // the thin lens too). Path tracing with at most k and k - 1 segments from the
     // same seeds differ by exactly its paths of length k.
@@ -187,7 +187,7 @@ TEST_CASE("each strategy alone, unweighted, agrees with the path tracer's transp
         }
 }
 
-TEST_CASE("BDPT agrees with path tracing, for the power and the balance heuristic (and uniform weights)") {
+TEST_CASE("BDPT agrees with path tracing, for the power and the balance heuristic (and uniform weights)" * doctest::test_suite("slow")) {
     for (const std::string file : {"scenes/cornell.toml", "scenes/small-light-glass.toml"}) {
         CAPTURE(file);
         const Scene scene = small_scene(file.c_str(), 64, 48);

@@ -222,7 +222,7 @@ TEST_CASE("Ctrl-C stops the render and saves the image so far, never half-writte
     fs::remove_all(dir);
 }
 
-TEST_CASE("bench prints each algorithm's rate, the lesson's beside it, the per-strategy buffers' cost, the bare ray rates and the BDPT's rays per sample") {
+TEST_CASE("bench prints each algorithm's rate, the lesson's beside it, the per-strategy buffers' cost, the bare ray rates and the BDPT's rays per sample" * doctest::test_suite("slow")) {
     std::map<std::string, double> rate;  // first number of each line, by its first word
     bool buffers_priced = false;
     for (const std::string& line : output_lines(kEdubpt + " bench --seconds 0.2 --algos pt,bdpt")) {
@@ -284,7 +284,7 @@ TEST_CASE("bench prints each algorithm's rate, the lesson's beside it, the per-s
     CHECK(bad.err.find("slow") != std::string::npos);
 }
 
-TEST_CASE("bench-original times the original code and edubpt in turns and prints their ratio") {
+TEST_CASE("bench-original times the original code and edubpt in turns and prints their ratio" * doctest::test_suite("slow")) {
     // A stand-in for the original (tests/support/original_stub): the real one is not
     // part of the project. Run from the source directory (tests/CMakeLists.txt).
     int rounds = 0, medians = 0;
@@ -302,7 +302,7 @@ TEST_CASE("bench-original times the original code and edubpt in turns and prints
     CHECK(bad.err.find("/nonexistent/render.h") != std::string::npos);
 }
 
-TEST_CASE("bench-compare times two builds in turns and prints new / old per algorithm") {
+TEST_CASE("bench-compare times two builds in turns and prints new / old per algorithm" * doctest::test_suite("slow")) {
     // Two copies of this build: the ratios are about 1, and above all numbers.
     const fs::path dir = scratch_dir("bench-compare");
     for (const char* build : {"old", "new"}) {

@@ -167,7 +167,7 @@ TEST_CASE("the per-pixel relative error (the viewer's map) is what the uncorrect
     CHECK(m.rel_mse == m.rel_mse_raw);  // no variances, nothing taken out
 }
 
-TEST_CASE("the report: unbiased errors fall with slope -1/2, a path-length cut of 2 levels off") {
+TEST_CASE("the report: unbiased errors fall with slope -1/2, a path-length cut of 2 levels off" * doctest::test_suite("slow")) {
     // A real report, small: the Cornell box at 40x30, runs of 256 passes scored at
     // log-spaced pass counts (deterministic), against a path-traced reference of
     // 1024 passes with another seed. The slope is fitted against passes (samples

@@ -192,7 +192,7 @@ ContractFigures run_contract(const Scene& scene, Heuristic h, int passes, std::u
 
 }  // namespace
 
-TEST_CASE("the engine's BDPT equals the lesson's, connection by connection") {
+TEST_CASE("the engine's BDPT equals the lesson's, connection by connection" * doctest::test_suite("slow")) {
     long totals[4] = {};
     for_each_case([&](const ContractScene& cs, const Scene& scene, Heuristic h, const std::string& name) {
         const ContractFigures f = run_contract(scene, h, 4, 7);
@@ -215,7 +215,7 @@ TEST_CASE("the engine's BDPT equals the lesson's, connection by connection") {
     for (long n : totals) CHECK(n > 20);
 }
 
-TEST_CASE("the engine's and the lesson's BDPT images agree pixel by pixel") {
+TEST_CASE("the engine's and the lesson's BDPT images agree pixel by pixel" * doctest::test_suite("slow")) {
     for_each_case([](const ContractScene&, const Scene& scene, Heuristic h, const std::string&) {
         BdptSettings settings;
         settings.heuristic = h;

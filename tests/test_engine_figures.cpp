@@ -55,7 +55,7 @@ double number(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("build/chapters/engine prints kernels, ratios and facts that parse") {
+TEST_CASE("build/chapters/engine prints kernels, ratios and facts that parse" * doctest::test_suite("slow")) {
     REQUIRE_MESSAGE(fs::exists(kEngine), kEngine.string() << " is not built: cmake --build build --target chapter_engine");
     const Run r = run_engine("--seconds 0.001 --rounds 1");
     REQUIRE(r.status == 0);

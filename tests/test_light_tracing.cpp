@@ -96,7 +96,7 @@ TEST_CASE("light tracing with connections (t = 1) agrees with path tracing where
     check_agrees_with_path_tracing("lt-connect", diffuse_cornell(64, 48), 8, 300, 400);
 }
 
-TEST_CASE("white furnace: the light tracers see Le / (1 - rho)") {
+TEST_CASE("white furnace: the light tracers see Le / (1 - rho)" * doctest::test_suite("slow")) {
     for (double lens : {5.0, 0.0}) {
         const Scene s = furnace(0.5, 0.5, lens, false);
         CAPTURE(lens);
@@ -105,7 +105,7 @@ TEST_CASE("white furnace: the light tracers see Le / (1 - rho)") {
     }
 }
 
-TEST_CASE("glass scatters radiance and importance differently, from either side") {
+TEST_CASE("glass scatters radiance and importance differently, from either side" * doctest::test_suite("slow")) {
     // Sample the glass BSDF directly: refraction scales the eye subpath's
     // throughput by (eta_o / eta_t)^2 and leaves the light subpath's alone, when
     // entering (1 -> 1.5) and when leaving (1.5 -> 1).

@@ -35,13 +35,16 @@ Scene furnace(double rho, double le, double lens_radius) {
 }
 
 // Mean over the image, against Le/(1-rho) times the camera's response to a
-// uniform unit radiance (tests/support/camera_quadrature.h).
+// uniform unit radiance (tests/support/camera_quadrature.h). With the chapter's
+// code, the lesson's path_trace_pixel; the engine's path tracer gives its image bit
+// for bit (the last test).
 void check_furnace(const Scene& scene, double expected_radiance, std::int64_t passes) {
     const Camera camera(scene.camera);
     RenderOptions options;
     options.passes = passes;
     options.seed = 4;
-    const RenderResult r = render_passes(W, H, options, make_estimator("pt", scene, camera));
+    const RenderResult r =
+        render_passes(W, H, options, make_estimator("pt", scene, camera, {.engine = Engine::Lesson}));
     CHECK(r.counters.rejected() == 0);
     const Image mean = r.film.mean(), var = r.film.variance_of_mean();
     double expected = 0;

@@ -297,7 +297,7 @@ TEST_CASE("camera inside a glass sphere: eta^2 Le t (1 - F) / (1 - t F)") {
     check_fireflies(against_analytic(scene, "bdpt", expected, 16, 4, 45), kFirefly);
 }
 
-TEST_CASE("total internal reflection: trapped paths end, and give exactly 0") {
+TEST_CASE("total internal reflection: trapped paths end, and give exactly 0" * doctest::test_suite("slow")) {
     const Scene scene = load("tir-trapped");
     const Sphere& glass = scene.spheres[index_of(scene, "glass around the camera")];
     // Clear glass (tint 1) under Russian roulette: a path trapped by total internal
@@ -329,7 +329,7 @@ TEST_CASE("glass sphere at grazing angles: Fresnel to the rim") {
 
 // ============================================================== grazing views
 
-TEST_CASE("camera looking along a wall: 0.01 above the floor") {
+TEST_CASE("camera looking along a wall: 0.01 above the floor" * doctest::test_suite("slow")) {
     const Scene scene = load("grazing-camera");
     const Camera camera(scene.camera);
     const AnalyticImage expected = analytic_image(camera, 32, sky_and_floor(scene));
@@ -337,7 +337,7 @@ TEST_CASE("camera looking along a wall: 0.01 above the floor") {
     check_fireflies(against_analytic(scene, "bdpt", expected, 16, 4, 52), kFirefly);
 }
 
-TEST_CASE("light touching the floor, and almost touching it") {
+TEST_CASE("light touching the floor, and almost touching it" * doctest::test_suite("slow")) {
     for (const std::string name : {"light-touching-floor", "light-near-floor"}) {
         CAPTURE(name);
         const Scene scene = load(name);
@@ -373,7 +373,7 @@ TEST_CASE("touching spheres: a ball on the floor, a ball touching it") {
 
 // ============================================================== huge spheres, far from the origin
 
-TEST_CASE("walls as huge spheres: radius 1e5, 1e7, and 1e6 from the origin") {
+TEST_CASE("walls as huge spheres: radius 1e5, 1e7, and 1e6 from the origin" * doctest::test_suite("slow")) {
     for (const std::string name : {"furnace-box-1e5", "furnace-box-1e7", "furnace-box-far"}) {
         CAPTURE(name);
         const Scene scene = load(name);
@@ -388,7 +388,7 @@ TEST_CASE("walls as huge spheres: radius 1e5, 1e7, and 1e6 from the origin") {
 
 // ============================================================== long paths
 
-TEST_CASE("long paths: furnace of reflectance 0.99, with Russian roulette and with 64 segments fixed") {
+TEST_CASE("long paths: furnace of reflectance 0.99, with Russian roulette and with 64 segments fixed" * doctest::test_suite("slow")) {
     {
         const Scene scene = load("furnace-099");
         const Camera camera(scene.camera);
@@ -471,7 +471,7 @@ TEST_CASE("all-black scene: exactly 0 in every pixel from every estimator") {
     }
 }
 
-TEST_CASE("hidden light: lit only indirectly") {
+TEST_CASE("hidden light: lit only indirectly" * doctest::test_suite("slow")) {
     // The path tracer must find a small light after two or more bounces here: its
     // samples are rare and large (heavy-tailed), so its batch variance is not to be
     // trusted at test sample counts. The reference is light tracing (t = 1), whose

@@ -239,7 +239,7 @@ TEST_CASE("mutated scene files: a SceneError file:line: field: message, or a val
     fs::remove_all(dir);
 }
 
-TEST_CASE("mutated command lines: exit 0 with an image or exit 2 and no output, never a crash or a hang") {
+TEST_CASE("mutated command lines: exit 0 with an image or exit 2 and no output, never a crash or a hang" * doctest::test_suite("slow")) {
     const fs::path dir = scratch_dir("flags");
     Rng rng(7);
     // Options and values at the edges; none asks for a long render by itself.

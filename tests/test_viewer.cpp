@@ -144,7 +144,7 @@ Image session_image(const Scene& scene, viewer::RenderSettings settings, std::in
 
 }  // namespace
 
-TEST_CASE("the headless viewer draws the image and the strategy grid, and its image is the command line's") {
+TEST_CASE("the headless viewer draws the image and the strategy grid, and its image is the command line's" * doctest::test_suite("slow")) {
     if (no_viewer()) return;
     const fs::path scene = small_scene();
     const fs::path dir = kWork / "screenshot";
@@ -307,7 +307,7 @@ TEST_CASE("for every algorithm, the viewer's progressive image is the command li
     }
 }
 
-TEST_CASE("the lesson engine renders in the viewer: the engine's image, to a relative 1e-9") {
+TEST_CASE("the lesson engine renders in the viewer: the engine's image, to a relative 1e-9" * doctest::test_suite("slow")) {
     if (no_viewer()) return;
     const fs::path scene = small_scene();
     const fs::path dir = kWork / "engine";

@@ -40,7 +40,7 @@ else()
            COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: xvfb-run is not installed (apt-get install xvfb)")
   set_tests_properties("viewer: the window program renders under xvfb-run" PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
 endif()
-set_tests_properties("viewer: the window program renders under xvfb-run" PROPERTIES LABELS viewer TIMEOUT 120)
+set_tests_properties("viewer: the window program renders under xvfb-run" PROPERTIES LABELS slow TIMEOUT 120)
 
 # tests/test_viewer.cpp runs the headless program, and the session in-process.
 if(TARGET test_viewer)
