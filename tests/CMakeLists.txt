@@ -55,3 +55,15 @@ set_tests_properties("book: links resolve" PROPERTIES LABELS "book;quick")
 add_test(NAME "book: slides build offline"
          COMMAND sh -c "tools/make-slides && ! grep -Eq '(src|href)=\"https?:' build/slides/lecture.html")
 set_tests_properties("book: slides build offline" PROPERTIES LABELS slow WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+# The exercises (tools/exercise): the chapters' Exercises sections are made from
+# tools/exercises.toml, and every exercise grades as it should: its stub and each of
+# its two wrong answers, built beside this build, fail their claims; the original
+# passes them.
+add_test(NAME "exercises: the chapters' Exercises sections match tools/exercises.toml"
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/exercise.py book check)
+set_tests_properties("exercises: the chapters' Exercises sections match tools/exercises.toml"
+                     PROPERTIES LABELS "exercises;quick")
+add_test(NAME "exercises: every stub and wrong answer fails its claims, every original passes them"
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/exercise.py selftest --build ${CMAKE_BINARY_DIR})
+set_tests_properties("exercises: every stub and wrong answer fails its claims, every original passes them"
+                     PROPERTIES LABELS slow ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
