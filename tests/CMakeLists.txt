@@ -67,3 +67,7 @@ add_test(NAME "exercises: every stub and wrong answer fails its claims, every or
          COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/exercise.py selftest --build ${CMAKE_BINARY_DIR})
 set_tests_properties("exercises: every stub and wrong answer fails its claims, every original passes them"
                      PROPERTIES LABELS slow ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+add_test(NAME "exercises: start and reset never lose the student's other work"
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/exercise_workflow.py)
+set_tests_properties("exercises: start and reset never lose the student's other work"
+                     PROPERTIES LABELS "exercises;quick")

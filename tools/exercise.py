@@ -117,8 +117,16 @@ def run_claim(program, claim, timeout=600):
         return True, []
     if r.returncode == 0:
         return False, ["the test program does not have this claim"]
-    lines = [l.strip() for l in out.splitlines()
-             if re.search(r"ERROR|CHECK|REQUIRE|values:|logged:|with expansion|crash|SIG", l)]
+    # The first failed check: its line, its values and what the test logged with it.
+    out_lines = out.splitlines()
+    first = next((n for n, l in enumerate(out_lines) if re.search(r"ERROR:|FATAL ERROR", l)), None)
+    lines = []
+    if first is not None:
+        for l in out_lines[first:first + 12]:
+            if l.startswith("====") or (lines and not l.strip()):
+                break
+            if l.strip():
+                lines.append(l.strip())
     if r.returncode < 0:
         lines.append(f"the program died of signal {-r.returncode}")
     return False, lines[:6]
@@ -176,7 +184,8 @@ def cmd_start(exercises, exercise_id):
     STATE.write_text(json.dumps({"id": e["id"], "file": e["file"], "function": e["function"],
                                  "original": original}, ensure_ascii=False))
     print(f"Exercise {e['id']}: {e['title']}.")
-    print(f"Write the body of {e['function']} in {e['file']}:{e['task'].rstrip()}")
+    print(f"Write the body of {e['function']} in {e['file']}:")
+    print("\n".join("    " + line for line in e["task"].strip().splitlines()))
     print(f"Read first: {e['chapter']}, section {e['section']}.")
     print("Then: tools/exercise check (rebuilds build-dev/ and runs the claims); "
           "tools/exercise reset puts the original back.")
