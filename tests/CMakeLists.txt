@@ -2,7 +2,7 @@
 # (`ctest -L camera`). Shared tools (the chi-square harness, z-tests) are in support/.
 add_library(edubpt_test_support STATIC support/doctest_main.cpp)
 target_include_directories(edubpt_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(edubpt_test_support PUBLIC edubpt_app doctest::doctest)
+target_link_libraries(edubpt_test_support PUBLIC edubpt_algorithms doctest::doctest)
 target_compile_definitions(edubpt_test_support PUBLIC
   EDUBPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" EDUBPT_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
@@ -36,6 +36,9 @@ foreach(source ${test_sources})
   file(READ ${source} test_text)
   if(test_text MATCHES "kEdubpt|spawn\\.h|EDUBPT_BINARY_DIR")
     add_dependencies(${stem} edubpt)
+  endif()
+  if(test_text MATCHES "app/bench\\.h|converge_command\\.h")  # tests a subcommand's code
+    target_link_libraries(${stem} PRIVATE edubpt_app)
   endif()
   # OMP_WAIT_POLICY=PASSIVE (set by discover_tests.py): threads that wait at the end of
   # a pass sleep instead of spinning. With `ctest -j2` two test processes share the 2

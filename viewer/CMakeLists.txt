@@ -12,11 +12,11 @@ set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
 # The render session and its backends draw nothing: tests/test_viewer.cpp drives them too.
 add_library(edubpt_viewer_session STATIC session.cpp backend.cpp bdpt_backend.cpp)
 target_include_directories(edubpt_viewer_session PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(edubpt_viewer_session PUBLIC edubpt_app)
+target_link_libraries(edubpt_viewer_session PUBLIC edubpt_algorithms)
 
 add_library(edubpt_viewer_ui STATIC ui.cpp options.cpp app.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl2.cpp)
 target_include_directories(edubpt_viewer_ui PUBLIC ${CMAKE_SOURCE_DIR} /usr/include/imgui/backends)
-target_link_libraries(edubpt_viewer_ui PUBLIC edubpt_viewer_session PkgConfig::IMGUI PRIVATE PkgConfig::STB)
+target_link_libraries(edubpt_viewer_ui PUBLIC edubpt_viewer_session PkgConfig::IMGUI CLI11::CLI11 PRIVATE PkgConfig::STB)
 # The ImGui backends are third-party code: no warnings of ours for them.
 set_source_files_properties(${IMGUI_BACKENDS}/imgui_impl_opengl2.cpp ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp
                             PROPERTIES COMPILE_OPTIONS "-w")
