@@ -219,44 +219,72 @@ TEST_CASE("BDPT agrees with path tracing, for the power and the balance heuristi
     }
 }
 
+namespace {
+
+// The camera inside a closed diffuse sphere that emits 0.5 and reflects 0.5, and
+// optionally inside a glass ball as well, through which it sees eta^2 = 2.25 times the
+// radiance Le / (1 - rho) = 1.
+Scene furnace_scene(double lens_radius, bool glass) {
+    Scene s = load_scene("scenes/cornell.toml");
+    s.camera.width = 16;
+    s.camera.height = 12;
+    s.camera.lens_radius = lens_radius;
+    Sphere room;
+    room.radius = 80;
+    room.center = s.camera.sensor_center + Vec3{3, -2, -40};
+    room.emission = Vec3(0.5);
+    room.reflectance = Vec3(0.5);
+    s.spheres = {room};
+    if (glass) {
+        Sphere g;
+        g.radius = 60;
+        g.center = s.camera.sensor_center + Vec3{0, 0, -30};
+        g.material = Material::Glass;
+        g.reflectance = Vec3(1.0);
+        s.spheres.push_back(g);
+    }
+    s.prepare();
+    return s;
+}
+
+// The image's mean against the camera's response to that radiance; `sharpness` is the
+// largest standard error allowed, as a fraction of the expected value (the test can tell
+// a bias of 4 times that).
+void check_furnace(const Scene& s, bool glass, BdptSettings settings, int passes, double sharpness) {
+    const Camera camera(s.camera);
+    double expected = 0;
+    for (int y = 0; y < camera.height(); ++y)
+        for (int x = 0; x < camera.width(); ++x)
+            expected += uniform_radiance_response(camera, x, y) * (glass ? 2.25 : 1.0);
+    expected /= camera.pixel_count();
+    const BdptBatches bd = bdpt_batches(s, settings, 16, passes, 900);
+    const RegionEstimate e = region_estimate(bd.image, 0, 0, camera.width(), camera.height(), 1);
+    CAPTURE(engine_name(settings.engine));
+    CAPTURE(glass);
+    CAPTURE(e.mean);
+    CAPTURE(expected);
+    CHECK(std::abs(e.mean - expected) < 4.5 * std::sqrt(e.variance));
+    CHECK(std::sqrt(e.variance) < sharpness * expected);
+}
+
+}  // namespace
+
 TEST_CASE("white furnace: BDPT sees Le / (1 - rho), also through glass") {
     for (double lens : {5.0, 0.0}) {
         for (bool glass : {false, true}) {
-            Scene s = load_scene("scenes/cornell.toml");
-            s.camera.width = 16;
-            s.camera.height = 12;
-            s.camera.lens_radius = lens;
-            Sphere room;
-            room.radius = 80;
-            room.center = s.camera.sensor_center + Vec3{3, -2, -40};
-            room.emission = Vec3(0.5);
-            room.reflectance = Vec3(0.5);
-            s.spheres = {room};
-            if (glass) {  // around the camera: it sees eta^2 times the radiance
-                Sphere g;
-                g.radius = 60;
-                g.center = s.camera.sensor_center + Vec3{0, 0, -30};
-                g.material = Material::Glass;
-                g.reflectance = Vec3(1.0);
-                s.spheres.push_back(g);
-            }
-            s.prepare();
-            const Camera camera(s.camera);
-            double expected = 0;
-            for (int y = 0; y < camera.height(); ++y)
-                for (int x = 0; x < camera.width(); ++x)
-                    expected += uniform_radiance_response(camera, x, y) * (glass ? 2.25 : 1.0);
-            expected /= camera.pixel_count();
-            const BdptBatches bd = bdpt_batches(s, BdptSettings{}, 16, 8, 900);
-            const RegionEstimate e = region_estimate(bd.image, 0, 0, camera.width(), camera.height(), 1);
             CAPTURE(lens);
-            CAPTURE(glass);
-            CAPTURE(e.mean);
-            CAPTURE(expected);
-            CHECK(std::abs(e.mean - expected) < 4.5 * std::sqrt(e.variance));
-            CHECK(std::sqrt(e.variance) < 0.02 * expected);
+            check_furnace(furnace_scene(lens, glass), glass, BdptSettings{}, 8, 0.02);
         }
     }
+}
+
+TEST_CASE("white furnace: the lesson's BDPT sees Le / (1 - rho), also through glass") {
+    // The chapter's code, quickly: fewer samples than above, sharp enough to see an 18 %
+    // error (tests/test_engine.cpp, a slow test, holds the engine to it connection by
+    // connection).
+    BdptSettings lesson;
+    lesson.engine = Engine::Lesson;
+    for (bool glass : {false, true}) check_furnace(furnace_scene(5.0, glass), glass, lesson, 2, 0.04);
 }
 
 TEST_CASE("the weighted per-strategy images add up to the final image, whatever the threads") {
