@@ -13,7 +13,10 @@ excerpt differs from its source.
 import os
 import re
 
-import cog
+try:
+    import cog  # inside cog; the lint below (python3 tools/excerpts.py) runs without it
+except ImportError:
+    cog = None
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MARK = re.compile(r"^\s*//\s*ANCHOR(_END)?:\s*(\S+)\s*$")
@@ -51,12 +54,47 @@ def include(path, anchor, lang="cpp"):
     cog.outl("```")
 
 
-def include_output(path):
-    """The text a project program printed, saved by tools/make-figures (e.g. a
-    Markdown table), copied in verbatim."""
+def output_lines(path, start=None, stop=None):
+    """The lines of a program's saved output (chapters/results/NAME.txt): all of
+    them, or from the first line that contains `start` up to, not including, the
+    next line that contains `stop`; blank lines at both ends left out."""
     with open(os.path.join(ROOT, path), encoding="utf-8") as f:
-        for line in f.read().rstrip("\n").split("\n"):
-            cog.outl(line)
+        lines = f.read().rstrip("\n").split("\n")
+    if start is not None:
+        first = next((i for i, line in enumerate(lines) if start in line), None)
+        if first is None:
+            cog.error(f"{path}: no line contains {start!r}")
+        lines = lines[first:]
+    if stop is not None:
+        last = next((i for i, line in enumerate(lines) if i > 0 and stop in line), None)
+        if last is None:
+            cog.error(f"{path}: no line after the start contains {stop!r}")
+        lines = lines[:last]
+    while lines and not lines[0].strip():
+        lines.pop(0)
+    while lines and not lines[-1].strip():
+        lines.pop()
+    return lines
+
+
+def include_output(path, start=None, stop=None):
+    """The text a project program printed, saved by tools/make-figures (e.g. a
+    Markdown table), copied in verbatim (all of it, or the part output_lines picks)."""
+    for line in output_lines(path, start, stop):
+        cog.outl(line)
+
+
+def program_output(path, start=None, stop=None):
+    """A program's saved output as a fenced block under a link to its file: the
+    chapters' program output, made by tools/make-figures and rerun by
+    tests/test_book.cpp."""
+    # Links are relative to chapters/, where every chapter lives.
+    cog.outl(f"[`{path}`](../{path})")
+    cog.outl("")
+    cog.outl("```")
+    for line in output_lines(path, start, stop):
+        cog.outl(line)
+    cog.outl("```")
 
 
 def matching_lines(path, **patterns):
@@ -276,3 +314,328 @@ def kernel_sentence(path, name):
     cog.outl(f"*Measured* (`build/chapters/engine`, kernel `{name}`, median of {rounds} rounds): "
              f"{code_names(k.before)}, {ns(k.before_ns)} ns per {k.unit}; {code_names(k.after)}, "
              f"{ns(k.after_ns)} ns; before / after **{k.speedup:.2f}** ({k.low:.2f}–{k.high:.2f}).")
+
+
+# ---------------------------------------------------------------------------
+# Chapter 10's tables and figures, from what `edubpt converge` wrote and
+# tools/make-results.sh copied to chapters/results/: SCENE-summary.csv (a row per
+# run of each study) and SCENE-reference.json (how the reference was made).
+
+def summary_runs(path):
+    """SCENE-summary.csv as {study: {run: Figures}}, numbers as floats (None when empty)."""
+    import csv
+    studies = {}
+    with open(os.path.join(ROOT, path), encoding="utf-8", newline="") as f:
+        for row in csv.DictReader(f):
+            fields = {}
+            for key, value in row.items():
+                name = key.replace("-", "_")  # seconds_to_1e-2: seconds_to_1e_2
+                try:
+                    fields[name] = float(value) if value != "" else None
+                except ValueError:
+                    fields[name] = value
+            studies.setdefault(row["study"], {})[row["algorithm"]] = Figures(**fields)
+    return studies
+
+
+def scene_results(scene):
+    """One scene's results: .alg, .heur (by heuristic name), .length, .lens (by run),
+    .ref (reference.json), .ref_pinhole when the lens study made one, .meta (the
+    run's meta.json: machine, threads, date, seed) and .rise(run): the largest rise
+    of the relMSE between two checkpoints (convergence.csv)."""
+    import json
+    studies = summary_runs(f"chapters/results/{scene}-summary.csv")
+    figures = Figures(alg=studies.get("algorithms", {}), length=studies.get("path-length", {}),
+                      lens=studies.get("lens", {}),
+                      heur={run.split("=")[-1]: r for run, r in studies.get("heuristics", {}).items()})
+    for name, attribute in (("reference", "ref"), ("reference-pinhole", "ref_pinhole"), ("meta", "meta")):
+        record = os.path.join(ROOT, f"chapters/results/{scene}-{name}.json")
+        if os.path.exists(record):
+            with open(record, encoding="utf-8") as f:
+                setattr(figures, attribute, Figures(**json.load(f)))
+    figures.rise = lambda run: largest_rise(f"chapters/results/{scene}-convergence.csv", run)
+    return figures
+
+
+def largest_rise(path, run):
+    """The largest rise of a run's relMSE from one checkpoint to the next in
+    SCENE-convergence.csv: Figures(before, after, seconds_before, seconds_after)."""
+    import csv
+    with open(os.path.join(ROOT, path), encoding="utf-8", newline="") as f:
+        rows = [r for r in csv.DictReader(f) if r["algorithm"] == run]
+    best = None
+    for a, b in zip(rows, rows[1:]):
+        rise = float(b["rel_mse"]) - float(a["rel_mse"])
+        if best is None or rise > best[0]:
+            best = (rise, a, b)
+    if best is None:
+        cog.error(f"{path}: no checkpoints of {run}")
+    _, a, b = best
+    return Figures(before=float(a["rel_mse"]), after=float(b["rel_mse"]), seconds_before=float(a["seconds"]),
+                   seconds_after=float(b["seconds"]))
+
+
+class _Expressions(__import__("string").Formatter):
+    """str.format whose fields are Python expressions: "{C.alg['pt'].rel_mse / C.alg['bdpt'].rel_mse:.0f}"."""
+
+    def __init__(self, names):
+        super().__init__()
+        self.names = names
+
+    def get_field(self, field_name, args, kwargs):
+        return eval(field_name, {"__builtins__": {"abs": abs, "min": min, "max": max, "round": round}},
+                    self.names), field_name
+
+
+def results_text(template):
+    """`template` with its fields filled from chapter 10's files: C is the Cornell box's
+    results, S the small-light scene's (scene_results); also `sig2` (two significant
+    digits) and `pct` (a fraction in per cent)."""
+    names = {"C": scene_results("cornell"), "S": scene_results("small-light-glass"), "sig2": sig2}
+    for line in _Expressions(names).format(template).split("\n"):
+        cog.outl(line)
+
+
+def sig2(x):
+    """x to two significant digits, as text: 3.5, 40, 2 800, 28 000."""
+    import math
+    if x == 0:
+        return "0"
+    digits = 1 - int(math.floor(math.log10(abs(x))))
+    value = round(x, digits)
+    if digits <= 0:
+        return f"{int(value):,}".replace(",", "\u202f" if abs(value) >= 10000 else "")
+    return f"{value:.{digits}f}"
+
+
+def time_to(run, quality):
+    """The time to relMSE `quality` (1e-2 or 1e-3): measured, extrapolated along slope
+    -1 from the run's last checkpoint, or never for a biased run."""
+    measured = getattr(run, "seconds_to_1e_2" if quality == 1e-2 else "seconds_to_1e_3")
+    if measured is not None:
+        return f"{sig2(measured)} s"
+    if run.biased == "biased":
+        return "never"
+    return f"≈ {sig2(run.seconds * run.rel_mse / quality)} s"
+
+
+def verdict(run):
+    """A run's verdict as chapter 10's tables give it."""
+    if run.biased == "biased":
+        return f"biased: $\\widehat{{b^2}}$ = {run.bias2:.2g}"
+    return "unbiased"
+
+
+def results_table(kind):
+    """One of chapter 10's tables: "cornell-algorithms" (with the times to quality),
+    "small-light-glass-algorithms", "heuristics" (both scenes), "path-length" and
+    "lens" (the Cornell box)."""
+    C, S = scene_results("cornell"), scene_results("small-light-glass")
+    if kind.endswith("-algorithms"):
+        runs = (C if kind.startswith("cornell") else S).alg
+        timed = kind.startswith("cornell")
+        head = "| run | samples per pixel in 3 s | relMSE | RMSE | RMSE slope |"
+        head += " time to relMSE $10^{-2}$ | time to $10^{-3}$ | verdict |" if timed else " verdict |"
+        cog.outl(head)
+        cog.outl("|---" * (head.count("|") - 1) + "|")
+        for name, r in runs.items():
+            slope = f"{r.slope_rmse:.2f}".replace("-", "−")
+            row = f"| `{name}` | {r.spp:.0f} | {r.rel_mse:.3g} | {r.rmse:.3g} | {slope} |"
+            if timed:
+                first = time_to(r, 1e-2)
+                if first.startswith("≈") and r.rel_mse > 1e-2:
+                    first += " (extrapolated)"
+                if r.biased == "biased":
+                    first = f"never: $\\widehat{{b^2}}$ = {r.bias2:.2g}"
+                row += f" {first} | {time_to(r, 1e-3)} | {r.biased} |"
+            else:
+                row += f" {verdict(r)} |"
+            cog.outl(row)
+    elif kind == "heuristics":
+        cog.outl("| BDPT weights | Cornell box relMSE (spp) | small light relMSE (spp) |")
+        cog.outl("|---|---|---|")
+        for name in C.heur:
+            c, s = C.heur[name], S.heur[name]
+            cog.outl(f"| {name} | {c.rel_mse:.3g} ({c.spp:.0f}) | {s.rel_mse:.3g} ({s.spp:.0f}) |")
+    elif kind == "path-length":
+        labels = {"pt": "Russian roulette, no cap (`pt`)", "pt:max_path_length=2": "roulette and at most 2 segments",
+                  "pt:rr=off:max_path_length=4": "no roulette, at most 4 segments",
+                  "pt:rr=off:max_path_length=8": "no roulette, at most 8 segments"}
+        cog.outl("| path tracer, Cornell box | spp in 3 s | relMSE | $\\widehat{b^2}$ ($z$) | verdict |")
+        cog.outl("|---|---|---|---|---|")
+        for name, r in C.length.items():
+            share = f", $\\widehat{{b^2}}$ is {100 * r.bias2 / r.rel_mse:.0f} % of its relMSE" \
+                if r.biased_by_settings == "yes" else ""
+            cog.outl(f"| {labels.get(name, name)} | {r.spp:.0f} | {r.rel_mse:.3g} | {r.bias2:.2g} ({r.bias2_z:.1f} σ) "
+                     f"| {r.biased}{share} |")
+    elif kind == "lens":
+        labels = {"pt:lens=pinhole": "`pt`, pinhole", "pt": "`pt`, lens of radius 5",
+                  "bdpt:lens=pinhole": "`bdpt`, pinhole", "bdpt": "`bdpt`, lens of radius 5"}
+        cog.outl("| Cornell box | spp in 3 s | relMSE against its own reference |")
+        cog.outl("|---|---|---|")
+        for name, r in C.lens.items():
+            cog.outl(f"| {labels.get(name, name)} | {r.spp:.0f} | {r.rel_mse:.3g} |")
+    else:
+        cog.error(f"results_table: no table {kind}")
+
+# ---------------------------------------------------------------------------
+# The book's lint (tools/excerpts check runs it after cog): prose that quotes code
+# must name code that exists, and no excerpt or program output may stand in a
+# chapter without the cog markers that keep it in sync.
+
+# Backticked words in prose that look like code but name no code: commands,
+# tools, file formats and the values of flags.
+PROSE_ALLOWLIST = {
+    "apt-get", "cmake", "cog", "ctest", "ninja", "sudo", "pip", "gdb", "perf", "valgrind", "callgrind",
+    "python3", "pandoc", "doctest", "git", "grep", "main", "book",
+    "_w", "_a", "_proj",  # the suffixes that name a pdf's measure
+}
+SOURCE_DIRS = ("src", "tests", "tools", "viewer", "scenes", "slides")
+IDENT = r"[A-Za-z_~][A-Za-z0-9_]*"
+# `name`, `a::b`, `f()`, `f(x, y)`, `a.b`, `a->b`, `x[i]`, `name<T>`: code.
+CODE_SPAN = re.compile(rf"^(?:{IDENT}(?:::|\.|->))*{IDENT}(?:<[^<>`]*>)?(?:\([^()`]*\)|\[[^\[\]`]*\])?$")
+FILE_SPAN = re.compile(r"^[\w.+-]*(?:/[\w.*+-]+)+/?$|^[\w-]+\.(?:cpp|h|py|md|toml|txt|csv|json|sh|exr|png|pfm)$")
+COG_START = re.compile(r"\[\[\[cog\b")
+COG_END = re.compile(r"\[\[\[end\]\]\]")
+EXCERPT_HEADER = re.compile(r"^\[`([^`]+)`, lines \d+–\d+\]\(")
+
+
+def source_words(root):
+    """Every identifier in the project's sources, and the set of their files."""
+    words, files = set(), set()
+    for top in SOURCE_DIRS:
+        for dirpath, _, names in os.walk(os.path.join(root, top)):
+            for name in names:
+                path = os.path.join(dirpath, name)
+                files.add(os.path.relpath(path, root))
+                if not name.endswith((".cpp", ".h", ".py", ".sh", ".toml", ".txt", ".md", ".glsl")) and "." in name:
+                    continue
+                try:
+                    with open(path, encoding="utf-8") as f:
+                        words.update(re.findall(r"[A-Za-z_][A-Za-z0-9_]*", f.read()))
+                except (UnicodeDecodeError, OSError):
+                    pass
+    for name in os.listdir(root):
+        if name.endswith((".txt", ".md")) or name == "CMakeLists.txt":
+            files.add(name)
+    # The CTest labels: tests/test_NAME.cpp runs under label NAME.
+    words.update(re.sub(r"^tests/test_|\.cpp$", "", f) for f in files if re.match(r"tests/test_\w+\.cpp$", f))
+    return words, files
+
+
+def source_blocks(root):
+    """The text of every source file a code block could be copied from, each line
+    stripped, for the check of blocks without cog markers."""
+    texts = []
+    for top in ("src", "tests", "viewer", "tools", "scenes"):
+        for dirpath, _, names in os.walk(os.path.join(root, top)):
+            for name in names:
+                if name.endswith((".cpp", ".h", ".py", ".toml")) or "." not in name:
+                    try:
+                        with open(os.path.join(dirpath, name), encoding="utf-8") as f:
+                            texts.append("\n".join(l.strip() for l in f.read().split("\n")))
+                    except (UnicodeDecodeError, OSError):
+                        pass
+    return texts
+
+
+def prose_spans(line):
+    """The backticked spans of a line of prose, outside $math$."""
+    line = re.sub(r"\$[^$]*\$", "", line)
+    return re.findall(r"(?<!`)`([^`\n]+)`(?!`)", line)
+
+
+def span_problem(span, words, files, root, chapter_dir):
+    """Why a backticked span of prose names nothing (None when it is fine)."""
+    text = span.strip()
+    if text in PROSE_ALLOWLIST:
+        return None
+    if "/" in text and FILE_SPAN.match(text):
+        path = text.rstrip("/")
+        if path.startswith(("build/", "out/", ".venv/", "/")) or "*" in path \
+                or re.search(r"(^|/)[A-Z]{2,}\b", path):
+            return None  # made by the build or a run, or a pattern
+        if os.path.exists(os.path.join(root, path)) or os.path.exists(os.path.join(chapter_dir, path)):
+            return None
+        return f"`{text}`: no such file"
+    if not CODE_SPAN.match(text):
+        return None  # a command, a flag, a formula: not a code identifier
+    if re.fullmatch(r"[a-z]+", text) and text in words:
+        return None
+    head = re.sub(r"(<[^<>]*>)?(\([^()]*\)|\[[^\[\]]*\])?$", "", text)
+    names = [n for n in re.split(r"::|\.|->", head) if n]
+    if re.fullmatch(r"[\w-]+\.(cpp|h|py|toml)", text):  # a source file by its name alone
+        return None if any(f.endswith("/" + text) or f == text for f in files) else f"`{text}`: no such file"
+    if re.fullmatch(r"[\w-]+\.\w+", text):
+        return None  # a file a run writes (report.md, weighted_sS_tT.exr)
+    missing = [n for n in names if n.lstrip("~") not in words]
+    if missing:
+        return f"`{text}`: {', '.join(missing)} is in none of {', '.join(SOURCE_DIRS)}"
+    return None
+
+
+def lint(paths, root=ROOT):
+    """Problems of the chapters `paths`: prose naming code that does not exist,
+    cog blocks without an end, excerpts and program output without cog markers.
+    Returns the problems as 'file:line: message'."""
+    words, files = source_words(root)
+    sources = None
+    problems = []
+    for path in paths:
+        with open(path, encoding="utf-8") as f:
+            lines = f.read().split("\n")
+        chapter_dir = os.path.dirname(os.path.abspath(path))
+        in_cog, cog_line, fence, fence_lang, block = False, 0, None, "", []
+        for number, line in enumerate(lines, 1):
+            if COG_START.search(line):
+                if in_cog:
+                    problems.append(f"{path}:{cog_line}: cog block without [[[end]]]")
+                in_cog, cog_line = True, number
+                continue
+            if COG_END.search(line):
+                if not in_cog:
+                    problems.append(f"{path}:{number}: [[[end]]] without a cog block")
+                in_cog = False
+                continue
+            if in_cog:
+                continue
+            if line.startswith("```"):
+                if fence is None:
+                    fence, fence_lang, block = number, line[3:].strip(), []
+                else:
+                    if fence_lang not in ("sh", "toml"):
+                        sources = sources if sources is not None else source_blocks(root)
+                        text = "\n".join(l.strip() for l in block if l.strip())
+                        if len(block) >= 2 and any(text in s for s in sources):
+                            problems.append(f"{path}:{fence}: a block copied from the sources without its cog "
+                                            f"markers (include)")
+                        else:
+                            problems.append(f"{path}:{fence}: a ```{fence_lang} block typed by hand: code and "
+                                            f"program output come in through cog (include, program_output)")
+                    fence = None
+                continue
+            if fence is not None:
+                block.append(line)
+                continue
+            if EXCERPT_HEADER.match(line):
+                problems.append(f"{path}:{number}: an excerpt's header without cog markers around it")
+            for span in prose_spans(line):
+                if problem := span_problem(span, words, files, root, chapter_dir):
+                    problems.append(f"{path}:{number}: {problem}")
+        if in_cog:
+            problems.append(f"{path}:{cog_line}: cog block without [[[end]]]")
+        if fence is not None:
+            problems.append(f"{path}:{fence}: code block without its closing ```")
+    return problems
+
+
+if __name__ == "__main__":
+    import sys
+    if len(sys.argv) < 2:
+        sys.exit("usage: python3 tools/excerpts.py CHAPTER.md ...  (the book's lint: prose, cog markers)")
+    found = lint(sys.argv[1:])
+    for p in found:
+        print(p, file=sys.stderr)
+    if found:
+        sys.exit(1)
+    print(f"lint: {len(sys.argv) - 1} files: every backticked name exists, every block has its cog markers")
