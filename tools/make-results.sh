@@ -3,11 +3,14 @@
 # and 11 (making it fast):
 #   tools/make-results.sh [SECONDS_PER_RUN] [RESOLUTION]    (default 3 s, 320x240)
 #   tools/make-results.sh speed    (the speed figures only: about 1.5 min)
+#   tools/make-results.sh convergence [SECONDS_PER_RUN] [RESOLUTION]    (no speed figures)
 # Runs `edubpt converge` with every study on scenes/cornell.toml and
 # scenes/small-light-glass.toml (reports in out/results/SCENE/report.md, with every
 # plot and equal-time comparison), then copies the chapter's figures to
-# chapters/images/results-SCENE-*.png, and the CSVs and the benchmark's output (the
-# numbers the chapter quotes) to chapters/results/.
+# chapters/images/results-SCENE-*.png, and the CSVs, the report page, the reference's
+# record and the benchmark's output (the numbers the chapter quotes) to
+# chapters/results/ (SCENE-summary.csv, SCENE-convergence.csv, SCENE-report.md,
+# SCENE-meta.json, SCENE-reference*.json); chapter 10's tables and figures are made from them by cog.
 # The speed figures: `edubpt bench` (each algorithm with the engine and with the
 # lesson's code) to chapters/results/bench.txt, and build/chapters/engine (each
 # technique of the engine against the code it replaces, src/engine/demo.cpp) to
@@ -20,8 +23,9 @@
 # lecture's original code against this one (tools/bench-original, 5 rounds, about 3 min).
 set -eu
 cd "$(dirname "$0")/.."
-SPEED_ONLY=
+SPEED_ONLY= CONVERGENCE_ONLY=
 if [ "${1:-}" = speed ]; then SPEED_ONLY=1; shift; fi
+if [ "${1:-}" = convergence ]; then CONVERGENCE_ONLY=1; shift; fi
 SECONDS_PER_RUN=${1:-3}
 RESOLUTION=${2:-320x240}
 EDUBPT=${EDUBPT:-build/edubpt}
@@ -53,7 +57,16 @@ for scene in cornell small-light-glass; do
   done
   cp "out/results/$scene/summary.csv" "chapters/results/$scene-summary.csv"
   cp "out/results/$scene/convergence.csv" "chapters/results/$scene-convergence.csv"
+  cp "out/results/$scene/report.md" "chapters/results/$scene-report.md"
+  cp "$r/meta.json" "chapters/results/$scene-meta.json"  # the machine, the date, the references
+  for record in "$r"/reference*.json; do cp "$record" "chapters/results/$scene-$(basename "$record")"; done
 done
+if [ -n "$CONVERGENCE_ONLY" ]; then
+  tools/excerpts sync >/dev/null  # chapter 10's tables are made from these files
+  du -ch chapters/images/results-* | tail -1
+  echo "tools/make-results.sh: reports in out/results/*/report.md, figures in chapters/images/results-*, numbers in chapters/results/"
+  exit 0
+fi
 # Each algorithm with the engine and with the lesson's code (the NAME lesson lines).
 "$EDUBPT" bench scenes/cornell.toml --engines fast,lesson > chapters/results/bench.txt
 cat chapters/results/bench.txt
