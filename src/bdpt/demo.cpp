@@ -1,0 +1,312 @@
+// build/chapters/bdpt: the lecture's worked MIS example (MISの重み計算の例) on a
+// path the lesson's BDPT really made in scenes/cornell.toml, and the densities
+// behind chapter 8's "next to a small light, light tracing wins".
+// 1. A path of 5 vertices made by strategy (3, 2): its vertices, both area pdfs
+//    of each (path_pdfs), every p_i, the balance and power weights from the p_i
+//    and by the ratio recurrence (mis_weight), and its contribution two ways: the
+//    code's stored throughputs (beta = f cos / p per vertex) and the lecture's
+//    product of f and G over the product of the area pdfs.
+// 2. The same weights with Russian roulette left out of the ratios, as the
+//    original code computes them: other weights, also summing to 1.
+// 3. Direct light on the ceiling beside the light (pixel 160, 24): the eye's and
+//    the light's density of the surface point, per subpath and per pass.
+// 4. The lens, transparent to light subpaths here, where the original ends them:
+//    how much of the image the light subpaths' vertices behind the lens carry.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <vector>
+
+#include "bdpt/bdpt.h"
+#include "core/material.h"
+#include "core/scene_file.h"
+#include "probability/pdf_conversion.h"
+#include "russian_roulette/roulette_step.h"
+
+using namespace edubpt;
+
+namespace {
+
+const char* vertex_name(const std::vector<PathPoint>& z, int i, int s) {
+    static char name[32];
+    const int k = static_cast<int>(z.size()) - 1;
+    if (i < s) std::snprintf(name, sizeof name, "z%d = y%d", i, i);
+    else std::snprintf(name, sizeof name, "z%d = x%d", i, k - i);
+    return name;
+}
+
+const char* what(const Scene& scene, const PathPoint& p) {
+    if (p.role == VertexRole::Lens) return "lens";
+    if (p.role == VertexRole::Light) return "light";
+    const Sphere& s = scene.spheres[p.sphere];
+    if (s.material == Material::Mirror) return "mirror";
+    if (s.material == Material::Glass) return "glass";
+    return "diffuse";
+}
+
+// p_i of every strategy i = 0 .. k+1 (i light vertices): the product of the
+// light side's pdfs of z_0 .. z_{i-1} and the eye side's of z_i .. z_k; 0 where a
+// connection would touch a specular vertex.
+std::vector<double> strategy_pdfs(const PathPdfs& pdfs) {
+    const int k = pdfs.length();
+    std::vector<double> p(k + 2, 0.0);
+    for (int i = 0; i <= k + 1; ++i) {
+        if (!strategy_possible(pdfs, i)) continue;
+        double product = 1.0;
+        for (int j = 0; j < i; ++j) product *= pdfs.light[j];
+        for (int j = i; j <= k; ++j) product *= pdfs.eye[j];
+        p[i] = product;
+    }
+    return p;
+}
+
+// w_s = p_s^beta / sum_i p_i^beta straight from the p_i (beta 1: balance, 2: power).
+double weight_from(const std::vector<double>& p, int s, double beta) {
+    double sum = 0;
+    for (double pi : p) sum += std::pow(pi, beta);
+    return std::pow(p[s], beta) / sum;
+}
+
+// The path's pdfs with Russian roulette taken out of every ratio: each pdf that a
+// surface vertex made is divided by that vertex's q.
+PathPdfs without_roulette(const Scene& scene, const std::vector<PathPoint>& z, PathPdfs pdfs) {
+    const int k = pdfs.length();
+    auto q = [&](int i) {
+        return z[i].role == VertexRole::Surface ? roulette_probability(scene, scene.spheres[z[i].sphere]) : 1.0;
+    };
+    for (int i = 1; i <= k; ++i) pdfs.light[i] /= q(i - 1);
+    for (int i = 0; i < k; ++i) pdfs.eye[i] /= q(i + 1);
+    return pdfs;
+}
+
+// The lecture's measurement contribution of a path z_0 (light) ... z_k (lens):
+// Le G f G ... f G W', the numerator of f / p.
+Vec3 path_throughput(const Scene& scene, const Camera& camera, const std::vector<PathPoint>& z) {
+    const int k = static_cast<int>(z.size()) - 1;
+    const Sphere& light = scene.spheres[z[0].sphere];
+    Vec3 f = emitted_radiance(light, z[0].n, glm::normalize(z[1].p - z[0].p));
+    for (int i = 0; i < k; ++i) f *= geometry_factor(z[i].p, z[i].n, z[i + 1].p, z[i + 1].n);
+    for (int i = 1; i < k; ++i)
+        f *= diffuse_f(scene.spheres[z[i].sphere], z[i].n, glm::normalize(z[i - 1].p - z[i].p),
+                       glm::normalize(z[i + 1].p - z[i].p));
+    const auto proj = camera.project(z[k].p, z[k - 1].p);
+    return proj ? f * camera.importance(*proj) : Vec3(0);
+}
+
+// The path the example takes: made by strategy (s, t), every vertex diffuse, no
+// two neighbours on one sphere (two points of one wall see each other at a
+// grazing angle), and its power weight shared: no strategy above 0.9.
+bool instructive(const ConnectionRecord& r, int s, int t) {
+    if (r.s != s || r.t != t) return false;
+    for (unsigned char specular : r.pdfs.specular)
+        if (specular) return false;
+    for (std::size_t i = 1; i + 1 < r.path.size(); ++i)
+        if (r.path[i].sphere == r.path[i + 1].sphere) return false;
+    for (int i = 0; i <= r.pdfs.length() + 1; ++i)
+        if (mis_weight(r.pdfs, i, Heuristic::Power) > 0.9) return false;
+    return true;
+}
+
+void print_weights(const PathPdfs& pdfs, int made_by, int k) {
+    const std::vector<double> p = strategy_pdfs(pdfs);
+    std::printf("| s | (s, t) | p_s | p_s / p_%d | balance w | power w | balance, recurrence | power, recurrence |\n",
+                made_by);
+    std::printf("|--:|--------|----:|------:|----------:|--------:|----------:|----------:|\n");
+    double sums[4] = {}, worst = 0;
+    for (int s = 0; s <= k + 1; ++s) {
+        const double wb = weight_from(p, s, 1), wp = weight_from(p, s, 2);
+        const double rb = mis_weight(pdfs, s, Heuristic::Balance), rp = mis_weight(pdfs, s, Heuristic::Power);
+        sums[0] += wb, sums[1] += wp, sums[2] += rb, sums[3] += rp;
+        worst = std::max({worst, std::abs(wb - rb), std::abs(wp - rp),
+                          std::abs(wb - mis_weight_explicit(pdfs, s, Heuristic::Balance)),
+                          std::abs(wp - mis_weight_explicit(pdfs, s, Heuristic::Power))});
+        std::printf("| %d | (%d, %d) | %.6e | %.6g | %.12f | %.12f | %.12f | %.12f |\n", s, s, k + 1 - s, p[s],
+                    p[s] / p[made_by], wb, wp, rb, rp);
+    }
+    std::printf("| sum | | | | %.12f | %.12f | %.12f | %.12f |\n", sums[0], sums[1], sums[2], sums[3]);
+    std::printf("\nlargest difference between the weights from the p_s, mis_weight_explicit and mis_weight: %.1e\n",
+                worst);
+}
+
+// The light subpaths that cross the lens and go on: every connection of a sample
+// whose light part has a vertex made after the subpath's first lens crossing
+// (which the original would not have made), and its share of the light the
+// samples put into the image (own contributions, and splats divided by N).
+void lens_crossings(const Scene& scene, const Camera& camera, const char* name, long samples) {
+    BdptSettings settings;
+    const double n_paths = camera.pixel_count();
+    int first_crossing = -1;  // the light vertex the first crossing left, -1: none yet
+    double total = 0, behind = 0;
+    long crossings = 0, subpaths_behind = 0;
+    bool counted = false;
+    settings.inspect = [&](const ConnectionRecord& r) {
+        const double value = (r.contribution.x + r.contribution.y + r.contribution.z) / 3 * r.weight /
+                             (r.t <= 1 ? n_paths : 1.0);
+        total += value;
+        if (r.t == 0 && first_crossing < 0) first_crossing = r.s - 2, ++crossings;
+        const int last_light_vertex = r.t == 0 ? r.s - 2 : r.s - 1;  // for t = 0: the vertex the crossing left
+        if (first_crossing >= 0 && last_light_vertex > first_crossing) {
+            behind += value;
+            if (!counted) ++subpaths_behind, counted = true;
+        }
+    };
+    const BdptContext bc(scene, camera, settings);
+    SampleCounters counters;
+    SplatBuffer splats;
+    Rng pixels(scene.render.seed, 1u << 20);
+    for (long i = 0; i < samples; ++i) {
+        first_crossing = -1, counted = false;
+        const int px = std::min(camera.width() - 1, int(pixels.uniform() * camera.width()));
+        const int py = std::min(camera.height() - 1, int(pixels.uniform() * camera.height()));
+        SampleContext ctx{Rng(scene.render.seed, std::uint64_t(i)), counters, splats, 0};
+        bdpt_lesson_pixel(bc, px, py, ctx);
+        splats.clear();
+    }
+    std::printf("| %s | %ld | %ld | %ld | %.3g %% |\n", name, samples, crossings, subpaths_behind, 100 * behind / total);
+}
+
+// Section 8: the Cornell box as it is (its front wall, behind the camera, is
+// black) and with a grey front wall, where light passes the lens and comes back.
+void lens_study(const Scene& scene, const Camera& camera) {
+    const long samples = 40000;
+    std::printf("\n8. The lens and light subpaths: BDPT samples at random pixels; a light subpath that crosses the lens\n");
+    std::printf("   makes its t = 0 path and goes on (the original ends it there)\n\n");
+    std::printf("| scene | samples | subpaths that crossed the lens | of them, went on to make vertices behind it |"
+                " share of the light in those vertices' connections |\n");
+    std::printf("|---|--:|--:|--:|--:|\n");
+    lens_crossings(scene, camera, "scenes/cornell.toml (black front wall)", samples);
+    Scene grey = scene;
+    for (Sphere& s : grey.spheres)
+        if (s.name == "front wall") s.reflectance = Vec3(0.75);
+    grey.prepare();
+    lens_crossings(grey, camera, "the same, front wall grey (0.75)", samples);
+}
+
+}  // namespace
+
+int main() {
+    const Scene scene = load_scene("scenes/cornell.toml");
+    const Camera camera(scene.camera);
+    BdptSettings settings;
+    settings.heuristic = Heuristic::Power;
+    std::optional<ConnectionRecord> found;
+    const int s_made = 3, t_made = 2;
+    settings.inspect = [&](const ConnectionRecord& r) {
+        if (!found && instructive(r, s_made, t_made)) found = r;
+    };
+    const BdptContext bc(scene, camera, settings);
+    SampleCounters counters;
+    SplatBuffer splats;
+    const int px = 320, py = 240;
+    std::uint64_t sample = 0;
+    for (; !found && sample < 100000; ++sample) {
+        SampleContext ctx{Rng(scene.render.seed, sample), counters, splats, 0};
+        bdpt_lesson_pixel(bc, px, py, ctx);
+        splats.clear();
+    }
+    if (!found) {
+        std::fprintf(stderr, "build/chapters/bdpt: no path for the example in 100000 samples\n");
+        return 1;
+    }
+    const ConnectionRecord& r = *found;
+    const std::vector<PathPoint>& z = r.path;
+    const int k = r.pdfs.length();
+
+    std::printf("1. A path of %d vertices (k = %d segments) in scenes/cornell.toml, made by strategy (s, t) = (%d, %d)\n",
+                k + 1, k, r.s, r.t);
+    std::printf("   of the lesson's BDPT: pixel (%d, %d), sample %llu of the scene's seed %llu: the first such path with\n"
+                "   every vertex diffuse, no two neighbours on one sphere, and no strategy's power weight above 0.9\n\n",
+                px, py, static_cast<unsigned long long>(sample - 1),
+                static_cast<unsigned long long>(scene.render.seed));
+    std::printf("| vertex | position | on | q |\n");
+    std::printf("|--------|----------|----|--:|\n");
+    for (int i = 0; i <= k; ++i) {
+        const double q = z[i].role == VertexRole::Surface ? roulette_probability(scene, scene.spheres[z[i].sphere]) : 1.0;
+        std::printf("| %s | (%.3f, %.3f, %.3f) | %s | %.2f |\n", vertex_name(z, i, r.s), z[i].p.x, z[i].p.y, z[i].p.z,
+                    what(scene, z[i]), q);
+    }
+
+    std::printf("\n2. Both area pdfs of every vertex (path_pdfs): light = made from z_(i-1), eye = made from z_(i+1);\n");
+    std::printf("   at the ends the light's position pdf and the lens pdf; Russian roulette q included\n\n");
+    std::printf("| i | light[i] | eye[i] | eye[i] / light[i] |\n");
+    std::printf("|--:|---------:|-------:|------------------:|\n");
+    for (int i = 0; i <= k; ++i)
+        std::printf("| %d | %.6e | %.6e | %.6g |\n", i, r.pdfs.light[i], r.pdfs.eye[i], r.pdfs.eye[i] / r.pdfs.light[i]);
+
+    std::printf("\n3. Every strategy's p_s = light[0] ... light[s-1] * eye[s] ... eye[k], and the weights: from the p_s,\n");
+    std::printf("   and by the ratio recurrence (mis_weight)\n\n");
+    print_weights(r.pdfs, r.s, k);
+
+    std::printf("\n4. The recurrence for s = %d: r_i = p_i / p_%d, one ratio of two pdfs per step\n\n", r.s, r.s);
+    std::printf("| i | step | r_i |\n");
+    std::printf("|--:|------|----:|\n");
+    double ratio = 1.0;
+    for (int i = r.s - 1; i >= 0; --i) {
+        ratio *= r.pdfs.eye[i] / r.pdfs.light[i];
+        std::printf("| %d | r_%d = r_%d * eye[%d] / light[%d] | %.6g |\n", i, i, i + 1, i, i, ratio);
+    }
+    ratio = 1.0;
+    for (int i = r.s; i <= k; ++i) {
+        ratio *= r.pdfs.light[i] / r.pdfs.eye[i];
+        std::printf("| %d | r_%d = r_%d * light[%d] / eye[%d] | %.6g |\n", i + 1, i + 1, i, i, i, ratio);
+    }
+
+    // The eye subpath sampled x1 with its pixel's density, N times the whole
+    // sensor's that eye[3] holds for the weights (chapter 7, "Why the whole sensor").
+    const Vec3 f = path_throughput(scene, camera, z);
+    const double n_pixels = camera.pixel_count();
+    const double p_made = r.pdfs.light[0] * r.pdfs.light[1] * r.pdfs.light[2] * (n_pixels * r.pdfs.eye[3]) * r.pdfs.eye[4];
+    const Vec3 lecture = f / p_made;
+    double worst = 0;
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(lecture[c] - r.contribution[c]) / r.contribution[c]);
+    std::printf("\n5. Its contribution f / p (red, green, blue), unweighted; N = %d x %d pixels\n\n", camera.width(),
+                camera.height());
+    std::printf("| computed as | red | green | blue |\n");
+    std::printf("|-------------|----:|------:|-----:|\n");
+    std::printf("| the code: beta_y * f(y2) * G * f(x1) * beta_x (throughput stored per vertex) | %.9g | %.9g | %.9g |\n",
+                r.contribution.x, r.contribution.y, r.contribution.z);
+    std::printf("| the lecture: Le G f G f G f G W' / (light[0] light[1] light[2] (N eye[3]) eye[4]) | %.9g | %.9g | %.9g |\n",
+                lecture.x, lecture.y, lecture.z);
+    std::printf("\nlargest relative difference: %.1e\n", worst);
+
+    std::printf("\n6. The same path's weights with Russian roulette left out of every ratio (the original code's\n");
+    std::printf("   ratios between inner vertices carry no q): other weights, which also add up to 1\n\n");
+    print_weights(without_roulette(scene, z, r.pdfs), r.s, k);
+
+    // 3. Chapter 8: the ceiling beside the light, pixel (160, 24), through the lens centre.
+    const int gx = 160, gy = 24;
+    const Vec3 x0 = camera.lens_center();
+    const Vec3 dir = glm::normalize(camera.focus_point(camera.sensor_point(gx + 0.5, gy + 0.5)) - x0);
+    const std::optional<Hit> hit = scene.intersect(x0, dir, -1);
+    const int light_sphere = z[0].sphere;
+    const Sphere& light = scene.spheres[light_sphere];
+    if (!hit) return 1;
+    const Vec3 n_light = glm::normalize(hit->position - light.center);
+    const std::vector<PathPoint> direct = {{light.center + n_light * light.radius, n_light, light_sphere, VertexRole::Light},
+                                           {hit->position, hit->normal, hit->sphere, VertexRole::Surface},
+                                           {x0, camera.axis(), -1, VertexRole::Lens}};
+    const PathPdfs d = path_pdfs(scene, camera, bc.lights, direct);
+    const double n_paths = camera.pixel_count();
+    const double r2 = glm::dot(direct[1].p - direct[0].p, direct[1].p - direct[0].p);
+    std::printf("\n7. Direct light at pixel (%d, %d): the ray through the lens centre meets the %s at x1 = (%.2f, %.2f, %.2f),\n",
+                gx, gy, hit->sphere == light_sphere ? "light" : "ceiling", hit->position.x, hit->position.y,
+                hit->position.z);
+    std::printf("   %.2f from the light point y0 that faces it; N = %d x %d = %.0f light subpaths per pass\n\n",
+                std::sqrt(r2), camera.width(), camera.height(), n_paths);
+    std::printf("| density of x1 (per unit area) | value |\n");
+    std::printf("|-------------------------------|------:|\n");
+    std::printf("| eye, one subpath in this pixel: N * eye[1] (about 1 / the patch the pixel sees) | %.6g |\n",
+                d.eye[1] * n_paths);
+    std::printf("| eye, as the MIS weights take it: eye[1], the whole sensor's density | %.6g |\n", d.eye[1]);
+    std::printf("| light, one subpath: light[1] = p_A(y0) cos cos / (pi r^2) | %.6g |\n", d.light[1]);
+    std::printf("| light, the pass's N subpaths: N * light[1] | %.6g |\n", n_paths * d.light[1]);
+    std::printf("\nwithout N: light / eye = light[1] / (N * eye[1]) = %.3g (the eye would win)\n",
+                d.light[1] / (n_paths * d.eye[1]));
+    std::printf("with N:    light / eye = N * light[1] / (N * eye[1]) = light[1] / eye[1] = %.3g (the light wins)\n",
+                d.light[1] / d.eye[1]);
+    std::printf("power weights of this path: (1, 2) %.4f, (2, 1) %.4f\n", mis_weight(d, 1, Heuristic::Power),
+                mis_weight(d, 2, Heuristic::Power));
+    lens_study(scene, camera);
+    return 0;
+}
