@@ -1,0 +1,325 @@
+// The book (label book): every program output a chapter quotes is what the
+// program prints today; the claims the chapters make from those outputs hold
+// (the worked MIS example of chapter 7, the densities of chapter 8, the glass's
+// two choice rules of chapter 5); and the book's lint (tools/excerpts check)
+// fails when prose names code that is gone or an excerpt lost its cog markers.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "bdpt/bdpt.h"
+#include "core/material.h"
+#include "core/scene_file.h"
+#include "probability/pdf_conversion.h"
+#include "russian_roulette/roulette_step.h"
+
+namespace fs = std::filesystem;
+using namespace edubpt;
+
+namespace {
+
+const fs::path kSource = EDUBPT_SOURCE_DIR;
+const fs::path kBinary = EDUBPT_BINARY_DIR;
+
+std::string file_text(const fs::path& path) {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+struct Output {
+    int status = -1;
+    std::string text;  // stdout and stderr
+};
+
+// `command` run by the shell from the top of the repository.
+Output shell(const std::string& command) {
+    const std::string full = "cd '" + kSource.string() + "' && " + command + " 2>&1";
+    Output out;
+    FILE* pipe = ::popen(full.c_str(), "r");
+    REQUIRE(pipe != nullptr);
+    char buffer[4096];
+    for (std::size_t got; (got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.text.append(buffer, got);
+    const int raw = ::pclose(pipe);
+    out.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    return out;
+}
+
+// build/chapters/NAME reruns and prints, byte for byte, the file the chapters
+// quote, chapters/results/NAME.txt (every chapter program is seeded and single-
+// threaded).
+void check_program_output(const std::string& name) {
+    const fs::path program = kBinary / "chapters" / name;
+    REQUIRE_MESSAGE(fs::exists(program), program.string() << " is not built");
+    std::string command = "'";
+    command += program.string();
+    command += "'";
+    const Output run = shell(command);
+    REQUIRE(run.status == 0);
+    const std::string committed = file_text(kSource / "chapters" / "results" / (name + ".txt"));
+    CHECK_MESSAGE(run.text == committed, "chapters/results/" << name << ".txt is stale: tools/make-figures --outputs");
+}
+
+// The cells of the Markdown table row that starts with `first` in `text`.
+std::vector<std::string> row_cells(const std::string& text, const std::string& first) {
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+        if (line.rfind("| " + first + " |", 0) != 0) continue;
+        std::vector<std::string> cells;
+        std::stringstream row(line.substr(1));
+        for (std::string cell; std::getline(row, cell, '|');) {
+            const auto a = cell.find_first_not_of(' '), b = cell.find_last_not_of(' ');
+            cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+        }
+        return cells;
+    }
+    FAIL("no row " << first);
+    return {};
+}
+
+double cos_between(const Vec3& n, const Vec3& from, const Vec3& to) {
+    return std::abs(glm::dot(n, glm::normalize(to - from)));
+}
+
+}  // namespace
+
+TEST_CASE("build/chapters/camera and probability print what chapters/results holds") {
+    for (const char* name : {"camera", "probability"}) {
+        CAPTURE(name);
+        check_program_output(name);
+    }
+}
+
+TEST_CASE("build/chapters/mis prints what chapters/results holds" * doctest::test_suite("slow")) {
+    check_program_output("mis");
+}
+
+TEST_CASE("build/chapters/bdpt prints what chapters/results holds" * doctest::test_suite("slow")) {
+    check_program_output("bdpt");
+}
+
+TEST_CASE("build/chapters/russian_roulette prints what chapters/results holds" * doctest::test_suite("slow")) {
+    check_program_output("russian_roulette");
+}
+
+TEST_CASE("build/chapters/path_tracing prints what chapters/results holds" * doctest::test_suite("slow")) {
+    check_program_output("path_tracing");
+}
+
+TEST_CASE("chapter 2's chi-square lines are what test_sampling prints" * doctest::test_suite("slow")) {
+    const Output run = shell("tools/make-figures --sampling-lines");
+    REQUIRE(run.status == 0);
+    CHECK(run.text == file_text(kSource / "chapters/results/sampling.txt"));
+}
+
+TEST_CASE("the worked MIS example: a traced 5-vertex path, its p_i recomputed, weights explicit = recurrence") {
+    // The same search as build/chapters/bdpt: the first path of strategy (3, 2)
+    // the lesson's BDPT makes at pixel (320, 240) with every vertex diffuse, no
+    // two neighbours on one sphere and no power weight above 0.9.
+    const Scene scene = load_scene((kSource / "scenes/cornell.toml").string());
+    const Camera camera(scene.camera);
+    BdptSettings settings;
+    std::optional<ConnectionRecord> found;
+    settings.inspect = [&](const ConnectionRecord& r) {
+        if (found || r.s != 3 || r.t != 2) return;
+        for (unsigned char specular : r.pdfs.specular)
+            if (specular) return;
+        for (std::size_t i = 1; i + 1 < r.path.size(); ++i)
+            if (r.path[i].sphere == r.path[i + 1].sphere) return;
+        for (int i = 0; i <= r.pdfs.length() + 1; ++i)
+            if (mis_weight(r.pdfs, i, Heuristic::Power) > 0.9) return;
+        found = r;
+    };
+    const BdptContext bc(scene, camera, settings);
+    SampleCounters counters;
+    SplatBuffer splats;
+    for (std::uint64_t sample = 0; !found && sample < 100000; ++sample) {
+        SampleContext ctx{Rng(scene.render.seed, sample), counters, splats, 0};
+        bdpt_lesson_pixel(bc, 320, 240, ctx);
+        splats.clear();
+    }
+    REQUIRE(found);
+    const std::vector<PathPoint>& z = found->path;
+    const PathPdfs& pdfs = found->pdfs;
+    const int k = pdfs.length();
+    REQUIRE(k == 4);
+
+    // Every area pdf from its formula (lecture Parts 5 and 6), not through
+    // pdf_area: a light point uniform on the light sphere, cosine emission and
+    // cosine reflection times q, the lens uniform, the sensor's whole-sensor
+    // density moved through the lens, B^2 / cos^3 theta_1 (chapter 4).
+    const Sphere& light = scene.spheres[z[0].sphere];
+    auto q = [&](int i) { return roulette_probability(scene, scene.spheres[z[i].sphere]); };
+    auto d2 = [&](int a, int b) { return glm::dot(z[a].p - z[b].p, z[a].p - z[b].p); };
+    std::vector<double> light_pdf(k + 1), eye_pdf(k + 1);
+    light_pdf[0] = 1.0 / (4 * kPi * light.radius * light.radius);
+    for (int i = 1; i <= k; ++i) {
+        const double out = cos_between(z[i - 1].n, z[i - 1].p, z[i].p) / kPi * (i >= 2 ? q(i - 1) : 1.0);
+        light_pdf[i] = out * cos_between(z[i].n, z[i].p, z[i - 1].p) / d2(i, i - 1);
+    }
+    eye_pdf[k] = 1.0 / (kPi * camera.lens_radius() * camera.lens_radius());
+    const double cos_1 = cos_between(camera.axis(), z[k].p, z[k - 1].p), B = camera.sensor_to_lens();
+    eye_pdf[k - 1] = B * B / (camera.sensor_area() * cos_1 * cos_1 * cos_1) *
+                     cos_between(z[k - 1].n, z[k - 1].p, z[k].p) / d2(k - 1, k);
+    for (int i = k - 2; i >= 0; --i)
+        eye_pdf[i] = cos_between(z[i + 1].n, z[i + 1].p, z[i].p) / kPi * q(i + 1) *
+                     cos_between(z[i].n, z[i].p, z[i + 1].p) / d2(i, i + 1);
+    for (int i = 0; i <= k; ++i) {
+        CAPTURE(i);
+        CHECK(pdfs.light[i] == doctest::Approx(light_pdf[i]).epsilon(1e-12));
+        CHECK(pdfs.eye[i] == doctest::Approx(eye_pdf[i]).epsilon(1e-12));
+    }
+
+    // p_i from the recomputed pdfs, the weights from them: the lesson's explicit
+    // products and its recurrence agree with them and with each other to 1e-12,
+    // and each heuristic's weights add up to 1.
+    for (Heuristic h : {Heuristic::Balance, Heuristic::Power}) {
+        const double beta = h == Heuristic::Power ? 2.0 : 1.0;
+        std::vector<double> p(k + 2, 1.0);
+        double total = 0;
+        for (int s = 0; s <= k + 1; ++s) {
+            for (int j = 0; j < s; ++j) p[s] *= light_pdf[j];
+            for (int j = s; j <= k; ++j) p[s] *= eye_pdf[j];
+            total += std::pow(p[s], beta);
+        }
+        double sum_recurrence = 0, sum_explicit = 0;
+        for (int s = 0; s <= k + 1; ++s) {
+            CAPTURE(s);
+            const double mine = std::pow(p[s], beta) / total;
+            const double recurrence = mis_weight(pdfs, s, h), explicit_weight = mis_weight_explicit(pdfs, s, h);
+            CHECK(std::abs(recurrence - explicit_weight) < 1e-12);
+            CHECK(std::abs(recurrence - mine) < 1e-12);
+            sum_recurrence += recurrence, sum_explicit += explicit_weight;
+        }
+        CHECK(std::abs(sum_recurrence - 1) < 1e-12);
+        CHECK(std::abs(sum_explicit - 1) < 1e-12);
+    }
+    CHECK(found->weight == doctest::Approx(mis_weight(pdfs, 3, Heuristic::Power)).epsilon(1e-12));
+
+    // The contribution the code made from its stored throughputs (beta) equals the
+    // lecture's Le G f G f G f G W' over the product of the sampled area pdfs, the
+    // eye's x1 with its pixel's density: N times the whole sensor's.
+    Vec3 f = emitted_radiance(light, z[0].n, glm::normalize(z[1].p - z[0].p));
+    for (int i = 0; i < k; ++i) f *= geometry_factor(z[i].p, z[i].n, z[i + 1].p, z[i + 1].n);
+    for (int i = 1; i < k; ++i) f *= scene.spheres[z[i].sphere].reflectance / kPi;
+    const auto proj = camera.project(z[k].p, z[k - 1].p);
+    REQUIRE(proj);
+    f *= camera.importance(*proj);
+    const double p_made = light_pdf[0] * light_pdf[1] * light_pdf[2] * (camera.pixel_count() * eye_pdf[3]) * eye_pdf[4];
+    for (int c = 0; c < 3; ++c) CHECK(found->contribution[c] == doctest::Approx(f[c] / p_made).epsilon(1e-12));
+}
+
+TEST_CASE("chapter 8: beside the light, N light subpaths per pass outweigh the pixel's one eye subpath") {
+    const Scene scene = load_scene((kSource / "scenes/cornell.toml").string());
+    const Camera camera(scene.camera);
+    const LightSampler lights(scene);
+    const Vec3 x0 = camera.lens_center();
+    const Vec3 dir = glm::normalize(camera.focus_point(camera.sensor_point(160.5, 24.5)) - x0);
+    const auto hit = scene.intersect(x0, dir, -1);
+    REQUIRE(hit);
+    int light_sphere = -1;
+    for (int i = 0; i < int(scene.spheres.size()); ++i)
+        if (scene.spheres[i].is_emitter()) light_sphere = i;
+    const Sphere& light = scene.spheres[light_sphere];
+    CHECK(hit->sphere != light_sphere);
+    CHECK(scene.spheres[hit->sphere].name == "ceiling");
+    const Vec3 n = glm::normalize(hit->position - light.center);
+    const PathPdfs d = path_pdfs(scene, camera, lights,
+                                 {{light.center + n * light.radius, n, light_sphere, VertexRole::Light},
+                                  {hit->position, hit->normal, hit->sphere, VertexRole::Surface},
+                                  {x0, camera.axis(), -1, VertexRole::Lens}});
+    const double N = camera.pixel_count();
+    // The eye's density of x1 for this pixel's own sample: one over the patch of
+    // ceiling the pixel sees through the lens centre, from the pixel's solid angle.
+    const double cos_1 = glm::dot(dir, camera.axis());
+    const double pixel_solid_angle = camera.pixel_area() * cos_1 * cos_1 * cos_1 /
+                                     (camera.sensor_to_lens() * camera.sensor_to_lens());
+    const double patch = pixel_solid_angle * hit->t * hit->t / std::abs(glm::dot(hit->normal, dir));
+    CHECK(N * d.eye[1] == doctest::Approx(1.0 / patch).epsilon(1e-9));
+    CHECK(d.light[1] < N * d.eye[1]);  // per subpath, the eye's density is the larger
+    CHECK(d.light[1] > d.eye[1]);      // per pass (N light subpaths) the light's is
+    CHECK(mis_weight(d, 2, Heuristic::Power) > 0.5);
+}
+
+TEST_CASE("chapter 5: glass choosing reflection by F or by 1/2 gives the same mean, a larger variance by 1/2") {
+    // chapters/results/path_tracing.txt, rerun by the test above.
+    const std::string text = file_text(kSource / "chapters/results/path_tracing.txt");
+    const std::vector<std::string> exact = row_cells(text, "F: the path tracer (trace_radiance)");
+    const std::vector<std::string> fresnel = row_cells(text, "F: this code's choice, step by step");
+    const std::vector<std::string> half = row_cells(text, "1/2: the original code's choice");
+    REQUIRE(exact.size() >= 6);
+    REQUIRE(half.size() >= 6);
+    // Columns: name, mean, std. error, variance, its std. error, z against row 1.
+    for (const auto* row : {&fresnel, &half}) {
+        const double z = (std::stod((*row)[1]) - std::stod(exact[1])) /
+                         std::hypot(std::stod((*row)[2]), std::stod(exact[2]));
+        CHECK(std::abs(z) < 4);
+    }
+    const double var_f = std::stod(fresnel[3]), var_half = std::stod(half[3]);
+    CHECK(var_half - var_f > 4 * std::hypot(std::stod(fresnel[4]), std::stod(half[4])));
+    CHECK(std::abs(var_f - std::stod(exact[3])) < 4 * std::hypot(std::stod(fresnel[4]), std::stod(exact[4])));
+}
+
+TEST_CASE("the book's lint passes on the chapters and fails on deliberate drifts") {
+    const Output clean = shell("python3 tools/excerpts.py chapters/*.md");
+    CHECK_MESSAGE(clean.status == 0, clean.text);
+
+    const fs::path dir = fs::temp_directory_path() / ("edubpt-book-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const std::string chapter = file_text(kSource / "chapters/01-russian-roulette.md");
+    auto lint = [&](const std::string& name, const std::string& text) {
+        std::ofstream(dir / name) << text;
+        return shell("python3 tools/excerpts.py '" + (dir / name).string() + "'");
+    };
+    auto replaced = [&](const std::string& from, const std::string& to) {
+        const auto at = chapter.find(from);
+        REQUIRE_MESSAGE(at != std::string::npos, from);
+        return chapter.substr(0, at) + to + chapter.substr(at + from.size());
+    };
+
+    // Prose that names a function that no longer exists. (The made-up names are
+    // put together here, so that this file does not hold them as words: the lint
+    // looks for every name in tests/ too.)
+    const std::string gone = std::string("continue") + "_probability", member_name = std::string("focal") + "_length";
+    const Output renamed = lint("renamed.md", replaced("(`continuation_probability` in", "(`" + gone + "` in"));
+    CHECK(renamed.status == 1);
+    CHECK(renamed.text.find("`" + gone + "`: " + gone + " is in none of") != std::string::npos);
+    // A member that does not exist, and a file that does not.
+    const Output member =
+        lint("member.md", chapter + "\nSee `Camera::" + member_name + "()` in `src/camera/lens.cpp`.\n");
+    CHECK(member.status == 1);
+    CHECK(member.text.find("`Camera::" + member_name + "()`: " + member_name + " is in none of") != std::string::npos);
+    CHECK(member.text.find("`src/camera/lens.cpp`: no such file") != std::string::npos);
+
+    // An excerpt whose cog markers were removed: the code is left, typed as if by hand.
+    const std::string start = "<!-- [[[cog include(\"src/russian_roulette/roulette_step.h\", \"roulette_step\") ]]] -->";
+    REQUIRE(chapter.find(start) != std::string::npos);
+    std::string unmarked = replaced(start, "");
+    const auto end = unmarked.find("<!-- [[[end]]] -->", unmarked.find("bool roulette_step("));
+    REQUIRE(end != std::string::npos);
+    unmarked.erase(end, std::string("<!-- [[[end]]] -->").size());
+    const Output no_markers = lint("no-markers.md", unmarked);
+    CHECK(no_markers.status == 1);
+    CHECK(no_markers.text.find("a block copied from the sources without its cog markers") != std::string::npos);
+    CHECK(no_markers.text.find("an excerpt's header without cog markers around it") != std::string::npos);
+    // Only the end marker removed.
+    const Output no_end = lint("no-end.md", replaced("```\n<!-- [[[end]]] -->", "```\n"));
+    CHECK(no_end.status == 1);
+    CHECK(no_end.text.find("cog block without [[[end]]]") != std::string::npos);
+    // Program output pasted by hand.
+    const Output pasted = lint("pasted.md", chapter + "\n```\n| 0.95 | 1.999809 |   0.000268 |\n```\n");
+    CHECK(pasted.status == 1);
+    CHECK(pasted.text.find("block typed by hand") != std::string::npos);
+    fs::remove_all(dir);
+}
