@@ -5,6 +5,7 @@
 // fails when prose names code that is gone or an excerpt lost its cog markers.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -275,51 +276,64 @@ TEST_CASE("the book's lint passes on the chapters and fails on deliberate drifts
     const Output clean = shell("python3 tools/excerpts.py chapters/*.md");
     CHECK_MESSAGE(clean.status == 0, clean.text);
 
-    const fs::path dir = fs::temp_directory_path() / ("edubpt-book-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
+    // Copies of chapter 1, each with one drift, linted in one run: each must get
+    // its own problem line, "FILE:LINE: message".
     const std::string chapter = file_text(kSource / "chapters/01-russian-roulette.md");
-    auto lint = [&](const std::string& name, const std::string& text) {
-        std::ofstream(dir / name) << text;
-        return shell("python3 tools/excerpts.py '" + (dir / name).string() + "'");
-    };
-    auto replaced = [&](const std::string& from, const std::string& to) {
-        const auto at = chapter.find(from);
+    auto replaced = [&](const std::string& text, const std::string& from, const std::string& to) {
+        const auto at = text.find(from);
         REQUIRE_MESSAGE(at != std::string::npos, from);
-        return chapter.substr(0, at) + to + chapter.substr(at + from.size());
+        return text.substr(0, at) + to + text.substr(at + from.size());
     };
-
+    struct Drift {
+        std::string name, text;
+        std::vector<std::string> problems;
+    };
+    std::vector<Drift> drifts;
     // Prose that names a function that no longer exists. (The made-up names are
     // put together here, so that this file does not hold them as words: the lint
     // looks for every name in tests/ too.)
     const std::string gone = std::string("continue") + "_probability", member_name = std::string("focal") + "_length";
-    const Output renamed = lint("renamed.md", replaced("(`continuation_probability` in", "(`" + gone + "` in"));
-    CHECK(renamed.status == 1);
-    CHECK(renamed.text.find("`" + gone + "`: " + gone + " is in none of") != std::string::npos);
+    drifts.push_back({"renamed.md", replaced(chapter, "(`continuation_probability` in", "(`" + gone + "` in"),
+                      {"`" + gone + "`: " + gone + " is in none of"}});
     // A member that does not exist, and a file that does not.
-    const Output member =
-        lint("member.md", chapter + "\nSee `Camera::" + member_name + "()` in `src/camera/lens.cpp`.\n");
-    CHECK(member.status == 1);
-    CHECK(member.text.find("`Camera::" + member_name + "()`: " + member_name + " is in none of") != std::string::npos);
-    CHECK(member.text.find("`src/camera/lens.cpp`: no such file") != std::string::npos);
-
-    // An excerpt whose cog markers were removed: the code is left, typed as if by hand.
+    drifts.push_back({"member.md", chapter + "\nSee `Camera::" + member_name + "()` in `src/camera/lens.cpp`.\n",
+                      {"`Camera::" + member_name + "()`: " + member_name + " is in none of",
+                       "`src/camera/lens.cpp`: no such file"}});
+    // An excerpt whose cog markers were removed: the code is left, as if typed by hand.
     const std::string start = "<!-- [[[cog include(\"src/russian_roulette/roulette_step.h\", \"roulette_step\") ]]] -->";
-    REQUIRE(chapter.find(start) != std::string::npos);
-    std::string unmarked = replaced(start, "");
-    const auto end = unmarked.find("<!-- [[[end]]] -->", unmarked.find("bool roulette_step("));
-    REQUIRE(end != std::string::npos);
-    unmarked.erase(end, std::string("<!-- [[[end]]] -->").size());
-    const Output no_markers = lint("no-markers.md", unmarked);
-    CHECK(no_markers.status == 1);
-    CHECK(no_markers.text.find("a block copied from the sources without its cog markers") != std::string::npos);
-    CHECK(no_markers.text.find("an excerpt's header without cog markers around it") != std::string::npos);
+    std::string unmarked = replaced(chapter, start, "");
+    unmarked = unmarked.substr(0, unmarked.find("bool roulette_step(")) +
+               replaced(unmarked.substr(unmarked.find("bool roulette_step(")), "<!-- [[[end]]] -->", "");
+    drifts.push_back({"no-markers.md", unmarked,
+                      {"a block copied from the sources without its cog markers",
+                       "an excerpt's header without cog markers around it"}});
     // Only the end marker removed.
-    const Output no_end = lint("no-end.md", replaced("```\n<!-- [[[end]]] -->", "```\n"));
-    CHECK(no_end.status == 1);
-    CHECK(no_end.text.find("cog block without [[[end]]]") != std::string::npos);
+    drifts.push_back({"no-end.md", replaced(chapter, "```\n<!-- [[[end]]] -->", "```\n"),
+                      {"cog block without [[[end]]]"}});
     // Program output pasted by hand.
-    const Output pasted = lint("pasted.md", chapter + "\n```\n| 0.95 | 1.999809 |   0.000268 |\n```\n");
-    CHECK(pasted.status == 1);
-    CHECK(pasted.text.find("block typed by hand") != std::string::npos);
+    drifts.push_back({"pasted.md", chapter + "\n```\n| 0.95 | 1.999809 |   0.000268 |\n```\n",
+                      {"block typed by hand"}});
+
+    const fs::path dir = fs::temp_directory_path() / ("edubpt-book-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    std::string files;
+    for (const Drift& d : drifts) {
+        std::ofstream(dir / d.name) << d.text;
+        files += " '" + (dir / d.name).string() + "'";
+    }
+    const Output run = shell("python3 tools/excerpts.py" + files);
     fs::remove_all(dir);
+    CHECK(run.status == 1);
+    std::vector<std::string> lines;
+    std::istringstream out(run.text);
+    for (std::string line; std::getline(out, line);) lines.push_back(line);
+    for (const Drift& d : drifts)
+        for (const std::string& problem : d.problems) {
+            CAPTURE(d.name);
+            CAPTURE(problem);
+            const std::string prefix = (dir / d.name).string() + ":";
+            CHECK(std::any_of(lines.begin(), lines.end(), [&](const std::string& line) {
+                return line.rfind(prefix, 0) == 0 && line.find(problem) != std::string::npos;
+            }));
+        }
 }
