@@ -208,6 +208,20 @@ TEST_CASE("the worked MIS example: a traced 5-vertex path, its p_i recomputed, w
     }
     CHECK(found->weight == doctest::Approx(mis_weight(pdfs, 3, Heuristic::Power)).epsilon(1e-12));
 
+    // The original's placement of Russian roulette: q out of the ratios. Other
+    // weights (the chapter's table 6), which also add up to 1, so also unbiased.
+    PathPdfs no_q = pdfs;
+    for (int i = 1; i <= k; ++i) no_q.light[i] /= i >= 2 ? q(i - 1) : 1.0;
+    for (int i = 0; i < k; ++i) no_q.eye[i] /= i + 1 < k ? q(i + 1) : 1.0;
+    double sum_no_q = 0, largest_change = 0;
+    for (int s = 0; s <= k + 1; ++s) {
+        const double w = mis_weight(no_q, s, Heuristic::Power);
+        sum_no_q += w;
+        largest_change = std::max(largest_change, std::abs(w - mis_weight(pdfs, s, Heuristic::Power)));
+    }
+    CHECK(std::abs(sum_no_q - 1) < 1e-12);
+    CHECK(largest_change > 0.01);
+
     // The contribution the code made from its stored throughputs (beta) equals the
     // lecture's Le G f G f G f G W' over the product of the sampled area pdfs, the
     // eye's x1 with its pixel's density: N times the whole sensor's.

@@ -222,10 +222,15 @@ int main() {
     std::printf("| vertex | position | on | q |\n");
     std::printf("|--------|----------|----|--:|\n");
     for (int i = 0; i <= k; ++i) {
-        const double q = z[i].role == VertexRole::Surface ? roulette_probability(scene, scene.spheres[z[i].sphere]) : 1.0;
-        std::printf("| %s | (%.3f, %.3f, %.3f) | %s | %.2f |\n", vertex_name(z, i, r.s), z[i].p.x, z[i].p.y, z[i].p.z,
+        char q[16] = "-";  // the ends play no roulette
+        if (z[i].role == VertexRole::Surface)
+            std::snprintf(q, sizeof q, "%.2f", roulette_probability(scene, scene.spheres[z[i].sphere]));
+        std::printf("| %s | (%.3f, %.3f, %.3f) | %s | %s |\n", vertex_name(z, i, r.s), z[i].p.x, z[i].p.y, z[i].p.z,
                     what(scene, z[i]), q);
     }
+    std::printf("\nThe light's own q, had an eye subpath reached it (roulette_probability): %.2f, its reflectance;\n"
+                "the original gives an emitter q = 1\n",
+                roulette_probability(scene, scene.spheres[z[0].sphere]));
 
     std::printf("\n2. Both area pdfs of every vertex (path_pdfs): light = made from z_(i-1), eye = made from z_(i+1);\n");
     std::printf("   at the ends the light's position pdf and the lens pdf; Russian roulette q included\n\n");
