@@ -479,6 +479,64 @@ def results_table(kind):
         cog.error(f"results_table: no table {kind}")
 
 # ---------------------------------------------------------------------------
+# Chapter 8's pixel tables, as the viewer's --dump-pixel-table wrote them
+# (tools/make-viewer-screenshots.sh, chapters/images/viewer-*.csv).
+
+def pixel_table(path):
+    """A dumped pixel table: Figures(image=[r, g, b], longer=[r, g, b], passes, at)
+    indexable by (s, t): Figures(weighted=[r, g, b], unweighted=[r, g, b], weight, length)."""
+    import csv
+    table = Figures(image=None, longer=None, passes=None, strategies={})
+    with open(os.path.join(ROOT, path), encoding="utf-8", newline="") as f:
+        rows = list(csv.reader(f))
+    for row in rows:
+        if row and row[0].startswith("# "):
+            key = row[0][2:]
+            values = [float(x) for x in row[1:]]
+            setattr(table, key, values if len(values) > 1 else values[0])
+        elif row and row[0].isdigit():
+            n = [float(x) for x in row]
+            table.strategies[(int(n[0]), int(n[1]))] = Figures(length=int(n[2]), weighted=n[3:6], unweighted=n[6:9],
+                                                               weight=n[9])
+    if table.image is None or not table.strategies:
+        cog.error(f"{path}: not a pixel table of --dump-pixel-table")
+    return table
+
+
+class _PixelTable:
+    """t[s, t] for a strategy's row; t.image, t.longer, t.passes, and t.sum(lengths)."""
+
+    def __init__(self, path):
+        self._t = pixel_table(path)
+
+    def __getitem__(self, key):
+        return self._t.strategies[key]
+
+    def __getattr__(self, name):
+        return getattr(self._t, name)
+
+    def red_of(self, lengths, but=()):
+        """The red weighted light of every strategy whose path length is in `lengths`,
+        leaving out the strategies in `but`."""
+        return sum(r.weighted[0] for key, r in self._t.strategies.items() if r.length in lengths and key not in but)
+
+
+def sci(x):
+    """x in LaTeX as one digit times a power of ten: $3 \\cdot 10^{-7}$."""
+    mantissa, exponent = f"{x:.0e}".split("e")
+    return f"${mantissa} \\cdot 10^{{{int(exponent)}}}$"
+
+
+def pixel_text(template):
+    """`template` with its fields from chapter 8's pixel tables: glow, caustic,
+    caustic_balance, wall_power, wall_balance (chapters/images/viewer-NAME.csv)."""
+    names = {name.replace("-", "_"): _PixelTable(f"chapters/images/viewer-{name}.csv")
+             for name in ("glow-power", "caustic-power", "caustic-balance", "wall-power", "wall-balance")}
+    names.update(glow=names.pop("glow_power"), caustic=names.pop("caustic_power"), sci=sci)
+    for line in _Expressions(names).format(template).split("\n"):
+        cog.outl(line)
+
+# ---------------------------------------------------------------------------
 # The book's lint (tools/excerpts check runs it after cog): prose that quotes code
 # must name code that exists, and no excerpt or program output may stand in a
 # chapter without the cog markers that keep it in sync.
