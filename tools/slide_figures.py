@@ -1,0 +1,279 @@
+"""The slides' diagrams, computed from the project's own numbers (tools/make-figures runs it).
+
+    slide_figures.py camera OUT.png SCENE.toml     thin lens: sensor, lens, object plane, a ray
+                                                   bundle, the circle of confusion of a point off
+                                                   the object plane (the scene's camera values)
+    slide_figures.py strategies OUT_GRID.png OUT_PATH.png
+                                                   the (s, t) strategies of a 7-eye, 5-light vertex
+                                                   sample, and the 6 ways to make a 5-vertex path
+    slide_figures.py mis OUT.png MIS.txt           the MIS weights of the lecture's example (the
+                                                   table build/chapters/mis prints) as bars
+    slide_figures.py walkthrough OUTDIR INSPECT.json SCENE.toml
+                                                   one traced sample of the Cornell box, side view,
+                                                   one picture per vertex of each subpath
+"""
+import json
+import math
+import pathlib
+import re
+import sys
+import tomllib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Circle, Ellipse, Rectangle  # noqa: E402
+
+EYE = "#1f5fbf"
+LIGHT = "#d9730d"
+CONNECT = "#2a9d3a"
+plt.rcParams.update({"font.size": 11, "font.family": "DejaVu Sans", "savefig.dpi": 130})
+
+
+def save(fig, out):
+    pathlib.Path(out).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, bbox_inches="tight", facecolor="white")
+    plt.close(fig)
+    print(f"figure: {out}")
+
+
+# ---------------------------------------------------------------------------
+# The thin-lens camera (lecture Part 2: カメラモデル, レンズの公式, 許容錯乱円)
+
+def camera(out, scene_file):
+    cam = tomllib.loads(pathlib.Path(scene_file).read_text())["camera"]
+    B, A, r = cam["sensor_to_lens"], cam["lens_to_object_plane"], cam["lens_radius"]
+    half_h = cam["sensor_height"] / 2
+    rows = cam["resolution"][1]
+    pixel = cam["sensor_height"] / rows
+    F = 1 / (1 / A + 1 / B)
+    # u: distance along the axis from the lens towards the scene; h: height above the axis.
+    fig, (ax, inset) = plt.subplots(1, 2, figsize=(14, 5.4), gridspec_kw={"width_ratios": [3.2, 1]})
+    ax.set_aspect("equal")
+    ax.axhline(0, color="#999", lw=0.6, ls=(0, (6, 4)))
+    ax.plot([-B, -B], [-half_h, half_h], color="black", lw=3)
+    ax.text(-B, half_h + 2, f"sensor\n(height {cam['sensor_height']:g})", ha="center", va="bottom")
+    ax.add_patch(Ellipse((0, 0), 2.2, 2 * r, color="#8ecae6", alpha=0.8))
+    ax.text(0, r + 2, f"thin lens\nradius {r:g}", ha="center", va="bottom")
+    top = 46
+    ax.plot([A, A], [-30, top], color="#555", lw=1.2, ls="--")
+    ax.text(A, top + 1, "object plane\n(in focus)", ha="center", va="bottom")
+    ax.annotate("", (-B, -28), (0, -28), arrowprops=dict(arrowstyle="<->"))
+    ax.text(-B / 2, -29.5, f"B = {B:g}", ha="center", va="top")
+    ax.annotate("", (0, -28), (A, -28), arrowprops=dict(arrowstyle="<->"))
+    ax.text(A / 2, -29.5, f"A = {A:g}", ha="center", va="top")
+
+    # A bundle from one sensor point x_I through the lens to its conjugate x_V.
+    h_i = -0.6 * half_h
+    h_v = -h_i * A / B
+    lens_points = [r * k / 2 for k in (-2, -1, 0, 1, 2)]
+    for h0 in lens_points:
+        ax.plot([-B, 0, A], [h_i, h0, h_v], color=EYE, lw=1.1)
+    ax.plot(-B, h_i, "o", color=EYE)
+    ax.text(-B - 1.5, h_i, "$x_I$", ha="right", va="center", color=EYE, fontsize=14)
+    ax.plot(A, h_v, "o", color=EYE)
+    ax.text(A + 2, h_v, "$x_V = c + (c - x_I)\\,A/B$", ha="left", va="center", color=EYE, fontsize=13)
+
+    # A point P off the object plane images at b != B: a disk on the sensor.
+    a = 0.8 * A
+    h_p = 0.75 * half_h
+    b = 1 / (1 / F - 1 / a)
+    h_img = -h_p * b / a
+
+    def on_ray(h0, u):  # height at u (between -b and 0) of the ray from P through lens height h0
+        return h0 + (h_img - h0) * (-u / b)
+
+    coc = 2 * r * abs(b - B) / b
+    for h0 in (-r, 0, r):
+        ax.plot([a, 0, -B], [h_p, h0, on_ray(h0, -B)], color=LIGHT, lw=1.1 if h0 else 0.7)
+    ax.plot(a, h_p, "o", color=LIGHT)
+    ax.text(a + 2, h_p, f"P, off the object plane:\na = {a:g} from the lens", ha="left", va="center",
+            color=LIGHT)
+
+    ax.set_xlim(-B - 22, A + 62)
+    ax.set_ylim(-36, top + 12)
+    ax.axis("off")
+    ax.set_title(f"The thin lens of {pathlib.Path(scene_file).name}:  1/A + 1/B = 1/F,  F = {F:.2f}", fontsize=13)
+
+    # Zoom on the sensor: P's rays cross it before they meet at b, on a disk.
+    u_right = -B + 1.5
+    for h0 in (-r, r):
+        inset.plot([u_right, -b], [on_ray(h0, u_right), h_img], color=LIGHT)
+    inset.plot([-B, -B], [h_img - 1.5, h_img + 1.5], color="black", lw=3)
+    inset.plot(-b, h_img, "o", color=LIGHT, ms=4)
+    inset.text(-b + 0.1, h_img - 0.08, f"P's image,\nb = {b:.2f}", ha="left", va="top", color=LIGHT, fontsize=9)
+    c_lo, c_hi = on_ray(r, -B), on_ray(-r, -B)
+    inset.annotate("", (-B + 0.15, c_lo), (-B + 0.15, c_hi), arrowprops=dict(arrowstyle="<->", color="#b00"))
+    inset.text(-B + 0.3, (c_lo + c_hi) / 2 + 0.05, f"circle of confusion\n2r|b − B|/b = {coc:.3f}\n"
+               f"= {coc / pixel:.1f} pixels", ha="left", va="center", color="#b00", fontsize=9)
+    inset.set_xlim(-b - 0.4, u_right + 1.8)
+    inset.set_ylim(h_img - 0.9, h_img + 0.9)
+    inset.set_xticks([]), inset.set_yticks([])
+    inset.set_title("P at the sensor (zoomed)", fontsize=11)
+    ax.text(A / 2 - 20, -21, "P's rays reach the sensor before they meet:\nP is imaged as a disk",
+            color=LIGHT, fontsize=10, ha="center")
+    save(fig, out)
+
+
+# ---------------------------------------------------------------------------
+# The strategies of one sample (lecture Part 6: 頂点間の接続, パスの接続とモンテカルロ積分)
+
+def strategies(out_grid, out_path, n_eye=7, n_light=5):
+    fig, ax = plt.subplots(figsize=(10, 5.6))
+    cmap = plt.get_cmap("tab10")
+    for s in range(n_light + 1):
+        for t in range(n_eye + 1):
+            n = s + t
+            ok = n >= 2
+            color = cmap((n - 2) % 10) if ok else "#eee"
+            ax.add_patch(Rectangle((t, n_light - s), 0.94, 0.94, color=color, alpha=0.35 if ok else 1))
+            label = f"{n} vertices\nlength {n - 1}" if ok else "no path"
+            ax.text(t + 0.47, n_light - s + 0.47, label, ha="center", va="center", fontsize=9)
+    for t in range(n_eye + 1):
+        ax.text(t + 0.47, n_light + 1.1, f"t = {t}", ha="center", fontsize=11, color=EYE)
+    for s in range(n_light + 1):
+        ax.text(-0.15, n_light - s + 0.47, f"s = {s}", ha="right", va="center", fontsize=11, color=LIGHT)
+    ax.text(0.47, -0.35, "the light path\ncrosses the lens", ha="center", va="top", fontsize=9)
+    ax.text(n_eye / 2 + 0.5, -0.35, "every other cell: connect $y_{s-1}$ with $x_{t-1}$ by one segment",
+            ha="center", va="top", fontsize=9)
+    ax.text(-1.2, n_light + 0.47 - n_light, "", fontsize=1)
+    ax.text(-0.15, -0.35, "", fontsize=1)
+    ax.set_xlim(-1.3, n_eye + 1.1)
+    ax.set_ylim(-1.2, n_light + 1.6)
+    ax.axis("off")
+    ax.set_title(f"One sample: {n_eye} eye vertices × {n_light} light vertices → "
+                 f"{(n_eye + 1) * (n_light + 1) - 3} strategies (s, t), s + t vertices each", fontsize=12)
+    ax.text(0.47, n_light + 0.2, "", fontsize=1)
+    save(fig, out_grid)
+
+    # The six strategies of a path of 5 vertices z_0 (light) ... z_4 (lens).
+    k = 5
+    fig, ax = plt.subplots(figsize=(10, 5.4))
+    for row, s in enumerate(range(k, -1, -1)):
+        y = -row
+        t = k - s
+        xs = list(range(k))
+        for i in range(k - 1):
+            connecting = (i == s - 1)
+            ax.plot([xs[i], xs[i + 1]], [y, y], color=CONNECT if connecting else ("#bbb"),
+                    lw=3 if connecting else 2, ls="--" if connecting else "-", zorder=1)
+        for i in range(k):
+            color = LIGHT if i < s else EYE
+            ax.add_patch(Circle((xs[i], y), 0.14, color=color, zorder=2))
+        if s == 0:
+            note = "the eye subpath hits the light: $z_0$ is an eye vertex"
+        elif t == 0:
+            note = "the light subpath crosses the lens at $z_4$"
+        else:
+            note = f"connect $z_{{{s - 1}}}$ (light) with $z_{{{s}}}$ (eye)"
+        ax.text(-0.6, y, f"s = {s}, t = {t}", ha="right", va="center", fontsize=12)
+        ax.text(k - 0.4, y, note, ha="left", va="center", fontsize=10)
+    for i in range(k):
+        ax.text(i, 0.45, f"$z_{i}$", ha="center", fontsize=12)
+    ax.text(0, -k - 0.65, "on the light", ha="center", fontsize=10)
+    ax.text(k - 1, -k - 0.65, "on the lens", ha="center", fontsize=10)
+    ax.set_aspect("equal")
+    ax.set_xlim(-2.6, k + 4.6)
+    ax.set_ylim(-k - 1, 1)
+    ax.axis("off")
+    ax.set_title("One path of 5 vertices, six strategies: light vertices orange, eye vertices blue, "
+                 "the connection dashed", fontsize=11)
+    save(fig, out_path)
+
+
+# ---------------------------------------------------------------------------
+# The MIS weights of the lecture's example (lecture 1.5: 具体例)
+
+def mis(out, table_file):
+    rows = {}
+    for line in pathlib.Path(table_file).read_text().splitlines():
+        m = re.match(r"\|\s*([XY])\s*\|(.*)\|\s*$", line)
+        if m:
+            rows[m.group(1)] = [float(v) for v in m.group(2).split("|")]
+    if set(rows) != {"X", "Y"}:
+        sys.exit(f"slide_figures.py mis: {table_file}: no rows X and Y in the lecture's example table")
+    heuristics = ["balance", "power", "maximum"]
+    fig, ax = plt.subplots(figsize=(10, 4.6))
+    x = 0
+    ticks, labels = [], []
+    for point in ("X", "Y"):
+        p1, p2, *w = rows[point]
+        for h, name in enumerate(heuristics):
+            w1, w2 = w[2 * h], w[2 * h + 1]
+            ax.bar(x, w1, color=EYE, width=0.7, label="$w_1$" if x == 0 else None)
+            ax.bar(x, w2, bottom=w1, color=LIGHT, width=0.7, label="$w_2$" if x == 0 else None)
+            for bottom, w_i in ((0, w1), (w1, w2)):
+                if w_i > 0.05:
+                    ax.text(x, bottom + w_i / 2, f"{w_i:.3f}", ha="center", va="center", color="white")
+            ticks.append(x)
+            labels.append(name)
+            x += 1
+        ax.text(x - 2, 1.06, f"at {point}:  $p_1$ = {p1:g},  $p_2$ = {p2:g}", ha="center", fontsize=12)
+        x += 0.8
+    ax.set_xticks(ticks, labels)
+    ax.set_ylim(0, 1.15)
+    ax.set_ylabel("weight (w₁ + w₂ = 1)")
+    ax.legend(loc="upper right", bbox_to_anchor=(1.12, 1.0))
+    for side in ("top", "right"):
+        ax.spines[side].set_visible(False)
+    ax.set_title(f"The weights build/chapters/mis computes ({pathlib.Path(table_file).name})", fontsize=11)
+    save(fig, out)
+
+
+# ---------------------------------------------------------------------------
+# One traced sample of the Cornell box, step by step (lecture Part 5:
+# パストレーシングによるサンプリングの例, ライトトレーシングによるサンプリングの例)
+
+def walkthrough(outdir, inspection_file, scene_file):
+    data = json.loads(pathlib.Path(inspection_file).read_text())
+    scene = tomllib.loads(pathlib.Path(scene_file).read_text())
+    for side, color in (("eye", EYE), ("light", LIGHT)):
+        vertices = data[side]
+        for step in range(1, len(vertices) + 1):
+            fig, ax = plt.subplots(figsize=(10, 5.4))
+            draw_box_side(ax, scene)
+            pts = [v["position"] for v in vertices[:step]]
+            zs = [p[2] for p in pts]
+            ys = [p[1] for p in pts]
+            ax.plot(zs, ys, color=color, lw=2, zorder=3)
+            for i, v in enumerate(vertices[:step]):
+                ax.plot(v["position"][2], v["position"][1], "o", color=color, ms=8 if i == step - 1 else 6,
+                        zorder=4)
+                name = ("x" if side == "eye" else "y") + f"$_{i}$"
+                ax.text(v["position"][2] + 3, v["position"][1] + 2, name, color=color, fontsize=13, zorder=5)
+            v = vertices[step - 1]
+            beta = v["throughput"]
+            ax.set_title(f"{side} subpath, vertex {step - 1} ({v['kind']}): β = "
+                         f"({beta[0]:.3g}, {beta[1]:.3g}, {beta[2]:.3g})", fontsize=11)
+            save(fig, pathlib.Path(outdir, f"walk-{side}-{step - 1}.png"))
+
+
+def draw_box_side(ax, scene):
+    """The Cornell box seen from the side (the +x side): z to the right, y up."""
+    ax.set_aspect("equal")
+    ax.add_patch(Rectangle((0, 0), 250, 81.6, fill=False, color="#888"))
+    for s in scene["sphere"]:
+        if s["radius"] > 1000:
+            continue
+        material = s.get("material", "diffuse")
+        face = {"mirror": "#ccd", "glass": "#cef"}.get(material, "#dfd" if s["name"] != "light" else "#ffe066")
+        c = s["center"]
+        ax.add_patch(Circle((c[2], c[1]), s["radius"], facecolor=face, edgecolor="#666", alpha=0.8))
+        ax.text(c[2], c[1], s["name"], ha="center", va="center", fontsize=8, color="#444")
+    ax.set_xlim(-5, 255)
+    ax.set_ylim(-5, 90)
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
+def main(argv):
+    commands = {"camera": (camera, 2), "strategies": (strategies, 2), "mis": (mis, 2),
+                "walkthrough": (walkthrough, 3)}
+    if len(argv) < 2 or argv[1] not in commands or len(argv) - 2 != commands[argv[1]][1]:
+        sys.exit(__doc__)
+    commands[argv[1]][0](*argv[2:])
+
+
+if __name__ == "__main__":
+    main(sys.argv)
