@@ -8,9 +8,12 @@
                                                    sample, and the 6 ways to make a 5-vertex path
     slide_figures.py mis OUT.png MIS.txt           the MIS weights of the lecture's example (the
                                                    table build/chapters/mis prints) as bars
-    slide_figures.py walkthrough OUTDIR INSPECT.json SCENE.toml
-                                                   one traced sample of the Cornell box, side view,
-                                                   one picture per vertex of each subpath
+    slide_figures.py walkthrough OUTDIR INSPECT.json S,T
+                                                   one traced sample (edubpt inspect --json), side
+                                                   and top view, one picture per vertex of each
+                                                   subpath; the MIS weights of connection (S, T)
+    slide_figures.py grid OUT.png LABEL=IMAGE.png ...
+                                                   rendered images, two a row, labelled
 """
 import json
 import math
@@ -225,52 +228,136 @@ def mis(out, table_file):
 # One traced sample of the Cornell box, step by step (lecture Part 5:
 # パストレーシングによるサンプリングの例, ライトトレーシングによるサンプリングの例)
 
-def walkthrough(outdir, inspection_file, scene_file):
+def walkthrough(outdir, inspection_file, strategy):
+    """One picture per vertex of each subpath (walk-eye-N.png, walk-light-N.png), both
+    subpaths whole (walk-eye-all.png, walk-light-all.png), and the MIS weights of every
+    strategy of the path that connection `strategy` ("s,t") makes (walk-mis.png)."""
     data = json.loads(pathlib.Path(inspection_file).read_text())
-    scene = tomllib.loads(pathlib.Path(scene_file).read_text())
-    for side, color in (("eye", EYE), ("light", LIGHT)):
-        vertices = data[side]
-        for step in range(1, len(vertices) + 1):
-            fig, ax = plt.subplots(figsize=(10, 5.4))
-            draw_box_side(ax, scene)
-            pts = [v["position"] for v in vertices[:step]]
-            zs = [p[2] for p in pts]
-            ys = [p[1] for p in pts]
-            ax.plot(zs, ys, color=color, lw=2, zorder=3)
-            for i, v in enumerate(vertices[:step]):
-                ax.plot(v["position"][2], v["position"][1], "o", color=color, ms=8 if i == step - 1 else 6,
-                        zorder=4)
-                name = ("x" if side == "eye" else "y") + f"$_{i}$"
-                ax.text(v["position"][2] + 3, v["position"][1] + 2, name, color=color, fontsize=13, zorder=5)
-            v = vertices[step - 1]
-            beta = v["throughput"]
-            ax.set_title(f"{side} subpath, vertex {step - 1} ({v['kind']}): β = "
-                         f"({beta[0]:.3g}, {beta[1]:.3g}, {beta[2]:.3g})", fontsize=11)
-            save(fig, pathlib.Path(outdir, f"walk-{side}-{step - 1}.png"))
+    spheres = data["spheres"]
+    where = f"{pathlib.Path(data['scene']).name}, pixel ({data['pixel'][0]}, {data['pixel'][1]}), sample {data['sample']}"
+    for side, color, letter in (("eye", EYE, "x"), ("light", LIGHT, "y")):
+        vertices = data[f"{side}_subpath"]
+        for step in list(range(1, len(vertices) + 1)) + ["all"]:
+            shown = vertices if step == "all" else vertices[:step]
+            fig, axes = plt.subplots(2, 1, figsize=(6.2, 5.6))
+            for ax, (name, axis) in zip(axes, (("side view", 1), ("top view", 0))):
+                draw_box(ax, spheres, data["camera"], axis)
+                zs = [v["position"][2] for v in shown]
+                hs = [v["position"][axis] for v in shown]
+                ax.plot(zs, hs, color=color, lw=1.6, zorder=3)
+                if step != "all" and len(shown) >= 2:
+                    ax.plot(zs[-2:], hs[-2:], color=color, lw=3.2, zorder=3)
+                for i, v in enumerate(shown):
+                    specular = v["kind"] == "specular"
+                    ax.plot(zs[i], hs[i], "D" if specular else "o", color=color, zorder=4,
+                            ms=8 if (step != "all" and i == len(shown) - 1) else 5)
+                    ax.annotate(f"{letter}$_{i}$", (zs[i], hs[i]), xytext=(4, 3), textcoords="offset points",
+                                color=color, fontsize=11, zorder=5)
+                ax.set_ylabel(name + (" (y up)" if axis == 1 else " (x)"), fontsize=9)
+            last = shown[-1]
+            beta = last["throughput"]
+            if step == "all":
+                title = f"the {side} subpath: {len(vertices)} vertices\n({where})"
+            else:
+                kind = {"lens": "", "light": "", "surface": ", diffuse", "specular": ", specular"}[last["kind"]]
+                title = (f"{letter}{step - 1} on {sphere_name(spheres, last['sphere'])}{kind}:  "
+                         f"β = ({beta[0]:.4g}, {beta[1]:.4g}, {beta[2]:.4g})")
+            axes[0].set_title(title, fontsize=11)
+            axes[1].set_xlabel("z  (the camera looks towards −z; ◆ mirror or glass vertex)", fontsize=9)
+            fig.tight_layout()
+            save(fig, pathlib.Path(outdir, f"walk-{side}-{step if step == 'all' else step - 1}.png"))
+
+    s, t = (int(v) for v in strategy.split(","))
+    matches = [c for c in data["connections"] if c["s"] == s and c["t"] == t]
+    if not matches:
+        sys.exit(f"slide_figures.py walkthrough: {inspection_file}: no connection ({s}, {t})")
+    c = matches[0]
+    k = c["length"]
+    fig, ax = plt.subplots(figsize=(10, 3.9))
+    width = 0.27
+    for j, (h, col) in enumerate((("power", EYE), ("balance", LIGHT), ("uniform", "#888"))):
+        w = c["weights_of_path"][h]
+        xs = [i + (j - 1) * width for i in range(len(w))]
+        ax.bar(xs, w, width=width, color=col, label=h)
+        for x, v in zip(xs, w):
+            if v > 0.005:
+                ax.text(x, v + 0.02, f"{v:.2f}", ha="center", fontsize=8)
+    labels = []
+    for i in range(k + 2):
+        mark = "" if c["possible"][i] else "\n(impossible)"
+        labels.append(f"s = {i}, t = {k + 1 - i}{mark}")
+    ax.set_xticks(range(k + 2), labels, fontsize=9)
+    ax.set_ylim(0, 1.12)
+    ax.set_ylabel("MIS weight")
+    ax.legend(loc="upper left", fontsize=9, ncols=3)
+    for spine in ("top", "right"):
+        ax.spines[spine].set_visible(False)
+    ax.set_title(f"Every strategy of the {k + 1}-vertex path that (s, t) = ({s}, {t}) made: {where}", fontsize=10)
+    save(fig, pathlib.Path(outdir, "walk-mis.png"))
 
 
-def draw_box_side(ax, scene):
-    """The Cornell box seen from the side (the +x side): z to the right, y up."""
-    ax.set_aspect("equal")
-    ax.add_patch(Rectangle((0, 0), 250, 81.6, fill=False, color="#888"))
-    for s in scene["sphere"]:
+def sphere_name(spheres, index):
+    return "the lens" if index < 0 else next(s["name"] for s in spheres if s["id"] == index)
+
+
+def draw_box(ax, spheres, camera, axis):
+    """The Cornell box from the side (axis 1: y up) or from above (axis 0: x), z to the right."""
+    lo, hi = (0, 81.6) if axis == 1 else (1, 99)
+    ax.add_patch(Rectangle((0, lo), 250, hi - lo, fill=False, color="#888"))
+    for s in spheres:
         if s["radius"] > 1000:
             continue
-        material = s.get("material", "diffuse")
-        face = {"mirror": "#ccd", "glass": "#cef"}.get(material, "#dfd" if s["name"] != "light" else "#ffe066")
+        face = {"mirror": "#ccd", "glass": "#cef"}.get(s["material"], "#dfd")
+        if any(s["emission"]):
+            face = "#ffe066"
         c = s["center"]
-        ax.add_patch(Circle((c[2], c[1]), s["radius"], facecolor=face, edgecolor="#666", alpha=0.8))
-        ax.text(c[2], c[1], s["name"], ha="center", va="center", fontsize=8, color="#444")
+        ax.add_patch(Circle((c[2], c[axis]), s["radius"], facecolor=face, edgecolor="#777", alpha=0.8, lw=0.8))
+        ax.text(c[2], c[axis], s["name"], ha="center", va="center", fontsize=8, color="#555")
+    lens = camera["lens_center"]
+    r = camera["lens_radius"]
+    ax.plot([lens[2], lens[2]], [lens[axis] - r, lens[axis] + r], color="#3a86c8", lw=3)
+    sensor = camera["sensor_center"]
+    half = (camera["sensor_height"] if axis == 1 else camera["sensor_width"]) / 2
+    ax.plot([sensor[2], sensor[2]], [sensor[axis] - half, sensor[axis] + half], color="black", lw=2)
+    ax.set_aspect("equal")
     ax.set_xlim(-5, 255)
-    ax.set_ylim(-5, 90)
-    ax.set_xticks([])
-    ax.set_yticks([])
+    ax.set_ylim(lo - 5, hi + 5)
+    ax.tick_params(labelsize=7)
+
+
+# ---------------------------------------------------------------------------
+# Rendered images in a labelled grid (レンダリング結果: BDPT samples per pixel)
+
+def image_grid(out, *items):
+    """image_grid OUT LABEL=IMAGE ...: two images a row, each labelled above, at most 480
+    pixels wide, in a palette of 256 colours (a small file)."""
+    from PIL import Image, ImageDraw, ImageFont
+    images = [(label, Image.open(path).convert("RGB")) for label, path in (a.split("=", 1) for a in items)]
+    w, h = images[0][1].size
+    if w > 480:
+        w, h = 480, round(h * 480 / w)
+    font = ImageFont.truetype(matplotlib.font_manager.findfont("DejaVu Sans"), max(14, h // 20))
+    band = font.size + 10
+    columns = 2
+    rows = (len(images) + columns - 1) // columns
+    canvas = Image.new("RGB", (columns * w + (columns - 1) * 8, rows * (h + band)), "white")
+    draw = ImageDraw.Draw(canvas)
+    for i, (label, im) in enumerate(images):
+        x, y = (i % columns) * (w + 8), (i // columns) * (h + band)
+        draw.text((x + 4, y + 4), label, fill="black", font=font)
+        canvas.paste(im.resize((w, h), Image.Resampling.LANCZOS), (x, y + band))
+    pathlib.Path(out).parent.mkdir(parents=True, exist_ok=True)
+    canvas.quantize(256, method=Image.Quantize.MEDIANCUT).save(out, optimize=True)
+    print(f"figure: {out}")
 
 
 def main(argv):
     commands = {"camera": (camera, 2), "strategies": (strategies, 2), "mis": (mis, 2),
-                "walkthrough": (walkthrough, 3)}
-    if len(argv) < 2 or argv[1] not in commands or len(argv) - 2 != commands[argv[1]][1]:
+                "walkthrough": (walkthrough, 3), "grid": (image_grid, None)}
+    if len(argv) < 2 or argv[1] not in commands:
+        sys.exit(__doc__)
+    count = commands[argv[1]][1]
+    if (count is not None and len(argv) - 2 != count) or (count is None and len(argv) < 4):
         sys.exit(__doc__)
     commands[argv[1]][0](*argv[2:])
 

@@ -8,7 +8,7 @@ loaded, no TeX is left unrendered (a `$` or a `\\command` in the text, or a Math
 error). Then the keys: next, previous, first, last, go to slide N, and the
 presenter window with the notes. Writes a PNG of every slide to DIR and, with
 --pdf, the print layout, which must have one page per slide. Prints one line per
-problem, `slide N: what`, and exits 1 if there was any (2: the browser failed).
+problem, `slide N (title): what`, and exits 1 if there was any (2: the browser failed).
 
 Chromium is driven through its DevTools protocol over a websocket; the small
 client below needs nothing beyond Python's standard library.
@@ -241,8 +241,10 @@ def check(deck, screenshots=None, pdf=None):
                 old.unlink()
         for i in range(count):
             browser.eval(f"deck.show({i})")
+            title = browser.eval("(document.querySelectorAll('#title-block-header, section.level1')"
+                                 "[deck.current()].querySelector('h1') || {textContent: ''}).textContent")
             for p in browser.eval(SLIDE_PROBLEMS):
-                problems.append(f"slide {i + 1}: {p}")
+                problems.append(f"slide {i + 1} ({' '.join(title.split())[:50]}): {p}")
             if screenshots:
                 shot = browser.call("Page.captureScreenshot", format="png")["data"]
                 pathlib.Path(screenshots, f"slide-{i + 1:03d}.png").write_bytes(base64.b64decode(shot))
