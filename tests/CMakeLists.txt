@@ -34,3 +34,10 @@ set_tests_properties("book: links resolve" PROPERTIES LABELS book)
 add_test(NAME "book: slides build offline"
          COMMAND sh -c "tools/make-slides && ! grep -Eq '(src|href)=\"https?:' build/slides/lecture.html")
 set_tests_properties("book: slides build offline" PROPERTIES LABELS book WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+# The slides in headless Chromium: every slide renders inside its box, images load, no TeX
+# is left as text, the keys and the presenter window work, one printed page per slide;
+# a deck with deliberate faults fails. Screenshots: build/slides/screenshots/.
+add_test(NAME "slides: the deck checked in a browser"
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/slides/test_slides.py)
+set_tests_properties("slides: the deck checked in a browser" PROPERTIES
+                     LABELS "slides;slow" TIMEOUT 900 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

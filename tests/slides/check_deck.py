@@ -262,7 +262,7 @@ def check(deck, screenshots=None, pdf=None):
         browser.key("ArrowRight"); at(count, "Right on the last slide")
         browser.key("Home"); at(1, "Home")
         browser.key("ArrowLeft"); at(1, "Left on slide 1")
-        target = min(count, 12)
+        target = max(1, min(count - 1, 12))
         for digit in str(target):
             browser.key(digit)
         browser.key("Enter"); at(target, f"typing {target} and Enter")
