@@ -45,6 +45,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(tinyexr CONFIG REQUIRED)
 find_package(doctest CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 

@@ -4,7 +4,7 @@
 add_library(edubpt_lib STATIC)
 set_target_properties(edubpt_lib PROPERTIES OUTPUT_NAME edubpt)
 target_include_directories(edubpt_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(edubpt_lib PUBLIC OpenMP::OpenMP_CXX PkgConfig::TOMLPP glm::glm PRIVATE PkgConfig::STB tinyexr::tinyexr)
+target_link_libraries(edubpt_lib PUBLIC OpenMP::OpenMP_CXX PkgConfig::TOMLPP glm::glm nlohmann_json::nlohmann_json PRIVATE PkgConfig::STB tinyexr::tinyexr)
 
 # A chapter's demonstration program: build/chapters/NAME from NAME's demo.cpp.
 function(edubpt_chapter_program name source)

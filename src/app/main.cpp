@@ -9,6 +9,7 @@
 
 #include "app/algorithms.h"
 #include "app/bench.h"
+#include "app/inspect_command.h"
 #include "convergence/converge_command.h"
 #include "bdpt/bdpt.h"
 #include "core/image.h"
@@ -226,6 +227,9 @@ int main(int argc, char** argv) {
     ConvergeArgs ca;
     CLI::App* converge = add_converge_command(app, ca);
 
+    InspectArgs ia;
+    CLI::App* inspect = add_inspect_command(app, ia);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -239,6 +243,7 @@ int main(int argc, char** argv) {
         if (*render) return run_render(ra);
         if (*bench) return run_bench(ba);
         if (*converge) return run_converge_command(ca);
+        if (*inspect) return run_inspect_command(ia);
     } catch (const SceneError& e) {
         std::fprintf(stderr, "%s\n", e.what());
         return kExitBadInput;

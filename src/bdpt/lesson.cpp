@@ -13,6 +13,7 @@
 
 #include "bdpt/bdpt.h"
 #include "bdpt/contribution_sink.h"
+#include "bdpt/inspect.h"
 #include "core/material.h"
 #include "path_tracing/path_tracer.h"
 #include "probability/pdf_conversion.h"
@@ -218,5 +219,19 @@ Vec3 bdpt_lesson_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx
     return sink.own_value;
 }
 // ANCHOR_END: lesson_sample
+
+// For the inspection of one sample (src/bdpt/inspect.h): the subpaths
+// bdpt_lesson_pixel traces, from the same random numbers in the same order.
+LessonSubpaths lesson_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx) {
+    Subpath eye, light;
+    std::vector<LensCrossing> crossings;
+    eye_subpath(bc, px, py, ctx, eye);
+    if (!bc.lights.empty()) light_subpath(bc, ctx, light, crossings);
+    LessonSubpaths out;
+    for (const Vertex& v : eye) out.eye.push_back({v.point, v.throughput, v.specular});
+    for (const Vertex& v : light) out.light.push_back({v.point, v.throughput, v.specular});
+    for (const LensCrossing& c : crossings) out.crossings.push_back({c.x0, c.from});
+    return out;
+}
 
 }  // namespace edubpt

@@ -1,0 +1,139 @@
+// Chapter "reading the strategy grid" (issue "See one sample"): one BDPT sample
+// taken apart. The lesson's BDPT (src/bdpt/lesson.cpp) traces the sample of one
+// pixel and one pass with the random numbers the renderer gives it; this lists
+// its eye subpath, its light subpath and every connection (s, t) the two allow:
+// whether it was blocked or impossible, its unweighted contribution, every p_i of
+// the path it makes, its MIS weight under power, balance and uniform, and what it
+// added to which pixel. The viewer and `edubpt inspect` show it; the JSON schema
+// of to_json() is in src/bdpt/inspect.md.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bdpt/bdpt.h"
+
+namespace edubpt {
+
+// The subpaths bdpt_lesson_pixel traces for pixel (px, py) with the random
+// numbers of ctx.rng: the same vertices, as the lesson keeps them.
+struct LessonVertex {
+    PathPoint point;
+    Vec3 throughput;  // beta on arrival
+    bool specular = false;
+};
+struct LessonLensCrossing {
+    Vec3 x0;       // where a light subpath segment crossed the lens
+    int from = 0;  // the index of the light vertex that segment left
+};
+struct LessonSubpaths {
+    std::vector<LessonVertex> eye, light;
+    std::vector<LessonLensCrossing> crossings;
+};
+LessonSubpaths lesson_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx);
+
+// Which sample: pixel (px, py) in pass `sample` (0, 1, ...), with the scene's
+// seed; `heuristic` decides what the sample adds to the image.
+struct InspectRequest {
+    int px = 0, py = 0;
+    std::int64_t sample = 0;
+    Heuristic heuristic = Heuristic::Power;
+};
+
+// Where a point appears in the image, seen through the sample's lens point x0
+// (the eye subpath's first vertex): continuous pixel coordinates (column, row).
+// Outside the image (or behind the lens) it is drawn at the border with a mark.
+struct ImagePoint {
+    double fx = 0, fy = 0;
+    bool in_image = false;  // 0 <= fx < width and 0 <= fy < height, in front of the lens
+    bool behind = false;    // behind the lens plane: fx, fy give only a direction
+};
+
+enum class VertexKind : std::uint8_t { Lens, Light, Surface, Specular };
+const char* vertex_kind_name(VertexKind k);
+
+struct InspectedVertex {
+    PathPoint point;
+    VertexKind kind = VertexKind::Surface;
+    Vec3 throughput;  // beta on arrival (the lesson's Vertex::throughput)
+    ImagePoint image;
+};
+
+// Why a strategy did or did not add anything.
+enum class ConnectionStatus : std::uint8_t {
+    Contributes,   // unoccluded, non-zero: added c * w
+    Blocked,       // the connecting segment hits another surface (V = 0)
+    Specular,      // it would connect at a mirror or glass vertex: impossible (p_s = 0)
+    NotOnSensor,   // t <= 1 and the light vertex is not imaged on the sensor
+    Zero,          // unoccluded, but f or G is zero (e.g. a light's back, grazing)
+};
+const char* connection_status_name(ConnectionStatus s);
+
+constexpr int kInspectHeuristics = 3;  // power, balance, uniform, in this order
+constexpr std::array<Heuristic, kInspectHeuristics> kInspectHeuristicList{Heuristic::Power, Heuristic::Balance,
+                                                                         Heuristic::Uniform};
+
+struct InspectedConnection {
+    int s = 0, t = 0;
+    int crossing = -1;  // t = 0: index into SampleInspection::crossings
+    ConnectionStatus status = ConnectionStatus::Zero;
+    // The complete path z_0 (on a light) ... z_k (on the lens), as indices: light
+    // vertex y_i is {Light subpath, i}, eye vertex x_j is {Eye, j}, a lens crossing
+    // {Crossing, index}.
+    enum class Side : std::uint8_t { Light, Eye, Crossing };
+    struct Ref { Side side; int index; };
+    std::vector<Ref> path;
+    // The connecting segment: from y_{s-1} to x_{t-1} (s, t >= 1), to the lens
+    // crossing (t = 0); none for s = 0.
+    std::optional<Ref> from, to;
+    PathPdfs pdfs;                // both area pdfs of every z_i
+    std::vector<double> p;        // p_i, i = 0 .. k + 1 (0 where strategy i is impossible)
+    std::vector<bool> possible;   // strategy_possible(pdfs, i) and p_i > 0
+    // MIS weights of every strategy i of the path, per heuristic (kInspectHeuristicList);
+    // weight[h][s] is this connection's.
+    std::array<std::vector<double>, kInspectHeuristics> weights;
+    Vec3 contribution;   // unweighted, as the lesson computed it (0 unless Contributes)
+    double weight_used = 0;  // the lesson's weight under the request's heuristic
+    Vec3 added;              // what it added to `pixel`: c w, divided by the pixels for t <= 1
+    int pixel_x = -1, pixel_y = -1;  // the pixel it lands on (-1: none)
+    bool splat = false;              // t <= 1: onto the pixel its path images
+    double weight(Heuristic h) const;
+};
+
+struct SampleInspection {
+    std::string scene_source;
+    InspectRequest request;
+    int width = 0, height = 0;
+    std::uint64_t seed = 0;
+    std::vector<InspectedVertex> eye, light;
+    struct Crossing {
+        InspectedVertex vertex;  // on the lens
+        int from = 0;            // light vertex index
+    };
+    std::vector<Crossing> crossings;
+    std::vector<InspectedConnection> connections;
+    Vec3 own_value;  // what the sample returned for its own pixel (t >= 2)
+    struct Splat { int px, py; Vec3 value; };
+    std::vector<Splat> splats;  // what it splatted onto other pixels (t <= 1), as the render loop gets it
+    // For drawing: the scene and the camera.
+    std::vector<Sphere> spheres;
+    CameraSettings camera;
+    bool pinhole = false;
+
+    const InspectedVertex& vertex(const InspectedConnection::Ref& r) const;
+};
+
+// Inspect one sample. `scene` must be prepared (Scene::prepare). Throws
+// std::invalid_argument when the pixel is outside the image or the sample < 0.
+SampleInspection inspect_sample(const Scene& scene, const InspectRequest& request);
+
+// Where the camera images point q seen through lens point x0 (ImagePoint above).
+ImagePoint image_point(const Camera& camera, const Vec3& x0, const Vec3& q);
+
+// The inspection as JSON text (schema: src/bdpt/inspect.md), and as a table.
+std::string inspection_json(const SampleInspection& inspection);
+std::string inspection_table(const SampleInspection& inspection);
+
+}  // namespace edubpt
