@@ -287,9 +287,9 @@ def walkthrough(outdir, inspection_file, strategy):
         mark = "" if c["possible"][i] else "\n(impossible)"
         labels.append(f"s = {i}, t = {k + 1 - i}{mark}")
     ax.set_xticks(range(k + 2), labels, fontsize=9)
-    ax.set_ylim(0, 1.12)
+    ax.set_ylim(0, 1.25)
     ax.set_ylabel("MIS weight")
-    ax.legend(loc="upper left", fontsize=9, ncols=3)
+    ax.legend(loc="upper right", fontsize=9, ncols=3)
     for spine in ("top", "right"):
         ax.spines[spine].set_visible(False)
     ax.set_title(f"Every strategy of the {k + 1}-vertex path that (s, t) = ({s}, {t}) made: {where}", fontsize=10)
