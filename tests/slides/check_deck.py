@@ -5,7 +5,7 @@
 
 For every slide, at a 1280x720 window: nothing overflows the slide, every image
 loaded, no TeX is left unrendered (a `$` or a `\\command` in the text, or a MathML
-error). Then the keys: next, previous, first, last, go to slide N, and the
+error), no Markdown is left as text (`# heading`, `{.class}`, `:::`). Then the keys: next, previous, first, last, go to slide N, and the
 presenter window with the notes. Writes a PNG of every slide to DIR and, with
 --pdf, the print layout, which must have one page per slide. Prints one line per
 problem, `slide N (title): what`, and exits 1 if there was any (2: the browser failed).
@@ -218,8 +218,12 @@ SLIDE_PROBLEMS = r"""
   for (let n = walker.nextNode(); n; n = walker.nextNode()) {
     const p = n.parentElement;
     if (p.closest('code, pre, math, .notes, script, style')) continue;
-    const m = n.textContent.match(/\$|\\[A-Za-z]+/);
-    if (m) { problems.push(`raw TeX left in the text: "${n.textContent.trim().slice(0, 50)}"`); break; }
+    if (/\$|\\[A-Za-z]+/.test(n.textContent)) {
+      problems.push(`raw TeX left in the text: "${n.textContent.trim().slice(0, 50)}"`); break;
+    }
+    if (/\{[.#][A-Za-z]|^\s*:::|(^|\n)\s*#+ \S/.test(n.textContent)) {
+      problems.push(`Markdown left as text (a heading or block not separated by a blank line?): "${n.textContent.trim().slice(0, 50)}"`); break;
+    }
   }
   if (slide.querySelector('merror'))
     problems.push('MathML error: ' + slide.querySelector('merror').textContent.slice(0, 50));

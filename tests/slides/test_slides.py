@@ -59,6 +59,11 @@ title: A deck with deliberate faults
 
 - The ratio \\frac{{p_s}}{{p_i}} was written without dollars, and $p_s $ has a space before its dollar.
 
+# Markdown left as text
+
+- The next heading has no blank line before it.
+# A swallowed slide {{.part}}
+
 # Another good slide
 
 - Nothing wrong here.
@@ -100,13 +105,15 @@ def main():
             for p in problems:
                 print("  ", p)
             on = {n: [p for p in problems if p.startswith(f"slide {n} ")] for n in range(1, count + 1)}
-            expect(count == 7, f"the broken deck has {count} slides, not 7")
+            expect(count == 8, f"the broken deck has {count} slides, not 8")
             expect(any("overflows" in p for p in on.get(3, [])), "the overflowing slide 3 was not reported")
             expect(any("extends past" in p or "overflows" in p or "cut off" in p for p in on.get(4, [])),
                    "the too-wide slide 4 was not reported")
             expect(any("image did not load" in p for p in on.get(5, [])), "the broken image on slide 5 was not reported")
             expect(any("raw TeX" in p for p in on.get(6, [])), "the raw TeX on slide 6 was not reported")
-            for good in (1, 2, 7):
+            expect(any("Markdown left as text" in p for p in on.get(7, [])),
+                   "the swallowed heading on slide 7 was not reported")
+            for good in (1, 2, 8):
                 expect(not on.get(good), f"good slide {good} reported: {on.get(good)}")
 
         # 3. A missing image file stops the build.
