@@ -74,3 +74,10 @@ add_test(NAME "exercises: start and reset never lose the student's other work"
          COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/exercise_workflow.py)
 set_tests_properties("exercises: start and reset never lose the student's other work"
                      PROPERTIES LABELS "exercises;quick")
+# The slides in headless Chromium: every slide renders inside its box, images load, no TeX
+# is left as text, the keys and the presenter window work, one printed page per slide;
+# a deck with deliberate faults fails. Screenshots: build/slides/screenshots/.
+add_test(NAME "slides: the deck checked in a browser"
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/slides/test_slides.py)
+set_tests_properties("slides: the deck checked in a browser" PROPERTIES
+                     LABELS "slides;slow" TIMEOUT 900 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -1,2 +1,3 @@
-target_sources(edubpt_lib PRIVATE lesson.cpp mis_weight.cpp renderer.cpp strategy_images.cpp)
+target_sources(edubpt_lib PRIVATE lesson.cpp mis_weight.cpp renderer.cpp strategy_images.cpp
+                                  bitmap_font.cpp inspect.cpp inspect_drawing.cpp)
 edubpt_chapter_program(bdpt demo.cpp)
