@@ -119,7 +119,7 @@ TEST_CASE("build/chapters/path_tracing prints what chapters/results holds" * doc
 }
 
 TEST_CASE("chapter 2's chi-square lines are what test_sampling prints" * doctest::test_suite("slow")) {
-    const Output run = shell("tools/make-figures --sampling-lines");
+    const Output run = shell("EDUBPT_BUILD='" + kBinary.string() + "' tools/make-figures --sampling-lines");
     REQUIRE(run.status == 0);
     CHECK(run.text == file_text(kSource / "chapters/results/sampling.txt"));
 }
