@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <stb/stb_image.h>
 
 #include "bdpt/inspect.h"
 #include "bdpt/inspect_drawing.h"
@@ -395,4 +396,73 @@ TEST_CASE("edubpt inspect prints the sample as JSON and refuses bad input before
         CHECK(text(out).empty());
     }
     fs::remove_all(dir);
+}
+
+TEST_CASE("the viewer's inspect mode: a scripted click traces the sample and draws x1 on the clicked pixel" *
+          doctest::test_suite("slow")) {
+    const fs::path headless = fs::path(EDUBPT_BINARY_DIR) / "edubpt-viewer-headless";
+    if (!fs::exists(headless)) {
+        MESSAGE("skipped: " << headless << " was not built (EDUBPT_VIEWER=OFF?)");
+        return;
+    }
+    const fs::path dir = fs::path(EDUBPT_BINARY_DIR) / "test-inspect";
+    fs::create_directories(dir);
+    // The Cornell box at 96 x 72 pixels: one pass takes a fraction of a second.
+    Scene scene = small_scene("scenes/cornell.toml", 96, 72);
+    std::ifstream in_file("scenes/cornell.toml");
+    std::stringstream text;
+    text << in_file.rdbuf();
+    std::string toml = text.str();
+    const std::string from = "resolution = [640, 480]";
+    REQUIRE(toml.find(from) != std::string::npos);
+    toml.replace(toml.find(from), from.size(), "resolution = [96, 72]");
+    const fs::path scene_file = dir / "cornell-small.toml";
+    std::ofstream(scene_file) << toml;
+
+    const int px = 50, py = 44, sample = 3;
+    const fs::path json = dir / "inspection.json", layout = dir / "layout.json", shot = dir / "screen.png";
+    fs::remove(json);
+    const std::string command = headless.string() + " " + scene_file.string() +
+                                " --spp 1 --fps 30 --width 1200 --height 700 -q --inspect --inspect-sample " +
+                                std::to_string(sample) + " --click-pixel " + std::to_string(px) + "," +
+                                std::to_string(py) + " --dump-inspection " + json.string() + " --dump-layout " +
+                                layout.string() + " --screenshot " + shot.string();
+    const int status = std::system(command.c_str());
+    REQUIRE(WIFEXITED(status));
+    REQUIRE(WEXITSTATUS(status) == 0);
+
+    // The sample the viewer shows is the one inspect_sample traces for the same pixel and pass.
+    std::ifstream json_in(json);
+    const auto j = nlohmann::json::parse(json_in);
+    const SampleInspection expected = inspect_sample(scene, {px, py, sample, Heuristic::Power});
+    CHECK(j["pixel"] == nlohmann::json::array({px, py}));
+    CHECK(j["sample"] == sample);
+    REQUIRE(j["eye_subpath"].size() == expected.eye.size());
+    for (std::size_t i = 0; i < expected.eye.size(); ++i)
+        for (int c = 0; c < 3; ++c) CHECK(j["eye_subpath"][i]["position"][c].get<double>() == expected.eye[i].point.p[c]);
+    REQUIRE(j["connections"].size() == expected.connections.size());
+    for (std::size_t i = 0; i < expected.connections.size(); ++i)
+        CHECK(j["connections"][i]["weight"]["power"].get<double>() == expected.connections[i].weight(Heuristic::Power));
+
+    // On screen: x1's mark, in the eye subpath's colour, at the centre of the clicked pixel.
+    std::ifstream layout_in(layout);
+    const auto l = nlohmann::json::parse(layout_in);
+    const double left = l["main_image"][0], top = l["main_image"][1], scale = l["image_scale"];
+    REQUIRE(expected.eye.size() >= 2);
+    const ImagePoint x1 = expected.eye[1].image;
+    REQUIRE(x1.in_image);
+    int w = 0, h = 0, n = 0;
+    unsigned char* rgb = stbi_load(shot.string().c_str(), &w, &h, &n, 3);
+    REQUIRE(rgb != nullptr);
+    const int sx = int(left + x1.fx * scale), sy = int(top + x1.fy * scale);
+    REQUIRE((sx >= 0 && sy >= 0 && sx < w && sy < h));
+    const unsigned char* c = rgb + (std::size_t(sy) * w + sx) * 3;
+    const Vec3 eye = eye_colour() * 255.0;
+    CAPTURE(int(c[0]));
+    CAPTURE(int(c[1]));
+    CAPTURE(int(c[2]));
+    CHECK(std::abs(c[0] - eye.x) < 30);
+    CHECK(std::abs(c[1] - eye.y) < 30);
+    CHECK(std::abs(c[2] - eye.z) < 30);
+    stbi_image_free(rgb);
 }

@@ -14,7 +14,7 @@ add_library(edubpt_viewer_session STATIC session.cpp backend.cpp bdpt_backend.cp
 target_include_directories(edubpt_viewer_session PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(edubpt_viewer_session PUBLIC edubpt_app)
 
-add_library(edubpt_viewer_ui STATIC ui.cpp options.cpp app.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl2.cpp)
+add_library(edubpt_viewer_ui STATIC ui.cpp inspect_panel.cpp options.cpp app.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl2.cpp)
 target_include_directories(edubpt_viewer_ui PUBLIC ${CMAKE_SOURCE_DIR} /usr/include/imgui/backends)
 target_link_libraries(edubpt_viewer_ui PUBLIC edubpt_viewer_session PkgConfig::IMGUI PRIVATE PkgConfig::STB)
 # The ImGui backends are third-party code: no warnings of ours for them.
@@ -47,4 +47,8 @@ if(TARGET test_viewer)
   add_dependencies(test_viewer edubpt-viewer-headless)
   target_link_libraries(test_viewer PRIVATE edubpt_viewer_session)
   target_compile_definitions(test_viewer PRIVATE EDUBPT_VIEWER_SESSION)
+endif()
+# tests/test_inspect.cpp clicks a pixel in the headless viewer's inspect mode.
+if(TARGET test_inspect)
+  add_dependencies(test_inspect edubpt-viewer-headless)
 endif()

@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <thread>
@@ -9,6 +10,8 @@
 #include "core/image.h"
 #include "core/render_loop.h"
 #include "core/scene_file.h"
+#include "bdpt/inspect.h"
+#include "viewer/inspect_panel.h"
 #include "viewer/options.h"
 #include "viewer/session.h"
 #include "viewer/ui.h"
@@ -57,6 +60,7 @@ int run(const ViewerArgs& a, Platform& platform) {
             const auto d0 = clock::now();
             platform.draw();
             times.draw_ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - d0).count());
+            ui.frame_drawn();
             const std::string shot = ui.take_screenshot_request();
             if (!shot.empty()) save_framebuffer_png(shot, platform.framebuffer_width(), platform.framebuffer_height());
             ++frames;
@@ -115,6 +119,18 @@ int run(const ViewerArgs& a, Platform& platform) {
             write_image(a.save_image, shown->mean, image_format_of(a.save_image) == ImageFormat::Png ? a.exposure : 0);
         if (!a.dump_pixel_table.empty()) write_text_file(a.dump_pixel_table, ui.pixel_table_csv());
         if (!a.dump_layout.empty()) write_text_file(a.dump_layout, ui.layout().to_json());
+        const InspectPanel& inspect = ui.inspect_panel();
+        if (!a.dump_inspection.empty() && inspect.inspection())
+            write_text_file(a.dump_inspection, inspection_json(*inspect.inspection()));
+        if (!a.quiet && inspect.inspection()) {
+            std::vector<double> ms = inspect.latencies_ms();
+            std::sort(ms.begin(), ms.end());
+            std::fprintf(stderr,
+                         "edubpt-viewer: inspection, click to drawing: %zu clicks, median %.1f ms, max %.1f ms "
+                         "(the last traced in %.2f ms)\n",
+                         ms.size(), ms.empty() ? 0.0 : ms[ms.size() / 2], ms.empty() ? 0.0 : ms.back(),
+                         inspect.last_trace_ms());
+        }
         if (!a.save_strategies.empty()) save_strategy_images(session, a.save_strategies);
         if (!a.quiet && shown)
             std::fprintf(stderr, "edubpt-viewer: %lld spp in %.2f s of rendering (restarts: %llu, last snapshot %.0f ms); %s\n",

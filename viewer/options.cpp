@@ -64,6 +64,11 @@ void add_viewer_options(CLI::App& app, ViewerArgs& a, bool headless) {
                    "at the end, write every strategy's images (PFM) into this directory (BDPT)");
     app.add_option("--dump-pixel-table", a.dump_pixel_table, "at the end, write the pixel table as CSV");
     app.add_option("--dump-layout", a.dump_layout, "at the end, write where the panels and tiles are (JSON)");
+    app.add_flag("--inspect", a.inspect, "start in the inspect-one-sample mode: a click traces that pixel's sample");
+    app.add_option("--inspect-sample", a.inspect_sample, "--inspect: the sample (pass) a click traces")
+        ->capture_default_str();
+    app.add_option("--inspect-select", a.inspect_select, "--inspect: highlight connection S,T of the sample");
+    app.add_option("--dump-inspection", a.dump_inspection, "at the end, write the inspected sample (JSON)");
     app.add_option("--click", a.clicks, "click the left button at window position X,Y (repeatable)");
     app.add_option("--click-pixel", a.click_pixels, "click image pixel PX,PY where the main view shows it");
     app.add_option("--select-tile", a.select_tiles, "click the grid tile of strategy S,T");
@@ -108,6 +113,14 @@ UiOptions initial_ui_options(const ViewerArgs& a) {
     else if (a.tile_kind == "unweighted") o.tile_kind = TileKind::Unweighted;
     else if (a.tile_kind == "weight") o.tile_kind = TileKind::Weight;
     else throw std::invalid_argument("--tiles " + a.tile_kind + ": weighted, unweighted or weight");
+    o.inspect = a.inspect;
+    if (a.inspect_sample < 0) throw std::invalid_argument("--inspect-sample: must be >= 0");
+    o.inspect_sample = a.inspect_sample;
+    char extra = 0;
+    if (!a.inspect_select.empty() &&
+        (std::sscanf(a.inspect_select.c_str(), "%d,%d%c", &o.inspect_s, &o.inspect_t, &extra) != 2 ||
+         o.inspect_s < 0 || o.inspect_t < 0))
+        throw std::invalid_argument("--inspect-select: " + a.inspect_select + ": expected S,T, e.g. 1,2");
     return o;
 }
 

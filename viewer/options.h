@@ -48,6 +48,10 @@ struct ViewerArgs {
     std::string save_strategies;     // directory: every strategy's images (PFM) at the end
     std::string dump_pixel_table;    // CSV of the pixel table at the end
     std::string dump_layout;         // JSON of the layout at the end
+    bool inspect = false;            // start in the "inspect one sample" mode
+    std::int64_t inspect_sample = 0;  // the sample a click traces
+    std::string inspect_select;      // "S,T": the connection highlighted
+    std::string dump_inspection;     // JSON of the inspected sample at the end
 
     std::vector<std::string> clicks;        // "X,Y": window coordinates
     std::vector<std::string> click_pixels;  // "PX,PY": image pixels, through the layout

@@ -17,6 +17,7 @@
 
 #include "core/image.h"
 #include "core/progress.h"
+#include "viewer/inspect_panel.h"
 
 namespace edubpt::viewer {
 
@@ -280,7 +281,11 @@ ViewerUi::ViewerUi(Session& session, const RenderSettings& settings, const UiOpt
     error_tex_ = std::make_unique<Texture>();
     error_tex_->filter(false);
     session_.request_tiles(opt_.tile_kind, -1, -1, 128);
+    inspect_ = std::make_unique<InspectPanel>(session_.scene());
+    inspect_->active = opt_.inspect;
 }
+
+void ViewerUi::frame_drawn() { inspect_->frame_drawn(); }
 
 ViewerUi::~ViewerUi() = default;
 
@@ -295,6 +300,7 @@ void ViewerUi::apply_settings_change() {
     settings_.heuristic = heuristic_of(heuristic_index_);
     settings_.engine = engine_index_ == 1 ? Engine::Lesson : Engine::Fast;
     session_.restart(settings_);
+    inspect_->settings_changed(settings_);
 }
 
 void ViewerUi::pick_up_snapshot() {
@@ -348,14 +354,21 @@ bool ViewerUi::settled() const {
 
 void ViewerUi::frame() {
     const auto t0 = std::chrono::steady_clock::now();
+    inspect_->frame_started();
     pick_up_snapshot();
     pick_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     compute_layout();
     controls_window();
     main_window();
-    grid_window();
-    inspector_window();
-    error_window();
+    if (inspect_->active) {  // the sample's views instead of the grid, the pixel table and the error plot
+        inspect_->side_window(layout_.grid_view);
+        const Rect& a = layout_.inspector;
+        inspect_->list_window({a.x, a.y, layout_.error_view.x + layout_.error_view.w - a.x, a.h});
+    } else {
+        grid_window();
+        inspector_window();
+        error_window();
+    }
     frame_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -407,6 +420,11 @@ void ViewerUi::controls_window() {
     }
     ImGui::SameLine();
     if (ImGui::Button("Reset")) session_.reset();
+    ImGui::SameLine();
+    ImGui::Checkbox("inspect one sample", &inspect_->active);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("A click on the image traces that pixel's sample with the lesson's BDPT\n"
+                          "and shows its subpaths and every connection (s, t).");
 
     ImGui::Separator();
     ImGui::TextUnformatted("Display");
@@ -528,6 +546,10 @@ void ViewerUi::main_window() {
             sel_x_ = px;
             sel_y_ = py;
             session_.request_probe(px, py);
+            if (inspect_->active) {
+                inspect_->inspect(px, py, opt_.inspect_sample, settings_);
+                inspect_->select(opt_.inspect_s, opt_.inspect_t);
+            }
         }
     }
     layout_.main_image = {pos.x, pos.y, w * scale, h * scale};
@@ -542,6 +564,7 @@ void ViewerUi::main_window() {
         dl->AddRect({c.x - r - 1, c.y - r - 1}, {c.x + r + 1, c.y + r + 1}, IM_COL32(0, 0, 0, 255));
         dl->AddRect({c.x - r, c.y - r}, {c.x + r, c.y + r}, IM_COL32(255, 255, 0, 255));
     }
+    inspect_->draw_overlay(dl, pos.x, pos.y, scale);
     dl->PopClipRect();
     if (hovered) {
         const int px = int(std::floor((io.MousePos.x - pos.x) / scale));

@@ -39,6 +39,11 @@ struct UiOptions {
     TileKind tile_kind = TileKind::Weighted;
     std::string save_prefix = "edubpt-viewer";
     std::string reference;   // shown in the reference field
+    // Inspect one sample (viewer/inspect_panel.h): on at the start, which sample
+    // a click traces, and the connection "S,T" highlighted after it.
+    bool inspect = false;
+    std::int64_t inspect_sample = 0;
+    int inspect_s = -1, inspect_t = -1;
 };
 
 // Fonts and style; call after ImGui::CreateContext, before the first frame.
@@ -49,6 +54,8 @@ void save_framebuffer_png(const std::string& path, int width, int height);
 // Standard deviation of the grey levels of a screen region of the framebuffer
 // (of height `fb_height`): about 0 for a blank region.
 double framebuffer_spread(const Rect& region, int fb_height);
+
+class InspectPanel;
 
 class ViewerUi {
 public:
@@ -74,6 +81,9 @@ public:
     // The screen shows the latest snapshot and it answers every request made
     // (pixel probe, tile kind, enlarged tile): what a script waits for.
     bool settled() const;
+    // The "inspect one sample" mode; call frame_drawn() when a frame's drawing is done.
+    const InspectPanel& inspect_panel() const { return *inspect_; }
+    void frame_drawn();
 
 private:
     struct Texture;
@@ -112,6 +122,7 @@ private:
     bool last_srgb_ = true;
     int algo_index_ = 0, heuristic_index_ = 0, engine_index_ = 0;
     std::vector<std::string> algos_;
+    std::unique_ptr<InspectPanel> inspect_;
 };
 
 }  // namespace edubpt::viewer
