@@ -276,6 +276,33 @@ TEST_CASE("every strategy of the sample is listed: blocked ones add nothing and 
     CHECK(dashed_lines > 100);
 }
 
+TEST_CASE("selecting a connection highlights its path's vertices and its segment, and nothing else") {
+    const Scene scene = small_scene("scenes/cornell.toml", 16, 12);
+    int selections = 0;
+    for (const SampleInspection& in : inspect_pass(scene, 0)) {
+        for (int i = 0; i < int(in.connections.size()); ++i) {
+            const InspectedConnection& c = in.connections[i];
+            auto view = [&](int which, int selected) {
+                return which == 0 ? image_view(in, selected) : side_view(in, SideView::Top, 300, 300, selected);
+            };
+            for (int which = 0; which < 2; ++which) {
+                const Drawing d = view(which, i), plain = view(which, -1);
+                for (const DrawMark& m : d.marks) {
+                    bool on_path = false;
+                    for (const auto& r : c.path) on_path |= r.side == m.vertex.side && r.index == m.vertex.index;
+                    CHECK(m.highlighted == on_path);
+                }
+                for (const DrawLine& l : d.lines)
+                    if (l.connection == i)
+                        for (const DrawLine& p : plain.lines)
+                            if (p.connection == i) CHECK(l.width > p.width);
+            }
+            ++selections;
+        }
+    }
+    CHECK(selections > 500);
+}
+
 TEST_CASE("a dashed line is painted with gaps, a solid one without") {
     for (bool dashed : {false, true}) {
         Drawing d;
