@@ -102,6 +102,23 @@ struct ConnectionRecord {
     double weight = 0;            // the MIS weight it used
 };
 
+// The subpaths bdpt_lesson_pixel traces for pixel (px, py) with the random
+// numbers of ctx.rng: the same vertices, as the lesson keeps them. For the
+// inspection of one sample (src/bdpt/inspect.h).
+struct LessonVertex {
+    PathPoint point;
+    Vec3 throughput;  // beta on arrival
+    bool specular = false;
+};
+struct LessonLensCrossing {
+    Vec3 x0;       // where a light subpath segment crossed the lens
+    int from = 0;  // the index of the light vertex that segment left
+};
+struct LessonSubpaths {
+    std::vector<LessonVertex> eye, light;
+    std::vector<LessonLensCrossing> crossings;
+};
+
 // Subpath lengths a path of at most max_path_length = L segments can use (no
 // limit when L is 0): up to L + 1 eye vertices (s = 0), L light vertices (t = 1,
 // and t = 0 lens crossings from the last of them); and whether strategy (s, t)

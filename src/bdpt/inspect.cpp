@@ -135,6 +135,7 @@ SampleInspection inspect_sample(const Scene& scene, const InspectRequest& reques
     settings.inspect = [&records](const ConnectionRecord& r) { records.push_back(r); };
     const BdptContext bc(scene, camera, settings);
 
+    // ANCHOR: inspect_replay
     // The render loop's stream for this pixel and pass (render_passes).
     const std::uint64_t pixel = std::uint64_t(request.py) * camera.width() + request.px;
     const Rng rng(scene.render.seed, pixel_stream(std::uint64_t(request.sample), pixel));
@@ -148,6 +149,7 @@ SampleInspection inspect_sample(const Scene& scene, const InspectRequest& reques
     }
     SampleContext ctx{rng, counters, splats, 0};
     const Vec3 own = bdpt_lesson_pixel(bc, request.px, request.py, ctx);
+    // ANCHOR_END: inspect_replay
 
     SampleInspection in;
     in.scene_source = scene.source;
@@ -388,12 +390,12 @@ std::string inspection_table(const SampleInspection& in) {
                       c.vertex.point.p.x, c.vertex.point.p.y, c.vertex.point.p.z);
         o << b;
     }
-    o << "connections:\n   s  t  k  status         w_power w_balance w_uniform  contribution (unweighted RGB)    "
+    o << "connections:\n   s  t  k  status          w_power w_balance w_uniform  contribution (unweighted RGB)    "
          "added to    added (RGB)\n";
     for (const InspectedConnection& c : in.connections) {
         const double wp = c.weight(Heuristic::Power), wb = c.weight(Heuristic::Balance),
                      wu = c.weight(Heuristic::Uniform);
-        std::snprintf(b, sizeof b, "  %2d %2d %2d  %-13s  %7.4f   %7.4f   %7.4f  %9.4g %9.4g %9.4g  ", c.s, c.t,
+        std::snprintf(b, sizeof b, "  %2d %2d %2d  %-13s  %8.4g  %8.4g  %8.4g  %9.4g %9.4g %9.4g  ", c.s, c.t,
                       c.s + c.t - 1, connection_status_name(c.status), wp, wb, wu, c.contribution.x, c.contribution.y,
                       c.contribution.z);
         o << b;

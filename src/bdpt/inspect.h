@@ -17,21 +17,7 @@
 
 namespace edubpt {
 
-// The subpaths bdpt_lesson_pixel traces for pixel (px, py) with the random
-// numbers of ctx.rng: the same vertices, as the lesson keeps them.
-struct LessonVertex {
-    PathPoint point;
-    Vec3 throughput;  // beta on arrival
-    bool specular = false;
-};
-struct LessonLensCrossing {
-    Vec3 x0;       // where a light subpath segment crossed the lens
-    int from = 0;  // the index of the light vertex that segment left
-};
-struct LessonSubpaths {
-    std::vector<LessonVertex> eye, light;
-    std::vector<LessonLensCrossing> crossings;
-};
+// The lesson's subpaths of one sample (src/bdpt/lesson.cpp, LessonSubpaths in bdpt.h).
 LessonSubpaths lesson_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx);
 
 // Which sample: pixel (px, py) in pass `sample` (0, 1, ...), with the scene's

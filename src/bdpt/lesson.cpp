@@ -13,7 +13,6 @@
 
 #include "bdpt/bdpt.h"
 #include "bdpt/contribution_sink.h"
-#include "bdpt/inspect.h"
 #include "core/material.h"
 #include "path_tracing/path_tracer.h"
 #include "probability/pdf_conversion.h"
@@ -220,6 +219,7 @@ Vec3 bdpt_lesson_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx
 }
 // ANCHOR_END: lesson_sample
 
+// ANCHOR: lesson_subpaths_for_inspection
 // For the inspection of one sample (src/bdpt/inspect.h): the subpaths
 // bdpt_lesson_pixel traces, from the same random numbers in the same order.
 LessonSubpaths lesson_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx) {
@@ -233,5 +233,6 @@ LessonSubpaths lesson_subpaths(const BdptContext& bc, int px, int py, SampleCont
     for (const LensCrossing& c : crossings) out.crossings.push_back({c.x0, c.from});
     return out;
 }
+// ANCHOR_END: lesson_subpaths_for_inspection
 
 }  // namespace edubpt
