@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <string>
 #include <thread>
 
 #include "core/image.h"
@@ -60,7 +61,6 @@ int run(const ViewerArgs& a, Platform& platform) {
             const auto d0 = clock::now();
             platform.draw();
             times.draw_ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - d0).count());
-            ui.frame_drawn();
             const std::string shot = ui.take_screenshot_request();
             if (!shot.empty()) save_framebuffer_png(shot, platform.framebuffer_width(), platform.framebuffer_height());
             ++frames;
@@ -104,6 +104,7 @@ int run(const ViewerArgs& a, Platform& platform) {
             const auto p0 = clock::now();
             platform.present();
             times.present_ms.back() = std::chrono::duration<double, std::milli>(clock::now() - p0).count();
+            ui.frame_drawn();  // drawn and presented
             if (stop) break;
             // Leave the cores to the renderer: a window needs no more than 60
             // frames per second, and off-screen (software OpenGL) 10 are plenty.
@@ -123,13 +124,17 @@ int run(const ViewerArgs& a, Platform& platform) {
         if (!a.dump_inspection.empty() && inspect.inspection())
             write_text_file(a.dump_inspection, inspection_json(*inspect.inspection()));
         if (!a.quiet && inspect.inspection()) {
-            std::vector<double> ms = inspect.latencies_ms();
-            std::sort(ms.begin(), ms.end());
-            std::fprintf(stderr,
-                         "edubpt-viewer: inspection, click to drawing: %zu clicks, median %.1f ms, max %.1f ms "
-                         "(the last traced in %.2f ms)\n",
-                         ms.size(), ms.empty() ? 0.0 : ms[ms.size() / 2], ms.empty() ? 0.0 : ms.back(),
-                         inspect.last_trace_ms());
+            auto median_max = [](std::vector<double> ms) {
+                std::sort(ms.begin(), ms.end());
+                char b[64];
+                std::snprintf(b, sizeof b, "median %.2f ms, max %.2f ms", ms.empty() ? 0.0 : ms[ms.size() / 2],
+                              ms.empty() ? 0.0 : ms.back());
+                return std::string(b);
+            };
+            std::fprintf(stderr, "edubpt-viewer: inspection of %zu clicks: from the frame that takes the click to "
+                         "its drawing presented %s; tracing and listing the sample %s\n",
+                         inspect.latencies_ms().size(), median_max(inspect.latencies_ms()).c_str(),
+                         median_max(inspect.trace_ms()).c_str());
         }
         if (!a.save_strategies.empty()) save_strategy_images(session, a.save_strategies);
         if (!a.quiet && shown)

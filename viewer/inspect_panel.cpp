@@ -90,6 +90,13 @@ void paint(ImDrawList* dl, const Drawing& d, float left, float top, float scale)
     }
 }
 
+// A weight with four decimals; one too small for them (but not 0) in powers of ten.
+std::string weight_text(double w) {
+    char b[32];
+    std::snprintf(b, sizeof b, w > 0 && w < 5e-5 ? "%.2e" : "%.4f", w);
+    return b;
+}
+
 std::string rgb(const Vec3& v) {
     char b[96];
     std::snprintf(b, sizeof b, "%.4g %.4g %.4g", v.x, v.y, v.z);
@@ -136,6 +143,7 @@ void InspectPanel::retrace() {
     selected_ = -1;
     select(keep_s, keep_t);
     trace_ms_ = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+    traces_.push_back(trace_ms_);
 }
 
 void InspectPanel::select(int s, int t) {
@@ -168,8 +176,10 @@ void InspectPanel::side_window(const Rect& where) {
     ImGui::SameLine();
     ImGui::RadioButton("from above", &view, 1);
     view_ = view == 1 ? SideView::Top : SideView::Side;
-    ImGui::TextDisabled("eye subpath blue, light subpath orange; connections: green adds, red dashed blocked, "
-                        "violet specular (impossible), grey adds 0");
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]);
+    ImGui::TextWrapped("eye subpath blue, light subpath orange; connections: green adds, red dashed blocked, "
+                       "violet specular (impossible), grey adds 0; a ring: where a t <= 1 connection lands");
+    ImGui::PopStyleColor();
     const ImVec2 origin = ImGui::GetCursorScreenPos(), avail = ImGui::GetContentRegionAvail();
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->AddRectFilled(origin, {origin.x + avail.x, origin.y + avail.y}, IM_COL32(12, 12, 14, 255));
@@ -237,8 +247,9 @@ void InspectPanel::list_window(const Rect& where) {
                                connection_status_name(c.status));
             for (int h = 0; h < kInspectHeuristics; ++h) {
                 ImGui::TableNextColumn();
-                if (h == heuristic_column) ImGui::Text("[%.4f]", c.weights[h][c.s]);
-                else ImGui::Text("%.4f", c.weights[h][c.s]);
+                const std::string w = weight_text(c.weights[h][c.s]);
+                if (h == heuristic_column) ImGui::Text("[%s]", w.c_str());
+                else ImGui::TextUnformatted(w.c_str());
             }
             ImGui::TableNextColumn();
             ImGui::TextUnformatted(rgb(c.contribution).c_str());

@@ -46,6 +46,7 @@ public:
     // and the inspection's own share (tracing and listing the sample).
     double last_latency_ms() const { return latency_ms_; }
     const std::vector<double>& latencies_ms() const { return latencies_; }  // every click's
+    const std::vector<double>& trace_ms() const { return traces_; }
     double last_trace_ms() const { return trace_ms_; }
     const Drawing& side_drawing() const { return side_; }
 
@@ -63,7 +64,7 @@ private:
     std::chrono::steady_clock::time_point frame_start_ = std::chrono::steady_clock::now();
     std::optional<std::chrono::steady_clock::time_point> pending_;
     double latency_ms_ = 0, trace_ms_ = 0;
-    std::vector<double> latencies_;
+    std::vector<double> latencies_, traces_;
 };
 
 }  // namespace edubpt::viewer
