@@ -45,6 +45,37 @@ shot viewer-weights-balance --tiles weight --grid-share 0.62 --heuristic balance
 shot viewer-unweighted --tiles unweighted --click-pixel "$caustic" --heuristic balance \
     --dump-pixel-table "$out/viewer-caustic-balance.csv"
 
+# One sample taken apart (the inspect mode): a click traces that pixel's sample
+# with the lesson's BDPT; the JSON beside each picture is what the panel lists.
+sed 's/^resolution = \[640, 480\]/resolution = [320, 240]/' "$root/scenes/cornell.toml" > "$tmp/cornell.toml"
+inspect_shot() {  # inspect_shot NAME SCENE PIXEL SAMPLE CONNECTION
+    echo "  $1.png"
+    "$viewer" "$2" --spp "$spp" --width 1600 --height 900 --exposure 1 -q --inspect \
+        --click-pixel "$3" --inspect-sample "$4" --inspect-select "$5" --click 150,880 \
+        --screenshot "$out/$1.png" --dump-inspection "$out/$1.json"
+}
+inspect_shot viewer-inspect-green "$tmp/cornell.toml" 160,125 1 1,2
+inspect_shot viewer-inspect-caustic "$tmp/glass.toml" 146,198 0 4,1
+inspect_shot viewer-inspect-lens "$tmp/cornell.toml" 30,55 0 2,0
+
+# The inspection's latency, click to drawing: twelve scripted clicks, in the
+# off-screen program and in the window under Xvfb (both software OpenGL here),
+# into chapters/results/inspect-latency.txt, which chapter 8 quotes.
+latency() {  # latency PROGRAM...: the viewer's line about the inspection
+    "$@" "$tmp/cornell.toml" --spp 4 --width 1600 --height 900 --inspect \
+        $(for p in 160,125 30,55 146,198 250,60 80,200 200,150 120,40 300,220 10,10 170,100 60,120 240,180; do
+              echo --click-pixel $p; done) 2>&1 | sed -n 's/^edubpt-viewer: inspection of/inspection of/p'
+}
+echo "  ../results/inspect-latency.txt"
+{
+    echo "Measured on: $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //'), $(nproc) cores, $(date -u +%Y-%m-%d)."
+    echo
+    echo "- \`edubpt-viewer-headless\` (OSMesa): $(latency "$viewer")"
+    if command -v xvfb-run >/dev/null; then
+        echo "- \`edubpt-viewer\` under \`xvfb-run\` (Mesa llvmpipe): $(latency xvfb-run -a -s "-screen 0 1600x900x24" "$build/edubpt-viewer" --frames 10)"
+    fi
+} > "$root/chapters/results/inspect-latency.txt"
+
 # The error plot needs a reference: a long render of the command line, small.
 sed 's/^resolution = \[640, 480\]/resolution = [160, 120]/' "$root/scenes/small-light-glass.toml" > "$tmp/glass-small.toml"
 echo "  reference for the error plot (160 x 120, 512 passes)"
