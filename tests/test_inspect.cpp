@@ -152,7 +152,7 @@ TEST_CASE("the inspection's subpaths are the ones the lesson connected") {
     }
 }
 
-TEST_CASE("drawn vertices sit on the pixels the camera maps them to; those out of view at the border, marked") {
+TEST_CASE("drawn vertices sit on the pixels the camera maps them to, those out of view at the border with a mark") {
     for (const char* file : kScenes) {
         CAPTURE(file);
         const Scene scene = small_scene(file, 24, 18);
@@ -197,7 +197,7 @@ TEST_CASE("drawn vertices sit on the pixels the camera maps them to; those out o
     }
 }
 
-TEST_CASE("the listed weights of each path sum to 1 under power, balance and uniform; impossible strategies weigh 0") {
+TEST_CASE("the listed weights of each path sum to 1 under power, balance and uniform, and impossible strategies weigh 0") {
     for (const char* file : kScenes) {
         CAPTURE(file);
         const Scene scene = small_scene(file, 16, 12);
