@@ -2,13 +2,17 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <string>
 #include <thread>
 
 #include "core/image.h"
 #include "core/render_loop.h"
 #include "core/scene_file.h"
+#include "bdpt/inspect.h"
+#include "viewer/inspect_panel.h"
 #include "viewer/options.h"
 #include "viewer/session.h"
 #include "viewer/ui.h"
@@ -100,6 +104,7 @@ int run(const ViewerArgs& a, Platform& platform) {
             const auto p0 = clock::now();
             platform.present();
             times.present_ms.back() = std::chrono::duration<double, std::milli>(clock::now() - p0).count();
+            ui.frame_drawn();  // drawn and presented
             if (stop) break;
             // Leave the cores to the renderer: a window needs no more than 60
             // frames per second, and off-screen (software OpenGL) 10 are plenty.
@@ -115,6 +120,22 @@ int run(const ViewerArgs& a, Platform& platform) {
             write_image(a.save_image, shown->mean, image_format_of(a.save_image) == ImageFormat::Png ? a.exposure : 0);
         if (!a.dump_pixel_table.empty()) write_text_file(a.dump_pixel_table, ui.pixel_table_csv());
         if (!a.dump_layout.empty()) write_text_file(a.dump_layout, ui.layout().to_json());
+        const InspectPanel& inspect = ui.inspect_panel();
+        if (!a.dump_inspection.empty() && inspect.inspection())
+            write_text_file(a.dump_inspection, inspection_json(*inspect.inspection()));
+        if (!a.quiet && inspect.inspection()) {
+            auto median_max = [](std::vector<double> ms) {
+                std::sort(ms.begin(), ms.end());
+                char b[64];
+                std::snprintf(b, sizeof b, "median %.2f ms, max %.2f ms", ms.empty() ? 0.0 : ms[ms.size() / 2],
+                              ms.empty() ? 0.0 : ms.back());
+                return std::string(b);
+            };
+            std::fprintf(stderr, "edubpt-viewer: inspection of %zu clicks: from the frame that takes the click to "
+                         "its drawing presented %s; tracing and listing the sample %s\n",
+                         inspect.latencies_ms().size(), median_max(inspect.latencies_ms()).c_str(),
+                         median_max(inspect.trace_ms()).c_str());
+        }
         if (!a.save_strategies.empty()) save_strategy_images(session, a.save_strategies);
         if (!a.quiet && shown)
             std::fprintf(stderr, "edubpt-viewer: %lld spp in %.2f s of rendering (restarts: %llu, last snapshot %.0f ms); %s\n",
