@@ -297,7 +297,18 @@ struct LightGroup {
     LaneVec3 p, n_side, beta_f;
     Lanes q, inv_pdf_fwd, inner;
     LaneMask connectible;
+    // The largest component of beta_f in this group and every later one (NaN if
+    // any is NaN): once its product with an eye vertex's is 0 in double, so is
+    // every connection of that eye vertex with these light vertices.
+    double beta_f_max_onward = 0;
 };
+
+// The largest component of v, NaN if any component is NaN.
+double max_component_or_nan(const Vec3& v) {
+    double m = v.x;
+    for (double c : {v.y, v.z}) m = (c > m || c != c) ? c : m;
+    return m;
+}
 
 // Light vertex i into lane i % 4 of groups[i / 4]. The lanes past the last vertex
 // are unconnectible; what else they hold (an earlier sample's vertices) is never used.
@@ -314,6 +325,14 @@ void fill_light_groups(const std::vector<Vertex>& light, LightGroup* groups) {
             lg.q[k] = y.q, lg.inv_pdf_fwd[k] = y.inv_pdf_fwd, lg.inner[k] = y.inner;
             lg.connectible[k] = y.connectible ? -1 : 0;
         }
+    }
+    double onward = 0;
+    for (int g = (n + 3) / 4 - 1; g >= 0; --g) {
+        for (int k = 0; k < 4 && 4 * g + k < n; ++k) {
+            const double m = max_component_or_nan(light[4 * g + k].beta_f);
+            onward = (m > onward || m != m) ? m : onward;
+        }
+        groups[g].beta_f_max_onward = onward;
     }
 }
 
@@ -361,6 +380,11 @@ struct Connection {
         s = s_, t = t_, c = c_, w = w_, to_lens = to_lens_, px = px_, py = py_;
     }
 };
+
+// The connections that wait for their shadow rays: when the buffer is full, its
+// rays are cast and its contributions added, in the order they were made, so
+// that a sample's memory does not grow with the product of its subpaths' lengths.
+constexpr int kConnectionBatch = 2048;
 
 // Per-thread scratch space, reused from sample to sample.
 struct Scratch {
@@ -478,16 +502,30 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     // instead of a BSDF, onto whichever pixel y images. Each connection's contribution
     // and weight first, its visibility after: all of them at once, four segments per
     // AVX register (Scene::visible_segments).
-    // At most n_light (t = 1) plus n_light per eye vertex (t >= 2); the buffers only grow.
-    const std::size_t most = std::size_t(n_light) * std::size_t(n_eye);
-    if (sc.connections.size() < most) [[unlikely]] {
-        sc.connections.resize(2 * most);
-        sc.segments.resize(2 * most);
-        sc.visible = std::make_unique<bool[]>(2 * most);
+    // The connections wait in batches of kConnectionBatch (flush: their shadow
+    // rays, four segments per AVX register (Scene::visible_segments), then what
+    // the visible ones add, in order).
+    if (sc.connections.empty()) [[unlikely]] {
+        sc.connections.resize(kConnectionBatch);
+        sc.segments.resize(kConnectionBatch);
+        sc.visible = std::make_unique<bool[]>(kConnectionBatch);
     }
     Connection* const connections = sc.connections.data();
     Scene::Segment* const segments = sc.segments.data();
+    bool* const visible = sc.visible.get();
     int n_connections = 0;
+    auto flush = [&] {
+        ctx.counters.rays += n_connections;
+        ctx.counters.shadow_rays += n_connections;
+        scene.visible_segments(segments, n_connections, visible);
+        for (int i = 0; i < n_connections; ++i) {
+            if (!visible[i]) continue;
+            const Connection& k = connections[i];
+            if (bc.settings.inspect) [[unlikely]] inspect(bc, k.s, k.t, light, eye, nullptr, k.c, k.w);
+            sink.add(k.s, k.t, k.c, k.w, k.to_lens, k.px, k.py);
+        }
+        n_connections = 0;
+    };
     // The light vertices four at a time, one per lane.
     const int n_groups = (n_light + 3) / 4;
     if (sc.light_groups.size() < std::size_t(n_groups)) [[unlikely]] sc.light_groups.resize(2 * n_groups);
@@ -497,6 +535,7 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     // with its segment for the shadow ray.
     auto keep = [&](LaneMask adds, int g, int t, const LaneVec3& c, Lanes w, const Vertex& x,
                     const CameraLanes::Projection* proj) {
+        if (n_connections > kConnectionBatch - 4) [[unlikely]] flush();
         for (int k : set_lanes(adds)) {
             const int s = 4 * g + k + 1;
             const Vertex& y = light[s - 1];
@@ -507,10 +546,16 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     };
     // The groups of light vertices y_0 .. y_{s_end - 1}: a lane past s_end is off.
     auto in_range = [](int g, int s_end) { return LaneMask(Lanes{0, 1, 2, 3} < double(s_end - 4 * g)); };
+    // A contribution starts with y.beta_f times x.beta_f: where that is 0 in every
+    // component of every later light vertex, the eye vertex's loop ends (nothing
+    // but exact zeros is left out).
+    auto all_zero_onward = [](const LightGroup& y, double x_max) { return y.beta_f_max_onward * x_max == 0; };
     const Vertex& lens = eye[0];
+    const double lens_max = max_component_or_nan(lens.beta_f);
     const int s_end_lens = max_length > 0 ? std::min(n_light, max_length) : n_light;
     for (int g = 0; 4 * g < s_end_lens; ++g) {
         const LightGroup& y = groups[g];
+        if (all_zero_onward(y, lens_max)) break;
         const LaneVec3 d = lens.p - y.p;
         // Both ends must face each other on their connectible sides:
         // |d| cos at y and at the lens.
@@ -535,8 +580,10 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
         const Vertex& x = eye[t - 1];
         if (!x.connectible) continue;  // specular or black
         const int s_end = max_length > 0 ? std::min(n_light, max_length - t + 1) : n_light;
+        const double x_max = max_component_or_nan(x.beta_f);
         for (int g = 0; 4 * g < s_end; ++g) {
             const LightGroup& y = groups[g];
+            if (all_zero_onward(y, x_max)) break;
             const LaneVec3 d = x.p - y.p;
             const Lanes cos_y_dist = dot(d, y.n_side), cos_x_dist = -dot(d, x.n_side);
             const LaneMask facing = y.connectible & in_range(g, s_end) & (cos_y_dist > 0) & (cos_x_dist > 0);
@@ -549,17 +596,7 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
             keep(facing & ~is_black(c), g, t, c, connection_weight<h>(y, pdf_y, x, pdf_x), x, nullptr);
         }
     }
-    // The shadow rays, four segments per AVX register.
-    bool* const visible = sc.visible.get();
-    ctx.counters.rays += n_connections;
-    ctx.counters.shadow_rays += n_connections;
-    scene.visible_segments(segments, n_connections, visible);
-    for (int i = 0; i < n_connections; ++i) {
-        if (!visible[i]) continue;
-        const Connection& k = connections[i];
-        if (bc.settings.inspect) [[unlikely]] inspect(bc, k.s, k.t, light, eye, nullptr, k.c, k.w);
-        sink.add(k.s, k.t, k.c, k.w, k.to_lens, k.px, k.py);
-    }
+    flush();  // the last batch
     // ANCHOR_END: strategy_connect
     return sink.own_value;
 }
