@@ -4,8 +4,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <fcntl.h>
+#include <limits>
 #include <stdexcept>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include "core/input_error.h"
+#include "core/stop_signals.h"
 
 #include <stb_image_write.h>
 #include <tinyexr.h>
@@ -33,9 +39,10 @@ void commit(const std::string& tmp, const std::string& path) {
     }
 }
 
-void write_pfm(const std::string& file, const Image& im) {
+// The writers write `file` (the temporary name) and name `path` (the final one) in messages.
+void write_pfm(const std::string& file, const std::string& path, const Image& im) {
     std::FILE* f = std::fopen(file.c_str(), "wb");
-    if (!f) throw std::runtime_error(file + ": cannot write: " + std::strerror(errno));
+    if (!f) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
     std::fprintf(f, "PF\n%d %d\n-1.0\n", im.width, im.height);  // -1: little endian
     std::vector<float> row(3 * static_cast<size_t>(im.width));
     bool ok = true;
@@ -45,10 +52,10 @@ void write_pfm(const std::string& file, const Image& im) {
         ok = std::fwrite(row.data(), sizeof(float), row.size(), f) == row.size();
     }
     ok = (std::fclose(f) == 0) && ok;
-    if (!ok) throw std::runtime_error(file + ": write failed");
+    if (!ok) throw std::runtime_error(path + ": write failed (disk full?)");
 }
 
-void write_exr(const std::string& file, const Image& im) {
+void write_exr(const std::string& file, const std::string& path, const Image& im) {
     std::vector<float> rgb(3 * im.pixels.size());
     for (size_t i = 0; i < im.pixels.size(); ++i)
         for (int c = 0; c < 3; ++c) rgb[3 * i + c] = static_cast<float>(im.pixels[i][c]);
@@ -57,17 +64,17 @@ void write_exr(const std::string& file, const Image& im) {
     if (SaveEXR(rgb.data(), im.width, im.height, 3, 0, file.c_str(), &err) != TINYEXR_SUCCESS) {
         std::string msg = err ? err : "unknown error";
         if (err) FreeEXRErrorMessage(err);
-        throw std::runtime_error(file + ": cannot write EXR: " + msg);
+        throw std::runtime_error(path + ": cannot write EXR: " + msg);
     }
 }
 
-void write_png(const std::string& file, const Image& im, double exposure) {
+void write_png(const std::string& file, const std::string& path, const Image& im, double exposure) {
     std::vector<unsigned char> rgb(3 * im.pixels.size());
     const double scale = std::exp2(exposure);
     for (size_t i = 0; i < im.pixels.size(); ++i)
         for (int c = 0; c < 3; ++c) rgb[3 * i + c] = to_srgb8(im.pixels[i][c] * scale);
     if (!stbi_write_png(file.c_str(), im.width, im.height, 3, rgb.data(), 3 * im.width))
-        throw std::runtime_error(file + ": cannot write PNG");
+        throw std::runtime_error(path + ": cannot write PNG");
 }
 
 Image read_pfm(const std::string& path) {
@@ -81,7 +88,17 @@ Image read_pfm(const std::string& path) {
     if (!in || (magic != "PF" && magic != "Pf") || w <= 0 || h <= 0 || scale == 0)
         throw std::runtime_error(path + ": not a PFM file");
     if (scale > 0) throw std::runtime_error(path + ": big-endian PFM is not supported");
+    check_image_size(path, w, h);
     const int channels = magic == "PF" ? 3 : 1;
+    // The header promises this many bytes of pixels: the file must hold them
+    // before anything is allocated for them.
+    const auto data_begin = static_cast<std::uintmax_t>(in.tellg());
+    const std::uintmax_t promised = std::uintmax_t(w) * std::uintmax_t(h) * channels * sizeof(float);
+    const std::uintmax_t size = std::filesystem::file_size(path);
+    if (size < data_begin || size - data_begin < promised)
+        throw std::runtime_error(path + ": truncated PFM file: its header promises " + std::to_string(w) + "x" +
+                                 std::to_string(h) + " pixels (" + std::to_string(promised) + " bytes), the file has " +
+                                 std::to_string(size - std::min(size, data_begin)));
     Image im(w, h);
     std::vector<float> row(static_cast<size_t>(channels) * w);
     for (int y = h - 1; y >= 0; --y) {
@@ -94,6 +111,24 @@ Image read_pfm(const std::string& path) {
 }
 
 Image read_exr(const std::string& path) {
+    // The size from the header first, so that a header that claims a huge image is
+    // refused before LoadEXR allocates it.
+    EXRVersion version;
+    if (ParseEXRVersionFromFile(&version, path.c_str()) != TINYEXR_SUCCESS)
+        throw std::runtime_error(path + ": not an EXR file");
+    EXRHeader header;
+    InitEXRHeader(&header);
+    const char* header_err = nullptr;
+    if (ParseEXRHeaderFromFile(&header, &version, path.c_str(), &header_err) != TINYEXR_SUCCESS) {
+        std::string msg = header_err ? header_err : "unknown error";
+        if (header_err) FreeEXRErrorMessage(header_err);
+        throw std::runtime_error(path + ": cannot read EXR: " + msg);
+    }
+    const long long hw = (long long)header.data_window.max_x - header.data_window.min_x + 1;
+    const long long hh = (long long)header.data_window.max_y - header.data_window.min_y + 1;
+    FreeEXRHeader(&header);
+    if (hw <= 0 || hh <= 0) throw std::runtime_error(path + ": an EXR file without pixels");
+    check_image_size(path, hw, hh);
     float* rgba = nullptr;
     int w = 0, h = 0;
     const char* err = nullptr;
@@ -110,6 +145,85 @@ Image read_exr(const std::string& path) {
 }
 
 }  // namespace
+
+void check_image_size(const std::string& path, long long width, long long height) {
+    if (width > kMaxImageSide || height > kMaxImageSide)
+        throw std::runtime_error(path + ": " + std::to_string(width) + "x" + std::to_string(height) +
+                                 " pixels: more than " + std::to_string(kMaxImageSide) + " on a side");
+}
+
+std::string first_bad_pixel(const Image& image) {
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            const Vec3& v = image.at(x, y);
+            for (int c = 0; c < 3; ++c) {
+                const std::string where = "pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") ";
+                if (std::isnan(v[c])) return where + "is NaN";
+                if (std::isinf(v[c])) return where + "is infinite";
+                if (v[c] < 0) return where + "is negative";
+            }
+        }
+    return {};
+}
+
+UnwritablePixels unwritable_pixels(const Image& image) {
+    UnwritablePixels u;
+    constexpr double kFloatMax = std::numeric_limits<float>::max();
+    for (const Vec3& v : image.pixels) {
+        if (!is_finite(v)) ++u.non_finite;
+        else if (std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}) > kFloatMax) ++u.above_float;
+    }
+    return u;
+}
+
+void check_output_file(const std::string& flag, const std::string& path) {
+    try {
+        image_format_of(path);
+    } catch (const std::runtime_error& e) {
+        throw InputError(flag, e.what());
+    }
+    check_writable_file(flag, path);
+}
+
+void check_writable_file(const std::string& flag, const std::string& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw InputError(flag, path + " is a directory");
+    const fs::path dir = fs::path(path).parent_path();
+    if (!dir.empty() && !fs::is_directory(dir, ec))
+        throw InputError(flag, path + ": directory " + dir.string() + " does not exist");
+    if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))
+        throw InputError(flag, path + " is not a regular file");
+    // The temporary file it will be written through, made and removed at once: the
+    // surest test that the directory takes a new file (permissions, /proc, a
+    // read-only file system).
+    const std::string probe = temporary_name(path);
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+    if (fd < 0) throw InputError(flag, path + ": cannot write there: " + std::strerror(errno));
+    ::close(fd);
+    ::unlink(probe.c_str());
+}
+
+void check_creatable_directory(const std::string& flag, const std::string& dir) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::path p = fs::absolute(dir, ec);
+    if (fs::exists(p, ec)) {
+        if (!fs::is_directory(p, ec)) throw InputError(flag, dir + " exists and is not a directory");
+        if (::access(p.c_str(), W_OK | X_OK) != 0)
+            throw InputError(flag, dir + ": cannot write there: " + std::strerror(errno));
+        return;
+    }
+    // The nearest ancestor that exists must be a directory that takes new entries.
+    fs::path up = p.parent_path();
+    while (!up.empty() && !fs::exists(up, ec) && up != up.parent_path()) up = up.parent_path();
+    if (!fs::is_directory(up, ec))
+        throw InputError(flag, dir + ": cannot be made: " + up.string() + " is not a directory");
+    const std::string probe = (up / (".edubpt-probe-" + std::to_string(::getpid()))).string();
+    if (::mkdir(probe.c_str(), 0755) != 0)
+        throw InputError(flag, dir + ": cannot be made in " + up.string() + ": " + std::strerror(errno));
+    ::rmdir(probe.c_str());
+}
 
 ImageFormat image_format_of(const std::string& path) {
     const std::string ext = lower_extension(path);
@@ -130,17 +244,20 @@ unsigned char to_srgb8(double v) {
 void write_image(const std::string& path, const Image& image, double exposure) {
     const ImageFormat format = image_format_of(path);
     const std::string tmp = temporary_name(path);
+    set_file_being_written(tmp.c_str());  // a second Ctrl-C removes it
     try {
         switch (format) {
-        case ImageFormat::Png: write_png(tmp, image, exposure); break;
-        case ImageFormat::Pfm: write_pfm(tmp, image); break;
-        case ImageFormat::Exr: write_exr(tmp, image); break;
+        case ImageFormat::Png: write_png(tmp, path, image, exposure); break;
+        case ImageFormat::Pfm: write_pfm(tmp, path, image); break;
+        case ImageFormat::Exr: write_exr(tmp, path, image); break;
         }
+        commit(tmp, path);
     } catch (...) {
         std::filesystem::remove(tmp);
+        set_file_being_written(nullptr);
         throw;
     }
-    commit(tmp, path);
+    set_file_being_written(nullptr);
 }
 
 Image read_image(const std::string& path) {
@@ -153,16 +270,24 @@ Image read_image(const std::string& path) {
 
 void write_text_file(const std::string& path, const std::string& text) {
     const std::string tmp = temporary_name(path);
+    set_file_being_written(tmp.c_str());
     {
         std::ofstream out(tmp, std::ios::binary);
         out << text;
         out.close();
         if (!out) {
             std::filesystem::remove(tmp);
+            set_file_being_written(nullptr);
             throw std::runtime_error(path + ": cannot write");
         }
     }
-    commit(tmp, path);
+    try {
+        commit(tmp, path);
+    } catch (...) {
+        set_file_being_written(nullptr);
+        throw;
+    }
+    set_file_being_written(nullptr);
 }
 
 }  // namespace edubpt

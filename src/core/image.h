@@ -28,6 +28,32 @@ ImageFormat image_format_of(const std::string& path);
 // Linear value -> 8-bit sRGB, after multiplying by 2^exposure.
 unsigned char to_srgb8(double linear);
 
+// The largest side of an image any command reads or makes (the scene's resolution too).
+constexpr int kMaxImageSide = 16384;
+
+// Throws std::runtime_error naming `path` if width or height is above kMaxImageSide.
+void check_image_size(const std::string& path, long long width, long long height);
+
+// "pixel (x, y) is NaN" (or infinite, or negative) for the first such pixel; empty if none.
+std::string first_bad_pixel(const Image& image);
+
+// Pixels that PFM and EXR (32-bit floats) cannot hold: NaN or infinite, or finite
+// in double but above the float range (written as infinity).
+struct UnwritablePixels {
+    std::size_t non_finite = 0, above_float = 0;
+    std::size_t total() const { return non_finite + above_float; }
+};
+UnwritablePixels unwritable_pixels(const Image& image);
+
+// Before any work: `path` can be written as an image (a known extension, not a
+// directory, its directory exists and takes a new file). Throws InputError(flag, ...).
+void check_output_file(const std::string& flag, const std::string& path);
+// The same for any file (CSV, JSON), whatever its extension.
+void check_writable_file(const std::string& flag, const std::string& path);
+// `dir` is a directory that takes new files, or can be made (its nearest existing
+// ancestor is a writable directory). Throws InputError(flag, ...).
+void check_creatable_directory(const std::string& flag, const std::string& dir);
+
 // Write atomically (temporary file, then rename). Throws std::runtime_error.
 void write_image(const std::string& path, const Image& image, double exposure = 0.0);
 
