@@ -115,7 +115,7 @@ TEST_CASE("unreadable file") {
         load_scene("scenes/does-not-exist.toml");
         FAIL("no error");
     } catch (const SceneError& e) {
-        CHECK(std::string(e.what()).rfind("scenes/does-not-exist.toml:0: file: cannot be read", 0) == 0);
+        CHECK(std::string(e.what()).rfind("scenes/does-not-exist.toml: file: cannot be read", 0) == 0);
     }
 }
 
@@ -147,9 +147,9 @@ TEST_CASE("wrong type") {
 }
 
 TEST_CASE("values out of range") {
-    expect_error(replace(kValid, "radius = 7.5", "radius = -7.5"), 17, "sphere[0].radius", "must be > 0");
-    expect_error(replace(kValid, "ior = 1.5", "ior = 0"), 27, "sphere[1].ior", "must be > 0");
-    expect_error(replace(kValid, "ior = 1.5", "ior = -1.5"), 27, "sphere[1].ior", "must be > 0");
+    expect_error(replace(kValid, "radius = 7.5", "radius = -7.5"), 17, "sphere[0].radius", "must be in [1e-06, 1e+09]");
+    expect_error(replace(kValid, "ior = 1.5", "ior = 0"), 27, "sphere[1].ior", "must be in [0.1, 10]");
+    expect_error(replace(kValid, "ior = 1.5", "ior = -1.5"), 27, "sphere[1].ior", "must be in [0.1, 10]");
     expect_error(replace(kValid, "resolution = [64, 48]", "resolution = [0, 48]"), 3, "camera.resolution",
                  "must be in 1..");
     expect_error(replace(kValid, "lens_radius = 5", "lens_radius = -1"), 10, "camera.lens_radius", ">= 0");

@@ -66,6 +66,9 @@ struct Hit {
 
 struct Scene {
     std::string source;  // file it was read from (for messages)
+    // Values that are legal but make the image black or absurd, one line each,
+    // "file:line: field: warning: ...": the commands print them before rendering.
+    std::vector<std::string> warnings;
     std::vector<Sphere> spheres;
     CameraSettings camera;
     RenderSettings render;

@@ -1,9 +1,13 @@
 #include "core/scene_file.h"
 
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
+
+#include "core/sampling.h"
 
 namespace edubpt {
 namespace {
@@ -70,11 +74,39 @@ public:
                 number(a->get(2), field + "[2]")};
     }
 
-    double positive(const toml::node* node, const std::string& field) const {
+    // A number in [lo, hi]; `what` says why when it is not.
+    double in_range(const toml::node* node, const std::string& field, double lo, double hi,
+                    const std::string& what = "") const {
         const double v = number(node, field);
-        if (!(v > 0)) fail(node, field, "must be > 0, found " + format(v));
+        if (!(v >= lo && v <= hi))
+            fail(node, field, "must be in [" + format(lo) + ", " + format(hi) + "], found " + format(v) +
+                                  (what.empty() ? "" : " (" + what + ")"));
         return v;
     }
+
+    // A length: kMinLength .. kMaxLength.
+    double length_value(const toml::node* node, const std::string& field) const {
+        return in_range(node, field, kMinLength, kMaxLength, "a length");
+    }
+
+    // A point or direction: every component within +-kMaxLength.
+    Vec3 bounded_vec3(const toml::node* node, const std::string& field) const {
+        const Vec3 v = vec3(node, field);
+        for (int i = 0; i < 3; ++i)
+            if (!(std::abs(v[i]) <= kMaxLength))
+                fail(node, field, "components must be within +-" + format(kMaxLength) + ", found " + format(v[i]));
+        return v;
+    }
+
+    // A warning about a legal value, in the errors' format.
+    std::string warning(const toml::node* where, const std::string& field, const std::string& message) const {
+        const int line = where ? static_cast<int>(where->source().begin.line) : 0;
+        return file_ + ":" + std::to_string(line) + ": " + field + ": warning: " + message;
+    }
+
+    // Lengths and coordinates, in the scene's unit: far enough from the ends of the
+    // double range that squares, cross products and inverse squares stay finite.
+    static constexpr double kMinLength = 1e-6, kMaxLength = 1e9;
 
     Vec3 non_negative_rgb(const toml::node* node, const std::string& field, double max) const {
         const Vec3 v = vec3(node, field);
@@ -127,23 +159,41 @@ void read_camera(const Reader& r, const toml::table& root, Scene& scene) {
         r.fail(res, "camera.resolution", "width and height must be in 1..16384");
     c.width = static_cast<int>(w);
     c.height = static_cast<int>(h);
-    c.sensor_center = r.vec3(r.required(*t, "sensor_center", "camera.sensor_center"), "camera.sensor_center");
+    c.sensor_center =
+        r.bounded_vec3(r.required(*t, "sensor_center", "camera.sensor_center"), "camera.sensor_center");
     const toml::node* dn = r.required(*t, "direction", "camera.direction");
-    c.direction = r.vec3(dn, "camera.direction");
+    c.direction = r.bounded_vec3(dn, "camera.direction");
     if (!(length(c.direction) > 0)) r.fail(dn, "camera.direction", "the camera looks nowhere: zero direction");
     const toml::node* un = r.required(*t, "up", "camera.up");
-    c.up = r.vec3(un, "camera.up");
+    c.up = r.bounded_vec3(un, "camera.up");
     if (!(length(c.up) > 0)) r.fail(un, "camera.up", "zero up vector");
     if (length(cross(normalize(c.direction), normalize(c.up))) < 1e-6)
         r.fail(un, "camera.up", "parallel to camera.direction: the sensor's orientation is undefined");
-    c.sensor_height = r.positive(r.required(*t, "sensor_height", "camera.sensor_height"), "camera.sensor_height");
-    c.sensor_to_lens = r.positive(r.required(*t, "sensor_to_lens", "camera.sensor_to_lens"), "camera.sensor_to_lens");
-    c.lens_to_object_plane = r.positive(r.required(*t, "lens_to_object_plane", "camera.lens_to_object_plane"),
-                                        "camera.lens_to_object_plane");
+    c.sensor_height =
+        r.length_value(r.required(*t, "sensor_height", "camera.sensor_height"), "camera.sensor_height");
+    const toml::node* sl = r.required(*t, "sensor_to_lens", "camera.sensor_to_lens");
+    c.sensor_to_lens = r.length_value(sl, "camera.sensor_to_lens");
+    c.lens_to_object_plane = r.length_value(r.required(*t, "lens_to_object_plane", "camera.lens_to_object_plane"),
+                                            "camera.lens_to_object_plane");
     const toml::node* lr = r.required(*t, "lens_radius", "camera.lens_radius");
     c.lens_radius = r.number(lr, "camera.lens_radius");
     if (c.lens_radius < 0) r.fail(lr, "camera.lens_radius", "must be >= 0 (0 is a pinhole)");
-    c.sensitivity = r.positive(r.required(*t, "sensitivity", "camera.sensitivity"), "camera.sensitivity");
+    if (c.lens_radius > 0) c.lens_radius = r.length_value(lr, "camera.lens_radius");
+    // The sensor's response to a unit radiance: within 1e-12 .. 1e12, so that a
+    // scene's light (emission <= 1e12) stays far inside the 32-bit float range
+    // of PFM and EXR (3.4e38).
+    c.sensitivity = r.in_range(r.required(*t, "sensitivity", "camera.sensitivity"), "camera.sensitivity", 1e-12,
+                               1e12, "the sensor's response to a unit radiance");
+    // Legal, but the image will not be what was meant.
+    if (c.sensor_to_lens < c.sensor_height / 100)
+        scene.warnings.push_back(r.warning(sl, "camera.sensor_to_lens",
+                                           "less than 1/100 of sensor_height: a field of view above 178 degrees, "
+                                           "the image is mostly the edge of the lens's view"));
+    if (c.lens_radius > c.lens_to_object_plane)
+        scene.warnings.push_back(r.warning(lr, "camera.lens_radius",
+                                           "larger than lens_to_object_plane: everything but the plane in focus "
+                                           "is a blur wider than the image, and lens points may lie outside "
+                                           "the scene (a black image)"));
 }
 
 void read_render(const Reader& r, const toml::table& root, Scene& scene) {
@@ -161,7 +211,9 @@ void read_render(const Reader& r, const toml::table& root, Scene& scene) {
     if (auto n = t->get("russian_roulette")) s.russian_roulette = r.boolean(n, "render.russian_roulette");
     if (auto n = t->get("max_path_length")) {
         const auto v = r.integer(n, "render.max_path_length");
-        if (v < 0 || v > 100000) r.fail(n, "render.max_path_length", "must be in 0..100000 (0: no limit)");
+        if (v < 0 || v > kMaxPathLengthLimit)
+            r.fail(n, "render.max_path_length",
+                   "must be in 0.." + std::to_string(kMaxPathLengthLimit) + " (0: no limit)");
         s.max_path_length = static_cast<int>(v);
     }
     if (!s.russian_roulette && s.max_path_length == 0)
@@ -181,9 +233,10 @@ void read_spheres(const Reader& r, const toml::table& root, Scene& scene) {
             r.only_keys(t, p, {"name", "radius", "center", "emission", "reflectance", "material", "ior"});
             Sphere s;
             s.name = t.get("name") ? r.string(t.get("name"), p + "name") : "sphere " + std::to_string(i);
-            s.radius = r.positive(r.required(t, "radius", p + "radius"), p + "radius");
-            s.center = r.vec3(r.required(t, "center", p + "center"), p + "center");
-            if (auto n = t.get("emission")) s.emission = r.non_negative_rgb(n, p + "emission", 1e300);
+            s.radius = r.length_value(r.required(t, "radius", p + "radius"), p + "radius");
+            s.center = r.bounded_vec3(r.required(t, "center", p + "center"), p + "center");
+            // <= 1e12: with camera.sensitivity <= 1e12 the image stays within the float range.
+            if (auto n = t.get("emission")) s.emission = r.non_negative_rgb(n, p + "emission", 1e12);
             if (auto n = t.get("reflectance")) s.reflectance = r.non_negative_rgb(n, p + "reflectance", 1.0);
             const toml::node* mn = r.required(t, "material", p + "material");
             const std::string m = r.string(mn, p + "material");
@@ -193,7 +246,7 @@ void read_spheres(const Reader& r, const toml::table& root, Scene& scene) {
             else r.fail(mn, p + "material", "unknown material \"" + m + "\" (expected diffuse, mirror or glass)");
             if (auto n = t.get("ior")) {
                 if (s.material != Material::Glass) r.fail(n, p + "ior", "only glass has an index of refraction");
-                s.ior = r.positive(n, p + "ior");
+                s.ior = r.in_range(n, p + "ior", 0.1, 10, "the ratio of refractive indices inside / outside");
             }
             if (s.is_emitter() && s.material != Material::Diffuse)
                 r.fail(t.get("emission"), p + "emission", "only diffuse spheres can emit");
@@ -205,6 +258,24 @@ void read_spheres(const Reader& r, const toml::table& root, Scene& scene) {
         for (const Sphere& s : scene.spheres) any = any || s.is_emitter();
         if (!any) r.fail(node ? node : &root, "sphere", "no sphere emits light (set emission on one)");
     }
+}
+
+// A light seen directly gives a pixel of about Le x sensitivity x (lens area / B^2)
+// (a pinhole's aperture is one unit of area): with Le the largest emission, that
+// must stay far inside the 32-bit float range of PFM and EXR (3.4e38), with room
+// for the noise of single samples and for light that bounces many times.
+void check_brightness(const Reader& r, const toml::table& root, const Scene& scene) {
+    const CameraSettings& c = scene.camera;
+    double emission = 0;
+    for (const Sphere& s : scene.spheres) emission = std::max(emission, max_component(s.emission));
+    const double aperture = c.lens_radius > 0 ? kPi * c.lens_radius * c.lens_radius : 1.0;
+    const double pixel = emission * c.sensitivity * aperture / (c.sensor_to_lens * c.sensor_to_lens);
+    constexpr double kBrightest = 1e30;
+    if (pixel > kBrightest)
+        r.fail(root["camera"]["sensitivity"].node(), "camera.sensitivity",
+               "with the brightest emission (" + Reader::format(emission) + ") and this lens the image would be " +
+                   "about " + Reader::format(pixel) + ", beyond what PFM and EXR hold (3.4e38) once noise and " +
+                   "bounces add to it: lower camera.sensitivity or the emission");
 }
 
 }  // namespace
@@ -224,17 +295,28 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     read_camera(r, root, scene);
     read_render(r, root, scene);
     read_spheres(r, root, scene);
+    check_brightness(r, root, scene);
     scene.prepare();
     return scene;
 }
 
 Scene load_scene(const std::string& path) {
+    std::error_code ec;
+    const auto status = std::filesystem::status(path, ec);
+    if (ec) throw SceneError(path, 0, "file", "cannot be read: " + ec.message());
+    if (std::filesystem::is_directory(status)) throw SceneError(path, 0, "file", "is a directory, not a scene file");
+    if (!std::filesystem::is_regular_file(status))
+        throw SceneError(path, 0, "file", "is not a regular file (a device or a pipe), not a scene file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw SceneError(path, 0, "file", std::string("cannot be read: ") + std::strerror(errno));
-    std::ostringstream text;
-    text << in.rdbuf();
+    std::string text(kMaxSceneFileBytes + 1, '\0');
+    in.read(text.data(), static_cast<std::streamsize>(text.size()));
     if (in.bad()) throw SceneError(path, 0, "file", "read error");
-    return parse_scene(text.str(), path);
+    text.resize(static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxSceneFileBytes)
+        throw SceneError(path, 0, "file", "longer than " + std::to_string(kMaxSceneFileBytes >> 20) +
+                                              " MiB: not a scene file");
+    return parse_scene(text, path);
 }
 
 }  // namespace edubpt

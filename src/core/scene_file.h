@@ -12,7 +12,8 @@ class SceneError : public std::runtime_error {
 public:
     SceneError(const std::string& file, int line, const std::string& field,
                const std::string& message)
-        : std::runtime_error(file + ":" + std::to_string(line) + ": " + field + ": " + message),
+        : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + field + ": " +
+                             message),
           line_(line), field_(field) {}
     int line() const { return line_; }
     const std::string& field() const { return field_; }
@@ -22,7 +23,20 @@ private:
     std::string field_;
 };
 
-// Load and validate a scene file. Line 0 in an error means the file as a whole.
+// The longest path (segments) a scene or a flag may ask for. Without Russian
+// roulette one sample of a closed furnace makes paths this long, and the BDPT's
+// connections grow with the square of the length: at 10 000 one sample takes the
+// engine about 4 s (at 20 000, 20 s; its memory stays linear).
+constexpr int kMaxPathLengthLimit = 10000;
+// The lesson's BDPT computes each connection's MIS weight from the whole path: its
+// time grows with the cube of the length (one sample of length 600: 8 s). Without
+// Russian roulette, paths run to the limit: then --engine lesson allows this much.
+constexpr int kMaxLessonPathLengthWithoutRoulette = 500;
+// The largest scene file read: anything longer is not a scene (/dev/zero, a video).
+constexpr std::size_t kMaxSceneFileBytes = 1 << 20;
+
+// Load and validate a scene file. Line 0 in an error means the file as a whole
+// (the message then has no line: "file: field: message").
 Scene load_scene(const std::string& path);
 // The same for scene text held in memory; `name` is used in messages.
 Scene parse_scene(const std::string& text, const std::string& name);
