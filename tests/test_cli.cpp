@@ -127,7 +127,7 @@ TEST_CASE("a bad scene file: one line file:line: field: message, exit 2, no outp
 
     const Run missing = run("render " + (dir / "nothing.toml").string() + " -q -o " + out.string());
     CHECK(missing.status == 2);
-    CHECK(missing.err.rfind((dir / "nothing.toml").string() + ":0: file: cannot be read", 0) == 0);
+    CHECK(missing.err.rfind((dir / "nothing.toml").string() + ": file: cannot be read", 0) == 0);
     CHECK_FALSE(fs::exists(out));
     fs::remove_all(dir);
 }

@@ -8,6 +8,7 @@
 #include "app/algorithms.h"
 #include "bdpt/bdpt.h"
 #include "convergence/convergence.h"
+#include "core/input_error.h"
 #include "core/progress.h"
 #include "core/scene_file.h"
 
@@ -88,6 +89,16 @@ void add_bench_options(CLI::App& app, BenchArgs& a) {
 }
 
 int run_bench(const BenchArgs& a) {
+    if (!(a.seconds > 0 && a.seconds <= 3600))
+        throw InputError("--seconds", "must be a number of seconds > 0 and <= 3600");
+    if (a.threads < 0 || a.threads > 1024) throw InputError("--threads", "must be between 0 (all cores) and 1024");
+    if (a.strategy_max_length < 1 || a.strategy_max_length > 10)
+        throw InputError("--strategy-max-length", "must be in 1..10");
+    {
+        std::stringstream names(a.algos);
+        for (std::string n; std::getline(names, n, ',');)
+            if (!find_algorithm(n)) throw InputError("--algos", "unknown algorithm \"" + n + "\"");
+    }
     Scene scene = load_scene(a.scene);
     const Camera camera(scene.camera);
     const int threads = resolve_threads(a.threads);
@@ -102,7 +113,7 @@ int run_bench(const BenchArgs& a) {
     const std::vector<Engine> engines = parse_engines(a.engines);
     while (std::getline(list, name, ',')) {
         const AlgorithmInfo* info = find_algorithm(name);
-        if (!info) throw std::invalid_argument("--algos: unknown algorithm \"" + name + "\"");
+        if (!info) throw InputError("--algos", "unknown algorithm \"" + name + "\"");
         double fast_rate = 0;
         for (Engine engine : engines) {
             const Measurement m = measure(name, scene, camera, engine, a.seconds, threads);

@@ -227,8 +227,10 @@ private:
 // Write the per-strategy images of `r` into directory `dir`: for each (s, t)
 // weighted_sK_tT.exr, unweighted_... and weight_... (linear HDR), plus
 // strategies.png, the grid laid out like Veach's figure (row: path length,
-// column: s), labelled. Returns the files written.
+// column: s), labelled. Returns the files written. `keep_going`, when given, is
+// asked before each file: false stops (a signal came; the files so far are whole).
 std::vector<std::string> write_strategy_images(const BdptRenderer& r, const std::string& dir,
-                                               double exposure = 0.0);
+                                               double exposure = 0.0,
+                                               const std::function<bool()>& keep_going = {});
 
 }  // namespace edubpt

@@ -92,12 +92,13 @@ Image strategy_grid(const BdptRenderer& r, Image (BdptRenderer::*kind)(Strategy)
 }  // namespace
 
 std::vector<std::string> write_strategy_images(const BdptRenderer& r, const std::string& dir,
-                                               double exposure) {
+                                               double exposure, const std::function<bool()>& keep_going) {
     if (!r.has_strategies()) throw std::runtime_error("the renderer has no per-strategy buffers");
     std::filesystem::create_directories(dir);
     const std::filesystem::path base(dir);
     std::vector<std::string> written;
     auto write = [&](const std::string& name, const Image& im, double ev) {
+        if (keep_going && !keep_going()) return;
         const std::string path = (base / name).string();
         write_image(path, im, ev);
         written.push_back(path);
