@@ -19,8 +19,11 @@
 
 #include "app/algorithms.h"
 #include "core/image.h"
+#include "core/input_error.h"
+#include "core/memory_budget.h"
 #include "core/progress.h"
 #include "core/scene_file.h"
+#include "core/stop_signals.h"
 
 #ifndef EDUBPT_SOURCE_DIR
 #define EDUBPT_SOURCE_DIR "."
@@ -69,16 +72,54 @@ std::unique_ptr<RunSetup> setup_run(const Scene& base, const RunSpec& spec) {
 }
 
 void parse_resolution(const std::string& text, Scene& scene) {
+    // Digits, one x, digits: nothing before, between or after.
     const auto x = text.find('x');
+    const auto digits = [](const std::string& d) {
+        return !d.empty() && d.size() <= 5 && d.find_first_not_of("0123456789") == std::string::npos;
+    };
+    const bool ok = x != std::string::npos && digits(text.substr(0, x)) && digits(text.substr(x + 1));
+    const int w = ok ? std::stoi(text.substr(0, x)) : 0, h = ok ? std::stoi(text.substr(x + 1)) : 0;
+    if (!ok || w < 2 || h < 2 || w > kMaxImageSide || h > kMaxImageSide)
+        throw InputError("--resolution", text + ": expected WIDTHxHEIGHT, each 2.." + std::to_string(kMaxImageSide) +
+                                             ", e.g. 320x240");
+    scene.camera.width = w;
+    scene.camera.height = h;
+}
+
+// A given reference, read and checked before any work: readable, the runs' size,
+// every pixel finite and not negative (and its variance beside it).
+Reference checked_reference(const std::string& path, int width, int height) {
     try {
-        if (x == std::string::npos) throw std::invalid_argument("");
-        const int w = std::stoi(text.substr(0, x)), h = std::stoi(text.substr(x + 1));
-        if (w < 2 || h < 2) throw std::invalid_argument("");
-        scene.camera.width = w;
-        scene.camera.height = h;
-    } catch (const std::logic_error&) {
-        throw std::invalid_argument("--resolution " + text + ": expected WIDTHxHEIGHT, e.g. 320x240");
+        // The image alone first: refused before read_reference() says anything about its side files.
+        const Image mean = read_image(path);
+        if (mean.width != width || mean.height != height)
+            throw InputError("--reference", path + ": " + std::to_string(mean.width) + "x" +
+                                                std::to_string(mean.height) + ", the runs are " +
+                                                std::to_string(width) + "x" + std::to_string(height));
+        if (const std::string bad = first_bad_pixel(mean); !bad.empty())
+            throw InputError("--reference", path + ": " + bad + ": a reference must be finite and not negative");
+        Reference ref = read_reference(path);
+        if (const std::string bad = first_bad_pixel(ref.variance); !bad.empty())
+            throw InputError("--reference", path + ": its variance image: " + bad);
+        return ref;
+    } catch (const std::runtime_error& e) {
+        throw InputError("--reference", e.what());
     }
+}
+
+// Every flag that needs no file, before the scene is read.
+void check_converge_flags(const ConvergeArgs& a) {
+    constexpr double kMaxSeconds = 1e6;
+    if (a.spp < 0 || a.spp > 1'000'000'000) throw InputError("--spp", "must be in 1..1000000000");
+    if (a.spp == 0 && !(a.seconds > 0 && a.seconds <= kMaxSeconds))
+        throw InputError("--time", "must be a number of seconds > 0 and <= 1e6 (or give --spp N)");
+    if (a.reference_seconds != 0 && !(a.reference_seconds > 0 && a.reference_seconds <= kMaxSeconds))
+        throw InputError("--reference-time", "must be a number of seconds > 0 and <= 1e6");
+    if (a.reference_spp < 0 || a.reference_spp > 1'000'000'000)
+        throw InputError("--reference-spp", "must be in 1..1000000000");
+    if (a.threads < 0 || a.threads > 1024) throw InputError("--threads", "must be between 0 (all cores) and 1024");
+    if (!(std::abs(a.exposure) <= 64)) throw InputError("--exposure", "must be a number of stops within +-64");
+    check_memory_limit_flag(a.memory_limit_gib);
 }
 
 std::string reference_file_name(const std::string& key) {
@@ -115,15 +156,16 @@ CLI::App* add_converge_command(CLI::App& app, ConvergeArgs& a) {
         ->capture_default_str();
     c->add_option("--exposure", a.exposure, "PNG images only: multiply by 2^EXPOSURE before sRGB")
         ->capture_default_str();
+    c->add_option("--memory-limit", a.memory_limit_gib,
+                  "refuse to start when the images would take more than this many GiB")
+        ->capture_default_str();
     c->add_flag("--no-plot", a.no_plot, "write the CSV and images only, do not run tools/plot_convergence.py");
     c->add_flag("-q,--quiet", a.quiet, "no progress lines");
     return c;
 }
 
 ConvergeReport run_converge(const ConvergeArgs& a) {
-    if (a.spp < 0 || a.seconds < 0 || (a.spp == 0 && !(a.seconds > 0)))
-        throw std::invalid_argument("--time must be > 0 (or give --spp N)");
-    if (a.threads < 0) throw std::invalid_argument("--threads must be >= 0 (0: all cores)");
+    check_converge_flags(a);
     Scene base = load_scene(a.scene);
     if (!a.resolution.empty()) parse_resolution(a.resolution, base);
     if (a.seed >= 0) base.render.seed = static_cast<std::uint64_t>(a.seed);
@@ -158,7 +200,7 @@ ConvergeReport run_converge(const ConvergeArgs& a) {
         for (const auto& r : st.runs) {
             if (!find_algorithm(r.algorithm))
                 throw std::invalid_argument("run \"" + r.label + "\": unknown algorithm \"" + r.algorithm + "\"");
-            apply_run_spec(base, r);  // validate before any rendering
+            setup_run(base, r);  // validate before any rendering
             if (seen.insert(r.label).second) runs.push_back(r);
         }
 
@@ -166,6 +208,17 @@ ConvergeReport run_converge(const ConvergeArgs& a) {
     const int W = base_camera.width(), H = base_camera.height();
     const std::string dir =
         a.out.empty() ? (fs::path("out") / "converge" / fs::path(a.scene).stem()).string() : a.out;
+    // Before any work or any write: the output directory, the reference algorithm,
+    // a given reference, the memory (each run's film, the references, their images).
+    check_creatable_directory(a.out.empty() ? "--out" : "-o", dir);
+    const std::string ref_algo = !a.reference_algo.empty() ? a.reference_algo : (available("bdpt") ? "bdpt" : "pt");
+    if (!available(ref_algo)) throw InputError("--reference-algo", ref_algo + ": unknown algorithm");
+    std::optional<Reference> given_reference;
+    if (!a.reference.empty()) given_reference = checked_reference(a.reference, W, H);
+    check_memory(render_image_bytes(W, H) * 3, "converge at " + std::to_string(W) + "x" + std::to_string(H),
+                 a.memory_limit_gib);
+    for (const auto& w : base.warnings) std::fprintf(stderr, "%s\n", w.c_str());
+    install_stop_handlers();  // a signal stops the runs; the files written so far stay whole
     fs::create_directories(fs::path(dir) / "images");
     const int threads = resolve_threads(a.threads);
     if (!a.quiet)
@@ -176,18 +229,12 @@ ConvergeReport run_converge(const ConvergeArgs& a) {
 
     // References, one per distinct camera (pinhole and thin lens are different images).
     std::map<std::string, Reference> references;
-    const std::string ref_algo = !a.reference_algo.empty() ? a.reference_algo : (available("bdpt") ? "bdpt" : "pt");
-    if (!available(ref_algo)) throw std::invalid_argument("--reference-algo " + ref_algo + ": unknown algorithm");
     for (const auto& r : runs) {
         const std::string key = reference_key(base, r);
         if (references.count(key)) continue;
         const std::string path = (fs::path(dir) / reference_file_name(key)).string();
-        if (key.empty() && !a.reference.empty()) {
-            Reference ref = read_reference(a.reference);
-            if (ref.mean.width != W || ref.mean.height != H)
-                throw std::invalid_argument("--reference " + a.reference + ": " + std::to_string(ref.mean.width) +
-                                            "x" + std::to_string(ref.mean.height) + ", the runs are " +
-                                            std::to_string(W) + "x" + std::to_string(H));
+        if (key.empty() && given_reference) {
+            const Reference& ref = *given_reference;
             write_image((fs::path(dir) / "reference.png").string(), ref.mean, a.exposure);
             references[key] = ref;
             continue;
@@ -387,9 +434,16 @@ int run_converge_command(const ConvergeArgs& args) {
     } catch (const SceneError& e) {
         std::fprintf(stderr, "%s\n", e.what());
         return 2;
+    } catch (const std::runtime_error& e) {
+        if (stop_signal() == 0) throw;
+        std::fprintf(stderr, "edubpt converge: %s; the files written before are complete\n", e.what());
+        return exit_status_for(stop_signal());
+    } catch (const InputError& e) {  // "--flag: message"
+        std::fprintf(stderr, "%s\n", e.what());
+        return kExitBadInput;
     } catch (const std::invalid_argument& e) {
         std::fprintf(stderr, "edubpt: %s\n", e.what());
-        return 2;
+        return kExitBadInput;
     }
 }
 

@@ -28,6 +28,7 @@ struct ConvergeArgs {
     std::string out;                  // default out/converge/SCENE
     std::string clock = "wall";       // wall, or cpu: CPU time / threads (fair on a shared machine)
     double exposure = 0;              // PNGs only: multiply by 2^EXPOSURE
+    double memory_limit_gib = 4;      // refuse to start above this (core/memory_budget.h)
     bool no_plot = false;
     bool quiet = false;
 };
