@@ -6,7 +6,12 @@
 #include <cstdio>
 #include <thread>
 
+#include "app/cli_errors.h"
+#include "bdpt/strategies.h"
+#include "core/film.h"
 #include "core/image.h"
+#include "core/input_error.h"
+#include "core/memory_budget.h"
 #include "core/render_loop.h"
 #include "core/scene_file.h"
 #include "viewer/options.h"
@@ -24,8 +29,29 @@ int run(const ViewerArgs& a, Platform& platform) {
     const RenderSettings settings = initial_settings(scene, a);
     const UiOptions ui_options = initial_ui_options(a);
     InputScript script(a);
+    // The largest buffers: the image's, the per-strategy buffers, and the
+    // snapshots the interface is drawn from (as many again).
+    const int w = scene.camera.width, h = scene.camera.height;
+    check_memory(2 * (render_image_bytes(w, h) + StrategyFilm::bytes_for(w, h, strategy_slot_count(settings.grid_length))),
+                 "the viewer at " + std::to_string(w) + "x" + std::to_string(h), a.memory_limit_gib);
+    // A reference must be readable, of the image's size, finite and not negative.
+    Image reference;
+    if (!a.reference.empty()) {
+        try {
+            reference = read_image(a.reference);
+        } catch (const std::runtime_error& e) {
+            throw InputError("--reference", e.what());
+        }
+        if (reference.width != w || reference.height != h)
+            throw InputError("--reference", a.reference + ": " + std::to_string(reference.width) + "x" +
+                                                std::to_string(reference.height) + ", the image is " +
+                                                std::to_string(w) + "x" + std::to_string(h));
+        if (const std::string bad = first_bad_pixel(reference); !bad.empty())
+            throw InputError("--reference", a.reference + ": " + bad + ": a reference must be finite and not negative");
+    }
+    for (const auto& warning : scene.warnings) std::fprintf(stderr, "%s\n", warning.c_str());
     Session session(std::move(scene));
-    if (!a.reference.empty()) session.set_reference(a.reference);
+    if (!a.reference.empty()) session.set_reference(std::move(reference), a.reference);
     if (a.start_paused) session.set_paused(true);
     session.start(settings);
     if (!a.quiet)
@@ -134,14 +160,19 @@ int run_viewer(int argc, char** argv, Platform& platform) {
                      : "edubpt-viewer: watch a render converge, strategy by strategy."};
     ViewerArgs args;
     add_viewer_options(app, args, platform.headless());
+    const char* program = platform.headless() ? "edubpt-viewer-headless" : "edubpt-viewer";
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : 2;
+        return report_parse_error(app, e, program);
     }
     try {
+        check_viewer_args(app, args);
         return run(args, platform);
     } catch (const SceneError& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 2;
+    } catch (const InputError& e) {  // "--flag: message"
         std::fprintf(stderr, "%s\n", e.what());
         return 2;
     } catch (const std::invalid_argument& e) {

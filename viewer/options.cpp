@@ -11,6 +11,9 @@
 #include <thread>
 
 #include "app/algorithms.h"
+#include "core/input_error.h"
+#include "core/memory_budget.h"
+#include "core/scene_file.h"
 
 namespace edubpt::viewer {
 
@@ -71,6 +74,49 @@ void add_viewer_options(CLI::App& app, ViewerArgs& a, bool headless) {
         app.add_option("--timeout", a.timeout, "give up waiting for --spp after this many seconds")
             ->capture_default_str();
     app.add_flag("-q,--quiet", a.quiet, "print nothing but errors");
+    app.add_option("--memory-limit", a.memory_limit_gib,
+                   "refuse to start when the image and per-strategy buffers would take more than this many GiB")
+        ->capture_default_str();
+}
+
+void check_viewer_args(const CLI::App& app, const ViewerArgs& a) {
+    auto given = [&](const char* flag) { return app.count(flag) > 0; };
+    auto in_range = [](const char* flag, double v, double lo, double hi) {
+        if (!(v >= lo && v <= hi)) {
+            char b[160];
+            std::snprintf(b, sizeof b, "must be in [%g, %g], found %g", lo, hi, v);
+            throw InputError(flag, b);
+        }
+    };
+    if (given("--max-path-length")) in_range("--max-path-length", a.max_path_length, 0, kMaxPathLengthLimit);
+    if (given("--focus-distance")) in_range("--focus-distance", a.focus_distance, 1e-6, 1e9);
+    if (given("--lens-radius")) in_range("--lens-radius", a.lens_radius, 0, 1e9);
+    if (given("--seed") && a.seed < 0) throw InputError("--seed", "must be >= 0");
+    in_range("--threads", a.threads, 0, 1024);
+    in_range("--spp", double(a.spp), 0, 1e9);
+    in_range("--grid-length", a.grid_length, 1, 8);
+    in_range("--exposure", a.exposure, -64, 64);
+    in_range("--tile-exposure", a.tile_exposure, -64, 64);
+    in_range("--zoom", a.zoom, 0, 64);
+    in_range("--grid-share", a.grid_share, 0.2, 0.8);
+    if (a.font_size != 0) in_range("--font-size", a.font_size, 6, 64);
+    in_range("--width", a.width, 64, 8192);
+    in_range("--height", a.height, 64, 8192);
+    in_range("--frames", a.frames, 0, 1e6);
+    in_range("--seconds", a.seconds, 0, 1e5);
+    if (given("--fps")) in_range("--fps", a.fps, 0.1, 1000);
+    in_range("--timeout", a.timeout, 0.1, 1e5);
+    check_memory_limit_flag(a.memory_limit_gib);
+    if (!a.screenshot.empty()) {
+        std::string ext = std::filesystem::path(a.screenshot).extension().string();
+        for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+        if (ext != ".png") throw InputError("--screenshot", a.screenshot + ": a screenshot is a PNG (.png)");
+        check_writable_file("--screenshot", a.screenshot);
+    }
+    if (!a.save_image.empty()) check_output_file("--save-image", a.save_image);
+    if (!a.save_strategies.empty()) check_creatable_directory("--save-strategies", a.save_strategies);
+    if (!a.dump_pixel_table.empty()) check_writable_file("--dump-pixel-table", a.dump_pixel_table);
+    if (!a.dump_layout.empty()) check_writable_file("--dump-layout", a.dump_layout);
 }
 
 RenderSettings initial_settings(const Scene& scene, const ViewerArgs& a) {
@@ -83,7 +129,7 @@ RenderSettings initial_settings(const Scene& scene, const ViewerArgs& a) {
     s.heuristic = parse_heuristic(a.heuristic);
     if (s.heuristic == Heuristic::Maximum) throw std::invalid_argument("--heuristic: power, balance or uniform");
     s.engine = *parse_engine(a.engine);  // CLI11 checked the name
-    if (a.max_path_length >= 0) s.max_path_length = a.max_path_length;
+    if (a.max_path_length >= 0) s.max_path_length = a.max_path_length;  // check_viewer_args checked the ranges
     if (a.focus_distance > 0) s.focus_distance = a.focus_distance;
     if (a.lens_radius >= 0) s.lens_radius = a.lens_radius;
     if (a.seed >= 0) s.seed = std::uint64_t(a.seed);

@@ -53,9 +53,13 @@ struct ViewerArgs {
     std::vector<std::string> click_pixels;  // "PX,PY": image pixels, through the layout
     std::vector<std::string> select_tiles;  // "S,T": click that tile of the grid
     bool quiet = false;
+    double memory_limit_gib = 4;     // refuse to start above this (core/memory_budget.h)
 };
 
 void add_viewer_options(CLI::App& app, ViewerArgs& args, bool headless);
+// Every flag's range, and every output path, before any work: throws InputError
+// ("--flag: message"). `app` tells which flags were given.
+void check_viewer_args(const CLI::App& app, const ViewerArgs& args);
 
 // Scene + options -> the settings the render starts with. Throws std::invalid_argument.
 RenderSettings initial_settings(const Scene& scene, const ViewerArgs& args);

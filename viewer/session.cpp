@@ -116,7 +116,12 @@ void Session::request_tiles(TileKind kind, int es, int et, int tile_width) {
     wake_.notify_all();
 }
 
-void Session::set_reference(const std::string& path) { set_reference(read_image(path), path); }
+void Session::set_reference(const std::string& path) {
+    Image image = read_image(path);
+    if (const std::string bad = first_bad_pixel(image); !bad.empty())
+        throw std::runtime_error(path + ": " + bad + ": a reference must be finite and not negative");
+    set_reference(std::move(image), path);
+}
 
 void Session::set_reference(Image image, const std::string& name) {
     {

@@ -99,7 +99,9 @@ Rgba weight_map(const Image& im) {
 ImVec4 ramp(double u) {
     static const float stops[][3] = {{0.00f, 0.00f, 0.02f}, {0.26f, 0.04f, 0.41f}, {0.58f, 0.15f, 0.40f},
                                      {0.87f, 0.32f, 0.23f}, {0.99f, 0.65f, 0.04f}, {0.99f, 1.00f, 0.64f}};
-    u = std::clamp(u, 0.0, 1.0) * 5;
+    // NaN (an error that cannot be measured) gets the top colour: int(NaN) would
+    // index anywhere.
+    u = std::isnan(u) ? 5.0 : std::clamp(u, 0.0, 1.0) * 5;
     const int i = std::min(4, int(u));
     const float f = float(u - i);
     return {stops[i][0] + f * (stops[i + 1][0] - stops[i][0]), stops[i][1] + f * (stops[i + 1][1] - stops[i][1]),
