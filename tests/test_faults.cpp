@@ -1,0 +1,401 @@
+// Faults and bad input (issue "no crash, no lost image, no silent nonsense,
+// bounded memory"): each case a hostile user found, run through the programs as a
+// user runs them. Bad input must get one line ("file:line: field: message" or
+// "--flag: message"), exit status 2, nothing written, before any work; signals at
+// any moment must leave every output complete or absent and no temporary file;
+// the BDPT's memory for one sample must stay linear in the path length.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/image.h"
+#include "core/scene_file.h"
+#include "support/child.h"
+
+namespace fs = std::filesystem;
+using edubpt::testing::ChildResult;
+using edubpt::testing::run_child;
+
+namespace {
+
+const std::string kEdubpt = std::string(EDUBPT_BINARY_DIR) + "/edubpt";
+const std::string kViewer = std::string(EDUBPT_BINARY_DIR) + "/edubpt-viewer-headless";
+
+std::string read_text(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// A fresh, empty directory for one case.
+fs::path scratch(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / ("edubpt-faults-" + std::to_string(::getpid())) / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+// scenes/cornell.toml at 8x6 pixels, with `from` replaced by `to` (once each).
+std::string small_cornell(const std::vector<std::pair<std::string, std::string>>& edits = {}) {
+    std::string text = read_text("scenes/cornell.toml");
+    std::vector<std::pair<std::string, std::string>> all = {{"[640, 480]", "[8, 6]"}};
+    all.insert(all.end(), edits.begin(), edits.end());
+    for (const auto& [from, to] : all) {
+        const auto at = text.find(from);
+        REQUIRE_MESSAGE(at != std::string::npos, from);
+        text.replace(at, from.size(), to);
+    }
+    return text;
+}
+
+// The files in `dir` other than `keep`, recursively.
+std::vector<std::string> files_in(const fs::path& dir, const std::vector<std::string>& keep = {}) {
+    std::vector<std::string> found;
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+        const std::string name = e.path().filename().string();
+        if (std::find(keep.begin(), keep.end(), name) == keep.end()) found.push_back(e.path().string());
+    }
+    return found;
+}
+
+// A PFM file of w x h pixels, all `value`.
+void write_pfm(const fs::path& path, int w, int h, float value) {
+    std::ofstream out(path, std::ios::binary);
+    out << "PF\n" << w << " " << h << "\n-1.0\n";
+    const std::vector<float> px(std::size_t(3) * w * h, value);
+    out.write(reinterpret_cast<const char*>(px.data()), std::streamsize(px.size() * sizeof(float)));
+}
+
+// One case of bad input: its program, arguments ({dir} becomes the case's directory,
+// which holds scene.toml and whatever `prepare` puts there), the words its one line
+// must hold.
+struct BadInput {
+    std::string name;
+    std::string program;
+    std::vector<std::string> args;
+    std::string words;
+    std::vector<std::pair<std::string, std::string>> scene_edits = {};
+    std::function<void(const fs::path&)> prepare = {};
+};
+
+void check_bad_input(const BadInput& c) {
+    CAPTURE(c.name);
+    const fs::path dir = scratch("bad-input");
+    std::ofstream(dir / "scene.toml") << small_cornell(c.scene_edits);
+    if (c.prepare) c.prepare(dir);
+    std::vector<std::string> inputs;
+    for (const auto& e : fs::directory_iterator(dir)) inputs.push_back(e.path().filename().string());
+    auto in_dir = [&](std::string a) {
+        for (auto at = a.find("{dir}"); at != std::string::npos; at = a.find("{dir}")) a.replace(at, 5, dir.string());
+        return a;
+    };
+    std::vector<std::string> args;
+    for (const std::string& a : c.args) args.push_back(in_dir(a));
+    const std::string words = in_dir(c.words);
+    const ChildResult r = run_child(c.program, args, 20);
+    CAPTURE(r.err);
+    REQUIRE(r.started);
+    CHECK_FALSE(r.timed_out);
+    CHECK(r.signal == 0);
+    CHECK(r.status == 2);
+    CHECK(r.lines() == 1);
+    CHECK(r.err.find(words) != std::string::npos);
+    CHECK(r.seconds < 10);  // before any work (the viewer's timeout is 300 s)
+    const auto written = files_in(dir, inputs);
+    CHECK_MESSAGE(written.empty(), (written.empty() ? "" : written.front()));
+}
+
+}  // namespace
+
+TEST_CASE("bad input to render: one line, exit 2, nothing written, before any work") {
+    const std::string scene = "{dir}/scene.toml", out = "{dir}/out.pfm";
+    auto render = [&](std::vector<std::string> more) {
+        std::vector<std::string> a = {"render", scene, "-q"};
+        a.insert(a.end(), more.begin(), more.end());
+        return a;
+    };
+    const std::vector<BadInput> cases = {
+        // 1. the BDPT's path length
+        {"max path length above the limit", kEdubpt,
+         render({"--algo", "bdpt", "--no-russian-roulette", "--max-path-length", "100000", "-o", out}),
+         "--max-path-length: must be in 0.." + std::to_string(edubpt::kMaxPathLengthLimit)},
+        {"scene path length above the limit", kEdubpt, render({"-o", out}), "render.max_path_length: must be in 0..",
+         {{"russian_roulette = true", "max_path_length = 100000"}}},
+        // 2. pixels above the float range
+        {"sensitivity 1e40", kEdubpt, render({"-o", out}), "camera.sensitivity: must be in [1e-12, 1e+12]",
+         {{"sensitivity = 28", "sensitivity = 1e40"}}},
+        {"emission 1e40", kEdubpt, render({"-o", out}), "sphere[0].emission: components must be in [0, 1e+12]",
+         {{"emission = [16, 16, 16]", "emission = [1e40, 1e40, 1e40]"}}},
+        // 4. outputs that cannot be written, found before the render
+        {"an output that is a directory", kEdubpt, render({"-o", "{dir}/out.pfm", "-o", "{dir}/sub.png"}),
+         "-o: {dir}/sub.png is a directory", {}, [](const fs::path& d) { fs::create_directories(d / "sub.png"); }},
+        {"an output in /proc", kEdubpt, render({"-o", out, "-o", "/proc/edubpt-out.png"}),
+         "-o: /proc/edubpt-out.png: cannot write there"},
+        {"--strategies is a file", kEdubpt, render({"--algo", "bdpt", "--strategies", "{dir}/strategies", "-o", out}),
+         "--strategies: {dir}/strategies exists and is not a directory", {},
+         [](const fs::path& d) { std::ofstream(d / "strategies") << "x"; }},
+        // 5. sizes without bound
+        {"--strategy-max-length 100", kEdubpt,
+         render({"--algo", "bdpt", "--strategies", "{dir}/s", "--strategy-max-length", "100", "-o", out}),
+         "--strategy-max-length: must be in 1..10"},
+        {"resolution 16384 x 16384", kEdubpt, render({"-o", out}), "--memory-limit: rendering 16384x16384 needs about",
+         {{"[8, 6]", "[16384, 16384]"}}},
+        {"/dev/zero as the scene", kEdubpt, {"render", "/dev/zero", "-q", "-o", out},
+         "/dev/zero: file: is not a regular file"},
+        // 6. silent nonsense
+        {"sensor_to_lens 5e-324", kEdubpt, render({"-o", out}), "camera.sensor_to_lens: must be in [1e-06, 1e+09]",
+         {{"sensor_to_lens = 30", "sensor_to_lens = 5e-324"}}},
+        {"sensitivity 5e-324", kEdubpt, render({"-o", out}), "camera.sensitivity: must be in [1e-12, 1e+12]",
+         {{"sensitivity = 28", "sensitivity = 5e-324"}}},
+        {"ior 5e-324", kEdubpt, render({"-o", out}), "].ior: must be in [0.1, 10]", {{"ior = 1.5", "ior = 5e-324"}}},
+        {"--seed 2^64", kEdubpt, render({"--seed", "18446744073709551616", "-o", out}),
+         "--seed: expected an integer in 0..18446744073709551615"},
+        {"--time and --spp", kEdubpt, render({"--time", "1", "--spp", "4", "-o", out}),
+         "--time: give --time or --spp, not both"},
+        {"--heuristic for pt", kEdubpt, render({"--algo", "pt", "--heuristic", "balance", "-o", out}),
+         "--heuristic: only bdpt weighs strategies"},
+        {"a directory as the scene", kEdubpt, {"render", "{dir}", "-q", "-o", out}, ": file: is a directory"},
+        {"a missing scene: no line 0", kEdubpt, {"render", "{dir}/none.toml", "-q", "-o", out},
+         "{dir}/none.toml: file: cannot be read"},
+        // 7. the parser's own errors: one line too
+        {"an unknown flag", kEdubpt, render({"--sppp", "4", "-o", out}), "edubpt: The following argument"},
+        {"bench --seconds -1", kEdubpt, {"bench", scene, "--seconds", "-1"}, "--seconds: must be a number of seconds > 0"},
+    };
+    for (const auto& c : cases) check_bad_input(c);
+}
+
+TEST_CASE("bad input to converge: one line, exit 2, no reference or report written") {
+    const std::string scene = "{dir}/scene.toml", out = "{dir}/report";
+    auto converge = [&](std::vector<std::string> more) {
+        std::vector<std::string> a = {"converge", scene, "-q", "--no-plot", "-o", out, "--spp", "2"};
+        a.insert(a.end(), more.begin(), more.end());
+        return a;
+    };
+    const std::vector<BadInput> cases = {
+        {"a bad --algos entry", kEdubpt, converge({"--algos", "pt,pt:heuristic=balance"}), "heuristic= is a bdpt setting"},
+        {"--time inf", kEdubpt, {"converge", scene, "-q", "--no-plot", "-o", out, "--time", "inf"},
+         "--time: must be a number of seconds > 0 and <= 1e6"},
+        {"--reference-time -5", kEdubpt, converge({"--reference-time", "-5"}), "--reference-time: must be"},
+        {"--resolution 8x6x", kEdubpt, converge({"--resolution", "8x6x"}), "--resolution: 8x6x: expected WIDTHxHEIGHT"},
+        {"a NaN reference", kEdubpt, converge({"--reference", "{dir}/ref.pfm"}), "pixel (0, 0) is NaN", {},
+         [](const fs::path& d) { write_pfm(d / "ref.pfm", 8, 6, NAN); }},
+        {"a negative reference", kEdubpt, converge({"--reference", "{dir}/ref.pfm"}), "pixel (0, 0) is negative", {},
+         [](const fs::path& d) { write_pfm(d / "ref.pfm", 8, 6, -1); }},
+        {"a PFM header that promises 100000 x 100000", kEdubpt, converge({"--reference", "{dir}/ref.pfm"}),
+         "--reference: {dir}/ref.pfm: 100000x100000 pixels: more than 16384 on a side", {},
+         [](const fs::path& d) { std::ofstream(d / "ref.pfm") << "PF\n100000 100000\n-1.0\n0123456789abcdef"; }},
+        {"a PFM header that promises more bytes than the file has", kEdubpt, converge({"--reference", "{dir}/ref.pfm"}),
+         "truncated PFM file: its header promises 8x6 pixels (576 bytes), the file has 16", {},
+         [](const fs::path& d) { std::ofstream(d / "ref.pfm") << "PF\n8 6\n-1.0\n0123456789abcdef"; }},
+    };
+    for (const auto& c : cases) check_bad_input(c);
+}
+
+TEST_CASE("bad input to the headless viewer: one line, exit 2 at once, never a crash or a timeout") {
+    if (!fs::exists(kViewer)) return;  // built without the viewer
+    const std::string scene = "{dir}/scene.toml";
+    auto viewer = [&](std::vector<std::string> more) {
+        std::vector<std::string> a = {scene, "-q", "--screenshot", "{dir}/shot.png"};
+        a.insert(a.end(), more.begin(), more.end());
+        return a;
+    };
+    auto reference_of = [](float value, int w, int h) {
+        return [=](const fs::path& d) { write_pfm(d / "ref.pfm", w, h, value); };
+    };
+    const std::vector<BadInput> cases = {
+        {"a NaN reference", kViewer, viewer({"--reference", "{dir}/ref.pfm"}), "pixel (0, 0) is NaN", {},
+         reference_of(NAN, 8, 6)},
+        {"an infinite reference", kViewer, viewer({"--reference", "{dir}/ref.pfm"}), "pixel (0, 0) is infinite", {},
+         reference_of(INFINITY, 8, 6)},
+        {"a reference of the wrong size", kViewer, viewer({"--reference", "{dir}/ref.pfm"}),
+         "--reference: {dir}/ref.pfm: 4x3, the image is 8x6", {}, reference_of(1, 4, 3)},
+        {"a reference that promises 100000 x 100000", kViewer, viewer({"--reference", "{dir}/ref.pfm"}),
+         "more than 16384 on a side", {},
+         [](const fs::path& d) { std::ofstream(d / "ref.pfm") << "PF\n100000 100000\n-1.0\n0123456789abcdef"; }},
+        {"--seconds nan", kViewer, viewer({"--seconds", "nan"}), "--seconds: must be in [0, 100000], found nan"},
+        {"--spp -1", kViewer, viewer({"--spp", "-1"}), "--spp: must be in [0, 1e+09], found -1"},
+        {"--grid-share 0", kViewer, viewer({"--grid-share", "0"}), "--grid-share: must be in [0.2, 0.8], found 0"},
+        {"--focus-distance 0", kViewer, viewer({"--focus-distance", "0"}), "--focus-distance: must be in [1e-06, 1e+09]"},
+        {"--lens-radius nan", kViewer, viewer({"--lens-radius", "nan"}), "--lens-radius: must be in [0, 1e+09], found nan"},
+        {"--fps 0", kViewer, viewer({"--fps", "0"}), "--fps: must be in [0.1, 1000], found 0"},
+        {"--zoom -1", kViewer, viewer({"--zoom", "-1"}), "--zoom: must be in [0, 64], found -1"},
+        {"--screenshot s.pfm", kViewer, {scene, "-q", "--screenshot", "{dir}/s.pfm"},
+         "--screenshot: {dir}/s.pfm: a screenshot is a PNG (.png)"},
+        {"a directory as the scene", kViewer, {"{dir}", "-q"}, ": file: is a directory"},
+        {"an unknown flag", kViewer, viewer({"--spp-max", "3"}), "edubpt-viewer-headless: The following argument"},
+    };
+    for (const auto& c : cases) check_bad_input(c);
+}
+
+namespace {
+
+// The last 8 bytes of every PNG: the IEND chunk. A PNG cut short lacks them.
+bool png_complete(const fs::path& p) {
+    const std::string t = read_text(p);
+    return t.size() > 8 && t.compare(t.size() - 8, 8, std::string("IEND\xae\x42\x60\x82", 8)) == 0;
+}
+
+// Whether `p` is a whole image of w x h (PFM, EXR) or a whole PNG.
+bool image_complete(const fs::path& p, int w, int h) {
+    if (p.extension() == ".png") return png_complete(p);
+    try {
+        const edubpt::Image im = edubpt::read_image(p.string());
+        return im.width == w && im.height == h;
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
+// Every file in `dir` that a write left behind half-done.
+std::vector<std::string> temporary_files(const fs::path& dir) {
+    std::vector<std::string> found;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+        if (e.path().filename().string().find(".tmp-") != std::string::npos) found.push_back(e.path().string());
+    return found;
+}
+
+}  // namespace
+
+TEST_CASE("signals during rendering and during writing: every output complete or absent, no temporary file" *
+          doctest::test_suite("slow")) {
+    // A render whose writing takes a good share of its time: 229 per-strategy
+    // files (path lengths 1..10) besides the -o images.
+    const fs::path base = scratch("signals");
+    std::ofstream(base / "scene.toml") << small_cornell({{"[8, 6]", "[48, 36]"}});
+    auto args_for = [&](const fs::path& dir) {
+        return std::vector<std::string>{"render", (base / "scene.toml").string(), "-q", "--algo", "bdpt", "--spp", "8",
+                                        "--threads", "2", "--strategies", (dir / "strategies").string(),
+                                        "--strategy-max-length", "10", "-o", (dir / "a.exr").string(), "-o",
+                                        (dir / "b.pfm").string(), "-o", (dir / "c.png").string()};
+    };
+    const fs::path whole = base / "whole";
+    fs::create_directories(whole);
+    const ChildResult full = run_child(kEdubpt, args_for(whole), 120);
+    REQUIRE(full.status == 0);
+    const double total = full.seconds;
+    MESSAGE("an uninterrupted run takes " << total << " s");
+
+    struct Moment {
+        double fraction;
+        int first, second;  // signals; second 0: none (sent 10 ms after the first)
+    };
+    const std::vector<Moment> moments = {{0.1, SIGINT, 0},  {0.25, SIGINT, 0}, {0.4, SIGTERM, 0}, {0.55, SIGINT, 0},
+                                         {0.7, SIGINT, 0},  {0.85, SIGTERM, 0}, {0.3, SIGINT, SIGINT},
+                                         {0.6, SIGINT, SIGINT}, {0.8, SIGTERM, SIGTERM}};
+    int during_render = 0, during_writing = 0;
+    for (std::size_t i = 0; i < moments.size(); ++i) {
+        const Moment m = moments[i];
+        CAPTURE(m.fraction);
+        CAPTURE(m.second);
+        const fs::path dir = base / ("run" + std::to_string(i));
+        fs::create_directories(dir);
+        bool sent = false, sent_second = false;
+        double sent_at = 0;
+        const ChildResult r = run_child(kEdubpt, args_for(dir), 120, [&](pid_t pid, double t) {
+            if (!sent && t >= m.fraction * total) {
+                ::kill(pid, m.first);
+                sent = true;
+                sent_at = t;
+            } else if (sent && m.second && !sent_second && t >= sent_at + 0.01) {
+                ::kill(pid, m.second);
+                sent_second = true;
+            }
+        });
+        CAPTURE(r.err);
+        CHECK(r.exited);  // never killed by the signal itself
+        if (r.status == 0) continue;  // it had finished before the signal
+        CHECK(r.status == 128 + m.first);
+        CHECK(temporary_files(dir).empty());
+        for (const char* name : {"a.exr", "b.pfm", "c.png"}) {
+            const fs::path p = dir / name;
+            if (!fs::exists(p)) continue;
+            CHECK_MESSAGE(image_complete(p, 48, 36), p.string());
+            if (!sent_second) CHECK_MESSAGE(r.err.find(p.string()) != std::string::npos, "saved but not named: " << p);
+        }
+        if (fs::exists(dir / "strategies"))
+            for (const auto& e : fs::directory_iterator(dir / "strategies"))
+                CHECK_MESSAGE(image_complete(e.path(), e.path().extension() == ".png" ? 0 : 48, 36), e.path().string());
+        if (r.err.find("interrupted while writing") != std::string::npos) ++during_writing;
+        else if (r.err.find("interrupted: ") != std::string::npos) ++during_render;
+    }
+    MESSAGE(during_render << " signals came while rendering, " << during_writing << " while writing");
+    CHECK(during_writing > 0);
+}
+
+namespace {
+
+// One pixel inside a closed furnace of reflectance 0.99, no Russian roulette: both
+// subpaths run to the length limit, and one sample makes ~L^2 / 2 connections.
+std::string furnace_one_pixel(int max_path_length) {
+    std::string text = read_text("scenes/stability/furnace-099.toml");
+    text.replace(text.find("[16, 12]"), 8, "[1, 1]");
+    const std::string rr = "russian_roulette = true";
+    text.replace(text.find(rr), rr.size(),
+                 "russian_roulette = false\nmax_path_length = " + std::to_string(max_path_length));
+    return text;
+}
+
+// One sample of that pixel with `engine`: its exit status, its peak memory, its time.
+ChildResult furnace_run(int max_path_length, const std::string& engine, const fs::path& dir) {
+    std::ofstream(dir / "furnace.toml") << furnace_one_pixel(max_path_length);
+    const ChildResult r =
+        run_child(kEdubpt, {"render", (dir / "furnace.toml").string(), "-q", "--algo", "bdpt", "--engine", engine,
+                            "--spp", "1", "--threads", "1", "-o", (dir / "furnace.pfm").string()},
+                  600);
+    MESSAGE(engine << ", max path length " << max_path_length << ": " << r.seconds << " s, max RSS "
+                   << r.max_rss_kib / 1024 << " MiB");
+    return r;
+}
+
+}  // namespace
+
+// The connection buffer once held every connection of a sample: n_light x n_eye
+// entries of ~90 bytes, 2.3 GB at length 3000. Streamed in batches, a sample's
+// memory is its two subpaths: ~400 bytes a vertex for each of the row's four lanes
+// and the one-sample scratch, 2 x 3000 x 400 x 5 = 12 MB, on top of the program's
+// own ~10 MB: 64 MiB bounds it with room.
+TEST_CASE("one BDPT sample's memory is linear in the path length: furnace, length 3000") {
+    const fs::path dir = scratch("furnace-3000");
+    const ChildResult r = furnace_run(3000, "fast", dir);
+    CAPTURE(r.err);
+    CHECK(r.status == 0);
+    CHECK(r.max_rss_kib < 64 * 1024);
+    const edubpt::Image im = edubpt::read_image((dir / "furnace.pfm").string());
+    CHECK(std::isfinite(im.pixels[0].x));
+    CHECK(im.pixels[0].x > 0);
+}
+
+// At the longest path allowed (kMaxPathLengthLimit = 10 000) both subpaths have
+// 10 000 vertices: 2 x 10 000 x 400 bytes x 5 = 40 MB of subpaths, on top of the
+// program's ~10 MB: 96 MiB bounds it. The time: ~5e7 connections, one shadow ray
+// each, about 4 s on this machine; 60 s says it ends.
+TEST_CASE("one BDPT sample at the longest path allowed: bounded memory and time" * doctest::test_suite("slow")) {
+    const fs::path dir = scratch("furnace-limit");
+    const ChildResult r = furnace_run(edubpt::kMaxPathLengthLimit, "fast", dir);
+    CAPTURE(r.err);
+    CHECK(r.status == 0);
+    CHECK(r.max_rss_kib < 96 * 1024);
+    CHECK(r.seconds < 60);
+    const edubpt::Image im = edubpt::read_image((dir / "furnace.pfm").string());
+    CHECK(std::isfinite(im.pixels[0].x));
+    // The lesson's code at its own limit without roulette (time cubic in the length).
+    const ChildResult lesson = furnace_run(edubpt::kMaxLessonPathLengthWithoutRoulette, "lesson", dir);
+    CHECK(lesson.status == 0);
+    CHECK(lesson.max_rss_kib < 32 * 1024);
+    CHECK(lesson.seconds < 60);
+    // One more and it is refused, saying the limit.
+    std::ofstream(dir / "furnace.toml") << furnace_one_pixel(edubpt::kMaxLessonPathLengthWithoutRoulette + 1);
+    const ChildResult refused = run_child(kEdubpt, {"render", (dir / "furnace.toml").string(), "-q", "--algo", "bdpt",
+                                                    "--engine", "lesson", "-o", (dir / "x.pfm").string()},
+                                          20);
+    CHECK(refused.status == 2);
+    CHECK(refused.err.find("at most " + std::to_string(edubpt::kMaxLessonPathLengthWithoutRoulette)) !=
+          std::string::npos);
+    CHECK_FALSE(fs::exists(dir / "x.pfm"));
+}
