@@ -500,11 +500,9 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     // s >= 1, t >= 1: connect light vertex y = y_{s-1} with eye vertex x = x_{t-1},
     // four light vertices at once, one per lane (LightGroup). t = 1, x the lens: W'
     // instead of a BSDF, onto whichever pixel y images. Each connection's contribution
-    // and weight first, its visibility after: all of them at once, four segments per
-    // AVX register (Scene::visible_segments).
-    // The connections wait in batches of kConnectionBatch (flush: their shadow
-    // rays, four segments per AVX register (Scene::visible_segments), then what
-    // the visible ones add, in order).
+    // and weight first, its visibility after, in batches of kConnectionBatch (flush:
+    // their shadow rays, four segments per AVX register (Scene::visible_segments),
+    // then what the visible ones add, in order).
     if (sc.connections.empty()) [[unlikely]] {
         sc.connections.resize(kConnectionBatch);
         sc.segments.resize(kConnectionBatch);
