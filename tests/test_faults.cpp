@@ -23,7 +23,7 @@ using edubpt::testing::run_child;
 
 namespace {
 
-const std::string kEdubpt = std::string(EDUBPT_BINARY_DIR) + "/edubpt";
+using edubpt::testing::kEdubpt;
 const std::string kViewer = std::string(EDUBPT_BINARY_DIR) + "/edubpt-viewer-headless";
 
 std::string read_text(const fs::path& p) {

@@ -20,7 +20,7 @@ using edubpt::testing::run_child;
 
 namespace {
 
-const std::string kEdubpt = std::string(EDUBPT_BINARY_DIR) + "/edubpt";
+using edubpt::testing::kEdubpt;
 
 // Values a line "key = value" of the scene may get instead of its own.
 const std::vector<std::string> kValues = {
@@ -83,7 +83,8 @@ std::string mutate_scene(const std::string& text, edubpt::Rng& rng) {
 }
 
 // One case: a scene (mutated or not) and flags (random or not), run and checked.
-void fuzz_case(const std::string& base_scene, edubpt::Rng& rng, const fs::path& dir, bool slow, int index) {
+// Returns the exit status.
+int fuzz_case(const std::string& base_scene, edubpt::Rng& rng, const fs::path& dir, bool slow, int index) {
     fs::remove_all(dir);
     fs::create_directories(dir);
     const std::string scene = rng.uniform() < 0.7 ? mutate_scene(base_scene, rng) : base_scene;
@@ -113,6 +114,7 @@ void fuzz_case(const std::string& base_scene, edubpt::Rng& rng, const fs::path& 
     CAPTURE(r.err);
     REQUIRE(r.started);
     CHECK_FALSE(r.timed_out);
+    const int status = r.status;
     CHECK(r.signal == 0);
     CHECK((r.status == 0 || r.status == 2));
     if (r.status == 2) {
@@ -128,6 +130,7 @@ void fuzz_case(const std::string& base_scene, edubpt::Rng& rng, const fs::path& 
         for (const auto& v : im.pixels) bad += !(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z));
         CHECK(bad == 0);
     }
+    return status;
 }
 
 void fuzz(int cases, bool slow, std::uint64_t seed) {
@@ -135,7 +138,13 @@ void fuzz(int cases, bool slow, std::uint64_t seed) {
     base.replace(base.find("[640, 480]"), 10, "[4, 3]");
     edubpt::Rng rng(seed);
     const fs::path dir = fs::temp_directory_path() / ("edubpt-fuzz-" + std::to_string(::getpid()));
-    for (int i = 0; i < cases; ++i) fuzz_case(base, rng, dir, slow, i);
+    int rendered = 0, refused = 0;
+    for (int i = 0; i < cases; ++i) {
+        const int status = fuzz_case(base, rng, dir, slow, i);
+        rendered += status == 0;
+        refused += status == 2;
+    }
+    MESSAGE(cases << " cases: " << rendered << " rendered, " << refused << " refused with exit 2");
     fs::remove_all(dir);
 }
 

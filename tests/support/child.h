@@ -2,9 +2,7 @@
 // input and faults: its exit status or signal, its stderr, its peak memory (max
 // RSS from wait4) and its time, killed (SIGKILL) past a deadline.
 #pragma once
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "support/spawn.h"
 
 namespace edubpt::testing {
 
@@ -47,20 +45,10 @@ inline ChildResult run_child(const std::string& program, const std::vector<std::
     static int serial = 0;
     const fs::path err_file =
         fs::temp_directory_path() / ("edubpt-child-" + std::to_string(::getpid()) + "-" + std::to_string(serial++));
-    std::vector<std::string> all = {program};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ChildResult r;
-    pid_t pid = -1;
     const auto start = std::chrono::steady_clock::now();
-    r.started = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ) == 0;
-    posix_spawn_file_actions_destroy(&actions);
+    const pid_t pid = start_program(program, args, "/dev/null", err_file.c_str());
+    r.started = pid > 0;
     if (!r.started) return r;
     int raw = 0;
     rusage usage{};
