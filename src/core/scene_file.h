@@ -12,13 +12,26 @@ class SceneError : public std::runtime_error {
 public:
     SceneError(const std::string& file, int line, const std::string& field,
                const std::string& message)
-        : std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + field + ": " +
-                             message),
+        : std::runtime_error(format(file, line, field, message)),
           line_(line), field_(field) {}
     int line() const { return line_; }
     const std::string& field() const { return field_; }
 
 private:
+    // "file:line: field: message", or "file: field: message" for line 0; appended
+    // piece by piece (GCC 12 warns, -Wrestrict, on "literal" + std::string&&).
+    static std::string format(const std::string& file, int line, const std::string& field, const std::string& message) {
+        std::string s = file;
+        if (line > 0) {
+            s += ':';
+            s += std::to_string(line);
+        }
+        s += ": ";
+        s += field;
+        s += ": ";
+        s += message;
+        return s;
+    }
     int line_;
     std::string field_;
 };
