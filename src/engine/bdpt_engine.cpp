@@ -7,6 +7,7 @@
 // form to its one-sample form bit for bit.
 #include "engine/bdpt_engine.h"
 
+#include <algorithm>
 #include <bit>
 #include <memory>
 #include <type_traits>
@@ -544,16 +545,20 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     };
     // The groups of light vertices y_0 .. y_{s_end - 1}: a lane past s_end is off.
     auto in_range = [](int g, int s_end) { return LaneMask(Lanes{0, 1, 2, 3} < double(s_end - 4 * g)); };
-    // A contribution starts with y.beta_f times x.beta_f: where that is 0 in every
-    // component of every later light vertex, the eye vertex's loop ends (nothing
-    // but exact zeros is left out).
-    auto all_zero_onward = [](const LightGroup& y, double x_max) { return y.beta_f_max_onward * x_max == 0; };
+    // A contribution starts with y.beta_f times x.beta_f: from the first group where
+    // that is 0 in every component of every later light vertex on (beta_f_max_onward
+    // never grows with g: a binary search finds it), the eye vertex's loop has
+    // nothing but exact zeros left.
+    auto zero_from = [&](double x_max) {
+        return int(std::partition_point(groups, groups + n_groups,
+                                        [&](const LightGroup& y) { return !(y.beta_f_max_onward * x_max == 0); }) -
+                   groups);
+    };
     const Vertex& lens = eye[0];
-    const double lens_max = max_component_or_nan(lens.beta_f);
     const int s_end_lens = max_length > 0 ? std::min(n_light, max_length) : n_light;
-    for (int g = 0; 4 * g < s_end_lens; ++g) {
+    const int g_end_lens = zero_from(max_component_or_nan(lens.beta_f));
+    for (int g = 0; 4 * g < s_end_lens && g < g_end_lens; ++g) {
         const LightGroup& y = groups[g];
-        if (all_zero_onward(y, lens_max)) break;
         const LaneVec3 d = lens.p - y.p;
         // Both ends must face each other on their connectible sides:
         // |d| cos at y and at the lens.
@@ -578,10 +583,9 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
         const Vertex& x = eye[t - 1];
         if (!x.connectible) continue;  // specular or black
         const int s_end = max_length > 0 ? std::min(n_light, max_length - t + 1) : n_light;
-        const double x_max = max_component_or_nan(x.beta_f);
-        for (int g = 0; 4 * g < s_end; ++g) {
+        const int g_end = zero_from(max_component_or_nan(x.beta_f));
+        for (int g = 0; 4 * g < s_end && g < g_end; ++g) {
             const LightGroup& y = groups[g];
-            if (all_zero_onward(y, x_max)) break;
             const LaneVec3 d = x.p - y.p;
             const Lanes cos_y_dist = dot(d, y.n_side), cos_x_dist = -dot(d, x.n_side);
             const LaneMask facing = y.connectible & in_range(g, s_end) & (cos_y_dist > 0) & (cos_x_dist > 0);
