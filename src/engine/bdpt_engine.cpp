@@ -298,10 +298,6 @@ struct LightGroup {
     LaneVec3 p, n_side, beta_f;
     Lanes q, inv_pdf_fwd, inner;
     LaneMask connectible;
-    // The largest component of beta_f in this group and every later one (NaN if
-    // any is NaN): once its product with an eye vertex's is 0 in double, so is
-    // every connection of that eye vertex with these light vertices.
-    double beta_f_max_onward = 0;
 };
 
 // The largest component of v, NaN if any component is NaN.
@@ -313,7 +309,12 @@ double max_component_or_nan(const Vec3& v) {
 
 // Light vertex i into lane i % 4 of groups[i / 4]. The lanes past the last vertex
 // are unconnectible; what else they hold (an earlier sample's vertices) is never used.
-void fill_light_groups(const std::vector<Vertex>& light, LightGroup* groups) {
+// onward[g]: the largest component of beta_f in group g and every later one (NaN if
+// any is NaN): once its product with an eye vertex's is 0 in double, so is every
+// connection of that eye vertex with these light vertices. (Beside the groups, not
+// in them: a LightGroup is 416 bytes of registers, and a double more would pad it to
+// 448, which every connection loop reads.)
+void fill_light_groups(const std::vector<Vertex>& light, LightGroup* groups, double* onward_max = nullptr) {
     const int n = static_cast<int>(light.size());
     for (int g = 0; 4 * g < n; ++g) {
         LightGroup& lg = groups[g];
@@ -327,13 +328,14 @@ void fill_light_groups(const std::vector<Vertex>& light, LightGroup* groups) {
             lg.connectible[k] = y.connectible ? -1 : 0;
         }
     }
+    if (!onward_max) return;
     double onward = 0;
     for (int g = (n + 3) / 4 - 1; g >= 0; --g) {
         for (int k = 0; k < 4 && 4 * g + k < n; ++k) {
             const double m = max_component_or_nan(light[4 * g + k].beta_f);
             onward = (m > onward || m != m) ? m : onward;
         }
-        groups[g].beta_f_max_onward = onward;
+        onward_max[g] = onward;
     }
 }
 
@@ -390,6 +392,7 @@ constexpr int kConnectionBatch = 2048;
 // Per-thread scratch space, reused from sample to sample.
 struct Scratch {
     std::vector<LightGroup> light_groups;
+    std::vector<double> beta_f_max_onward;  // per light group (fill_light_groups)
     std::vector<Vertex> eye, light;
     std::vector<LensHit> lens_hits;
     std::vector<Connection> connections;
@@ -527,9 +530,17 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     };
     // The light vertices four at a time, one per lane.
     const int n_groups = (n_light + 3) / 4;
-    if (sc.light_groups.size() < std::size_t(n_groups)) [[unlikely]] sc.light_groups.resize(2 * n_groups);
+    if (sc.light_groups.size() < std::size_t(n_groups)) [[unlikely]] {
+        sc.light_groups.resize(2 * n_groups);
+        sc.beta_f_max_onward.resize(2 * n_groups);
+    }
     LightGroup* const groups = sc.light_groups.data();
-    fill_light_groups(light, groups);
+    double* const onward_max = sc.beta_f_max_onward.data();
+    // The exact-zero stop pays only for long light subpaths (a few groups cost less
+    // to loop over than to search).
+    constexpr int kGroupsWorthSearching = 16;
+    const bool search_zeros = n_groups > kGroupsWorthSearching;
+    fill_light_groups(light, groups, search_zeros ? onward_max : nullptr);
     // Each connection that adds something (set bit k of group g: s = 4 g + k + 1),
     // with its segment for the shadow ray.
     auto keep = [&](LaneMask adds, int g, int t, const LaneVec3& c, Lanes w, const Vertex& x,
@@ -546,13 +557,14 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     // The groups of light vertices y_0 .. y_{s_end - 1}: a lane past s_end is off.
     auto in_range = [](int g, int s_end) { return LaneMask(Lanes{0, 1, 2, 3} < double(s_end - 4 * g)); };
     // A contribution starts with y.beta_f times x.beta_f: from the first group where
-    // that is 0 in every component of every later light vertex on (beta_f_max_onward
-    // never grows with g: a binary search finds it), the eye vertex's loop has
-    // nothing but exact zeros left.
+    // that is 0 in every component of every later light vertex on (onward_max never
+    // grows with g: a binary search finds it), the eye vertex's loop has nothing but
+    // exact zeros left.
     auto zero_from = [&](double x_max) {
-        return int(std::partition_point(groups, groups + n_groups,
-                                        [&](const LightGroup& y) { return !(y.beta_f_max_onward * x_max == 0); }) -
-                   groups);
+        if (!search_zeros) return n_groups;
+        return int(std::partition_point(onward_max, onward_max + n_groups,
+                                        [&](double y_max) { return !(y_max * x_max == 0); }) -
+                   onward_max);
     };
     const Vertex& lens = eye[0];
     const int s_end_lens = max_length > 0 ? std::min(n_light, max_length) : n_light;
