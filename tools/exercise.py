@@ -170,7 +170,8 @@ def cmd_start(exercises, exercise_id):
                             f"(your attempt is kept in .exercise/)")
     path = ROOT / e["file"]
     text = path.read_text()
-    changed = git("diff", "--quiet", "HEAD", "--", e["file"]).returncode
+    in_git = git("rev-parse", "--is-inside-work-tree").stdout.strip() == "true"
+    changed = git("diff", "--quiet", "HEAD", "--", e["file"]).returncode if in_git else -1
     if changed == 1:
         raise ExerciseError(f"{e['file']} has uncommitted changes: commit or stash them first, "
                             f"so that start and reset cannot touch your work")
