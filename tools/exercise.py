@@ -233,8 +233,8 @@ def cmd_reset(exercises):
     attempt = current_body(text, e["function"])
     kept = STATE_DIR / f"{e['id']}-{e['function'].replace('::', '_')}-{time.strftime('%Y%m%d-%H%M%S')}.txt"
     kept.write_text(attempt)
-    path.write_text(text[:body_span(text, e["function"])[0]] + state["original"] +
-                    text[body_span(text, e["function"])[1]:])
+    start, end = body_span(text, e["function"])
+    path.write_text(text[:start] + state["original"] + text[end:])
     STATE.unlink()
     print(f"{e['function']} is the original again; your attempt is kept in {kept.relative_to(ROOT)}.")
 
@@ -271,6 +271,7 @@ class Overlay:
         self.link = next(part for part in commands.split(" && ")
                          if f" -o {program} " in part + " ")
         self.deps = object_deps()
+        self.members = {}  # archive -> its member objects in the build
         with open(DEV_BUILD / "compile_commands.json") as f:
             self.compile = {}
             for c in json.load(f):
@@ -301,7 +302,8 @@ class Overlay:
                 raise ExerciseError(f"{m.group(1)} has {len(members)} members named {m.group(2)}")
             self.linked.append((members[0], archive))
 
-    def archive_members(self, archive, cache={}):
+    def archive_members(self, archive):
+        cache = self.members
         if archive not in cache:
             rel = os.path.relpath(archive, DEV_BUILD)
             out = ninja("-t", "query", rel)
@@ -362,14 +364,13 @@ class Overlay:
 
 def cmd_selftest(exercises, ids):
     global DEV_BUILD
-    if ids[:1] == ["--build"]:  # a build that is there already (the test command's)
+    prebuilt = ids[:1] == ["--build"]  # a build that is there already (the test command's)
+    if prebuilt:
         DEV_BUILD = Path(ids[1]).resolve()
         ids = ids[2:]
-        chosen = [find(exercises, i) for i in ids] if ids else list(exercises.values())
-    else:
-        chosen = [find(exercises, i) for i in ids] if ids else list(exercises.values())
-        if not build_dev([e["program"] for e in chosen]):
-            return 1
+    chosen = [find(exercises, i) for i in ids] if ids else list(exercises.values())
+    if not prebuilt and not build_dev([e["program"] for e in chosen]):
+        return 1
     failures = 0
     for e in chosen:
         original_text = (ROOT / e["file"]).read_text()

@@ -9,6 +9,7 @@ statistical runs) gets the label `slow`; every other one the labels `quick` and
 LABEL, so `ctest -L quick` runs the quick claims of every chapter and
 `ctest -L camera` the quick claims of one (`ctest -R "^camera: "` all of them).
 """
+import os
 import subprocess
 import sys
 
@@ -41,7 +42,6 @@ def main(program, label, working_dir, output):
                      f" LABELS {bracket(labels)} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)")
     with open(output + ".tmp", "w") as f:
         f.write("\n".join(lines) + "\n")
-    import os
     os.replace(output + ".tmp", output)
 
 
