@@ -289,7 +289,8 @@ TEST_CASE("bench-original times the original code and edubpt in turns and prints
     // part of the project. Run from the source directory (tests/CMakeLists.txt).
     int rounds = 0, medians = 0;
     for (const std::string& line :
-         output_lines("tools/bench-original tests/support/original_stub --rounds 1 --seconds 0.2 --spp 2")) {
+         output_lines("EDUBPT_BUILD='" + std::string(EDUBPT_BINARY_DIR) +
+                      "' tools/bench-original tests/support/original_stub --rounds 1 --seconds 0.2 --spp 2")) {
         // "round 1: bdpt  original 2.612 M samples/s  edubpt 1.213 M samples/s  ratio 0.46"
         rounds += check_round_line(line, "original", "edubpt", "ratio", 0.006);  // printed with 2 decimals
         if (line.find("edubpt / original: median") != std::string::npos) ++medians;
