@@ -73,9 +73,9 @@ void check_render_flags(const RenderArgs& a) {
     if (a.threads < 0 || a.threads > kMaxThreads)
         throw InputError("--threads", "must be between 0 (all cores) and " + std::to_string(kMaxThreads));
     if (a.seed_given) parse_seed("--seed", a.seed);
-    if (a.max_path_length_given && (a.max_path_length < 0 || a.max_path_length > kMaxPathLengthLimit))
-        throw InputError("--max-path-length",
-                         "must be in 0.." + std::to_string(kMaxPathLengthLimit) + " (0: no limit)");
+    if (a.max_path_length_given)
+        if (const std::string problem = max_path_length_problem(a.max_path_length); !problem.empty())
+            throw InputError("--max-path-length", problem);
     if (!(std::abs(a.exposure) <= 64)) throw InputError("--exposure", "must be a number of stops within +-64");
     check_memory_limit_flag(a.memory_limit_gib);
     if (a.heuristic_given && a.algo != "bdpt")
@@ -117,16 +117,11 @@ int run_render(const RenderArgs& a) {
     if (a.seed_given) scene.render.seed = parse_seed("--seed", a.seed);
     if (a.max_path_length >= 0) scene.render.max_path_length = a.max_path_length;
     if (a.no_russian_roulette) scene.render.russian_roulette = false;
-    if (!scene.render.russian_roulette && scene.render.max_path_length == 0)
+    if (!paths_end(scene.render))
         throw InputError("--no-russian-roulette", "needs --max-path-length K (K > 0), or paths never end");
-    if (a.algo == "bdpt" && a.engine == "lesson" && !scene.render.russian_roulette &&
-        scene.render.max_path_length > kMaxLessonPathLengthWithoutRoulette)
-        throw InputError("--engine", "lesson: without Russian roulette the paths run to the maximum length (" +
-                                         std::to_string(scene.render.max_path_length) +
-                                         "), and the lesson's BDPT takes time cubic in it; at most " +
-                                         std::to_string(kMaxLessonPathLengthWithoutRoulette) +
-                                         " with --engine lesson (--engine fast: " +
-                                         std::to_string(kMaxPathLengthLimit) + ")");
+    if (a.algo == "bdpt" && a.engine == "lesson")
+        if (const std::string problem = lesson_bdpt_length_problem(scene.render); !problem.empty())
+            throw InputError("--engine", problem);
     scene.prepare();
     const Camera camera(scene.camera);
     const Heuristic heuristic = parse_heuristic(a.heuristic);  // checked above

@@ -14,6 +14,7 @@
 
 #include "camera/camera.h"
 #include "core/image.h"
+#include "core/render_rules.h"
 #include "core/rng.h"
 #include "core/sampling.h"
 
@@ -168,7 +169,7 @@ Scene apply_run_spec(const Scene& base, const RunSpec& spec) {
     if (spec.max_path_length) s.render.max_path_length = *spec.max_path_length;
     if (spec.russian_roulette) s.render.russian_roulette = *spec.russian_roulette;
     if (spec.lens_radius) s.camera.lens_radius = *spec.lens_radius;
-    if (!s.render.russian_roulette && s.render.max_path_length == 0)
+    if (!paths_end(s.render))
         throw std::invalid_argument("run \"" + spec.label + "\": rr=off needs max_path_length=K (K > 0)");
     s.prepare();
     return s;

@@ -211,12 +211,11 @@ void read_render(const Reader& r, const toml::table& root, Scene& scene) {
     if (auto n = t->get("russian_roulette")) s.russian_roulette = r.boolean(n, "render.russian_roulette");
     if (auto n = t->get("max_path_length")) {
         const auto v = r.integer(n, "render.max_path_length");
-        if (v < 0 || v > kMaxPathLengthLimit)
-            r.fail(n, "render.max_path_length",
-                   "must be in 0.." + std::to_string(kMaxPathLengthLimit) + " (0: no limit)");
+        if (const std::string problem = max_path_length_problem(v); !problem.empty())
+            r.fail(n, "render.max_path_length", problem);
         s.max_path_length = static_cast<int>(v);
     }
-    if (!s.russian_roulette && s.max_path_length == 0)
+    if (!paths_end(s))
         r.fail(node, "render.max_path_length",
                "must be set (> 0) when russian_roulette = false, or paths never end");
 }

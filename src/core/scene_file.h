@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/render_rules.h"
 #include "core/scene.h"
 
 namespace edubpt {
@@ -36,15 +37,6 @@ private:
     std::string field_;
 };
 
-// The longest path (segments) a scene or a flag may ask for. Without Russian
-// roulette one sample of a closed furnace makes paths this long, and the BDPT's
-// connections grow with the square of the length: at 10 000 one sample takes the
-// engine about 4 s (at 20 000, 20 s; its memory stays linear).
-constexpr int kMaxPathLengthLimit = 10000;
-// The lesson's BDPT computes each connection's MIS weight from the whole path: its
-// time grows with the cube of the length (one sample of length 600: 8 s). Without
-// Russian roulette, paths run to the limit: then --engine lesson allows this much.
-constexpr int kMaxLessonPathLengthWithoutRoulette = 500;
 // The largest scene file read: anything longer is not a scene (/dev/zero, a video).
 constexpr std::size_t kMaxSceneFileBytes = 1 << 20;
 
