@@ -11,7 +11,13 @@ constexpr int kExitBadInput = 2;
 
 struct InputError : std::invalid_argument {
     // `flag` names what is wrong ("--spp", "-o out.png", "--reference ref.exr").
-    InputError(const std::string& flag, const std::string& message) : std::invalid_argument(flag + ": " + message) {}
+    InputError(const std::string& flag, const std::string& message)
+        : std::invalid_argument(flag + ": " + message), message_(message) {}
+    // The message without the flag's name.
+    const std::string& message() const { return message_; }
+
+private:
+    std::string message_;
 };
 
 }  // namespace edubpt
