@@ -81,3 +81,14 @@ add_test(NAME "slides: the deck checked in a browser"
          COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/slides/test_slides.py)
 set_tests_properties("slides: the deck checked in a browser" PROPERTIES
                      LABELS "slides;slow" TIMEOUT 900 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+# The code's shape (tools/check-code-shape): no function in src/ or viewer/ over 80
+# lines but the engine kernels it names, and no JSON written by hand; and the
+# checker itself fails on each of those faults.
+add_test(NAME "code shape: no function over 80 lines but the engine kernels, no JSON written by hand"
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/check_code_shape.py)
+set_tests_properties("code shape: no function over 80 lines but the engine kernels, no JSON written by hand"
+                     PROPERTIES LABELS "code_shape;quick")
+add_test(NAME "code shape: the checker finds a long function and JSON written by hand"
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/code_shape_check.py)
+set_tests_properties("code shape: the checker finds a long function and JSON written by hand"
+                     PROPERTIES LABELS "code_shape;quick")
