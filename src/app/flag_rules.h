@@ -104,4 +104,12 @@ inline CLI::Validator whole_number_in(long long lo, long long hi) {
     });
 }
 
+// --spp N where 0 leaves the budget to something else (`zero_means`: "use --time").
+inline CLI::Validator samples_per_pixel_or_zero(const std::string& zero_means) {
+    return number_rule<std::int64_t>("0.." + std::to_string(kMaxSpp), [zero_means](std::int64_t n) -> std::string {
+        if (n >= 0 && n <= kMaxSpp) return "";
+        return "must be between 0 (" + zero_means + ") and " + std::to_string(kMaxSpp);
+    });
+}
+
 }  // namespace edubpt::flag_rules
