@@ -2,17 +2,26 @@
 // correction against a synthetic case whose answer is known; the error of
 // unbiased algorithms falling as 1/sqrt(samples) in a real report; a hard
 // maximum path length levelling off above the reference's noise, and saying so.
+// Then `edubpt converge`'s steps one by one (plan, files, the reference's side-car,
+// the flags), without long renders.
 #include <doctest/doctest.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
 #include "convergence/converge_command.h"
+#include "convergence/converge_steps.h"
 #include "convergence/convergence.h"
+#include "core/input_error.h"
+#include "core/render_rules.h"
 #include "core/scene_file.h"
 
 using namespace edubpt;
@@ -76,6 +85,21 @@ double mean_over(const Image& truth, F f) {
     for (const Vec3& p : truth.pixels)
         for (int c = 0; c < 3; ++c) sum += f(p[c]);
     return sum / (3.0 * truth.pixels.size());
+}
+
+// The arguments of a small report on the Cornell box: pt and bdpt, 16 passes at 8x6,
+// no plots, quiet.
+ConvergeArgs small_converge(const std::string& out) {
+    ConvergeArgs a;
+    a.scene = "scenes/cornell.toml";
+    a.algos = "pt,bdpt";
+    a.spp = 16;
+    a.resolution = "8x6";
+    a.threads = 1;  // tiny images: one thread is faster than two on a shared machine
+    a.out = out;
+    a.no_plot = true;
+    a.quiet = true;
+    return a;
 }
 
 }  // namespace
@@ -172,17 +196,11 @@ TEST_CASE("the report: unbiased errors fall with slope -1/2, a path-length cut o
     // log-spaced pass counts (deterministic), against a path-traced reference of
     // 1024 passes with another seed. The slope is fitted against passes (samples
     // per pixel), which are proportional to time and do not depend on the machine.
-    ConvergeArgs a;
-    a.scene = "scenes/cornell.toml";
-    a.algos = "pt,bdpt";
+    ConvergeArgs a = small_converge(std::string(EDUBPT_BINARY_DIR) + "/test-output/convergence");
     a.spp = 256;
     a.reference_algo = "bdpt";
     a.reference_spp = 512;
     a.resolution = "40x30";
-    a.threads = 1;  // tiny images: one thread is faster than two on a shared machine
-    a.out = std::string(EDUBPT_BINARY_DIR) + "/test-output/convergence";
-    a.no_plot = true;
-    a.quiet = true;
     const ConvergeReport report = run_converge(a);
 
     // The cut, against the same reference (given with --reference this time), for
@@ -292,4 +310,296 @@ TEST_CASE("bare ray rates: random rays and random segments through the scene, po
     CAPTURE(shadow_rays);
     CHECK(rays > 1e5);
     CHECK(shadow_rays > 1e5);
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// An empty directory of this test program's own.
+fs::path fresh_dir(const std::string& name) {
+    const fs::path dir = fs::path(EDUBPT_BINARY_DIR) / "test-output" / name;
+    fs::remove_all(dir);
+    return dir;
+}
+
+// The message `f` throws as InputError ("" if it does not).
+template <class F>
+std::string input_error_of(F&& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+// What `f` writes to stderr (file descriptor 2), through a file.
+template <class F>
+std::string stderr_of(F&& f, const fs::path& file) {
+    std::fflush(stderr);
+    const int saved = dup(2), fd = open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 2);
+    close(fd);
+    f();
+    std::fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+    std::ifstream in(file);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// A result of two checkpoints, as a run of `spp` passes would leave it.
+ConvergenceResult fabricated_result(double rel_mse, std::int64_t spp) {
+    ConvergenceResult r;
+    for (std::int64_t n : {spp / 2, spp}) {
+        Checkpoint c;
+        c.seconds = 0.01 * double(n);
+        c.spp = n;
+        c.error.rel_mse = rel_mse * double(spp) / double(n);
+        c.error.rmse = std::sqrt(c.error.rel_mse);
+        c.error.own_rel_var = c.error.rel_mse;
+        c.error.excess_std_error = 0.1 * c.error.rel_mse;
+        r.checkpoints.push_back(c);
+    }
+    r.seconds = 0.01 * double(spp);
+    r.counters.samples = 1000;
+    r.counters.rays = 3000;
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("converge's plan: the studies, each run once, the budgets and seeds; nothing written") {
+    const fs::path out = fresh_dir("converge-plan");
+    ConvergeArgs a = small_converge(out.string());
+    a.studies = {"lens", "algorithms"};  // "algorithms" is --algos' study
+    a.seed = "7";
+    const ConvergePlan plan = plan_converge(a);
+    CHECK_FALSE(fs::exists(out));
+    CHECK(plan.width == 8);
+    CHECK(plan.height == 6);
+    CHECK(plan.dir == out.string());
+    REQUIRE(plan.studies.size() == 2);
+    CHECK(plan.studies[0].name == "algorithms");
+    CHECK(plan.studies[0].runs.size() == 2);
+    CHECK(plan.studies[1].name == "lens");
+    std::string labels;
+    for (const auto& r : plan.runs) labels += r.label + " ";
+    CHECK(labels == "pt bdpt pt:lens=pinhole bdpt:lens=pinhole ");
+    CHECK(plan.reference_algorithm == "bdpt");
+    CHECK(plan.run_options.max_spp == 16);
+    CHECK(plan.run_options.seconds == 0);
+    CHECK(plan.run_options.schedule_by_spp);
+    CHECK(plan.run_options.seed == 7);
+    CHECK(plan.reference_options.max_spp == 8 * 16);  // 8 x a run's budget
+    CHECK(plan.reference_options.seed == 7 + 1000003);
+    CHECK_FALSE(plan.reference_options.schedule_by_spp);
+    CHECK(plan.run_options.threads == 1);
+
+    SUBCASE("by time, the default output directory, every study") {
+        a.spp = 0;
+        a.seconds = 2;
+        a.reference_seconds = 3;
+        a.out.clear();
+        a.algos.clear();
+        a.studies = {"all"};
+        const ConvergePlan p = plan_converge(a);
+        CHECK(p.dir == (fs::path("out") / "converge" / "cornell").string());
+        CHECK(p.run_options.seconds == 2);
+        CHECK(p.run_options.max_spp == 0);
+        CHECK(p.run_options.first_checkpoint == doctest::Approx(0.02));
+        CHECK(p.reference_options.seconds == 3);
+        CHECK(p.reference_options.max_spp == 0);
+        CHECK(p.studies.size() == study_names().size());
+    }
+    SUBCASE("a run the scene cannot render is refused before anything is written") {
+        for (const char* runs : {"pt,pt:rr=off", "lt:heuristic=balance", "pt:max_path_length=10001", "nope"}) {
+            CAPTURE(runs);
+            a.algos = runs;
+            CHECK_THROWS_AS(run_converge(a), std::invalid_argument);
+            CHECK_FALSE(fs::exists(out));
+        }
+        a.algos = "pt:max_path_length=10001";
+        CHECK_THROWS_WITH(plan_converge(a), doctest::Contains(max_path_length_problem(10001).c_str()));
+        a.algos = "pt:rr=off";
+        CHECK_THROWS_WITH(plan_converge(a), doctest::Contains("rr=off needs max_path_length=K"));
+    }
+}
+
+TEST_CASE("converge's files: the CSVs and JSON files of a fabricated result read back") {
+    const fs::path out = fresh_dir("converge-files");
+    ConvergeArgs a = small_converge(out.string());
+    a.algos = "pt:lens=pinhole,pt";
+    a.studies = {"algorithms", "path-length"};
+    ConvergePlan plan = plan_converge(a);
+    plan.scene_path = "scenes/a \"quoted\" \\ name.toml";  // JSON must escape both
+    RunResults results;
+    for (const auto& r : plan.runs) results[r.label] = fabricated_result(r.label == "pt" ? 0.02 : 0.04, 16);
+    const ReferenceSet references = {{"", Reference{Image(8, 6), Image(8, 6), "bdpt", 128, 9, 1.5}},
+                                     {"pinhole", Reference{Image(8, 6), Image(8, 6), "bdpt", 128, 10, 2.5}}};
+    const auto runs = measure_runs(plan, results);
+    REQUIRE(runs.size() == 2 + 4);
+    CHECK(runs[0].study == "algorithms");
+    CHECK(runs[0].reference == "reference-pinhole.exr");
+    CHECK(runs[1].reference == "reference.exr");
+    CHECK(runs[0].image == "images/pt_lens-pinhole.exr");
+    CHECK(runs[3].label == "pt:max_path_length=2");
+    CHECK(runs[3].biased_by_settings);
+    CHECK_FALSE(runs[3].verdict.biased);  // excess 0: the fabricated image is all variance
+    fs::create_directories(out);
+    const ConvergeReport report = write_report_files(plan, references, runs);
+
+    const auto checkpoints = read_csv(report.csv);
+    REQUIRE(checkpoints.size() == 2 * plan.runs.size());  // "pt" once, though two studies name it
+    CHECK(checkpoints[0].at("algorithm") == "pt:lens=pinhole");
+    CHECK(checkpoints[1].at("spp") == "16");
+    CHECK(checkpoints[1].at("rel_mse") == "0.04");
+    const auto summary = read_csv(report.summary_csv);
+    REQUIRE(summary.size() == runs.size());
+    CHECK(summary[2].at("study") == "path-length");
+    CHECK(summary[2].at("algorithm") == "pt");
+    CHECK(summary[2].at("samples_per_second") == "6250");  // 1000 samples in 0.16 s
+    CHECK(summary[3].at("biased_by_settings") == "yes");
+    // The verdict, quoted, has commas: the image is the line's last column.
+    std::ifstream summary_text(report.summary_csv);
+    std::string line;
+    for (int i = 0; i <= 4; ++i) std::getline(summary_text, line);
+    CHECK(line.substr(line.rfind(',') + 1) == "images/pt_max_path_length-2.exr");
+    CHECK(line.find(",\"" + runs[3].verdict.text + "\",") != std::string::npos);
+
+    using Json = nlohmann::json;
+    const Json meta = Json::parse(std::ifstream(out / "meta.json"));
+    CHECK(meta.at("scene") == plan.scene_path);
+    CHECK(meta.at("width") == 8);
+    CHECK(meta.at("spp") == 16);
+    CHECK(meta.at("seconds") == 0);
+    CHECK(meta.at("clock") == "wall");
+    CHECK(meta.at("rel_mse_epsilon") == kRelMseEpsilon);
+    const Json& refs = meta.at("references");
+    REQUIRE(refs.size() == 2);
+    CHECK(refs.at("scene").at("file") == "reference.exr");
+    CHECK(refs.at("pinhole").at("png") == "reference-pinhole.png");
+    CHECK(refs.at("pinhole").at("seed") == 10);
+    CHECK(refs.at("pinhole").at("seconds") == 2.5);
+    REQUIRE(meta.at("studies").size() == 2);
+    CHECK(meta.at("studies")[1].at("name") == "path-length");
+    CHECK(meta.at("studies")[1].at("runs").size() == 4);
+    CHECK(meta.at("studies")[0].at("runs")[0] == "pt:lens=pinhole");
+    const Json crops = Json::parse(std::ifstream(out / "crops.json"));
+    REQUIRE(crops.size() == 3);
+    CHECK(crops[1].at("name") == "mirror");
+    CHECK(crops[1].at("width") == crop_regions(plan.base)[1].width);
+
+    SUBCASE("a given reference is named as given") {
+        plan.given_reference = "elsewhere/ref.exr";
+        write_report_files(plan, references, runs);
+        const Json m = Json::parse(std::ifstream(out / "meta.json"));
+        CHECK(m.at("references").at("scene").at("file") == "elsewhere/ref.exr");
+        CHECK(m.at("references").at("pinhole").at("file") == "reference-pinhole.exr");
+    }
+}
+
+TEST_CASE("the reference's side-car: written and read back as JSON; each fault names the file and the field") {
+    const fs::path dir = fresh_dir("converge-reference");
+    fs::create_directories(dir);
+    const std::string exr = (dir / "reference.exr").string(), json = (dir / "reference.json").string();
+    Image mean(8, 6), variance(8, 6);
+    for (std::size_t i = 0; i < mean.pixels.size(); ++i) {
+        mean.pixels[i] = Vec3(0.25 * double(i % 5));
+        variance.pixels[i] = Vec3(1e-3);
+    }
+    write_reference(exr, Reference{mean, variance, "bdpt", 4096, 18446744073709551615ull, 12.5}, "scenes/x.toml");
+    const Reference back = read_reference(exr);
+    CHECK(back.algorithm == "bdpt");
+    CHECK(back.spp == 4096);
+    CHECK(back.seed == 18446744073709551615ull);
+    CHECK(back.seconds == 12.5);
+    CHECK(back.mean.pixels[3].x == doctest::Approx(0.75));
+    CHECK(back.variance.pixels[3].x == doctest::Approx(1e-3));
+    const auto record = nlohmann::json::parse(std::ifstream(json));
+    CHECK(record.at("scene") == "scenes/x.toml");
+    CHECK(record.at("width") == 8);
+    CHECK(record.at("variance") == "reference-variance.exr");
+
+    const std::string good = R"("algorithm": "bdpt", "seed": 3, "seconds": 1.5)";
+    const std::vector<std::pair<std::string, std::string>> faults = {
+        {"{" + good + R"(, "spp": "lots"})", R"(spp: expected an integer, found "lots")"},
+        {"{" + good + R"(, "spp": -3})", "spp: expected an integer >= 1, found -3"},
+        {"{" + good + R"(, "spp": 2.5})", "spp: expected an integer, found 2.5"},
+        {"{" + good + "}", "spp: missing"},
+        {R"({"algorithm": 3, "spp": 8, "seed": 3, "seconds": 1})", "algorithm: expected a string, found 3"},
+        {R"({"algorithm": "pt", "spp": 8, "seed": -1, "seconds": 1})", "seed: expected an integer >= 0, found -1"},
+        {R"({"algorithm": "pt", "spp": 8, "seed": 1, "seconds": -1})",
+         "seconds: expected a number of seconds >= 0, found -1"},
+        {"[1, 2]", "expected a JSON object, found array"},
+        {R"({"algorithm": "pt", "spp" 8})",
+         "byte 27: parse error at line 1, column 27: syntax error while parsing object separator - unexpected "
+         "number literal; expected ':'"},
+    };
+    for (const auto& [text, message] : faults) {
+        CAPTURE(text);
+        std::ofstream(json) << text;
+        Reference ref;
+        CHECK(input_error_of([&] { read_reference_record(json, ref); }) == json + ": " + message);
+    }
+
+    SUBCASE("through the command: one line, exit status 2, nothing written") {
+        std::ofstream(json) << "{" << good << R"(, "spp": "lots"})";
+        const fs::path out = fresh_dir("converge-reference-out");
+        ConvergeArgs a = small_converge(out.string());
+        a.reference = exr;
+        CHECK(input_error_of([&] { run_converge(a); }) == json + R"(: spp: expected an integer, found "lots")");
+        int status = 0;
+        const std::string err = stderr_of([&] { status = run_converge_command(a); }, dir / "stderr.txt");
+        CHECK(status == kExitBadInput);
+        CHECK(err == "edubpt: " + json + ": spp: expected an integer, found \"lots\"\n");
+        CHECK_FALSE(fs::exists(out));
+    }
+}
+
+TEST_CASE("converge's flags: CLI11 validators refuse bad values in one line") {
+    // The parse error of `edubpt converge ARGS` ("" if it parses).
+    auto parse_error = [](const std::string& args) -> std::string {
+        CLI::App app;
+        ConvergeArgs a;
+        add_converge_command(app, a);
+        try {
+            app.parse("converge scenes/cornell.toml " + args, false);
+        } catch (const CLI::ParseError& e) {
+            return e.what();
+        }
+        return "";
+    };
+    for (const char* ok : {"--spp 0", "--spp 16 --reference-spp 0", "--algos pt:max_path_length=10000,bdpt",
+                           "--study all --study lens,heuristics", "--reference-algo lt", "--seed 18446744073709551615",
+                           "--resolution 40x30 --threads 0 --exposure -2 --memory-limit 0.5 --time 0.5"})
+        CHECK_MESSAGE(parse_error(ok).empty(), ok);
+    const std::vector<std::pair<std::string, std::string>> refused = {
+        {"--spp -1", "--spp: must be between 0 (use --time) and 1000000000"},
+        {"--spp lots", "--spp: expected a number, found \"lots\""},
+        {"--reference-spp 1000000001", "--reference-spp: must be between 0 (use --reference-time) and 1000000000"},
+        {"--time 0", "--time: must be a number of seconds > 0 and <= 1e6"},
+        {"--reference-time -5", "--reference-time: must be a number of seconds > 0 and <= 1e6"},
+        {"--algos pt:max_path_length=10001",
+         "--algos: run \"pt:max_path_length=10001\": max_path_length=10001: " + max_path_length_problem(10001)},
+        {"--algos pt:max_path_length=-1", "max_path_length=-1: " + max_path_length_problem(-1)},
+        {"--algos pt:colour=red", "--algos: run \"pt:colour=red\": colour=red: unknown key"},
+        {"--study colour", "--study: colour not in"},
+        {"--reference-algo best", "--reference-algo: best not in"},
+        {"--reference no-such-reference.exr", "--reference: File does not exist"},
+        {"--resolution 8x6x", "--resolution: 8x6x: expected WIDTHxHEIGHT"},
+        {"--threads 1025", "--threads: must be between 0 (all cores) and 1024"},
+        {"--seed -1", "--seed: expected an integer in 0..18446744073709551615"},
+        {"--exposure 65", "--exposure: must be a number of stops within +-64"},
+        {"--memory-limit 0", "--memory-limit: must be"},
+        {"--clock sundial", "--clock: sundial not in"},
+    };
+    for (const auto& [args, words] : refused) {
+        const std::string e = parse_error(args);
+        CAPTURE(args);
+        CAPTURE(e);
+        CHECK(e.find(words) != std::string::npos);
+        CHECK(e.find('\n') == std::string::npos);
+    }
 }

@@ -24,7 +24,7 @@ struct ConvergeArgs {
     std::int64_t reference_spp = 0;
     std::string resolution;           // WxH, default: the scene's
     int threads = 0;
-    std::int64_t seed = -1;
+    std::string seed;                 // default: the scene's; digits, all of the unsigned 64-bit range
     std::string out;                  // default out/converge/SCENE
     std::string clock = "wall";       // wall, or cpu: CPU time / threads (fair on a shared machine)
     double exposure = 0;              // PNGs only: multiply by 2^EXPOSURE
@@ -47,7 +47,8 @@ struct ConvergeReport {
 
 // Adds the subcommand; `args` must outlive the parse.
 CLI::App* add_converge_command(CLI::App& app, ConvergeArgs& args);
-// Runs it. Throws std::invalid_argument for bad input (the caller prints it, exit 2).
+// Runs it: the steps of converge_steps.h. Throws std::invalid_argument for bad input
+// (InputError for a flag or a file's field; the caller prints it, exit 2).
 ConvergeReport run_converge(const ConvergeArgs& args);
 // For main.cpp: run_converge with the report on stdout; returns the exit status.
 int run_converge_command(const ConvergeArgs& args);

@@ -8,12 +8,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
 #include "camera/camera.h"
 #include "core/image.h"
+#include "core/input_error.h"
 #include "core/render_rules.h"
 #include "core/rng.h"
 #include "core/sampling.h"
@@ -102,13 +105,8 @@ std::string number(double v) {
     return buf;
 }
 
-std::string json_string(const std::string& s) {
-    std::string out = "\"";
-    for (char c : s) {
-        if (c == '"' || c == '\\') out += '\\';
-        out += c;
-    }
-    return out + "\"";
+void write_json_file(const std::string& path, const nlohmann::ordered_json& value) {
+    write_text_file(path, value.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n");
 }
 
 RunSpec parse_run_spec(const std::string& text) {
@@ -129,9 +127,11 @@ RunSpec parse_run_spec(const std::string& text) {
                 spec.heuristic = value;
             } else if (key == "max_path_length") {
                 std::size_t used = 0;
-                const int k = std::stoi(value, &used);
-                if (used != value.size() || k < 0) throw std::invalid_argument("expected a count >= 0");
-                spec.max_path_length = k;
+                const long long k = std::stoll(value, &used);
+                if (used != value.size()) throw std::invalid_argument("expected a whole number");
+                if (const std::string problem = max_path_length_problem(k); !problem.empty())
+                    throw std::invalid_argument(problem);
+                spec.max_path_length = static_cast<int>(k);
             } else if (key == "rr") {
                 if (value != "on" && value != "off") throw std::invalid_argument("expected on or off");
                 spec.russian_roulette = value == "on";
@@ -229,13 +229,88 @@ std::string reference_json_path(const std::string& exr_path) {
 void write_reference(const std::string& exr_path, const Reference& ref, const std::string& scene) {
     write_image(exr_path, ref.mean);
     write_image(reference_variance_path(exr_path), ref.variance);
-    std::ostringstream j;
-    j << "{\n  \"scene\": " << json_string(scene) << ",\n  \"algorithm\": " << json_string(ref.algorithm)
-      << ",\n  \"spp\": " << ref.spp << ",\n  \"seed\": " << ref.seed << ",\n  \"seconds\": " << number(ref.seconds)
-      << ",\n  \"width\": " << ref.mean.width << ",\n  \"height\": " << ref.mean.height
-      << ",\n  \"variance\": " << json_string(std::filesystem::path(reference_variance_path(exr_path)).filename())
-      << "\n}\n";
-    write_text_file(reference_json_path(exr_path), j.str());
+    const nlohmann::ordered_json record = {
+        {"scene", scene},
+        {"algorithm", ref.algorithm},
+        {"spp", ref.spp},
+        {"seed", ref.seed},
+        {"seconds", ref.seconds},
+        {"width", ref.mean.width},
+        {"height", ref.mean.height},
+        {"variance", std::filesystem::path(reference_variance_path(exr_path)).filename().string()},
+    };
+    write_json_file(reference_json_path(exr_path), record);
+}
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// A JSON file's value; malformed JSON fails naming the file and the byte.
+Json read_json_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, "cannot be read");
+    try {
+        return Json::parse(in);
+    } catch (const Json::parse_error& e) {
+        const std::string what = e.what();  // "[json.exception.parse_error.101] parse error at ..."
+        const auto id_end = what.find("] ");
+        throw InputError(path, "byte " + std::to_string(e.byte) + ": " +
+                                   (id_end == std::string::npos ? what : what.substr(id_end + 2)));
+    }
+}
+
+// The fields of one JSON object, read with errors "FILE: FIELD: expected ..., found VALUE".
+class JsonFields {
+public:
+    JsonFields(const Json& object, const std::string& path) : object_(object), path_(path) {
+        if (!object.is_object())
+            throw InputError(path, std::string("expected a JSON object, found ") + object.type_name());
+    }
+    std::string text(const char* key) const {
+        const Json& v = at(key);
+        if (!v.is_string()) wrong(key, "a string", v);
+        return v.get<std::string>();
+    }
+    // An integer in min..max (JSON keeps those >= 0 as unsigned).
+    std::uint64_t whole_number(const char* key, std::uint64_t min,
+                               std::uint64_t max = std::numeric_limits<std::uint64_t>::max()) const {
+        const Json& v = at(key);
+        if (!v.is_number_integer()) wrong(key, "an integer", v);
+        if (!v.is_number_unsigned() || v.get<std::uint64_t>() < min)
+            wrong(key, "an integer >= " + std::to_string(min), v);
+        if (v.get<std::uint64_t>() > max) wrong(key, "an integer <= " + std::to_string(max), v);
+        return v.get<std::uint64_t>();
+    }
+    double seconds(const char* key) const {
+        const Json& v = at(key);
+        if (!v.is_number() || !(v.get<double>() >= 0)) wrong(key, "a number of seconds >= 0", v);
+        return v.get<double>();
+    }
+
+private:
+    const Json& at(const char* key) const {
+        const auto it = object_.find(key);
+        if (it == object_.end()) throw InputError(path_, std::string(key) + ": missing");
+        return *it;
+    }
+    [[noreturn]] void wrong(const char* key, const std::string& expected, const Json& value) const {
+        throw InputError(path_, std::string(key) + ": expected " + expected + ", found " +
+                                    value.dump(-1, ' ', false, Json::error_handler_t::replace));
+    }
+    const Json& object_;
+    std::string path_;
+};
+
+}  // namespace
+
+void read_reference_record(const std::string& json_path, Reference& ref) {
+    const Json record = read_json_file(json_path);
+    const JsonFields fields(record, json_path);
+    ref.algorithm = fields.text("algorithm");
+    ref.spp = static_cast<std::int64_t>(fields.whole_number("spp", 1, std::numeric_limits<std::int64_t>::max()));
+    ref.seed = fields.whole_number("seed", 0);
+    ref.seconds = fields.seconds("seconds");
 }
 
 Reference read_reference(const std::string& exr_path) {
@@ -249,22 +324,8 @@ Reference read_reference(const std::string& exr_path) {
     } else {
         std::fprintf(stderr, "edubpt: warning: no %s: the reference's noise is taken as zero\n", vpath.c_str());
     }
-    std::ifstream in(reference_json_path(exr_path));
-    std::string line;
-    auto value_of = [&](const std::string& l, const std::string& key) -> std::optional<std::string> {
-        const auto k = l.find("\"" + key + "\":");
-        if (k == std::string::npos) return std::nullopt;
-        std::string v = l.substr(k + key.size() + 3);
-        v.erase(0, v.find_first_not_of(" \""));
-        v.erase(v.find_last_not_of(" \",") + 1);
-        return v;
-    };
-    while (std::getline(in, line)) {
-        if (auto v = value_of(line, "algorithm")) ref.algorithm = *v;
-        if (auto v = value_of(line, "spp")) ref.spp = std::stoll(*v);
-        if (auto v = value_of(line, "seed")) ref.seed = std::stoull(*v);
-        if (auto v = value_of(line, "seconds")) ref.seconds = std::stod(*v);
-    }
+    if (const std::string record = reference_json_path(exr_path); std::filesystem::exists(record))
+        read_reference_record(record, ref);
     return ref;
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,7 +61,8 @@ struct RunSpec {
     std::optional<bool> russian_roulette;
     std::optional<double> lens_radius;
 };
-// Throws std::invalid_argument naming what is wrong.
+// Throws std::invalid_argument naming what is wrong; max_path_length=K obeys
+// max_path_length_problem (core/render_rules.h).
 RunSpec parse_run_spec(const std::string& text);
 std::vector<RunSpec> parse_run_list(const std::string& comma_separated);
 // The scene a run renders: the base scene with the run's choices applied.
@@ -91,8 +93,12 @@ struct Reference {
 };
 // Write FILE (.exr), FILE's stem + "-variance.exr" and stem + ".json" beside it.
 void write_reference(const std::string& exr_path, const Reference& ref, const std::string& scene);
-// Read them back; the variance is zero (with a warning to stderr) when its file is missing.
+// Read them back; the variance is zero (with a warning to stderr) when its file is missing,
+// the record (algorithm, spp, seed, seconds) empty when the side-car is.
 Reference read_reference(const std::string& exr_path);
+// The side-car's record into `ref`. Throws InputError naming the file and the field:
+// "ref.json: spp: expected an integer, found \"lots\"", "ref.json: byte 12: parse error ...".
+void read_reference_record(const std::string& json_path, Reference& ref);
 std::string reference_variance_path(const std::string& exr_path);
 std::string reference_json_path(const std::string& exr_path);
 
@@ -170,9 +176,10 @@ double bare_ray_rate(const Scene& scene, int threads, double seconds, bool four_
 // box of walls, the walls) skipped as the BDPT's connections skip them.
 double bare_shadow_ray_rate(const Scene& scene, int threads, double seconds);
 
-// Text for the CSV and JSON files: a number with 6 significant digits, and a
-// JSON string literal.
+// Text for the CSV files: a number with 6 significant digits.
 std::string number(double v);
-std::string json_string(const std::string& s);
+// Write `value` as an indented JSON file, atomically (write_text_file); text that is
+// not UTF-8 is written with U+FFFD in its place.
+void write_json_file(const std::string& path, const nlohmann::ordered_json& value);
 
 }  // namespace edubpt
