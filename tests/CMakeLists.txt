@@ -1,6 +1,8 @@
 # One doctest program per file tests/test_NAME.cpp, with CTest label NAME
-# (`ctest -L camera`). Shared tools (the chi-square harness, z-tests) are in support/.
-add_library(edubpt_test_support STATIC support/doctest_main.cpp)
+# (`ctest -L camera`). Shared tools (the chi-square harness, z-tests) are in support/;
+# so are the one way to run a program (support/process.h) and the one way to make a test
+# scene (support/test_scenes.h).
+add_library(edubpt_test_support STATIC support/doctest_main.cpp support/process.cpp support/test_scenes.cpp)
 target_include_directories(edubpt_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(edubpt_test_support PUBLIC edubpt_algorithms doctest::doctest)
 target_compile_definitions(edubpt_test_support PUBLIC
@@ -34,7 +36,7 @@ foreach(source ${test_sources})
   # Programs that run build/edubpt or a chapter program need them built; the others
   # relink alone, so that a chapter's test rebuilds quickly after an edit.
   file(READ ${source} test_text)
-  if(test_text MATCHES "kEdubpt|spawn\\.h|EDUBPT_BINARY_DIR")
+  if(test_text MATCHES "kEdubpt|run_edubpt|EDUBPT_BINARY_DIR")
     add_dependencies(${stem} edubpt)
   endif()
   if(test_text MATCHES "app/bench\\.h|converge_command\\.h")  # tests a subcommand's code

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -15,7 +14,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "bdpt/bdpt.h"
@@ -23,6 +21,7 @@
 #include "core/scene_file.h"
 #include "probability/pdf_conversion.h"
 #include "russian_roulette/roulette_step.h"
+#include "support/process.h"
 
 namespace fs = std::filesystem;
 using namespace edubpt;
@@ -39,22 +38,24 @@ std::string file_text(const fs::path& path) {
     return text.str();
 }
 
-struct Output {
-    int status = -1;
-    std::string text;  // stdout and stderr
-};
+using testing::ProcessResult;
 
-// `command` run by the shell from the top of the repository.
-Output shell(const std::string& command) {
-    const std::string full = "cd '" + kSource.string() + "' && " + command + " 2>&1";
-    Output out;
-    FILE* pipe = ::popen(full.c_str(), "r");
-    REQUIRE(pipe != nullptr);
-    char buffer[4096];
-    for (std::size_t got; (got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.text.append(buffer, got);
-    const int raw = ::pclose(pipe);
-    out.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    return out;
+// `program` run from the top of the repository: its status, and its stdout and
+// stderr together in `out`.
+ProcessResult run_from_top(const std::string& program, const std::vector<std::string>& args,
+                           testing::ProcessOptions options = {}) {
+    options.cwd = kSource.string();
+    options.merge_stderr = true;
+    return testing::run_process(program, args, options);
+}
+
+// The chapters, chapters/*.md, in the order of their names (as the shell lists them).
+std::vector<std::string> chapter_files() {
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(kSource / "chapters"))
+        if (e.path().extension() == ".md") files.push_back("chapters/" + e.path().filename().string());
+    std::sort(files.begin(), files.end());
+    return files;
 }
 
 // build/chapters/NAME reruns and prints, byte for byte, the file the chapters
@@ -63,13 +64,10 @@ Output shell(const std::string& command) {
 void check_program_output(const std::string& name) {
     const fs::path program = kBinary / "chapters" / name;
     REQUIRE_MESSAGE(fs::exists(program), program.string() << " is not built");
-    std::string command = "'";
-    command += program.string();
-    command += "'";
-    const Output run = shell(command);
+    const ProcessResult run = run_from_top(program.string(), {});
     REQUIRE(run.status == 0);
     const std::string committed = file_text(kSource / "chapters" / "results" / (name + ".txt"));
-    CHECK_MESSAGE(run.text == committed, "chapters/results/" << name << ".txt is stale: tools/make-figures --outputs");
+    CHECK_MESSAGE(run.out == committed, "chapters/results/" << name << ".txt is stale: tools/make-figures --outputs");
 }
 
 // The cells of the Markdown table row that starts with `first` in `text`.
@@ -119,9 +117,11 @@ TEST_CASE("build/chapters/path_tracing prints what chapters/results holds" * doc
 }
 
 TEST_CASE("chapter 2's chi-square lines are what test_sampling prints" * doctest::test_suite("slow")) {
-    const Output run = shell("EDUBPT_BUILD='" + kBinary.string() + "' tools/make-figures --sampling-lines");
+    testing::ProcessOptions this_build;
+    this_build.env = {{"EDUBPT_BUILD", kBinary.string()}};
+    const ProcessResult run = run_from_top("tools/make-figures", {"--sampling-lines"}, this_build);
     REQUIRE(run.status == 0);
-    CHECK(run.text == file_text(kSource / "chapters/results/sampling.txt"));
+    CHECK(run.out == file_text(kSource / "chapters/results/sampling.txt"));
 }
 
 TEST_CASE("the worked MIS example: a traced 5-vertex path, its p_i recomputed, weights explicit = recurrence") {
@@ -287,8 +287,10 @@ TEST_CASE("chapter 5: glass choosing reflection by F or by 1/2 gives the same me
 }
 
 TEST_CASE("the book's lint passes on the chapters and fails on deliberate drifts") {
-    const Output clean = shell("python3 tools/excerpts.py chapters/*.md");
-    CHECK_MESSAGE(clean.status == 0, clean.text);
+    std::vector<std::string> lint = {"tools/excerpts.py"};
+    for (const std::string& chapter : chapter_files()) lint.push_back(chapter);
+    const ProcessResult clean = run_from_top("python3", lint);
+    CHECK_MESSAGE(clean.status == 0, clean.out);
 
     // Copies of chapter 1, each with one drift, linted in one run: each must get
     // its own problem line, "FILE:LINE: message".
@@ -330,17 +332,15 @@ TEST_CASE("the book's lint passes on the chapters and fails on deliberate drifts
 
     const fs::path dir = fs::temp_directory_path() / ("edubpt-book-" + std::to_string(::getpid()));
     fs::create_directories(dir);
-    std::string files;
+    std::vector<std::string> files = {"tools/excerpts.py"};
     for (const Drift& d : drifts) {
         std::ofstream(dir / d.name) << d.text;
-        files += " '" + (dir / d.name).string() + "'";
+        files.push_back((dir / d.name).string());
     }
-    const Output run = shell("python3 tools/excerpts.py" + files);
+    const ProcessResult run = run_from_top("python3", files);
     fs::remove_all(dir);
     CHECK(run.status == 1);
-    std::vector<std::string> lines;
-    std::istringstream out(run.text);
-    for (std::string line; std::getline(out, line);) lines.push_back(line);
+    const std::vector<std::string> lines = testing::lines_of(run.out);
     for (const Drift& d : drifts)
         for (const std::string& problem : d.problems) {
             CAPTURE(d.name);

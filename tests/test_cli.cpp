@@ -6,40 +6,27 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "core/image.h"
-#include "support/spawn.h"
+#include "support/process.h"
+#include "support/test_scenes.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 using edubpt::testing::kEdubpt;
+using edubpt::testing::ProcessOptions;
+using edubpt::testing::run_process;
+using edubpt::testing::SceneText;
+using edubpt::testing::words;
+using Run = edubpt::testing::ProcessResult;
 
-struct Run {
-    int status;
-    std::string err;
-};
-
-// Run `command` (a shell command line), capturing stderr.
-Run run_command(const std::string& command) {
-    const fs::path err = fs::temp_directory_path() / ("edubpt-cli-" + std::to_string(::getpid()) + ".err");
-    const std::string cmd = command + " 2>" + err.string() + " >/dev/null";
-    const int raw = std::system(cmd.c_str());
-    std::ifstream in(err);
-    std::stringstream text;
-    text << in.rdbuf();
-    fs::remove(err);
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, text.str()};
-}
-
-// Run edubpt with `args` (a shell word list), capturing stderr.
-Run run(const std::string& args) { return run_command(kEdubpt + " " + args); }
+// Run edubpt with `args` (words separated by spaces), capturing stdout and stderr.
+Run run(const std::string& args) { return edubpt::testing::run_edubpt(words(args)); }
 
 fs::path scratch_dir(const std::string& name) {
     const fs::path dir = fs::temp_directory_path() / ("edubpt-test-" + name + "-" + std::to_string(::getpid()));
@@ -48,18 +35,15 @@ fs::path scratch_dir(const std::string& name) {
     return dir;
 }
 
-// Run `command` (a shell command line), which must succeed: what it printed, stdout and
-// stderr together, line by line.
-std::vector<std::string> output_lines(const std::string& command) {
-    const fs::path out = scratch_dir("output") / "out.txt";
-    const int raw = std::system((command + " >" + out.string() + " 2>&1").c_str());
-    REQUIRE(WIFEXITED(raw));
-    CHECK(WEXITSTATUS(raw) == 0);
-    std::ifstream in(out);
-    std::vector<std::string> lines;
-    for (std::string line; std::getline(in, line);) lines.push_back(line);
-    fs::remove_all(out.parent_path());
-    return lines;
+// Run `program`, which must succeed: what it printed, stdout and stderr together,
+// line by line.
+std::vector<std::string> output_lines(const std::string& program, const std::vector<std::string>& args,
+                                      ProcessOptions options = {}) {
+    options.merge_stderr = true;
+    const Run r = run_process(program, args, options);
+    REQUIRE(r.exited);
+    CHECK(r.status == 0);
+    return edubpt::testing::lines_of(r.out);
 }
 
 // Whether `line` is a timing script's first round, "round 1: ALGO  A 2.612 M unit/s  B
@@ -84,16 +68,6 @@ int count_lines(const std::string& s) {
     return n;
 }
 
-// scenes/cornell.toml at another resolution ("[W, H]"), written to `path`.
-void write_small_cornell(const fs::path& path, const std::string& resolution) {
-    std::ifstream in("scenes/cornell.toml");
-    std::stringstream s;
-    s << in.rdbuf();
-    std::string text = s.str();
-    text.replace(text.find("[640, 480]"), 10, resolution);
-    std::ofstream(path) << text;
-}
-
 }  // namespace
 
 TEST_CASE("--help lists the commands and the render options") {
@@ -105,18 +79,8 @@ TEST_CASE("--help lists the commands and the render options") {
 
 TEST_CASE("a bad scene file: one line file:line: field: message, exit 2, no output") {
     const fs::path dir = scratch_dir("bad-scene");
-    const fs::path scene = dir / "bad.toml";
-    std::string text;
-    {
-        std::ifstream in("scenes/cornell.toml");
-        std::stringstream s;
-        s << in.rdbuf();
-        text = s.str();
-    }
-    const auto at = text.find("lens_radius = 5");
-    REQUIRE(at != std::string::npos);
-    text.replace(at, 15, "lens_radius = -5");
-    std::ofstream(scene) << text;
+    const fs::path scene =
+        SceneText::file("scenes/cornell.toml").replace("lens_radius = 5", "lens_radius = -5").write(dir / "bad.toml");
     const fs::path out = dir / "out.png";
     const Run r = run("render " + scene.string() + " --spp 1 -q -o " + out.string());
     CHECK(r.status == 2);
@@ -155,7 +119,7 @@ TEST_CASE("bad flags: a clear message, exit 2, no output") {
 TEST_CASE("the same seed and sample count give the same image for any thread count") {
     const fs::path dir = scratch_dir("threads");
     // A small copy of the Cornell box keeps this fast.
-    write_small_cornell(dir / "small.toml", "[80, 60]");
+    SceneText::file("scenes/cornell.toml").resolution(80, 60).write(dir / "small.toml");
     const std::string base = "render " + (dir / "small.toml").string() + " --spp 4 --seed 7 -q ";
     REQUIRE(run(base + "--threads 1 -o " + (dir / "a.pfm").string()).status == 0);
     REQUIRE(run(base + "--threads 2 -o " + (dir / "b.pfm").string()).status == 0);
@@ -171,7 +135,7 @@ TEST_CASE("the same seed and sample count give the same image for any thread cou
 
 TEST_CASE("--engine lesson renders every algorithm with the lesson's code: the engine's image to float precision") {
     const fs::path dir = scratch_dir("engines");
-    write_small_cornell(dir / "small.toml", "[32, 24]");
+    SceneText::file("scenes/cornell.toml").resolution(32, 24).write(dir / "small.toml");
     for (const char* algo : {"pt", "lt", "lt-connect", "bdpt"}) {
         CAPTURE(algo);
         const std::string base = "render " + (dir / "small.toml").string() + " --spp 2 --seed 3 --algo " + algo + " -o ";
@@ -200,16 +164,15 @@ TEST_CASE("--engine lesson renders every algorithm with the lesson's code: the e
 TEST_CASE("Ctrl-C stops the render and saves the image so far, never half-written") {
     const fs::path dir = scratch_dir("sigint");
     const std::string out = (dir / "partial.pfm").string();
-    const pid_t pid =
-        edubpt::testing::start_edubpt({"render", "scenes/cornell.toml", "--time", "60", "-q", "-o", out}, nullptr, "/dev/null");
-    REQUIRE(pid > 0);
-    ::usleep(1500 * 1000);
-    CHECK_FALSE(fs::exists(out));  // nothing is written before the end
-    ::kill(pid, SIGINT);
-    int status = 0;
-    REQUIRE(::waitpid(pid, &status, 0) == pid);
-    CHECK(WIFEXITED(status));
-    CHECK(WEXITSTATUS(status) == 130);
+    bool written_early = false;  // nothing is written before the end
+    ProcessOptions ctrl_c;
+    ctrl_c.signals = {{SIGINT, 1.5}};
+    ctrl_c.while_running = [&](double seconds) { written_early = written_early || (seconds < 1.5 && fs::exists(out)); };
+    const Run r = edubpt::testing::run_edubpt({"render", "scenes/cornell.toml", "--time", "60", "-q", "-o", out}, ctrl_c);
+    REQUIRE(r.started);
+    CHECK_FALSE(written_early);
+    CHECK(r.exited);
+    CHECK(r.status == 130);
     REQUIRE(fs::exists(out));
     const auto image = edubpt::read_image(out);
     CHECK(image.width == 640);
@@ -225,7 +188,7 @@ TEST_CASE("Ctrl-C stops the render and saves the image so far, never half-writte
 TEST_CASE("bench prints each algorithm's rate, the lesson's beside it, the per-strategy buffers' cost, the bare ray rates and the BDPT's rays per sample" * doctest::test_suite("slow")) {
     std::map<std::string, double> rate;  // first number of each line, by its first word
     bool buffers_priced = false;
-    for (const std::string& line : output_lines(kEdubpt + " bench --seconds 0.2 --algos pt,bdpt")) {
+    for (const std::string& line : output_lines(kEdubpt, words("bench --seconds 0.2 --algos pt,bdpt"))) {
         std::istringstream words(line);
         std::string name, second;
         if (!(words >> name >> second)) continue;
@@ -288,9 +251,11 @@ TEST_CASE("bench-original times the original code and edubpt in turns and prints
     // A stand-in for the original (tests/support/original_stub): the real one is not
     // part of the project. Run from the source directory (tests/CMakeLists.txt).
     int rounds = 0, medians = 0;
+    ProcessOptions this_build;
+    this_build.env = {{"EDUBPT_BUILD", EDUBPT_BINARY_DIR}};
     for (const std::string& line :
-         output_lines("EDUBPT_BUILD='" + std::string(EDUBPT_BINARY_DIR) +
-                      "' tools/bench-original tests/support/original_stub --rounds 1 --seconds 0.2 --spp 2")) {
+         output_lines("tools/bench-original", words("tests/support/original_stub --rounds 1 --seconds 0.2 --spp 2"),
+                      this_build)) {
         // "round 1: bdpt  original 2.612 M samples/s  edubpt 1.213 M samples/s  ratio 0.46"
         rounds += check_round_line(line, "original", "edubpt", "ratio", 0.006);  // printed with 2 decimals
         if (line.find("edubpt / original: median") != std::string::npos) ++medians;
@@ -298,7 +263,7 @@ TEST_CASE("bench-original times the original code and edubpt in turns and prints
     CHECK(rounds == 2);  // bdpt and pt
     CHECK(medians == 2);
     // Not a checkout of the original: exit status 2, and the file it looked for.
-    const Run bad = run_command("tools/bench-original /nonexistent");
+    const Run bad = run_process("tools/bench-original", {"/nonexistent"});
     CHECK(bad.status == 2);
     CHECK(bad.err.find("/nonexistent/render.h") != std::string::npos);
 }
@@ -314,7 +279,7 @@ TEST_CASE("bench-compare times two builds in turns and prints new / old per algo
     const std::string old_dir = (dir / "old").string(), new_dir = (dir / "new").string();
     int rounds = 0, medians = 0;
     for (const std::string& line :
-         output_lines("tools/bench-compare " + old_dir + " " + new_dir + " --rounds 1 --seconds 0.2")) {
+         output_lines("tools/bench-compare", {old_dir, new_dir, "--rounds", "1", "--seconds", "0.2"})) {
         // "round 1: bdpt        old 1.213 M samples/s  new 1.220 M samples/s  new / old 1.006"
         rounds += check_round_line(line, "old", "new", "new / old", 0.0006);  // printed with 3 decimals
         // "pt          new / old: median 0.991 (range 0.976-1.006, 1 round)"
@@ -331,12 +296,12 @@ TEST_CASE("bench-compare times two builds in turns and prints new / old per algo
     for (const std::string& args : {old_dir + " /nonexistent", old_dir + " " + new_dir + " --rounds 0",
                                     old_dir + " " + new_dir + " --seconds x", old_dir}) {
         CAPTURE(args);
-        const Run bad = run_command("tools/bench-compare " + args);
+        const Run bad = run_process("tools/bench-compare", words(args));
         CHECK(bad.status == 2);
         CHECK(count_lines(bad.err) == 1);
     }
-    CHECK(run_command("tools/bench-compare " + old_dir + " /nonexistent").err.find("/nonexistent/edubpt") !=
+    CHECK(run_process("tools/bench-compare", {old_dir, "/nonexistent"}).err.find("/nonexistent/edubpt") !=
           std::string::npos);
-    CHECK(run_command("tools/bench-compare --help").status == 0);
+    CHECK(run_process("tools/bench-compare", {"--help"}).status == 0);
     fs::remove_all(dir);
 }

@@ -4,16 +4,13 @@
 // and bad flags get one line and exit status 2.
 #include <doctest/doctest.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <regex>
 #include <set>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <vector>
+
+#include "support/process.h"
 
 namespace fs = std::filesystem;
 
@@ -26,24 +23,13 @@ struct Run {
     std::vector<std::string> out, err;
 };
 
-std::vector<std::string> lines_of(const fs::path& file) {
-    std::ifstream in(file);
-    std::vector<std::string> lines;
-    for (std::string line; std::getline(in, line);) lines.push_back(line);
-    return lines;
-}
-
-// build/chapters/engine with `args` (a shell word list), run from the top of the
-// repository (its default scene is scenes/cornell.toml).
+// build/chapters/engine with `args` (words separated by spaces), run from the top of
+// the repository (its default scene is scenes/cornell.toml).
 Run run_engine(const std::string& args) {
-    const fs::path dir = fs::temp_directory_path() / ("edubpt-engine-figures-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    const std::string command = "cd '" + std::string(EDUBPT_SOURCE_DIR) + "' && '" + kEngine.string() + "' " + args +
-                                " >'" + (dir / "out").string() + "' 2>'" + (dir / "err").string() + "'";
-    const int raw = std::system(command.c_str());
-    Run r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, lines_of(dir / "out"), lines_of(dir / "err")};
-    fs::remove_all(dir);
-    return r;
+    edubpt::testing::ProcessOptions from_top;
+    from_top.cwd = EDUBPT_SOURCE_DIR;
+    const auto r = edubpt::testing::run_process(kEngine.string(), edubpt::testing::words(args), from_top);
+    return {r.status, edubpt::testing::lines_of(r.out), edubpt::testing::lines_of(r.err)};
 }
 
 double number(const std::string& text) {

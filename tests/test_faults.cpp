@@ -15,11 +15,12 @@
 
 #include "core/image.h"
 #include "core/scene_file.h"
-#include "support/child.h"
+#include "support/process.h"
+#include "support/test_scenes.h"
 
 namespace fs = std::filesystem;
-using edubpt::testing::ChildResult;
-using edubpt::testing::run_child;
+using edubpt::testing::ProcessResult;
+using edubpt::testing::SceneText;
 
 namespace {
 
@@ -41,17 +42,18 @@ fs::path scratch(const std::string& name) {
     return dir;
 }
 
+// The program run for one case: killed past `deadline_seconds`.
+ProcessResult run_for(const std::string& program, const std::vector<std::string>& args, double deadline_seconds) {
+    edubpt::testing::ProcessOptions options;
+    options.timeout_seconds = deadline_seconds;
+    return edubpt::testing::run_process(program, args, options);
+}
+
 // scenes/cornell.toml at 8x6 pixels, with `from` replaced by `to` (once each).
-std::string small_cornell(const std::vector<std::pair<std::string, std::string>>& edits = {}) {
-    std::string text = read_text("scenes/cornell.toml");
-    std::vector<std::pair<std::string, std::string>> all = {{"[640, 480]", "[8, 6]"}};
-    all.insert(all.end(), edits.begin(), edits.end());
-    for (const auto& [from, to] : all) {
-        const auto at = text.find(from);
-        REQUIRE_MESSAGE(at != std::string::npos, from);
-        text.replace(at, from.size(), to);
-    }
-    return text;
+SceneText small_cornell(const std::vector<std::pair<std::string, std::string>>& edits = {}) {
+    SceneText scene = SceneText::file("scenes/cornell.toml").resolution(8, 6);
+    for (const auto& [from, to] : edits) scene.replace(from, to);
+    return scene;
 }
 
 // The files in `dir` other than `keep`, recursively.
@@ -87,7 +89,7 @@ struct BadInput {
 void check_bad_input(const BadInput& c) {
     CAPTURE(c.name);
     const fs::path dir = scratch("bad-input");
-    std::ofstream(dir / "scene.toml") << small_cornell(c.scene_edits);
+    small_cornell(c.scene_edits).write(dir / "scene.toml");
     if (c.prepare) c.prepare(dir);
     std::vector<std::string> inputs;
     for (const auto& e : fs::directory_iterator(dir)) inputs.push_back(e.path().filename().string());
@@ -98,13 +100,13 @@ void check_bad_input(const BadInput& c) {
     std::vector<std::string> args;
     for (const std::string& a : c.args) args.push_back(in_dir(a));
     const std::string words = in_dir(c.words);
-    const ChildResult r = run_child(c.program, args, 20);
+    const ProcessResult r = run_for(c.program, args, 20);
     CAPTURE(r.err);
     REQUIRE(r.started);
     CHECK_FALSE(r.timed_out);
     CHECK(r.signal == 0);
     CHECK(r.status == 2);
-    CHECK(r.lines() == 1);
+    CHECK(r.err_lines() == 1);
     CHECK(r.err.find(words) != std::string::npos);
     CHECK(r.seconds < 10);  // before any work (the viewer's timeout is 300 s)
     const auto written = files_in(dir, inputs);
@@ -267,7 +269,7 @@ TEST_CASE("signals during rendering and during writing: every output complete or
     // A render whose writing takes a good share of its time: 229 per-strategy
     // files (path lengths 1..10) besides the -o images.
     const fs::path base = scratch("signals");
-    std::ofstream(base / "scene.toml") << small_cornell({{"[8, 6]", "[48, 36]"}});
+    SceneText::file("scenes/cornell.toml").resolution(48, 36).write(base / "scene.toml");
     auto args_for = [&](const fs::path& dir) {
         return std::vector<std::string>{"render", (base / "scene.toml").string(), "-q", "--algo", "bdpt", "--spp", "8",
                                         "--threads", "2", "--strategies", (dir / "strategies").string(),
@@ -276,7 +278,7 @@ TEST_CASE("signals during rendering and during writing: every output complete or
     };
     const fs::path whole = base / "whole";
     fs::create_directories(whole);
-    const ChildResult full = run_child(kEdubpt, args_for(whole), 120);
+    const ProcessResult full = run_for(kEdubpt, args_for(whole), 120);
     REQUIRE(full.status == 0);
     const double total = full.seconds;
     MESSAGE("an uninterrupted run takes " << total << " s");
@@ -295,18 +297,12 @@ TEST_CASE("signals during rendering and during writing: every output complete or
         CAPTURE(m.second);
         const fs::path dir = base / ("run" + std::to_string(i));
         fs::create_directories(dir);
-        bool sent = false, sent_second = false;
-        double sent_at = 0;
-        const ChildResult r = run_child(kEdubpt, args_for(dir), 120, [&](pid_t pid, double t) {
-            if (!sent && t >= m.fraction * total) {
-                ::kill(pid, m.first);
-                sent = true;
-                sent_at = t;
-            } else if (sent && m.second && !sent_second && t >= sent_at + 0.01) {
-                ::kill(pid, m.second);
-                sent_second = true;
-            }
-        });
+        edubpt::testing::ProcessOptions options;
+        options.timeout_seconds = 120;
+        options.signals = {{m.first, m.fraction * total}};
+        if (m.second) options.signals.push_back({m.second, m.fraction * total + 0.01});
+        const ProcessResult r = edubpt::testing::run_process(kEdubpt, args_for(dir), options);
+        const bool sent_second = r.signals_sent == 2;
         CAPTURE(r.err);
         CHECK(r.exited);  // never killed by the signal itself
         if (r.status == 0) continue;  // it had finished before the signal
@@ -332,22 +328,20 @@ namespace {
 
 // One pixel inside a closed furnace of reflectance 0.99, no Russian roulette: both
 // subpaths run to the length limit, and one sample makes ~L^2 / 2 connections.
-std::string furnace_one_pixel(int max_path_length) {
-    std::string text = read_text("scenes/stability/furnace-099.toml");
-    text.replace(text.find("[16, 12]"), 8, "[1, 1]");
-    const std::string rr = "russian_roulette = true";
-    text.replace(text.find(rr), rr.size(),
+SceneText furnace_one_pixel(int max_path_length) {
+    return SceneText::file("scenes/stability/furnace-099.toml")
+        .resolution(1, 1)
+        .replace("russian_roulette = true",
                  "russian_roulette = false\nmax_path_length = " + std::to_string(max_path_length));
-    return text;
 }
 
 // One sample of that pixel with `engine`: its exit status, its peak memory, its time.
-ChildResult furnace_run(int max_path_length, const std::string& engine, const fs::path& dir) {
-    std::ofstream(dir / "furnace.toml") << furnace_one_pixel(max_path_length);
-    const ChildResult r =
-        run_child(kEdubpt, {"render", (dir / "furnace.toml").string(), "-q", "--algo", "bdpt", "--engine", engine,
-                            "--spp", "1", "--threads", "1", "-o", (dir / "furnace.pfm").string()},
-                  600);
+ProcessResult furnace_run(int max_path_length, const std::string& engine, const fs::path& dir) {
+    furnace_one_pixel(max_path_length).write(dir / "furnace.toml");
+    const ProcessResult r =
+        run_for(kEdubpt, {"render", (dir / "furnace.toml").string(), "-q", "--algo", "bdpt", "--engine", engine,
+                          "--spp", "1", "--threads", "1", "-o", (dir / "furnace.pfm").string()},
+                600);
     MESSAGE(engine << ", max path length " << max_path_length << ": " << r.seconds << " s, max RSS "
                    << r.max_rss_kib / 1024 << " MiB");
     return r;
@@ -362,7 +356,7 @@ ChildResult furnace_run(int max_path_length, const std::string& engine, const fs
 // own ~10 MB: 64 MiB bounds it with room.
 TEST_CASE("one BDPT sample's memory is linear in the path length: furnace, length 3000") {
     const fs::path dir = scratch("furnace-3000");
-    const ChildResult r = furnace_run(3000, "fast", dir);
+    const ProcessResult r = furnace_run(3000, "fast", dir);
     CAPTURE(r.err);
     CHECK(r.status == 0);
     CHECK(r.max_rss_kib < 64 * 1024);
@@ -377,7 +371,7 @@ TEST_CASE("one BDPT sample's memory is linear in the path length: furnace, lengt
 // each, about 4 s on this machine; 60 s says it ends.
 TEST_CASE("one BDPT sample at the longest path allowed: bounded memory and time" * doctest::test_suite("slow")) {
     const fs::path dir = scratch("furnace-limit");
-    const ChildResult r = furnace_run(edubpt::kMaxPathLengthLimit, "fast", dir);
+    const ProcessResult r = furnace_run(edubpt::kMaxPathLengthLimit, "fast", dir);
     CAPTURE(r.err);
     CHECK(r.status == 0);
     CHECK(r.max_rss_kib < 96 * 1024);
@@ -385,13 +379,13 @@ TEST_CASE("one BDPT sample at the longest path allowed: bounded memory and time"
     const edubpt::Image im = edubpt::read_image((dir / "furnace.pfm").string());
     CHECK(std::isfinite(im.pixels[0].x));
     // The lesson's code at its own limit without roulette (time cubic in the length).
-    const ChildResult lesson = furnace_run(edubpt::kMaxLessonPathLengthWithoutRoulette, "lesson", dir);
+    const ProcessResult lesson = furnace_run(edubpt::kMaxLessonPathLengthWithoutRoulette, "lesson", dir);
     CHECK(lesson.status == 0);
     CHECK(lesson.max_rss_kib < 32 * 1024);
     CHECK(lesson.seconds < 60);
     // One more and it is refused, saying the limit.
-    std::ofstream(dir / "furnace.toml") << furnace_one_pixel(edubpt::kMaxLessonPathLengthWithoutRoulette + 1);
-    const ChildResult refused = run_child(kEdubpt, {"render", (dir / "furnace.toml").string(), "-q", "--algo", "bdpt",
+    furnace_one_pixel(edubpt::kMaxLessonPathLengthWithoutRoulette + 1).write(dir / "furnace.toml");
+    const ProcessResult refused = run_for(kEdubpt, {"render", (dir / "furnace.toml").string(), "-q", "--algo", "bdpt",
                                                     "--engine", "lesson", "-o", (dir / "x.pfm").string()},
                                           20);
     CHECK(refused.status == 2);

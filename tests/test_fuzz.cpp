@@ -7,20 +7,19 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
+#include <unistd.h>
 
 #include "core/image.h"
 #include "core/rng.h"
-#include "support/child.h"
+#include "support/process.h"
+#include "support/test_scenes.h"
 
 namespace fs = std::filesystem;
-using edubpt::testing::ChildResult;
-using edubpt::testing::run_child;
+using edubpt::testing::ProcessResult;
+using edubpt::testing::SceneText;
 
 namespace {
-
-using edubpt::testing::kEdubpt;
 
 // Values a line "key = value" of the scene may get instead of its own.
 const std::vector<std::string> kValues = {
@@ -57,13 +56,6 @@ std::vector<Flag> flags(bool slow) {
     return f;
 }
 
-std::string read_text(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 // The scene with 1 to 3 of its values replaced.
 std::string mutate_scene(const std::string& text, edubpt::Rng& rng) {
     std::vector<std::string> lines;
@@ -88,7 +80,7 @@ int fuzz_case(const std::string& base_scene, edubpt::Rng& rng, const fs::path& d
     fs::remove_all(dir);
     fs::create_directories(dir);
     const std::string scene = rng.uniform() < 0.7 ? mutate_scene(base_scene, rng) : base_scene;
-    std::ofstream(dir / "scene.toml") << scene;
+    SceneText(scene).write(dir / "scene.toml");
     const fs::path out = dir / "out.pfm";
     std::vector<std::string> args = {"render", (dir / "scene.toml").string(), "-q", "-o", out.string()};
     const auto pool = flags(slow);
@@ -110,7 +102,9 @@ int fuzz_case(const std::string& base_scene, edubpt::Rng& rng, const fs::path& d
     CAPTURE(index);
     CAPTURE(command);
     CAPTURE(scene);
-    const ChildResult r = run_child(kEdubpt, args, slow ? 120 : 20);
+    edubpt::testing::ProcessOptions deadline;
+    deadline.timeout_seconds = slow ? 120 : 20;
+    const ProcessResult r = edubpt::testing::run_edubpt(args, deadline);
     CAPTURE(r.err);
     REQUIRE(r.started);
     CHECK_FALSE(r.timed_out);
@@ -118,7 +112,7 @@ int fuzz_case(const std::string& base_scene, edubpt::Rng& rng, const fs::path& d
     CHECK(r.signal == 0);
     CHECK((r.status == 0 || r.status == 2));
     if (r.status == 2) {
-        CHECK(r.lines() == 1);
+        CHECK(r.err_lines() == 1);
         std::vector<std::string> written;
         for (const auto& e : fs::recursive_directory_iterator(dir))
             if (e.path().filename() != "scene.toml") written.push_back(e.path().string());
@@ -134,8 +128,7 @@ int fuzz_case(const std::string& base_scene, edubpt::Rng& rng, const fs::path& d
 }
 
 void fuzz(int cases, bool slow, std::uint64_t seed) {
-    std::string base = read_text("scenes/cornell.toml");
-    base.replace(base.find("[640, 480]"), 10, "[4, 3]");
+    const std::string base = SceneText::file("scenes/cornell.toml").resolution(4, 3).text();
     edubpt::Rng rng(seed);
     const fs::path dir = fs::temp_directory_path() / ("edubpt-fuzz-" + std::to_string(::getpid()));
     int rendered = 0, refused = 0;

@@ -8,9 +8,6 @@
 // the renderer's own arithmetic, no statistics are involved.
 #include <doctest/doctest.h>
 
-#include <sys/wait.h>
-
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -21,7 +18,7 @@
 
 #include "bdpt/inspect.h"
 #include "bdpt/inspect_drawing.h"
-#include "support/spawn.h"
+#include "support/process.h"
 #include "support/test_scenes.h"
 
 using namespace edubpt;
@@ -362,24 +359,16 @@ TEST_CASE("edubpt inspect prints the sample as JSON and refuses bad input before
     const fs::path dir = fs::temp_directory_path() / ("edubpt-inspect-" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
-    const std::string out = (dir / "out.json").string(), err = (dir / "err.txt").string();
+    ProcessResult last;  // of the last run: its stdout and stderr
     auto run = [&](const std::vector<std::string>& args) {
-        const pid_t pid = start_edubpt(args, out.c_str(), err.c_str());
-        REQUIRE(pid > 0);
-        int status = 0;
-        waitpid(pid, &status, 0);
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    };
-    auto text = [](const std::string& path) {
-        std::ifstream in(path);
-        std::stringstream s;
-        s << in.rdbuf();
-        return s.str();
+        last = run_edubpt(args);
+        REQUIRE(last.started);
+        return last.status;
     };
     const std::string image = (dir / "image.png").string(), side = (dir / "side.png").string();
     REQUIRE(run({"inspect", "scenes/cornell.toml", "--pixel", "320", "300", "--sample", "2", "--json", "--png-image",
                  image, "--background-spp", "0", "--png-side", side}) == 0);
-    const auto j = nlohmann::json::parse(text(out));
+    const auto j = nlohmann::json::parse(last.out);
     Scene scene = load_scene("scenes/cornell.toml");
     scene.prepare();
     const SampleInspection in = inspect_sample(scene, {320, 300, 2, Heuristic::Power});
@@ -416,11 +405,11 @@ TEST_CASE("edubpt inspect prints the sample as JSON and refuses bad input before
         std::vector<std::string> args = {"inspect", "scenes/cornell.toml", "--png-image", fresh};
         args.insert(args.end(), b.args.begin(), b.args.end());
         CHECK(run(args) == 2);
-        const std::string e = text(err);
+        const std::string e = last.err;
         CHECK(e.rfind(b.message, 0) == 0);
         CHECK(std::count(e.begin(), e.end(), '\n') == 1);
         CHECK(!fs::exists(fresh));
-        CHECK(text(out).empty());
+        CHECK(last.out.empty());
     }
     fs::remove_all(dir);
 }
@@ -435,28 +424,21 @@ TEST_CASE("the viewer's inspect mode: a scripted click traces the sample and dra
     const fs::path dir = fs::path(EDUBPT_BINARY_DIR) / "test-inspect";
     fs::create_directories(dir);
     // The Cornell box at 96 x 72 pixels: one pass takes a fraction of a second.
-    Scene scene = small_scene("scenes/cornell.toml", 96, 72);
-    std::ifstream in_file("scenes/cornell.toml");
-    std::stringstream text;
-    text << in_file.rdbuf();
-    std::string toml = text.str();
-    const std::string from = "resolution = [640, 480]";
-    REQUIRE(toml.find(from) != std::string::npos);
-    toml.replace(toml.find(from), from.size(), "resolution = [96, 72]");
-    const fs::path scene_file = dir / "cornell-small.toml";
-    std::ofstream(scene_file) << toml;
+    const SceneText small = SceneText::file("scenes/cornell.toml").resolution(96, 72);
+    Scene scene = small.scene();
+    const fs::path scene_file = small.write(dir / "cornell-small.toml");
 
     const int px = 50, py = 44, sample = 3;
     const fs::path json = dir / "inspection.json", layout = dir / "layout.json", shot = dir / "screen.png";
     fs::remove(json);
-    const std::string command = headless.string() + " " + scene_file.string() +
-                                " --spp 1 --fps 30 --width 1200 --height 700 -q --inspect --inspect-sample " +
-                                std::to_string(sample) + " --click-pixel " + std::to_string(px) + "," +
-                                std::to_string(py) + " --dump-inspection " + json.string() + " --dump-layout " +
-                                layout.string() + " --screenshot " + shot.string();
-    const int status = std::system(command.c_str());
-    REQUIRE(WIFEXITED(status));
-    REQUIRE(WEXITSTATUS(status) == 0);
+    const ProcessResult viewer = run_process(
+        headless.string(), {scene_file.string(), "--spp", "1", "--fps", "30", "--width", "1200", "--height", "700", "-q",
+                            "--inspect", "--inspect-sample", std::to_string(sample), "--click-pixel",
+                            std::to_string(px) + "," + std::to_string(py), "--dump-inspection", json.string(),
+                            "--dump-layout", layout.string(), "--screenshot", shot.string()});
+    CAPTURE(viewer.err);
+    REQUIRE(viewer.exited);
+    REQUIRE(viewer.status == 0);
 
     // The sample the viewer shows is the one inspect_sample traces for the same pixel and pass.
     std::ifstream json_in(json);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/scene_file.h"
+#include "support/test_scenes.h"
 
 using namespace edubpt;
 
@@ -40,10 +41,9 @@ material = "glass"
 ior = 1.5
 )";
 
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-    const auto at = text.find(from);
-    REQUIRE_MESSAGE(at != std::string::npos, "test scene lacks: " << from);
-    return text.replace(at, from.size(), to);
+// The valid scene with the first `from` replaced by `to`.
+std::string valid_with(const std::string& from, const std::string& to) {
+    return testing::SceneText(kValid, "the test scene").replace(from, to).text();
 }
 
 // Parse `text` and expect one error at `line` about `field` containing `words`.
@@ -120,59 +120,59 @@ TEST_CASE("unreadable file") {
 }
 
 TEST_CASE("syntax error") {
-    expect_error(replace(kValid, "seed = 3", "seed = = 3"), 14, "syntax", "");
+    expect_error(valid_with("seed = 3", "seed = = 3"), 14, "syntax", "");
 }
 
 TEST_CASE("unknown key") {
-    expect_error(replace(kValid, "seed = 3", "sed = 3"), 14, "render.sed", "unknown key");
-    expect_error(replace(kValid, "lens_radius = 5", "lens_raduis = 5"), 10, "camera.lens_raduis", "unknown key");
+    expect_error(valid_with("seed = 3", "sed = 3"), 14, "render.sed", "unknown key");
+    expect_error(valid_with("lens_radius = 5", "lens_raduis = 5"), 10, "camera.lens_raduis", "unknown key");
     expect_error("[cameras]\n" + kValid, 1, "cameras", "unknown key");
 }
 
 TEST_CASE("missing field") {
-    expect_error(replace(kValid, "sensitivity = 28\n", ""), 2, "camera.sensitivity", "missing field");
-    expect_error(replace(kValid, "radius = 7.5\n", ""), 16, "sphere[0].radius", "missing field");
-    expect_error(replace(kValid, "[camera]", "[cam]"), 2, "cam", "unknown key");
+    expect_error(valid_with("sensitivity = 28\n", ""), 2, "camera.sensitivity", "missing field");
+    expect_error(valid_with("radius = 7.5\n", ""), 16, "sphere[0].radius", "missing field");
+    expect_error(valid_with("[camera]", "[cam]"), 2, "cam", "unknown key");
 }
 
 TEST_CASE("wrong type") {
-    expect_error(replace(kValid, "lens_radius = 5", "lens_radius = \"5\""), 10, "camera.lens_radius",
+    expect_error(valid_with("lens_radius = 5", "lens_radius = \"5\""), 10, "camera.lens_radius",
                  "expected a number, found a string");
-    expect_error(replace(kValid, "center = [50, 72.5, 81.6]", "center = [50, 72.5]"), 18, "sphere[0].center",
+    expect_error(valid_with("center = [50, 72.5, 81.6]", "center = [50, 72.5]"), 18, "sphere[0].center",
                  "expected an array of 3 numbers");
-    expect_error(replace(kValid, "resolution = [64, 48]", "resolution = [64.5, 48]"), 3,
+    expect_error(valid_with("resolution = [64, 48]", "resolution = [64.5, 48]"), 3,
                  "camera.resolution[0]", "expected an integer");
-    expect_error(replace(kValid, "material = \"diffuse\"", "material = 1"), 20, "sphere[0].material",
+    expect_error(valid_with("material = \"diffuse\"", "material = 1"), 20, "sphere[0].material",
                  "expected a string");
 }
 
 TEST_CASE("values out of range") {
-    expect_error(replace(kValid, "radius = 7.5", "radius = -7.5"), 17, "sphere[0].radius", "must be in [1e-06, 1e+09]");
-    expect_error(replace(kValid, "ior = 1.5", "ior = 0"), 27, "sphere[1].ior", "must be in [0.1, 10]");
-    expect_error(replace(kValid, "ior = 1.5", "ior = -1.5"), 27, "sphere[1].ior", "must be in [0.1, 10]");
-    expect_error(replace(kValid, "resolution = [64, 48]", "resolution = [0, 48]"), 3, "camera.resolution",
+    expect_error(valid_with("radius = 7.5", "radius = -7.5"), 17, "sphere[0].radius", "must be in [1e-06, 1e+09]");
+    expect_error(valid_with("ior = 1.5", "ior = 0"), 27, "sphere[1].ior", "must be in [0.1, 10]");
+    expect_error(valid_with("ior = 1.5", "ior = -1.5"), 27, "sphere[1].ior", "must be in [0.1, 10]");
+    expect_error(valid_with("resolution = [64, 48]", "resolution = [0, 48]"), 3, "camera.resolution",
                  "must be in 1..");
-    expect_error(replace(kValid, "lens_radius = 5", "lens_radius = -1"), 10, "camera.lens_radius", ">= 0");
-    expect_error(replace(kValid, "reflectance = [0.99, 0.99, 0.99]", "reflectance = [0.99, 1.5, 0.99]"), 25,
+    expect_error(valid_with("lens_radius = 5", "lens_radius = -1"), 10, "camera.lens_radius", ">= 0");
+    expect_error(valid_with("reflectance = [0.99, 0.99, 0.99]", "reflectance = [0.99, 1.5, 0.99]"), 25,
                  "sphere[1].reflectance", "[0, 1]");
-    expect_error(replace(kValid, "sensor_to_lens = 30", "sensor_to_lens = nan"), 8, "camera.sensor_to_lens",
+    expect_error(valid_with("sensor_to_lens = 30", "sensor_to_lens = nan"), 8, "camera.sensor_to_lens",
                  "finite");
-    expect_error(replace(kValid, "material = \"glass\"", "material = \"metal\""), 26, "sphere[1].material",
+    expect_error(valid_with("material = \"glass\"", "material = \"metal\""), 26, "sphere[1].material",
                  "unknown material");
 }
 
 TEST_CASE("a camera looking nowhere") {
-    expect_error(replace(kValid, "direction = [0, 0, -1]", "direction = [0, 0, 0]"), 5, "camera.direction",
+    expect_error(valid_with("direction = [0, 0, -1]", "direction = [0, 0, 0]"), 5, "camera.direction",
                  "zero direction");
-    expect_error(replace(kValid, "up = [0, 1, 0]", "up = [0, 0, 2]"), 6, "camera.up", "parallel");
+    expect_error(valid_with("up = [0, 1, 0]", "up = [0, 0, 2]"), 6, "camera.up", "parallel");
 }
 
 TEST_CASE("no emitter") {
-    expect_error(replace(kValid, "emission = [16, 16, 16]", "emission = [0, 0, 0]"), 16, "sphere",
+    expect_error(valid_with("emission = [16, 16, 16]", "emission = [0, 0, 0]"), 16, "sphere",
                  "no sphere emits light");
 }
 
 TEST_CASE("paths that never end") {
-    expect_error(replace(kValid, "seed = 3", "seed = 3\nrussian_roulette = false"), 13,
+    expect_error(valid_with("seed = 3", "seed = 3\nrussian_roulette = false"), 13,
                  "render.max_path_length", "must be set");
 }

@@ -8,28 +8,25 @@
 // Mutated command lines must give exit 0 or 2: never a crash, a hang or exit 1.
 #include <doctest/doctest.h>
 
-#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "core/rng.h"
 #include "core/scene_file.h"
-#include "support/spawn.h"
+#include "support/process.h"
+#include "support/test_scenes.h"
 
 namespace fs = std::filesystem;
 using namespace edubpt;
 
 namespace {
 
-using edubpt::testing::kEdubpt;
+using edubpt::testing::ProcessResult;
 
 std::string read_text(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -112,37 +109,11 @@ std::string mutate(const std::string& text, Rng& rng) {
     return t;
 }
 
-struct Spawned {
-    bool timed_out = false;
-    bool signalled = false;
-    int status = -1;  // exit status when it exited
-    std::string err;
-};
-
-// Run edubpt with `args`, stderr to a file, killed after `seconds`.
-Spawned spawn_edubpt(const std::vector<std::string>& args, const fs::path& err_file, double seconds) {
-    Spawned r;
-    const pid_t pid = edubpt::testing::start_edubpt(args, "/dev/null", err_file.c_str());
-    REQUIRE(pid > 0);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    int status = 0;
-    while (true) {
-        const pid_t w = ::waitpid(pid, &status, WNOHANG);
-        if (w == pid) break;
-        if (std::chrono::steady_clock::now() > deadline) {
-            ::kill(pid, SIGKILL);
-            ::waitpid(pid, &status, 0);
-            r.timed_out = true;
-            break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    if (!r.timed_out) {
-        if (WIFSIGNALED(status)) r.signalled = true;
-        else if (WIFEXITED(status)) r.status = WEXITSTATUS(status);
-    }
-    r.err = read_text(err_file);
-    return r;
+// Run edubpt with `args`, killed after `seconds`.
+ProcessResult run_within(const std::vector<std::string>& args, double seconds) {
+    edubpt::testing::ProcessOptions deadline;
+    deadline.timeout_seconds = seconds;
+    return edubpt::testing::run_edubpt(args, deadline);
 }
 
 int count_lines(const std::string& s) {
@@ -209,14 +180,13 @@ TEST_CASE("mutated scene files: a SceneError file:line: field: message, or a val
                       (!scene.render.russian_roulette && scene.render.max_path_length > 256) ||
                       scene.render.max_path_length > 256))
             continue;
-        { std::ofstream(name, std::ios::binary) << text; }
+        testing::SceneText(text, name).write(name);
         const fs::path out = dir / ("out" + std::to_string(i) + ".pfm");
-        const Spawned r = spawn_edubpt({"render", name, "--spp", "1", "-q", "-o", out.string()},
-                                       dir / "err.txt", 60);
+        const ProcessResult r = run_within({"render", name, "--spp", "1", "-q", "-o", out.string()}, 60);
         ++cli_runs;
         CAPTURE(r.err);
         CHECK_FALSE(r.timed_out);
-        CHECK_FALSE(r.signalled);
+        CHECK(r.signal == 0);
         if (valid) {
             CHECK(r.status == 0);
             CHECK(fs::exists(out));
@@ -273,10 +243,10 @@ TEST_CASE("mutated command lines: exit 0 with an image or exit 2 and no output, 
         for (const auto& a : args) line += a + " ";
         CAPTURE(line);
         fs::remove(out);
-        const Spawned r = spawn_edubpt(args, dir / "err.txt", 60);
+        const ProcessResult r = run_within(args, 60);
         CAPTURE(r.err);
         CHECK_FALSE(r.timed_out);
-        CHECK_FALSE(r.signalled);
+        CHECK(r.signal == 0);
         CHECK((r.status == 0 || r.status == 2));
         if (r.status == 2) {
             ++bad;
@@ -311,10 +281,10 @@ TEST_CASE("numbers a command line must refuse: a clear error, exit 2, no output"
         args.insert(args.end(), flags.begin(), flags.end());
         CAPTURE(flags[0] + " " + flags[1]);
         fs::remove(out);
-        const Spawned r = spawn_edubpt(args, dir / "err.txt", 5);
+        const ProcessResult r = run_within(args, 5);
         CAPTURE(r.err);
         CHECK_FALSE(r.timed_out);
-        CHECK_FALSE(r.signalled);
+        CHECK(r.signal == 0);
         CHECK(r.status == 2);
         CHECK(count_lines(r.err) <= 2);
         CHECK_FALSE(fs::exists(out));

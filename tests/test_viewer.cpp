@@ -18,6 +18,8 @@
 
 #include "app/algorithms.h"
 #include "core/image.h"
+#include "support/process.h"
+#include "support/test_scenes.h"
 #ifdef EDUBPT_VIEWER_SESSION  // viewer/CMakeLists.txt links the session library
 #include "convergence/convergence.h"
 #include "core/scene_file.h"
@@ -37,28 +39,23 @@ bool has_grid() { return algo() == "bdpt"; }
 // The Cornell box at 96 x 72 pixels: a few passes take well under a second.
 fs::path small_scene() {
     fs::create_directories(kWork);
-    const fs::path out = kWork / "cornell-small.toml";
-    std::ifstream in(fs::path(EDUBPT_SOURCE_DIR) / "scenes" / "cornell.toml");
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string s = text.str();
-    const std::string from = "resolution = [640, 480]";
-    const auto at = s.find(from);
-    REQUIRE(at != std::string::npos);
-    s.replace(at, from.size(), "resolution = [96, 72]");
-    std::ofstream(out) << s;
-    return out;
+    return testing::SceneText::file("scenes/cornell.toml").resolution(96, 72).write(kWork / "cornell-small.toml");
 }
 
-int run(const std::string& command) {
-    const int status = std::system(command.c_str());
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    if (code != 0) MESSAGE("exit status " << code << ": " << command);
-    return code;
+// Run `program` with `args` (words separated by spaces): its exit status (-1 if it
+// did not exit); what it wrote to stderr goes to `err` if given.
+int run(const std::string& program, const std::string& args, std::string* err = nullptr) {
+    const testing::ProcessResult r = testing::run_process(program, testing::words(args));
+    if (err) *err = r.err;
+    if (r.status != 0) MESSAGE("exit status " << r.status << ": " << program << " " << args << "\n" << r.err);
+    return r.status;
 }
 
 const fs::path kHeadless = fs::path(EDUBPT_BINARY_DIR) / "edubpt-viewer-headless";
-std::string headless() { return kHeadless.string() + " --fps 30"; }
+int run_headless(const std::string& args, std::string* err = nullptr) {
+    return run(kHeadless.string(), "--fps 30 " + args, err);
+}
+int run_cli(const std::string& args) { return run(testing::kEdubpt, args); }
 // Configured with -DEDUBPT_VIEWER=OFF there is no viewer to test.
 bool no_viewer() {
     if (fs::exists(kHeadless)) return false;
@@ -151,12 +148,11 @@ TEST_CASE("the headless viewer draws the image and the strategy grid, and its im
     fs::create_directories(dir);
     const int spp = 4;
     const std::string common = " --spp " + std::to_string(spp) + " --seed 7 --algo " + algo();
-    REQUIRE(run(headless() + " " + scene.string() + common + " --width 1000 --height 620 --zoom 1 -q" +
+    REQUIRE(run_headless(scene.string() + common + " --width 1000 --height 620 --zoom 1 -q" +
                 " --screenshot " + (dir / "shot.png").string() + " --dump-layout " + (dir / "layout.json").string() +
                 " --save-image " + (dir / "viewer.pfm").string()) == 0);
-    REQUIRE(run((fs::path(EDUBPT_BINARY_DIR) / "edubpt").string() + " render " + scene.string() + " --spp " +
-                std::to_string(spp) + " --seed 7 --algo " + algo() + " -q -o " + (dir / "cli.png").string() +
-                " -o " + (dir / "cli.pfm").string() + " 2>/dev/null") == 0);
+    REQUIRE(run_cli("render " + scene.string() + " --spp " + std::to_string(spp) + " --seed 7 --algo " + algo() +
+                    " -q -o " + (dir / "cli.png").string() + " -o " + (dir / "cli.pfm").string()) == 0);
 
     const Png shot = read_png(dir / "shot.png");
     CHECK(shot.w == 1000);
@@ -219,7 +215,7 @@ TEST_CASE("a click on the image fills the pixel table with the per-strategy imag
     fs::remove_all(dir);
     fs::create_directories(dir / "strategies");
     const int px = 60, py = 55;  // on the floor, lit directly and through the glass ball
-    REQUIRE(run(headless() + " " + scene.string() + " --spp 6 --algo bdpt --width 1000 --height 620 -q" +
+    REQUIRE(run_headless(scene.string() + " --spp 6 --algo bdpt --width 1000 --height 620 -q" +
                 " --click-pixel " + std::to_string(px) + "," + std::to_string(py) + " --dump-pixel-table " +
                 (dir / "table.csv").string() + " --save-strategies " + (dir / "strategies").string() +
                 " --save-image " + (dir / "image.pfm").string()) == 0);
@@ -277,7 +273,7 @@ TEST_CASE("clicking a tile of the grid enlarges it") {
     const fs::path scene = small_scene();
     const fs::path dir = kWork / "tile";
     fs::create_directories(dir);
-    REQUIRE(run(headless() + " " + scene.string() + " --spp 2 --algo bdpt --width 1000 --height 620 -q" +
+    REQUIRE(run_headless(scene.string() + " --spp 2 --algo bdpt --width 1000 --height 620 -q" +
                 " --select-tile 2,2 --dump-layout " + (dir / "layout.json").string() + " --screenshot " +
                 (dir / "shot.png").string()) == 0);
     const std::string layout = read_text(dir / "layout.json");
@@ -294,10 +290,9 @@ TEST_CASE("for every algorithm, the viewer's progressive image is the command li
     for (const auto& a : algorithms()) {
         CAPTURE(a.name);
         const std::string v = (dir / (a.name + "-viewer.pfm")).string(), c = (dir / (a.name + "-cli.pfm")).string();
-        REQUIRE(run(headless() + " " + scene.string() + " --spp 3 --seed 11 --algo " + a.name +
+        REQUIRE(run_headless(scene.string() + " --spp 3 --seed 11 --algo " + a.name +
                     " --width 640 --height 400 -q --save-image " + v) == 0);
-        REQUIRE(run((fs::path(EDUBPT_BINARY_DIR) / "edubpt").string() + " render " + scene.string() +
-                    " --spp 3 --seed 11 --algo " + a.name + " -q -o " + c + " 2>/dev/null") == 0);
+        REQUIRE(run_cli("render " + scene.string() + " --spp 3 --seed 11 --algo " + a.name + " -q -o " + c) == 0);
         const Image x = read_image(v), y = read_image(c);
         REQUIRE(x.pixels.size() == y.pixels.size());
         int differ = 0;
@@ -315,10 +310,12 @@ TEST_CASE("the lesson engine renders in the viewer: the engine's image, to a rel
     // The program takes --engine and says which code renders.
     std::map<std::string, Image> saved;
     for (const std::string engine : {"fast", "lesson"}) {
-        const fs::path image = dir / (engine + ".pfm"), err = dir / (engine + ".err");
-        REQUIRE(run(headless() + " " + scene.string() + " --spp 3 --seed 5 --algo " + algo() + " --engine " + engine +
-                    " --width 640 --height 400 --save-image " + image.string() + " 2>" + err.string()) == 0);
-        CHECK(read_text(err).find(algo() + " (" + engine + " code)") != std::string::npos);
+        const fs::path image = dir / (engine + ".pfm");
+        std::string err;
+        REQUIRE(run_headless(scene.string() + " --spp 3 --seed 5 --algo " + algo() + " --engine " + engine +
+                                 " --width 640 --height 400 --save-image " + image.string(),
+                             &err) == 0);
+        CHECK(err.find(algo() + " (" + engine + " code)") != std::string::npos);
         saved[engine] = read_image(image.string());
     }
     CHECK(values_apart(saved["fast"], saved["lesson"], 1e-6) == 0);  // PFM keeps floats: relative 1e-6

@@ -1,29 +1,44 @@
-// Scenes the tests build from the project's scene files.
+// Scenes for the tests, made one way: the project's scene files with a few values
+// changed (a smaller resolution, a broken value), as TOML text, written to a file,
+// or parsed as the programs parse it.
 #pragma once
+#include <filesystem>
+#include <string>
+
 #include "core/scene_file.h"
 
 namespace edubpt::testing {
 
+class SceneText {
+public:
+    // A scene file of the project, by its path from the top of the repository.
+    static SceneText file(const std::string& path);
+    // Any text (a mutated scene, say); `name` is what errors call it.
+    explicit SceneText(std::string text, std::string name = "test.toml");
+
+    // The first `from` replaced by `to` (a test fails if `from` is not there).
+    SceneText& replace(const std::string& from, const std::string& to);
+    // camera.resolution set to [width, height].
+    SceneText& resolution(int width, int height);
+
+    const std::string& text() const { return text_; }
+    // The text written to `path`; returns `path`.
+    std::filesystem::path write(const std::filesystem::path& path) const;
+    // The text parsed as a scene file (and prepared).
+    Scene scene() const;
+
+private:
+    std::string text_, name_;
+};
+
 // A scene file at a smaller resolution (same sensor, fewer pixels): fast tests.
-inline Scene small_scene(const char* file, int width, int height) {
-    Scene s = load_scene(file);
-    s.camera.width = width;
-    s.camera.height = height;
-    s.prepare();
-    return s;
-}
+Scene small_scene(const std::string& file, int width, int height);
 
 // The Cornell box with its mirror and glass balls made diffuse: every path then
 // has a diffuse vertex before the lens, so t = 1 can make it too.
-inline Scene diffuse_cornell(int width, int height) {
-    Scene s = small_scene("scenes/cornell.toml", width, height);
-    for (Sphere& sp : s.spheres)
-        if (sp.is_specular()) {
-            sp.material = Material::Diffuse;
-            sp.reflectance = Vec3(0.6);
-        }
-    s.prepare();
-    return s;
-}
+Scene diffuse_cornell(int width, int height);
+
+// The whole of a file, as bytes.
+std::string read_text(const std::filesystem::path& path);
 
 }  // namespace edubpt::testing
