@@ -2,11 +2,14 @@
 // same image for any thread count, Ctrl-C saves what it has.
 #include <doctest/doctest.h>
 
+#include <cctype>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <unistd.h>
 
@@ -20,6 +23,7 @@ namespace {
 
 using edubpt::testing::kEdubpt;
 using edubpt::testing::ProcessOptions;
+using edubpt::testing::read_text;
 using edubpt::testing::run_process;
 using edubpt::testing::SceneText;
 using edubpt::testing::words;
@@ -68,13 +72,114 @@ int count_lines(const std::string& s) {
     return n;
 }
 
+// The commands `edubpt --help` lists under "Subcommands:".
+std::set<std::string> listed_commands(const std::string& help) {
+    std::set<std::string> names;
+    std::istringstream in(help);
+    std::string line;
+    while (std::getline(in, line) && line.rfind("Subcommands:", 0) != 0) {
+    }
+    while (std::getline(in, line) && !line.empty()) {
+        std::istringstream first(line);
+        std::string name;
+        if (first >> name) names.insert(name);
+    }
+    return names;
+}
+
+// "a b c": the names, for a readable comparison.
+std::string joined(const std::set<std::string>& names) {
+    std::string all;
+    for (const std::string& n : names) all += (all.empty() ? "" : " ") + n;
+    return all;
+}
+
+// The commands the program registers: every add_subcommand("NAME", ...) in src/.
+std::set<std::string> registered_commands() {
+    std::set<std::string> names;
+    const std::string call = "add_subcommand(";
+    for (const auto& e : fs::recursive_directory_iterator(fs::path(EDUBPT_SOURCE_DIR) / "src")) {
+        if (e.path().extension() != ".cpp") continue;
+        const std::string text = read_text(e.path());
+        for (auto at = text.find(call); at != std::string::npos; at = text.find(call, at + 1)) {
+            const auto open = text.find_first_not_of(" \n", at + call.size());
+            if (text[open] != '"') continue;
+            names.insert(text.substr(open + 1, text.find('"', open + 1) - open - 1));
+        }
+    }
+    return names;
+}
+
+// Whether `word` of a command line is a flag: -o, --spp, --algos=pt (not -1 or --).
+bool is_flag(const std::string& word) {
+    const auto letter = word.find_first_not_of('-');
+    return word[0] == '-' && letter != std::string::npos && letter <= 2 &&
+           std::isalpha(static_cast<unsigned char>(word[letter]));
+}
+
+// The flags `line` quotes after the command: `--spp 4 -o x.png` -> --spp, -o.
+std::set<std::string> flags_in(const std::string& line) {
+    std::set<std::string> flags;
+    std::istringstream in(line.substr(0, line.find(" #")));  // a shell comment is not the command's
+    for (std::string word; in >> word;)
+        if (is_flag(word)) flags.insert(word.substr(0, word.find_first_of("=,.;:)")));
+    return flags;
+}
+
+// Every command the book quotes (chapters/, README.md, the slides: `edubpt CMD ...`
+// in a code span, or build/edubpt CMD ... on a command line), with the flags it
+// quotes for it.
+std::map<std::string, std::set<std::string>> quoted_commands() {
+    std::map<std::string, std::set<std::string>> quoted;
+    std::vector<fs::path> files = {fs::path(EDUBPT_SOURCE_DIR) / "README.md",
+                                   fs::path(EDUBPT_SOURCE_DIR) / "slides" / "lecture.md"};
+    for (const auto& e : fs::directory_iterator(fs::path(EDUBPT_SOURCE_DIR) / "chapters"))
+        if (e.path().extension() == ".md") files.push_back(e.path());
+    const std::regex command(R"((`|build[\w-]*/)edubpt ([a-z][a-z-]*)([^`\n]*))");
+    for (const fs::path& file : files) {
+        const std::string text = std::regex_replace(read_text(file), std::regex("\\\\\n"), " ");
+        std::istringstream in(text);
+        for (std::string line; std::getline(in, line);)
+            for (std::sregex_iterator m(line.begin(), line.end(), command), end; m != end; ++m)
+                quoted[(*m)[2]].merge(flags_in((*m)[3]));
+    }
+    return quoted;
+}
+
+// Whether a command's help text names `flag` (as "--spp", or "-o" in "-o,--output").
+bool names_flag(const std::string& help, const std::string& flag) {
+    auto part_of_name = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'; };
+    for (auto at = help.find(flag); at != std::string::npos; at = help.find(flag, at + 1)) {
+        const auto after = at + flag.size();
+        if ((at == 0 || !part_of_name(help[at - 1])) && (after == help.size() || !part_of_name(help[after])))
+            return true;
+    }
+    return false;
+}
+
 }  // namespace
 
 TEST_CASE("--help lists the commands and the render options") {
-    const Run r = run("--help");
-    CHECK(r.status == 0);
-    const Run render = run("render --help");
-    CHECK(render.status == 0);
+    const Run top = run("--help");
+    CHECK(top.status == 0);
+    const std::set<std::string> listed = listed_commands(top.out);
+    CHECK(joined(listed) == joined(registered_commands()));  // each command is listed
+    for (const std::string& name : listed) {
+        CAPTURE(name);
+        CHECK(run(name + " --help").status == 0);
+    }
+    // Every command the book quotes is listed, and its help names every flag the
+    // book quotes for it (render: --algo, --spp, --time, -o, --engine, ...).
+    const auto quoted = quoted_commands();
+    CHECK(quoted.count("render"));
+    for (const auto& [name, flags] : quoted) {
+        CAPTURE(name);
+        CHECK_MESSAGE(listed.count(name), "the book quotes `edubpt " << name << "`, which --help does not list");
+        const Run help = run(name + " --help");
+        for (const std::string& flag : flags)
+            CHECK_MESSAGE(names_flag(help.out, flag), "the book quotes `edubpt " << name << " " << flag
+                                                          << "`, which `edubpt " << name << " --help` does not name");
+    }
 }
 
 TEST_CASE("a bad scene file: one line file:line: field: message, exit 2, no output") {
