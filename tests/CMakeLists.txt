@@ -1,7 +1,8 @@
 # One doctest program per file tests/test_NAME.cpp, with CTest label NAME
 # (`ctest -L camera`). Shared tools (the chi-square harness, z-tests) are in support/;
-# so are the one way to run a program (support/process.h) and the one way to make a test
-# scene (support/test_scenes.h).
+# so are the one way to run a program (support/process.h), the one way to make a test
+# scene (support/test_scenes.h) and the check of what a test needs beyond the build
+# (support/needs.py, which names the command that installs what is missing).
 add_library(edubpt_test_support STATIC support/doctest_main.cpp support/process.cpp support/test_scenes.cpp)
 target_include_directories(edubpt_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(edubpt_test_support PUBLIC edubpt_algorithms doctest::doctest)
@@ -50,15 +51,19 @@ foreach(source ${test_sources})
   edubpt_register_tests(${stem} ${label})
 endforeach()
 
+# A test that needs tools beyond the build runs through support/needs.py, which checks
+# them first: for each one missing, the test fails with the command that installs it.
+set(needs ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/support/needs.py)
+
 # The book: every code excerpt in chapters/ matches the source it quotes.
-add_test(NAME "book: code excerpts match src/" COMMAND ${CMAKE_SOURCE_DIR}/tools/excerpts check)
+add_test(NAME "book: code excerpts match src/" COMMAND ${needs} venv module:cogapp -- ${CMAKE_SOURCE_DIR}/tools/excerpts check)
 set_tests_properties("book: code excerpts match src/" PROPERTIES LABELS "book;quick")
 # The book: every link between chapters, code, tests and slides resolves.
 add_test(NAME "book: links resolve" COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/check_links.py)
 set_tests_properties("book: links resolve" PROPERTIES LABELS "book;quick")
 # The slides build into one offline HTML file (no external resource).
 add_test(NAME "book: slides build offline"
-         COMMAND sh -c "tools/make-slides && ! grep -Eq '(src|href)=\"https?:' build/slides/lecture.html")
+         COMMAND ${needs} pandoc -- sh -c "tools/make-slides && ! grep -Eq '(src|href)=\"https?:' build/slides/lecture.html")
 set_tests_properties("book: slides build offline" PROPERTIES LABELS slow WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 # The exercises (tools/exercise): the chapters' Exercises sections are made from
 # tools/exercises.toml, and every exercise grades as it should: its stub and each of

@@ -11,6 +11,9 @@ import tempfile
 from pathlib import Path
 
 SOURCE = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(SOURCE / "tests" / "support"))
+import needs  # noqa: E402
+
 FILE = "src/probability/pdf_conversion.h"  # exercise 2.1, to_area_pdf
 
 
@@ -31,6 +34,7 @@ def expect(condition, what):
 
 
 def main():
+    needs.require("git")
     with tempfile.TemporaryDirectory(prefix="edubpt-exercise-workflow-") as tmp:
         root = Path(tmp)
         for rel in ("tools/exercise.py", "tools/exercises.toml", FILE):

@@ -21,6 +21,7 @@
 #include "core/scene_file.h"
 #include "probability/pdf_conversion.h"
 #include "russian_roulette/roulette_step.h"
+#include "support/needs.h"
 #include "support/process.h"
 
 namespace fs = std::filesystem;
@@ -287,6 +288,7 @@ TEST_CASE("chapter 5: glass choosing reflection by F or by 1/2 gives the same me
 }
 
 TEST_CASE("the book's lint passes on the chapters and fails on deliberate drifts") {
+    testing::require_tools({"python3"});
     std::vector<std::string> lint = {"tools/excerpts.py"};
     for (const std::string& chapter : chapter_files()) lint.push_back(chapter);
     const ProcessResult clean = run_from_top("python3", lint);

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "core/image.h"
+#include "support/needs.h"
 #include "support/process.h"
 #include "support/test_scenes.h"
 
@@ -24,6 +25,7 @@ namespace {
 using edubpt::testing::kEdubpt;
 using edubpt::testing::ProcessOptions;
 using edubpt::testing::read_text;
+using edubpt::testing::require_tools;
 using edubpt::testing::run_process;
 using edubpt::testing::SceneText;
 using edubpt::testing::words;
@@ -356,6 +358,7 @@ TEST_CASE("bench-original times the original code and edubpt in turns and prints
     // A stand-in for the original (tests/support/original_stub): the real one is not
     // part of the project. Run from the source directory (tests/CMakeLists.txt).
     int rounds = 0, medians = 0;
+    require_tools({"python3", "g++", "original"});
     ProcessOptions this_build;
     this_build.env = {{"EDUBPT_BUILD", EDUBPT_BINARY_DIR}};
     for (const std::string& line :
@@ -383,6 +386,7 @@ TEST_CASE("bench-compare times two builds in turns and prints new / old per algo
     }
     const std::string old_dir = (dir / "old").string(), new_dir = (dir / "new").string();
     int rounds = 0, medians = 0;
+    require_tools({"python3"});
     for (const std::string& line :
          output_lines("tools/bench-compare", {old_dir, new_dir, "--rounds", "1", "--seconds", "0.2"})) {
         // "round 1: bdpt        old 1.213 M samples/s  new 1.220 M samples/s  new / old 1.006"

@@ -28,6 +28,9 @@ import tempfile
 import time
 import urllib.request
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "support"))
+import needs  # noqa: E402
+
 WIDTH, HEIGHT = 1280, 720
 
 
@@ -101,7 +104,7 @@ class Browser:
         self.profile = tempfile.mkdtemp(prefix="edubpt-chromium-")
         exe = shutil.which("chromium") or shutil.which("chromium-browser")
         if not exe:
-            raise RuntimeError("chromium is not installed (run tools/setup)")
+            raise RuntimeError(needs.problem("chromium"))
         self.process = subprocess.Popen(
             [exe, "--headless=new", "--no-sandbox", "--disable-gpu", "--no-first-run",
              "--disable-extensions", "--disable-background-networking", "--hide-scrollbars",

@@ -17,7 +17,9 @@ import tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests" / "slides"))
+sys.path.insert(0, str(ROOT / "tests" / "support"))
 import check_deck  # noqa: E402
+import needs  # noqa: E402
 
 failures = []
 
@@ -71,6 +73,7 @@ title: A deck with deliberate faults
 
 
 def main():
+    needs.require("chromium", "pandoc")
     with tempfile.TemporaryDirectory(prefix="edubpt-slides-") as tmp:
         tmp = pathlib.Path(tmp)
 
