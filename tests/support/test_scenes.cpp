@@ -6,6 +6,8 @@
 #include <regex>
 #include <sstream>
 
+#include <unistd.h>
+
 namespace edubpt::testing {
 
 SceneText SceneText::file(const std::string& path) {
@@ -30,8 +32,13 @@ SceneText& SceneText::resolution(int width, int height) {
     return replace(found.str(), "resolution = [" + std::to_string(width) + ", " + std::to_string(height) + "]");
 }
 
+// Written beside `path` and renamed onto it: a test program running at the same time
+// that reads `path` (the viewer's tests share one small scene) sees a whole file.
 std::filesystem::path SceneText::write(const std::filesystem::path& path) const {
-    std::ofstream(path, std::ios::binary) << text_;
+    std::filesystem::path part = path;
+    part += ".writing-" + std::to_string(::getpid());
+    std::ofstream(part, std::ios::binary) << text_;
+    std::filesystem::rename(part, path);
     return path;
 }
 

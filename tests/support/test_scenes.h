@@ -22,7 +22,7 @@ public:
     SceneText& resolution(int width, int height);
 
     const std::string& text() const { return text_; }
-    // The text written to `path`; returns `path`.
+    // The text written to `path` (whole, even for a reader at the same moment); returns `path`.
     std::filesystem::path write(const std::filesystem::path& path) const;
     // The text parsed as a scene file (and prepared).
     Scene scene() const;
