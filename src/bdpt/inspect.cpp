@@ -116,10 +116,7 @@ std::vector<PathPoint> points(const SampleInspection& in, const std::vector<Ref>
     return z;
 }
 
-}  // namespace
-
-SampleInspection inspect_sample(const Scene& scene, const InspectRequest& request) {
-    const Camera camera(scene.camera);
+void check_request(const Camera& camera, const InspectRequest& request) {
     if (request.px < 0 || request.px >= camera.width() || request.py < 0 || request.py >= camera.height())
         throw std::invalid_argument("pixel (" + std::to_string(request.px) + ", " + std::to_string(request.py) +
                                     ") is outside the " + std::to_string(camera.width()) + "x" +
@@ -127,30 +124,40 @@ SampleInspection inspect_sample(const Scene& scene, const InspectRequest& reques
     if (request.sample < 0) throw std::invalid_argument("the sample number must be >= 0");
     if (request.heuristic == Heuristic::Maximum)
         throw std::invalid_argument("the BDPT's ratio recurrence supports power, balance and uniform");
+}
 
-    BdptSettings settings;
-    settings.heuristic = request.heuristic;
-    settings.engine = Engine::Lesson;
-    std::vector<ConnectionRecord> records;
-    settings.inspect = [&records](const ConnectionRecord& r) { records.push_back(r); };
-    const BdptContext bc(scene, camera, settings);
-
-    // ANCHOR: inspect_replay
-    // The render loop's stream for this pixel and pass (render_passes).
-    const std::uint64_t pixel = std::uint64_t(request.py) * camera.width() + request.px;
-    const Rng rng(scene.render.seed, pixel_stream(std::uint64_t(request.sample), pixel));
-    SampleCounters counters;
-    SplatBuffer splats;
+// ANCHOR: inspect_replay
+// What the lesson's BDPT did with the sample: its two subpaths, what it returned
+// for its own pixel and what it splatted.
+struct Replay {
     LessonSubpaths subpaths;
+    Vec3 own;
+    SplatBuffer splats;
+};
+
+// The sample again: the render loop's stream for this pixel and pass
+// (render_passes), given once to lesson_subpaths for the two subpaths and once
+// to bdpt_lesson_pixel for what the sample adds.
+Replay replay(const BdptContext& bc, const InspectRequest& request) {
+    const std::uint64_t pixel = std::uint64_t(request.py) * bc.camera.width() + request.px;
+    const Rng rng(bc.scene.render.seed, pixel_stream(std::uint64_t(request.sample), pixel));
+    SampleCounters counters;
+    Replay out;
     {
         SplatBuffer unused;
         SampleContext ctx{rng, counters, unused, 0};
-        subpaths = lesson_subpaths(bc, request.px, request.py, ctx);
+        out.subpaths = lesson_subpaths(bc, request.px, request.py, ctx);
     }
-    SampleContext ctx{rng, counters, splats, 0};
-    const Vec3 own = bdpt_lesson_pixel(bc, request.px, request.py, ctx);
-    // ANCHOR_END: inspect_replay
+    SampleContext ctx{rng, counters, out.splats, 0};
+    out.own = bdpt_lesson_pixel(bc, request.px, request.py, ctx);
+    return out;
+}
+// ANCHOR_END: inspect_replay
 
+// The sample's scene, camera, subpaths (every vertex seen through the lens point
+// x0 of the eye subpath) and what it added; no connections yet.
+SampleInspection inspection_of(const Scene& scene, const Camera& camera, const InspectRequest& request,
+                               const Replay& replayed) {
     SampleInspection in;
     in.scene_source = scene.source;
     in.request = request;
@@ -160,8 +167,9 @@ SampleInspection inspect_sample(const Scene& scene, const InspectRequest& reques
     in.spheres = scene.spheres;
     in.camera = scene.camera;
     in.pinhole = camera.is_pinhole();
-    in.own_value = own;
-    for (const auto& e : splats.entries()) in.splats.push_back({e.px, e.py, e.value});
+    in.own_value = replayed.own;
+    for (const auto& e : replayed.splats.entries()) in.splats.push_back({e.px, e.py, e.value});
+    const LessonSubpaths& subpaths = replayed.subpaths;
     const Vec3 x0 = subpaths.eye.front().point.p;
     for (const LessonVertex& v : subpaths.eye) in.eye.push_back(inspected(scene, camera, x0, v));
     for (const LessonVertex& v : subpaths.light) in.light.push_back(inspected(scene, camera, x0, v));
@@ -169,22 +177,90 @@ SampleInspection inspect_sample(const Scene& scene, const InspectRequest& reques
         const LessonVertex lens{{c.x0, camera.axis(), -1, VertexRole::Lens}, Vec3(0), false};
         in.crossings.push_back({inspected(scene, camera, x0, lens), c.from});
     }
+    return in;
+}
 
-    auto record_of = [&](int s, int t) -> const ConnectionRecord* {
-        for (const ConnectionRecord& r : records)
+// Every strategy (s, t) the sample's two subpaths allow, added to in.connections:
+// those the lesson recorded (they contributed) with what they added, the others
+// with why they did not and their path's pdfs.
+class ConnectionList {
+public:
+    ConnectionList(const BdptContext& bc, const std::vector<ConnectionRecord>& records, SampleInspection& in)
+        : bc_(bc), records_(records), in_(in) {}
+
+    // s = 0: the eye subpath reached a light by itself.
+    void add_eye_paths_to_lights() {
+        for (int t = 2; t <= int(in_.eye.size()); ++t) {
+            if (!bc_.scene.spheres[in_.eye[t - 1].point.sphere].is_emitter()) continue;
+            InspectedConnection c;
+            c.t = t;
+            for (int j = t - 1; j >= 0; --j) c.path.push_back({Side::Eye, j});
+            add(std::move(c), std::nullopt);
+        }
+    }
+
+    // t = 0: a light subpath segment crossed the lens.
+    void add_lens_crossings() {
+        for (int i = 0; i < int(in_.crossings.size()); ++i) {
+            const int from = in_.crossings[i].from, s = from + 2;
+            if (longer_than_allowed(bc_.scene, s, 0)) continue;
+            InspectedConnection c;
+            c.s = s;
+            c.crossing = i;
+            for (int j = 0; j <= from; ++j) c.path.push_back({Side::Light, j});
+            c.path.push_back({Side::Crossing, i});
+            c.from = Ref{Side::Light, from};
+            c.to = Ref{Side::Crossing, i};
+            const auto lands = bc_.camera.project(in_.crossings[i].vertex.point.p, in_.light[from].point.p);
+            if (!lands) c.status = ConnectionStatus::NotOnSensor;
+            add(std::move(c), lands);
+        }
+    }
+
+    // s, t >= 1: one connecting segment.
+    void add_connecting_segments() {
+        for (int t = 1; t <= int(in_.eye.size()); ++t)
+            for (int s = 1; s <= int(in_.light.size()) && !longer_than_allowed(bc_.scene, s, t); ++s)
+                add_segment(s, t);
+    }
+
+private:
+    void add_segment(int s, int t) {
+        InspectedConnection c;
+        c.s = s;
+        c.t = t;
+        for (int j = 0; j < s; ++j) c.path.push_back({Side::Light, j});
+        for (int j = t - 1; j >= 0; --j) c.path.push_back({Side::Eye, j});
+        c.from = Ref{Side::Light, s - 1};
+        c.to = Ref{Side::Eye, t - 1};
+        const InspectedVertex &y = in_.light[s - 1], &x = in_.eye[t - 1];
+        std::optional<Camera::Projection> lands;
+        if (t == 1) lands = bc_.camera.project(x.point.p, y.point.p);
+        if (y.kind == VertexKind::Specular || x.kind == VertexKind::Specular)
+            c.status = ConnectionStatus::Specular;
+        else if (t == 1 && !lands)
+            c.status = ConnectionStatus::NotOnSensor;
+        else if (!bc_.scene.visible(y.point.p, y.point.sphere, x.point.p, x.point.sphere))
+            c.status = ConnectionStatus::Blocked;
+        add(std::move(c), lands);
+    }
+
+    const ConnectionRecord* record_of(int s, int t) const {
+        for (const ConnectionRecord& r : records_)
             if (r.s == s && r.t == t) return &r;
         return nullptr;
-    };
-    const double inv_pixels = 1.0 / camera.pixel_count();
-    auto finish = [&](InspectedConnection c, std::optional<Camera::Projection> lands) {
-        const std::vector<PathPoint> z = points(in, c.path);
+    }
+
+    // The connection's pdfs and weights, the pixel it lands on (`lands`, for
+    // t <= 1) and, when the lesson recorded it, what it added.
+    void add(InspectedConnection c, std::optional<Camera::Projection> lands) {
         const ConnectionRecord* r = record_of(c.s, c.t);
-        c.pdfs = r ? r->pdfs : path_pdfs(scene, camera, bc.lights, z);
+        c.pdfs = r ? r->pdfs : path_pdfs(bc_.scene, bc_.camera, bc_.lights, points(in_, c.path));
         fill_strategies(c);
         c.splat = c.t <= 1;
         if (!c.splat) {
-            c.pixel_x = request.px;
-            c.pixel_y = request.py;
+            c.pixel_x = in_.request.px;
+            c.pixel_y = in_.request.py;
         } else if (lands) {
             c.pixel_x = lands->px;
             c.pixel_y = lands->py;
@@ -193,58 +269,34 @@ SampleInspection inspect_sample(const Scene& scene, const InspectRequest& reques
             c.status = ConnectionStatus::Contributes;
             c.contribution = r->contribution;
             c.weight_used = r->weight;
-            const Vec3 added = r->contribution * r->weight * (c.splat ? inv_pixels : 1.0);
+            const Vec3 added = r->contribution * r->weight * (c.splat ? 1.0 / bc_.camera.pixel_count() : 1.0);
             // What ContributionSink::add keeps: nothing non-finite or negative.
             if (is_finite(added) && added.x >= 0 && added.y >= 0 && added.z >= 0) c.added = added;
         }
-        in.connections.push_back(std::move(c));
-    };
+        in_.connections.push_back(std::move(c));
+    }
 
-    const int n_eye = int(in.eye.size()), n_light = int(in.light.size());
-    // s = 0: the eye subpath reached a light by itself.
-    for (int t = 2; t <= n_eye; ++t) {
-        if (!scene.spheres[in.eye[t - 1].point.sphere].is_emitter()) continue;
-        InspectedConnection c;
-        c.t = t;
-        for (int j = t - 1; j >= 0; --j) c.path.push_back({Side::Eye, j});
-        finish(std::move(c), std::nullopt);
-    }
-    // t = 0: a light subpath segment crossed the lens.
-    for (int i = 0; i < int(in.crossings.size()); ++i) {
-        const int from = in.crossings[i].from, s = from + 2;
-        if (longer_than_allowed(scene, s, 0)) continue;
-        InspectedConnection c;
-        c.s = s;
-        c.crossing = i;
-        for (int j = 0; j <= from; ++j) c.path.push_back({Side::Light, j});
-        c.path.push_back({Side::Crossing, i});
-        c.from = Ref{Side::Light, from};
-        c.to = Ref{Side::Crossing, i};
-        const auto lands = camera.project(in.crossings[i].vertex.point.p, in.light[from].point.p);
-        if (!lands) c.status = ConnectionStatus::NotOnSensor;
-        finish(std::move(c), lands);
-    }
-    // s, t >= 1: one connecting segment.
-    for (int t = 1; t <= n_eye; ++t)
-        for (int s = 1; s <= n_light && !longer_than_allowed(scene, s, t); ++s) {
-            InspectedConnection c;
-            c.s = s;
-            c.t = t;
-            for (int j = 0; j < s; ++j) c.path.push_back({Side::Light, j});
-            for (int j = t - 1; j >= 0; --j) c.path.push_back({Side::Eye, j});
-            c.from = Ref{Side::Light, s - 1};
-            c.to = Ref{Side::Eye, t - 1};
-            const InspectedVertex &y = in.light[s - 1], &x = in.eye[t - 1];
-            std::optional<Camera::Projection> lands;
-            if (t == 1) lands = camera.project(x.point.p, y.point.p);
-            if (y.kind == VertexKind::Specular || x.kind == VertexKind::Specular)
-                c.status = ConnectionStatus::Specular;
-            else if (t == 1 && !lands)
-                c.status = ConnectionStatus::NotOnSensor;
-            else if (!scene.visible(y.point.p, y.point.sphere, x.point.p, x.point.sphere))
-                c.status = ConnectionStatus::Blocked;
-            finish(std::move(c), lands);
-        }
+    const BdptContext& bc_;
+    const std::vector<ConnectionRecord>& records_;
+    SampleInspection& in_;
+};
+
+}  // namespace
+
+SampleInspection inspect_sample(const Scene& scene, const InspectRequest& request) {
+    const Camera camera(scene.camera);
+    check_request(camera, request);
+    BdptSettings settings;
+    settings.heuristic = request.heuristic;
+    settings.engine = Engine::Lesson;
+    std::vector<ConnectionRecord> records;
+    settings.inspect = [&records](const ConnectionRecord& r) { records.push_back(r); };
+    const BdptContext bc(scene, camera, settings);
+    SampleInspection in = inspection_of(scene, camera, request, replay(bc, request));
+    ConnectionList connections(bc, records, in);
+    connections.add_eye_paths_to_lights();
+    connections.add_lens_crossings();
+    connections.add_connecting_segments();
     return in;
 }
 
@@ -274,6 +326,91 @@ Json ref_json(const Ref& r) {
     return {{"subpath", side}, {"index", r.index}};
 }
 
+Json camera_json(const SampleInspection& in) {
+    const Camera camera(in.camera);
+    return {{"lens_center", vec(camera.lens_center())},
+            {"axis", vec(camera.axis())},
+            {"up", vec(in.camera.up)},
+            {"sensor_center", vec(in.camera.sensor_center)},
+            {"sensor_height", in.camera.sensor_height},
+            {"sensor_width", in.camera.sensor_height * in.width / in.height},
+            {"sensor_to_lens", camera.sensor_to_lens()},
+            {"lens_to_object_plane", camera.lens_to_object_plane()},
+            {"lens_radius", camera.lens_radius()},
+            {"pinhole", in.pinhole}};
+}
+
+Json spheres_json(const std::vector<Sphere>& spheres) {
+    Json out = Json::array();
+    for (std::size_t i = 0; i < spheres.size(); ++i) {
+        const Sphere& s = spheres[i];
+        const char* material = s.material == Material::Mirror ? "mirror" : s.material == Material::Glass ? "glass" : "diffuse";
+        out.push_back({{"id", i},
+                       {"name", s.name},
+                       {"center", vec(s.center)},
+                       {"radius", s.radius},
+                       {"material", material},
+                       {"reflectance", vec(s.reflectance)},
+                       {"emission", vec(s.emission)}});
+    }
+    return out;
+}
+
+Json vertices_json(const std::vector<InspectedVertex>& vertices) {
+    Json out = Json::array();
+    for (const auto& v : vertices) out.push_back(vertex_json(v));
+    return out;
+}
+
+Json crossings_json(const std::vector<SampleInspection::Crossing>& crossings) {
+    Json out = Json::array();
+    for (const auto& c : crossings) {
+        Json x = vertex_json(c.vertex);
+        x["from"] = c.from;
+        out.push_back(x);
+    }
+    return out;
+}
+
+Json connection_json(const InspectedConnection& c) {
+    Json x;
+    x["s"] = c.s;
+    x["t"] = c.t;
+    x["length"] = c.s + c.t - 1;
+    x["status"] = connection_status_name(c.status);
+    x["blocked"] = c.status == ConnectionStatus::Blocked;
+    Json path = Json::array();
+    for (const Ref& r : c.path) path.push_back(ref_json(r));
+    x["path"] = path;
+    x["segment"] = c.from ? Json::array({ref_json(*c.from), ref_json(*c.to)}) : Json(nullptr);
+    x["contribution"] = vec(c.contribution);
+    x["pdf_light"] = c.pdfs.light;
+    x["pdf_eye"] = c.pdfs.eye;
+    Json specular = Json::array();
+    for (unsigned char b : c.pdfs.specular) specular.push_back(bool(b));
+    x["specular"] = specular;
+    x["p"] = c.p;
+    x["possible"] = c.possible;
+    Json weights, all;
+    for (int h = 0; h < kInspectHeuristics; ++h) {
+        weights[heuristic_name(kInspectHeuristicList[h])] = c.weights[h][c.s];
+        all[heuristic_name(kInspectHeuristicList[h])] = c.weights[h];
+    }
+    x["weight"] = weights;
+    x["weights_of_path"] = all;
+    x["weight_used"] = c.weight_used;
+    x["splat"] = c.splat;
+    x["added_to"] = c.pixel_x >= 0 ? Json::array({c.pixel_x, c.pixel_y}) : Json(nullptr);
+    x["added"] = vec(c.added);
+    return x;
+}
+
+Json splats_json(const std::vector<SampleInspection::Splat>& splats) {
+    Json out = Json::array();
+    for (const auto& s : splats) out.push_back({{"pixel", {s.px, s.py}}, {"value", vec(s.value)}});
+    return out;
+}
+
 }  // namespace
 
 std::string inspection_json(const SampleInspection& in) {
@@ -284,79 +421,16 @@ std::string inspection_json(const SampleInspection& in) {
     j["seed"] = in.seed;
     j["heuristic"] = heuristic_name(in.request.heuristic);
     j["image_size"] = {in.width, in.height};
-    const Camera camera(in.camera);
-    j["camera"] = {{"lens_center", vec(camera.lens_center())},
-                   {"axis", vec(camera.axis())},
-                   {"up", vec(in.camera.up)},
-                   {"sensor_center", vec(in.camera.sensor_center)},
-                   {"sensor_height", in.camera.sensor_height},
-                   {"sensor_width", in.camera.sensor_height * in.width / in.height},
-                   {"sensor_to_lens", camera.sensor_to_lens()},
-                   {"lens_to_object_plane", camera.lens_to_object_plane()},
-                   {"lens_radius", camera.lens_radius()},
-                   {"pinhole", in.pinhole}};
-    Json spheres = Json::array();
-    for (std::size_t i = 0; i < in.spheres.size(); ++i) {
-        const Sphere& s = in.spheres[i];
-        const char* material = s.material == Material::Mirror ? "mirror" : s.material == Material::Glass ? "glass" : "diffuse";
-        spheres.push_back({{"id", i},
-                           {"name", s.name},
-                           {"center", vec(s.center)},
-                           {"radius", s.radius},
-                           {"material", material},
-                           {"reflectance", vec(s.reflectance)},
-                           {"emission", vec(s.emission)}});
-    }
-    j["spheres"] = spheres;
-    Json eye = Json::array(), light = Json::array(), crossings = Json::array();
-    for (const auto& v : in.eye) eye.push_back(vertex_json(v));
-    for (const auto& v : in.light) light.push_back(vertex_json(v));
-    for (const auto& c : in.crossings) {
-        Json x = vertex_json(c.vertex);
-        x["from"] = c.from;
-        crossings.push_back(x);
-    }
-    j["eye_subpath"] = eye;
-    j["light_subpath"] = light;
-    j["lens_crossings"] = crossings;
+    j["camera"] = camera_json(in);
+    j["spheres"] = spheres_json(in.spheres);
+    j["eye_subpath"] = vertices_json(in.eye);
+    j["light_subpath"] = vertices_json(in.light);
+    j["lens_crossings"] = crossings_json(in.crossings);
     Json connections = Json::array();
-    for (const InspectedConnection& c : in.connections) {
-        Json x;
-        x["s"] = c.s;
-        x["t"] = c.t;
-        x["length"] = c.s + c.t - 1;
-        x["status"] = connection_status_name(c.status);
-        x["blocked"] = c.status == ConnectionStatus::Blocked;
-        Json path = Json::array();
-        for (const Ref& r : c.path) path.push_back(ref_json(r));
-        x["path"] = path;
-        x["segment"] = c.from ? Json::array({ref_json(*c.from), ref_json(*c.to)}) : Json(nullptr);
-        x["contribution"] = vec(c.contribution);
-        x["pdf_light"] = c.pdfs.light;
-        x["pdf_eye"] = c.pdfs.eye;
-        Json specular = Json::array();
-        for (unsigned char b : c.pdfs.specular) specular.push_back(bool(b));
-        x["specular"] = specular;
-        x["p"] = c.p;
-        x["possible"] = c.possible;
-        Json weights, all;
-        for (int h = 0; h < kInspectHeuristics; ++h) {
-            weights[heuristic_name(kInspectHeuristicList[h])] = c.weights[h][c.s];
-            all[heuristic_name(kInspectHeuristicList[h])] = c.weights[h];
-        }
-        x["weight"] = weights;
-        x["weights_of_path"] = all;
-        x["weight_used"] = c.weight_used;
-        x["splat"] = c.splat;
-        x["added_to"] = c.pixel_x >= 0 ? Json::array({c.pixel_x, c.pixel_y}) : Json(nullptr);
-        x["added"] = vec(c.added);
-        connections.push_back(x);
-    }
+    for (const InspectedConnection& c : in.connections) connections.push_back(connection_json(c));
     j["connections"] = connections;
     j["own_value"] = vec(in.own_value);
-    Json splats = Json::array();
-    for (const auto& s : in.splats) splats.push_back({{"pixel", {s.px, s.py}}, {"value", vec(s.value)}});
-    j["splats"] = splats;
+    j["splats"] = splats_json(in.splats);
     return j.dump(1) + "\n";
 }
 
