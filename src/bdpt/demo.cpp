@@ -183,11 +183,16 @@ void lens_study(const Scene& scene, const Camera& camera) {
     lens_crossings(grey, camera, "the same, front wall grey (0.75)", samples);
 }
 
-}  // namespace
+// The path the example takes, and where it was found.
+struct Example {
+    ConnectionRecord r;
+    int px = 320, py = 240;
+    std::uint64_t sample = 0;  // the pass of pixel (px, py)
+};
 
-int main() {
-    const Scene scene = load_scene("scenes/cornell.toml");
-    const Camera camera(scene.camera);
+// The first instructive path of strategy (3, 2) that the lesson's BDPT makes in
+// pixel (320, 240), pass after pass; none in 100000 passes: nothing.
+std::optional<Example> find_example(const Scene& scene, const Camera& camera) {
     BdptSettings settings;
     settings.heuristic = Heuristic::Power;
     std::optional<ConnectionRecord> found;
@@ -198,26 +203,29 @@ int main() {
     const BdptContext bc(scene, camera, settings);
     SampleCounters counters;
     SplatBuffer splats;
-    const int px = 320, py = 240;
+    Example example;
     std::uint64_t sample = 0;
     for (; !found && sample < 100000; ++sample) {
         SampleContext ctx{Rng(scene.render.seed, sample), counters, splats, 0};
-        bdpt_lesson_pixel(bc, px, py, ctx);
+        bdpt_lesson_pixel(bc, example.px, example.py, ctx);
         splats.clear();
     }
-    if (!found) {
-        std::fprintf(stderr, "build/chapters/bdpt: no path for the example in 100000 samples\n");
-        return 1;
-    }
-    const ConnectionRecord& r = *found;
+    if (!found) return std::nullopt;
+    example.r = *found;
+    example.sample = sample - 1;
+    return example;
+}
+
+// Section 1: the path's vertices, and the q of each.
+void print_path(const Scene& scene, const Example& example) {
+    const ConnectionRecord& r = example.r;
     const std::vector<PathPoint>& z = r.path;
     const int k = r.pdfs.length();
-
     std::printf("1. A path of %d vertices (k = %d segments) in scenes/cornell.toml, made by strategy (s, t) = (%d, %d)\n",
                 k + 1, k, r.s, r.t);
     std::printf("   of the lesson's BDPT: pixel (%d, %d), sample %llu of the scene's seed %llu: the first such path with\n"
                 "   every vertex diffuse, no two neighbours on one sphere, and no strategy's power weight above 0.9\n\n",
-                px, py, static_cast<unsigned long long>(sample - 1),
+                example.px, example.py, static_cast<unsigned long long>(example.sample),
                 static_cast<unsigned long long>(scene.render.seed));
     std::printf("| vertex | position | on | q |\n");
     std::printf("|--------|----------|----|--:|\n");
@@ -231,35 +239,40 @@ int main() {
     std::printf("\nThe light's own q, had an eye subpath reached it (roulette_probability): %.2f, its reflectance;\n"
                 "the original gives an emitter q = 1\n",
                 roulette_probability(scene, scene.spheres[z[0].sphere]));
+}
 
+// Section 2: both area pdfs of every vertex.
+void print_pdfs(const PathPdfs& pdfs) {
     std::printf("\n2. Both area pdfs of every vertex (path_pdfs): light = made from z_(i-1), eye = made from z_(i+1);\n");
     std::printf("   at the ends the light's position pdf and the lens pdf; Russian roulette q included\n\n");
     std::printf("| i | light[i] | eye[i] | eye[i] / light[i] |\n");
     std::printf("|--:|---------:|-------:|------------------:|\n");
-    for (int i = 0; i <= k; ++i)
-        std::printf("| %d | %.6e | %.6e | %.6g |\n", i, r.pdfs.light[i], r.pdfs.eye[i], r.pdfs.eye[i] / r.pdfs.light[i]);
+    for (int i = 0; i <= pdfs.length(); ++i)
+        std::printf("| %d | %.6e | %.6e | %.6g |\n", i, pdfs.light[i], pdfs.eye[i], pdfs.eye[i] / pdfs.light[i]);
+}
 
-    std::printf("\n3. Every strategy's p_s = light[0] ... light[s-1] * eye[s] ... eye[k], and the weights: from the p_s,\n");
-    std::printf("   and by the ratio recurrence (mis_weight)\n\n");
-    print_weights(r.pdfs, r.s, k);
-
-    std::printf("\n4. The recurrence for s = %d: r_i = p_i / p_%d, one ratio of two pdfs per step\n\n", r.s, r.s);
+// Section 4: the ratios r_i = p_i / p_s, step by step from strategy s outwards.
+void print_recurrence(const PathPdfs& pdfs, int s) {
+    std::printf("\n4. The recurrence for s = %d: r_i = p_i / p_%d, one ratio of two pdfs per step\n\n", s, s);
     std::printf("| i | step | r_i |\n");
     std::printf("|--:|------|----:|\n");
     double ratio = 1.0;
-    for (int i = r.s - 1; i >= 0; --i) {
-        ratio *= r.pdfs.eye[i] / r.pdfs.light[i];
+    for (int i = s - 1; i >= 0; --i) {
+        ratio *= pdfs.eye[i] / pdfs.light[i];
         std::printf("| %d | r_%d = r_%d * eye[%d] / light[%d] | %.6g |\n", i, i, i + 1, i, i, ratio);
     }
     ratio = 1.0;
-    for (int i = r.s; i <= k; ++i) {
-        ratio *= r.pdfs.light[i] / r.pdfs.eye[i];
+    for (int i = s; i <= pdfs.length(); ++i) {
+        ratio *= pdfs.light[i] / pdfs.eye[i];
         std::printf("| %d | r_%d = r_%d * light[%d] / eye[%d] | %.6g |\n", i + 1, i + 1, i, i, i, ratio);
     }
+}
 
-    // The eye subpath sampled x1 with its pixel's density, N times the whole
-    // sensor's that eye[3] holds for the weights (chapter 7, "Why the whole sensor").
-    const Vec3 f = path_throughput(scene, camera, z);
+// Section 5: the path's contribution as the code stores it and as the lecture
+// writes it. The eye subpath sampled x1 with its pixel's density, N times the
+// whole sensor's that eye[3] holds for the weights (chapter 7, "Why the whole sensor").
+void print_contribution(const Scene& scene, const Camera& camera, const ConnectionRecord& r) {
+    const Vec3 f = path_throughput(scene, camera, r.path);
     const double n_pixels = camera.pixel_count();
     const double p_made = r.pdfs.light[0] * r.pdfs.light[1] * r.pdfs.light[2] * (n_pixels * r.pdfs.eye[3]) * r.pdfs.eye[4];
     const Vec3 lecture = f / p_made;
@@ -274,31 +287,11 @@ int main() {
     std::printf("| the lecture: Le G f G f G f G W' / (light[0] light[1] light[2] (N eye[3]) eye[4]) | %.9g | %.9g | %.9g |\n",
                 lecture.x, lecture.y, lecture.z);
     std::printf("\nlargest relative difference: %.1e\n", worst);
+}
 
-    std::printf("\n6. The same path's weights with Russian roulette left out of every ratio (the original code's\n");
-    std::printf("   ratios between inner vertices carry no q): other weights, which also add up to 1\n\n");
-    print_weights(without_roulette(scene, z, r.pdfs), r.s, k);
-
-    // 3. Chapter 8: the ceiling beside the light, pixel (160, 24), through the lens centre.
-    const int gx = 160, gy = 24;
-    const Vec3 x0 = camera.lens_center();
-    const Vec3 dir = glm::normalize(camera.focus_point(camera.sensor_point(gx + 0.5, gy + 0.5)) - x0);
-    const std::optional<Hit> hit = scene.intersect(x0, dir, -1);
-    const int light_sphere = z[0].sphere;
-    const Sphere& light = scene.spheres[light_sphere];
-    if (!hit) return 1;
-    const Vec3 n_light = glm::normalize(hit->position - light.center);
-    const std::vector<PathPoint> direct = {{light.center + n_light * light.radius, n_light, light_sphere, VertexRole::Light},
-                                           {hit->position, hit->normal, hit->sphere, VertexRole::Surface},
-                                           {x0, camera.axis(), -1, VertexRole::Lens}};
-    const PathPdfs d = path_pdfs(scene, camera, bc.lights, direct);
-    const double n_paths = camera.pixel_count();
-    const double r2 = glm::dot(direct[1].p - direct[0].p, direct[1].p - direct[0].p);
-    std::printf("\n7. Direct light at pixel (%d, %d): the ray through the lens centre meets the %s at x1 = (%.2f, %.2f, %.2f),\n",
-                gx, gy, hit->sphere == light_sphere ? "light" : "ceiling", hit->position.x, hit->position.y,
-                hit->position.z);
-    std::printf("   %.2f from the light point y0 that faces it; N = %d x %d = %.0f light subpaths per pass\n\n",
-                std::sqrt(r2), camera.width(), camera.height(), n_paths);
+// Section 7's table: the densities of x1 in the direct light path d, and how the
+// pass's N light subpaths turn the comparison round.
+void print_densities(const PathPdfs& d, double n_paths) {
     std::printf("| density of x1 (per unit area) | value |\n");
     std::printf("|-------------------------------|------:|\n");
     std::printf("| eye, one subpath in this pixel: N * eye[1] (about 1 / the patch the pixel sees) | %.6g |\n",
@@ -312,6 +305,59 @@ int main() {
                 d.light[1] / d.eye[1]);
     std::printf("power weights of this path: (1, 2) %.4f, (2, 1) %.4f\n", mis_weight(d, 1, Heuristic::Power),
                 mis_weight(d, 2, Heuristic::Power));
+}
+
+// Section 7 (chapter 8): the ceiling beside the light, pixel (160, 24), through
+// the lens centre: the eye's and the light's density of its point, per subpath
+// and per pass. False when the ray meets nothing.
+bool direct_light_study(const Scene& scene, const Camera& camera, int light_sphere) {
+    const int gx = 160, gy = 24;
+    const Vec3 x0 = camera.lens_center();
+    const Vec3 dir = glm::normalize(camera.focus_point(camera.sensor_point(gx + 0.5, gy + 0.5)) - x0);
+    const std::optional<Hit> hit = scene.intersect(x0, dir, -1);
+    const Sphere& light = scene.spheres[light_sphere];
+    if (!hit) return false;
+    const Vec3 n_light = glm::normalize(hit->position - light.center);
+    const std::vector<PathPoint> direct = {{light.center + n_light * light.radius, n_light, light_sphere, VertexRole::Light},
+                                           {hit->position, hit->normal, hit->sphere, VertexRole::Surface},
+                                           {x0, camera.axis(), -1, VertexRole::Lens}};
+    const PathPdfs d = path_pdfs(scene, camera, LightSampler(scene), direct);
+    const double n_paths = camera.pixel_count();
+    const double r2 = glm::dot(direct[1].p - direct[0].p, direct[1].p - direct[0].p);
+    std::printf("\n7. Direct light at pixel (%d, %d): the ray through the lens centre meets the %s at x1 = (%.2f, %.2f, %.2f),\n",
+                gx, gy, hit->sphere == light_sphere ? "light" : "ceiling", hit->position.x, hit->position.y,
+                hit->position.z);
+    std::printf("   %.2f from the light point y0 that faces it; N = %d x %d = %.0f light subpaths per pass\n\n",
+                std::sqrt(r2), camera.width(), camera.height(), n_paths);
+    print_densities(d, n_paths);
+    return true;
+}
+
+}  // namespace
+
+int main() {
+    const Scene scene = load_scene("scenes/cornell.toml");
+    const Camera camera(scene.camera);
+    const std::optional<Example> example = find_example(scene, camera);
+    if (!example) {
+        std::fprintf(stderr, "build/chapters/bdpt: no path for the example in 100000 samples\n");
+        return 1;
+    }
+    const ConnectionRecord& r = example->r;
+    print_path(scene, *example);
+    print_pdfs(r.pdfs);
+
+    std::printf("\n3. Every strategy's p_s = light[0] ... light[s-1] * eye[s] ... eye[k], and the weights: from the p_s,\n");
+    std::printf("   and by the ratio recurrence (mis_weight)\n\n");
+    print_weights(r.pdfs, r.s, r.pdfs.length());
+    print_recurrence(r.pdfs, r.s);
+    print_contribution(scene, camera, r);
+
+    std::printf("\n6. The same path's weights with Russian roulette left out of every ratio (the original code's\n");
+    std::printf("   ratios between inner vertices carry no q): other weights, which also add up to 1\n\n");
+    print_weights(without_roulette(scene, r.path, r.pdfs), r.s, r.pdfs.length());
+
+    if (!direct_light_study(scene, camera, r.path[0].sphere)) return 1;
     lens_study(scene, camera);
     return 0;
 }
