@@ -7,8 +7,12 @@
 
 using namespace edubpt;
 
-int main() {
-    const long n = 1000000;
+namespace {
+
+constexpr long n = 1000000;  // samples per distribution, and per test
+
+// Section 1: one integral over directions, estimated in the right measure and in the wrong one.
+void measures_table() {
     std::printf("1. One integral, I = integral of (1 + w_z) |cos theta| dsigma over S^2 = 2 pi = %.6f\n", kSkyIntegral);
     std::printf("   %ld directions per distribution, seed 1\n\n", n);
     std::printf("| distribution     | estimator                        | mean      | std. error | it estimates |\n");
@@ -30,6 +34,10 @@ int main() {
             std::printf("| %-16s | %s | %9.6f | %10.6f | %12.6f |\n", d->name, label[k], mean, se, target[k]);
         }
     }
+}
+
+// Section 2: the density of hit points over area, tested against histograms.
+void area_density_tests() {
 
     std::printf("\n2. Hit points of cosine-weighted directions, histogrammed over area against\n");
     std::printf("   p_A = p_sigma |cos theta_y| / r^2 (chi-square, %ld samples, alpha = 0.01 for the 4 tests)\n\n", n);
@@ -51,7 +59,7 @@ int main() {
         std::printf("| %-6s | %-30s | %8.1f | %4d | %8.3g | %-8s |\n", target, density, r.statistic, r.dof,
                     r.p_value, r.passed ? "accepted" : "rejected");
     };
-    Rng rng(1, stream++);
+    Rng rng(1, 2);  // after section 1's streams 0 and 1
     row("plane", "p_sigma |cos theta_y| / r^2",
         chi2::test_continuous("plane", square, plane_hits, [&](const Vec3& y) { return plane.pdf_a(y, up); }, rng, settings));
     row("plane", "p_sigma / r^2 (no cosine)",
@@ -67,7 +75,10 @@ int main() {
                                   return toward_sphere.pdf_w(normalize(y - toward_sphere.x)) / length_squared(y - toward_sphere.x);
                               },
                               rng, settings));
+}
 
+// Section 3: the solid angle of a sphere, by an area integral and exactly.
+void solid_angle_table() {
     std::printf("\n3. Solid angle of a sphere of radius 1 seen from distance d (area integral: 2000 x 100 cells)\n\n");
     std::printf("|     d | integral of |cos|/r^2 dA | 2 pi (1 - cos alpha) | difference |\n");
     std::printf("|------:|-------------------------:|---------------------:|-----------:|\n");
@@ -76,5 +87,13 @@ int main() {
         const double by_area = sphere_solid_angle_by_area(x, c, 1.0, 2000, 100), exact = sphere_solid_angle(x, c, 1.0);
         std::printf("| %5.2f | %24.8f | %20.8f | %10.2e |\n", dist, by_area, exact, by_area - exact);
     }
+}
+
+}  // namespace
+
+int main() {
+    measures_table();
+    area_density_tests();
+    solid_angle_table();
     return 0;
 }
