@@ -92,10 +92,10 @@ set_tests_properties("slides: the deck checked in a browser" PROPERTIES
 # lines but the engine kernels it names, and no JSON written by hand; and the
 # checker itself fails on each of those faults.
 add_test(NAME "code shape: no function over 80 lines but the engine kernels, no JSON written by hand"
-         COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/check_code_shape.py)
+         COMMAND ${needs} ctags -- python3 ${CMAKE_SOURCE_DIR}/tools/check_code_shape.py)
 set_tests_properties("code shape: no function over 80 lines but the engine kernels, no JSON written by hand"
                      PROPERTIES LABELS "code_shape;quick")
 add_test(NAME "code shape: the checker finds a long function and JSON written by hand"
-         COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/code_shape_check.py)
+         COMMAND ${needs} ctags -- python3 ${CMAKE_SOURCE_DIR}/tests/code_shape_check.py)
 set_tests_properties("code shape: the checker finds a long function and JSON written by hand"
                      PROPERTIES LABELS "code_shape;quick")
