@@ -5,13 +5,22 @@
 // "PROGRAM: --FLAG: MESSAGE (see PROGRAM --help)", exit status 2 (cli_errors.h).
 #pragma once
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "app/algorithms.h"
 #include "app/cli_errors.h"
+#include "core/image.h"
 #include "core/memory_budget.h"
 #include "core/render_rules.h"
+#include "mis/mis.h"
 
 namespace edubpt::flag_rules {
 
@@ -45,7 +54,7 @@ inline CLI::Validator samples_per_pixel() {
 // `max_text` in the message: "1e6", "3600").
 inline CLI::Validator seconds(double max_seconds = kMaxSeconds, const std::string& max_text = "1e6") {
     const std::string message = "must be a number of seconds > 0 and <= " + max_text;
-    return number_rule<double>("SECONDS", [max_seconds, message](double s) -> std::string {
+    return number_rule<double>("(0," + max_text + "]", [max_seconds, message](double s) -> std::string {
         return s > 0 && s <= max_seconds ? "" : message;
     });
 }
@@ -69,7 +78,7 @@ inline CLI::Validator seed() {
                 return e.message();
             }
         },
-        "SEED");
+        "0..2^64-1");
 }
 
 // --max-path-length K: the rule of render_rules.h, which scene files obey too.
@@ -80,14 +89,14 @@ inline CLI::Validator max_path_length() {
 
 // --exposure STOPS.
 inline CLI::Validator exposure_stops() {
-    return number_rule<double>("STOPS", [](double stops) -> std::string {
+    return number_rule<double>("-64..64", [](double stops) -> std::string {
         return std::abs(stops) <= kMaxExposureStops ? "" : "must be a number of stops within +-64";
     });
 }
 
 // --memory-limit GIB: the rule of memory_budget.h.
 inline CLI::Validator memory_limit() {
-    return number_rule<double>("GIB", [](double gib) -> std::string {
+    return number_rule<double>("(0," + std::to_string(int(kMaxMemoryLimitGiB)) + "]", [](double gib) -> std::string {
         try {
             check_memory_limit_flag(gib);
             return "";
@@ -101,6 +110,178 @@ inline CLI::Validator memory_limit() {
 inline CLI::Validator whole_number_in(long long lo, long long hi) {
     return number_rule<long long>(std::to_string(lo) + ".." + std::to_string(hi), [lo, hi](long long n) {
         return n >= lo && n <= hi ? std::string() : "must be in " + std::to_string(lo) + ".." + std::to_string(hi);
+    });
+}
+
+// Per-strategy images for path lengths 1 .. this at most: 3 files per strategy, and
+// 44 bytes per pixel and slot (10: 229 files, 85 slots, 1.1 GiB at 640x480).
+constexpr int kMaxStrategyLength = 10;
+
+// --strategy-max-length K: path lengths 1..K get their own images or buffers.
+inline CLI::Validator strategy_max_length() { return whole_number_in(1, kMaxStrategyLength); }
+
+// A whole number of lo or more, for counts without a bound of their own (--sample).
+inline CLI::Validator whole_number_at_least(long long lo) {
+    return number_rule<long long>(std::to_string(lo) + "..", [lo](long long n) {
+        return n >= lo ? std::string() : "must be >= " + std::to_string(lo);
+    });
+}
+
+// "a, b or c" (`last` "or"), "a, b and c" (`last` "and").
+inline std::string listed(const std::vector<std::string>& words, const std::string& last = "or") {
+    std::string list;
+    for (std::size_t i = 0; i < words.size(); ++i)
+        list += (i == 0 ? "" : i + 1 == words.size() ? " " + last + " " : ", ") + words[i];
+    return list;
+}
+
+// "{a,b,c}", as CLI11 writes its own sets in --help.
+inline std::string word_set(const std::vector<std::string>& words) {
+    std::string set;
+    for (const auto& w : words) set += (set.empty() ? "" : ",") + w;
+    return "{" + set + "}";
+}
+
+// One of a few words (--view side|top): "front: expected side or top".
+inline CLI::Validator one_of(const std::vector<std::string>& words) {
+    return CLI::Validator(
+        [words](std::string& text) -> std::string {
+            if (std::find(words.begin(), words.end(), text) != words.end()) return "";
+            return text + ": expected " + listed(words);
+        },
+        word_set(words));
+}
+
+// --engine: the engine's code or the lesson's (core/render_loop.h).
+inline CLI::Validator engine() { return one_of({engine_name(Engine::Fast), engine_name(Engine::Lesson)}); }
+
+// The names of the registry's algorithms (app/algorithms.h).
+inline std::vector<std::string> algorithm_names() {
+    std::vector<std::string> names;
+    for (const auto& a : algorithms()) names.push_back(a.name);
+    return names;
+}
+
+// "" if `name` is an algorithm of the registry, else the message.
+inline std::string algorithm_problem(const std::string& name) {
+    if (find_algorithm(name)) return "";
+    return "unknown algorithm \"" + name + "\": expected " + listed(algorithm_names());
+}
+
+// --algo NAME: an algorithm of the registry.
+inline CLI::Validator algorithm() {
+    return CLI::Validator([](std::string& name) { return algorithm_problem(name); }, word_set(algorithm_names()));
+}
+
+// --algos A,B: algorithms of the registry, separated by commas. No description in
+// --help: the flag's default lists them all.
+inline CLI::Validator algorithm_list() {
+    return CLI::Validator(
+        [](std::string& list) -> std::string {
+            std::stringstream names(list);
+            for (std::string name; std::getline(names, name, ',');)
+                if (std::string problem = algorithm_problem(name); !problem.empty()) return problem;
+            return "";
+        },
+        "");
+}
+
+// --heuristic NAME for the BDPT: the heuristics of mis/mis.h that its ratio
+// recurrence supports (all but the maximum).
+inline CLI::Validator bdpt_heuristic() {
+    const std::vector<std::string> names = {heuristic_name(Heuristic::Power), heuristic_name(Heuristic::Balance),
+                                            heuristic_name(Heuristic::Uniform)};
+    const std::string unknown = ": expected " + listed(names);
+    const std::string maximum = ": the BDPT's ratio recurrence supports " + listed(names, "and");
+    return CLI::Validator(
+        [unknown, maximum](std::string& text) -> std::string {
+            try {
+                return parse_heuristic(text) == Heuristic::Maximum ? text + maximum : "";
+            } catch (const std::invalid_argument&) {
+                return "unknown heuristic \"" + text + "\"" + unknown;
+            }
+        },
+        word_set(names));
+}
+
+// "800x600" (sep 'x') or "1,2" (sep ','): two whole numbers of at most 9 digits,
+// with nothing before, between or after them; nullopt for anything else.
+inline std::optional<std::pair<int, int>> parse_whole_pair(const std::string& text, char sep) {
+    const auto at = text.find(sep);
+    auto digits = [](const std::string& d) {
+        return !d.empty() && d.size() <= 9 && d.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (at == std::string::npos || !digits(text.substr(0, at)) || !digits(text.substr(at + 1))) return std::nullopt;
+    return std::make_pair(std::stoi(text.substr(0, at)), std::stoi(text.substr(at + 1)));
+}
+
+// WIDTHxHEIGHT, each side in lo..hi (--side-size, --resolution).
+inline CLI::Validator image_size(int lo, int hi, const std::string& example = "800x600") {
+    const std::string message =
+        ": expected WIDTHxHEIGHT, each " + std::to_string(lo) + ".." + std::to_string(hi) + ", e.g. " + example;
+    return CLI::Validator(
+        [lo, hi, message](std::string& text) -> std::string {
+            const auto size = parse_whole_pair(text, 'x');
+            if (size && size->first >= lo && size->first <= hi && size->second >= lo && size->second <= hi) return "";
+            return text + message;
+        },
+        "WxH");
+}
+
+// S,T: a BDPT connection, s light vertices and t eye vertices (--select).
+inline CLI::Validator connection() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            return parse_whole_pair(text, ',') ? "" : text + ": expected S,T, e.g. 1,2";
+        },
+        "S,T");
+}
+
+// A rule on a path given to a flag: `check(path)` throws InputError(flag, ...) as the
+// checks of core/image.h do; the validator gives its message.
+template <typename Check>
+CLI::Validator path_rule(const std::string& description, Check check) {
+    return CLI::Validator(
+        [check](std::string& path) -> std::string {
+            try {
+                check(path);
+                return "";
+            } catch (const InputError& e) {
+                return e.message();
+            }
+        },
+        description);
+}
+
+// An image to write: .png, .pfm or .exr, in a directory that takes a new file.
+inline CLI::Validator output_image() {
+    return path_rule("IMAGE", [](const std::string& path) { check_output_file("", path); });
+}
+
+// A PNG to write (a drawing, a screenshot).
+inline CLI::Validator output_png() {
+    return path_rule("PNG", [](const std::string& path) {
+        if (std::filesystem::path(path).extension() != ".png") throw InputError("", path + ": must end in .png");
+        check_writable_file("", path);
+    });
+}
+
+// Any file to write (CSV, JSON), whatever its extension.
+inline CLI::Validator output_file() {
+    return path_rule("FILE", [](const std::string& path) { check_writable_file("", path); });
+}
+
+// A directory to write into: it exists and takes new files, or can be made.
+inline CLI::Validator output_directory() {
+    return path_rule("DIR", [](const std::string& dir) { check_creatable_directory("", dir); });
+}
+
+// A linear image to read (a reference, a background): an .exr or .pfm file that exists.
+inline CLI::Validator linear_image_input() {
+    return path_rule("EXR|PFM", [](const std::string& path) {
+        const auto ext = std::filesystem::path(path).extension();
+        if (ext != ".exr" && ext != ".pfm") throw InputError("", path + ": must be .exr or .pfm");
+        if (!std::filesystem::is_regular_file(path)) throw InputError("", path + ": no such file");
     });
 }
 
