@@ -6,15 +6,17 @@
 #include <thread>
 
 #include "app/algorithms.h"
+#include "app/flag_rules.h"
 #include "bdpt/bdpt.h"
 #include "convergence/convergence.h"
-#include "core/input_error.h"
 #include "core/progress.h"
 #include "core/scene_file.h"
 
 namespace edubpt {
 
 namespace {
+
+constexpr double kMaxBenchSeconds = 3600;
 
 // The engines of --engines, fast first whatever the order given.
 std::vector<Engine> parse_engines(const std::string& list) {
@@ -63,15 +65,20 @@ void print_rate(const std::string& label, const std::string& unit, const Measure
 }  // namespace
 
 void add_bench_options(CLI::App& app, BenchArgs& a) {
+    namespace fr = flag_rules;
     app.add_option("scene", a.scene, "scene file")->capture_default_str();
-    app.add_option("--seconds", a.seconds, "time per measurement")->capture_default_str();
-    app.add_option("--threads", a.threads, "threads (0: all cores)")->capture_default_str();
+    app.add_option("--seconds", a.seconds, "time per measurement")
+        ->check(fr::seconds(kMaxBenchSeconds, "3600"))
+        ->capture_default_str();
+    app.add_option("--threads", a.threads, "threads (0: all cores)")->check(fr::threads())->capture_default_str();
     app.add_option("--algos", a.algos,
                    "comma-separated algorithms to measure; bdpt is measured twice, the second time with "
                    "the per-strategy buffers on")
+        ->check(fr::algorithm_list())
         ->capture_default_str();
     app.add_option("--strategy-max-length", a.strategy_max_length,
                    "path lengths with their own buffers in the second bdpt run")
+        ->check(fr::strategy_max_length())
         ->capture_default_str();
     app.add_option("--engines", a.engines,
                    "fast (the engine), lesson (the chapters' plain code) or both: each algorithm is measured "
@@ -88,67 +95,60 @@ void add_bench_options(CLI::App& app, BenchArgs& a) {
         ->capture_default_str();
 }
 
-int run_bench(const BenchArgs& a) {
-    if (!(a.seconds > 0 && a.seconds <= 3600))
-        throw InputError("--seconds", "must be a number of seconds > 0 and <= 3600");
-    if (a.threads < 0 || a.threads > 1024) throw InputError("--threads", "must be between 0 (all cores) and 1024");
-    if (a.strategy_max_length < 1 || a.strategy_max_length > 10)
-        throw InputError("--strategy-max-length", "must be in 1..10");
-    {
-        std::stringstream names(a.algos);
-        for (std::string n; std::getline(names, n, ',');)
-            if (!find_algorithm(n)) throw InputError("--algos", "unknown algorithm \"" + n + "\"");
-    }
-    Scene scene = load_scene(a.scene);
-    const Camera camera(scene.camera);
-    const int threads = resolve_threads(a.threads);
-    std::printf("machine: %s, %u hardware threads; using %d threads\n", cpu_model().c_str(),
-                std::thread::hardware_concurrency(), threads);
-    std::printf("scene: %s at %dx%d\n", a.scene.c_str(), camera.width(), camera.height());
-    std::stringstream list(a.algos);
-    std::string name;
-    std::vector<std::pair<std::string, double>> ray_rates;  // for the bare-rate comparison below
-    SampleCounters bdpt_counters;                            // for the BDPT's ray budget, below
+namespace {
+
+// The BDPT once more, with every strategy's buffers filled as well: their cost.
+void measure_strategy_buffers(const BenchArgs& a, const Scene& scene, int threads, const std::string& unit,
+                              double fast_rate) {
+    BdptSettings settings;
+    settings.strategy_max_length = a.strategy_max_length;
+    BdptRenderer renderer(scene, settings);
+    renderer.render_for(a.seconds, threads);
+    const double with = double(renderer.counters().samples) / renderer.seconds();
+    std::printf("%-10s %10.3f M %s/s   with per-strategy buffers for lengths 1..%d (%.0f MiB): %+.0f %%\n",
+                "bdpt+strat", with / 1e6, unit.c_str(), a.strategy_max_length,
+                double(renderer.strategy_bytes()) / (1024.0 * 1024.0), 100.0 * (with / fast_rate - 1.0));
+}
+
+// What the algorithms' measurements leave for the comparisons after them.
+struct AlgorithmRates {
+    std::vector<std::pair<std::string, double>> ray_rates;  // fast engine, all but the BDPT
+    SampleCounters bdpt_counters;                            // for the BDPT's ray budget
     double bdpt_seconds = 0;
-    const std::vector<Engine> engines = parse_engines(a.engines);
-    while (std::getline(list, name, ',')) {
-        const AlgorithmInfo* info = find_algorithm(name);
-        if (!info) throw InputError("--algos", "unknown algorithm \"" + name + "\"");
-        double fast_rate = 0;
-        for (Engine engine : engines) {
-            const Measurement m = measure(name, scene, camera, engine, a.seconds, threads);
-            if (engine == Engine::Lesson) {
-                char ratio[64] = "";
-                if (fast_rate > 0)
-                    std::snprintf(ratio, sizeof ratio, "   fast / lesson = %.2f", fast_rate / m.per_second());
-                print_rate(name + " lesson", info->unit, m, ratio);
-                continue;
-            }
-            print_rate(name, info->unit, m, "");
-            fast_rate = m.per_second();
-            if (name != "bdpt") {
-                ray_rates.emplace_back(name, double(m.counters.rays) / m.seconds);
-                continue;
-            }
-            // Its rays are of two kinds: its ray budget, below.
-            bdpt_counters = m.counters;
-            bdpt_seconds = m.seconds;
-            // One BDPT sample: one eye subpath, one light subpath, all their
-            // connections. Now with every strategy's buffers filled as well.
-            BdptSettings settings;
-            settings.strategy_max_length = a.strategy_max_length;
-            BdptRenderer renderer(scene, settings);
-            renderer.render_for(a.seconds, threads);
-            const double with = double(renderer.counters().samples) / renderer.seconds();
-            std::printf("%-10s %10.3f M %s/s   with per-strategy buffers for lengths 1..%d (%.0f MiB): %+.0f %%\n",
-                        "bdpt+strat", with / 1e6, info->unit.c_str(), a.strategy_max_length,
-                        double(renderer.strategy_bytes()) / (1024.0 * 1024.0), 100.0 * (with / fast_rate - 1.0));
+};
+
+// One algorithm with each engine: its rate lines, the lesson's beside the engine's.
+void measure_algorithm(const BenchArgs& a, const std::string& name, const Scene& scene, const Camera& camera,
+                       int threads, AlgorithmRates& rates) {
+    const AlgorithmInfo& info = *find_algorithm(name);  // CLI11 checked the names
+    double fast_rate = 0;
+    for (Engine engine : parse_engines(a.engines)) {
+        const Measurement m = measure(name, scene, camera, engine, a.seconds, threads);
+        if (engine == Engine::Lesson) {
+            char ratio[64] = "";
+            if (fast_rate > 0) std::snprintf(ratio, sizeof ratio, "   fast / lesson = %.2f", fast_rate / m.per_second());
+            print_rate(name + " lesson", info.unit, m, ratio);
+            continue;
         }
+        print_rate(name, info.unit, m, "");
+        fast_rate = m.per_second();
+        if (name != "bdpt") {
+            rates.ray_rates.emplace_back(name, double(m.counters.rays) / m.seconds);
+            continue;
+        }
+        // Its rays are of two kinds: its ray budget, at the end. One BDPT sample:
+        // one eye subpath, one light subpath, all their connections.
+        rates.bdpt_counters = m.counters;
+        rates.bdpt_seconds = m.seconds;
+        measure_strategy_buffers(a, scene, threads, info.unit, fast_rate);
     }
-    // Bare ray casting (chapter results): Scene::intersect alone on random rays through
-    // the scene, one at a time and four at once. Each algorithm's ray rate as a
-    // fraction of the bare rate of the way it casts rays is what its bookkeeping
-    // around the rays (sampling, BSDFs, pdfs, MIS, splatting) leaves of it.
+}
+
+// Bare ray casting (chapter results): Scene::intersect alone on random rays through
+// the scene, one at a time and four at once. Each algorithm's ray rate as a
+// fraction of the bare rate of the way it casts rays is what its bookkeeping
+// around the rays (sampling, BSDFs, pdfs, MIS, splatting) leaves of it.
+void compare_with_bare_rays(const BenchArgs& a, const Scene& scene, int threads, const AlgorithmRates& rates) {
     const double bare = bare_ray_rate(scene, threads, a.seconds);
     const double bare4 = bare_ray_rate(scene, threads, a.seconds, true);
     const double bare_shadow = bare_shadow_ray_rate(scene, threads, a.seconds);
@@ -158,24 +158,38 @@ int run_bench(const BenchArgs& a) {
                 "", bare4 / 1e6);
     std::printf("%-10s %10s   %8.1f M rays/s   (Scene::visible_segments, random segments in the room, four at once)\n",
                 "bare shadow", "", bare_shadow / 1e6);
-    for (const auto& [algo, rate] : ray_rates) {
+    for (const auto& [algo, rate] : rates.ray_rates) {
         const bool four = algo == "pt";  // the path tracer casts four rays at once
         std::printf("%-10s ray rate = %5.1f %% of the bare rate%s\n", algo.c_str(),
                     100.0 * rate / (four ? bare4 : bare), four ? " (four at once)" : "");
     }
-    if (bdpt_counters.samples > 0) {
-        // The BDPT's rays alone, cast at the bare rates (its own rays four at once as
-        // intersect_rays, its connections as visible_segments): a bound on its rate
-        // that no bookkeeping around the rays can pass.
-        const SampleCounters& c = bdpt_counters;
-        const double samples = double(c.samples);
-        const double per_sample = double(c.rays - c.shadow_rays) / samples, shadow = double(c.shadow_rays) / samples;
-        const double seconds = per_sample / bare4 + shadow / bare_shadow;  // per sample, all threads
-        std::printf("bdpt       rays per sample: %.2f + %.2f shadow rays; at the bare rates they take %.0f %% of its "
-                    "time: at most %.2f M %s/s\n",
-                    per_sample, shadow, 100.0 * seconds * samples / bdpt_seconds, 1e-6 / seconds,
-                    find_algorithm("bdpt")->unit.c_str());
-    }
+    if (rates.bdpt_counters.samples == 0) return;
+    // The BDPT's rays alone, cast at the bare rates (its own rays four at once as
+    // intersect_rays, its connections as visible_segments): a bound on its rate
+    // that no bookkeeping around the rays can pass.
+    const SampleCounters& c = rates.bdpt_counters;
+    const double samples = double(c.samples);
+    const double per_sample = double(c.rays - c.shadow_rays) / samples, shadow = double(c.shadow_rays) / samples;
+    const double seconds = per_sample / bare4 + shadow / bare_shadow;  // per sample, all threads
+    std::printf("bdpt       rays per sample: %.2f + %.2f shadow rays; at the bare rates they take %.0f %% of its "
+                "time: at most %.2f M %s/s\n",
+                per_sample, shadow, 100.0 * seconds * samples / rates.bdpt_seconds, 1e-6 / seconds,
+                find_algorithm("bdpt")->unit.c_str());
+}
+
+}  // namespace
+
+int run_bench(const BenchArgs& a) {
+    Scene scene = load_scene(a.scene);
+    const Camera camera(scene.camera);
+    const int threads = resolve_threads(a.threads);
+    std::printf("machine: %s, %u hardware threads; using %d threads\n", cpu_model().c_str(),
+                std::thread::hardware_concurrency(), threads);
+    std::printf("scene: %s at %dx%d\n", a.scene.c_str(), camera.width(), camera.height());
+    AlgorithmRates rates;
+    std::stringstream names(a.algos);
+    for (std::string name; std::getline(names, name, ',');) measure_algorithm(a, name, scene, camera, threads, rates);
+    compare_with_bare_rays(a, scene, threads, rates);
     return 0;
 }
 
