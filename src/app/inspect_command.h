@@ -13,7 +13,7 @@ struct InspectArgs {
     std::string scene;
     std::vector<int> pixel;   // X Y
     std::int64_t sample = 0;  // the pass
-    std::int64_t seed = -1;   // -1: the scene's
+    std::string seed;         // "": the scene's
     std::string heuristic = "power";
     bool json = false;
     std::string png_image, png_side;
@@ -25,10 +25,12 @@ struct InspectArgs {
     std::string select;               // "S,T": the connection drawn highlighted
 };
 
-// Adds the subcommand; `args` must outlive the parse.
+// Adds the subcommand; `args` must outlive the parse. CLI11 checks each flag alone
+// (app/flag_rules.h).
 CLI::App* add_inspect_command(CLI::App& app, InspectArgs& args);
-// Runs it: bad input gets one line "--flag: message" and exit status 2, before
-// anything is traced or written.
+// Runs it. Bad input the flags alone cannot show (a pixel outside the image, a
+// background of the wrong size) throws InputError before anything is traced or
+// written.
 int run_inspect_command(const InspectArgs& args);
 
 }  // namespace edubpt
