@@ -340,3 +340,140 @@ TEST_CASE("bench-compare times two builds in turns and prints new / old per algo
     CHECK(run_command("tools/bench-compare --help").status == 0);
     fs::remove_all(dir);
 }
+
+// The flags' rules (src/app/flag_rules.h), in-process: each validator on a flag of
+// a CLI::App parsed as edubpt parses its command line, and the line
+// report_parse_error prints for what it refuses.
+#include "app/flag_rules.h"
+
+namespace {
+
+namespace fr = edubpt::flag_rules;
+
+// What edubpt prints and returns for `e` (report_parse_error), stderr captured.
+std::pair<int, std::string> reported(const CLI::App& app, const CLI::ParseError& e) {
+    std::fflush(stderr);
+    FILE* captured = std::tmpfile();
+    const int saved = ::dup(2);
+    ::dup2(::fileno(captured), 2);
+    const int status = edubpt::report_parse_error(app, e, "edubpt");
+    std::fflush(stderr);
+    ::dup2(saved, 2);
+    ::close(saved);
+    std::rewind(captured);
+    std::string text;
+    for (int c; (c = std::fgetc(captured)) != EOF;) text += char(c);
+    std::fclose(captured);
+    return {status, text};
+}
+
+// "" if `rule` accepts `value` for --flag; else the line edubpt prints (exit status 2).
+std::string parse_with(const CLI::Validator& rule, const std::string& value) {
+    CLI::App app{"flag rules"};
+    std::string text;
+    app.add_option("--flag", text)->check(rule);
+    std::vector<std::string> args = {value, "--flag"};  // CLI11 takes them last first
+    try {
+        app.parse(args);
+        return "";
+    } catch (const CLI::ParseError& e) {
+        const auto [status, line] = reported(app, e);
+        CHECK(status == 2);
+        return line;
+    }
+}
+
+struct RuleCase {
+    std::string name;
+    CLI::Validator rule;
+    std::vector<std::string> accepted;                      // the edges, inside
+    std::vector<std::pair<std::string, std::string>> refused;  // just beyond them: value, message
+};
+
+void check_rule(const RuleCase& c) {
+    CAPTURE(c.name);
+    for (const std::string& value : c.accepted) {
+        CAPTURE(value);
+        CHECK(parse_with(c.rule, value) == "");
+    }
+    for (const auto& [value, message] : c.refused) {
+        CAPTURE(value);
+        CHECK(parse_with(c.rule, value) == "edubpt: --flag: " + message + " (see edubpt --help)\n");
+    }
+}
+
+}  // namespace
+
+TEST_CASE("each flag rule accepts its edges and refuses just beyond them with its one line") {
+    const std::string spp = "must be between 1 and 1000000000", time = "must be a number of seconds > 0 and <= 1e6";
+    const std::string threads = "must be between 0 (all cores) and 1024";
+    const std::string seed = "expected an integer in 0..18446744073709551615, found ";
+    const std::string length = "must be in 0.." + std::to_string(edubpt::kMaxPathLengthLimit) + " (0: no limit)";
+    const std::string stops = "must be a number of stops within +-64", gib = "must be a number of GiB > 0 and <= 1024";
+    const std::string algos = ": expected pt, lt, lt-connect or bdpt";
+    const std::string size = ": expected WIDTHxHEIGHT, each 64..8192, e.g. 800x600";
+    const std::vector<RuleCase> cases = {
+        {"samples_per_pixel", fr::samples_per_pixel(), {"1", "1000000000"},
+         {{"0", spp}, {"1000000001", spp}, {"many", "expected a number, found \"many\""}}},
+        {"seconds", fr::seconds(), {"1e-300", "1e6"}, {{"0", time}, {"1000000.000001", time}, {"nan", time}, {"inf", time}}},
+        {"seconds(3600)", fr::seconds(3600, "3600"), {"3600"},
+         {{"3600.000001", "must be a number of seconds > 0 and <= 3600"}}},
+        {"threads", fr::threads(), {"0", "1024"}, {{"-1", threads}, {"1025", threads}}},
+        {"seed", fr::seed(), {"0", "18446744073709551615"},
+         {{"18446744073709551616", seed + "\"18446744073709551616\""}, {"-1", seed + "\"-1\""}}},
+        {"max_path_length", fr::max_path_length(), {"0", std::to_string(edubpt::kMaxPathLengthLimit)},
+         {{"-1", length}, {std::to_string(edubpt::kMaxPathLengthLimit + 1), length}}},
+        {"exposure_stops", fr::exposure_stops(), {"-64", "64"}, {{"64.000001", stops}, {"-64.000001", stops}, {"nan", stops}}},
+        {"memory_limit", fr::memory_limit(), {"1e-9", "1024"}, {{"0", gib}, {"1024.000001", gib}}},
+        {"whole_number_in", fr::whole_number_in(3, 7), {"3", "7"}, {{"2", "must be in 3..7"}, {"8", "must be in 3..7"}}},
+        {"strategy_max_length", fr::strategy_max_length(), {"1", "10"},
+         {{"0", "must be in 1..10"}, {"11", "must be in 1..10"}}},
+        {"whole_number_at_least", fr::whole_number_at_least(0), {"0", "9223372036854775807"}, {{"-1", "must be >= 0"}}},
+        {"one_of", fr::one_of({"side", "top"}), {"side", "top"},
+         {{"front", "front: expected side or top"}, {"Side", "Side: expected side or top"}}},
+        {"engine", fr::engine(), {"fast", "lesson"}, {{"turbo", "turbo: expected fast or lesson"}}},
+        {"algorithm", fr::algorithm(), {"pt", "lt", "lt-connect", "bdpt"},
+         {{"x", "unknown algorithm \"x\"" + algos}, {"PT", "unknown algorithm \"PT\"" + algos}}},
+        {"algorithm_list", fr::algorithm_list(), {"pt", "pt,lt,lt-connect,bdpt"},
+         {{"pt,x", "unknown algorithm \"x\"" + algos}, {"pt,,bdpt", "unknown algorithm \"\"" + algos}}},
+        {"bdpt_heuristic", fr::bdpt_heuristic(), {"power", "balance", "uniform"},
+         {{"maximum", "maximum: the BDPT's ratio recurrence supports power, balance and uniform"},
+          {"x", "unknown heuristic \"x\": expected power, balance or uniform"}}},
+        {"image_size", fr::image_size(64, 8192), {"64x64", "8192x8192", "64x8192"},
+         {{"63x64", "63x64" + size}, {"64x8193", "64x8193" + size}, {"8x6x", "8x6x" + size}, {"x64", "x64" + size},
+          {"+64x64", "+64x64" + size}}},
+        {"connection", fr::connection(), {"0,0", "3,12"},
+         {{"a,b", "a,b: expected S,T, e.g. 1,2"}, {"-1,2", "-1,2: expected S,T, e.g. 1,2"},
+          {"1,2,3", "1,2,3: expected S,T, e.g. 1,2"}}},
+    };
+    for (const RuleCase& c : cases) check_rule(c);
+}
+
+TEST_CASE("each file rule accepts what can be written or read and refuses the rest, writing nothing") {
+    const fs::path dir = scratch_dir("file-rules");
+    const std::string d = dir.string();
+    fs::create_directories(dir / "sub.png");
+    std::ofstream(dir / "file") << "x";
+    std::ofstream(dir / "ref.pfm") << "PF\n1 1\n-1.0\n";
+    const std::vector<RuleCase> cases = {
+        {"output_image", fr::output_image(), {d + "/a.png", d + "/a.pfm", d + "/a.exr"},
+         {{d + "/a.jpg", d + "/a.jpg: unknown image format \".jpg\" (use .png, .pfm or .exr)"},
+          {d + "/sub.png", d + "/sub.png is a directory"},
+          {d + "/none/a.png", d + "/none/a.png: directory " + d + "/none does not exist"}}},
+        {"output_png", fr::output_png(), {d + "/a.png"},
+         {{d + "/a.pfm", d + "/a.pfm: must end in .png"}, {d + "/sub.png", d + "/sub.png is a directory"}}},
+        {"output_file", fr::output_file(), {d + "/a.csv", d + "/file"},
+         {{d + "/none/a.csv", d + "/none/a.csv: directory " + d + "/none does not exist"}}},
+        {"output_directory", fr::output_directory(), {d, d + "/new/deeper"},
+         {{d + "/file", d + "/file exists and is not a directory"},
+          {d + "/file/x", d + "/file/x: cannot be made: " + d + "/file is not a directory"}}},
+        {"linear_image_input", fr::linear_image_input(), {d + "/ref.pfm"},
+         {{d + "/file", d + "/file: must be .exr or .pfm"}, {d + "/none.exr", d + "/none.exr: no such file"}}},
+    };
+    for (const RuleCase& c : cases) check_rule(c);
+    std::vector<std::string> left;
+    for (const auto& e : fs::directory_iterator(dir)) left.push_back(e.path().filename().string());
+    std::sort(left.begin(), left.end());
+    CHECK(left == std::vector<std::string>{"file", "ref.pfm", "sub.png"});  // nothing made, nothing left
+    fs::remove_all(dir);
+}
