@@ -293,7 +293,7 @@ TEST_CASE("mutated command lines: exit 0 with an image or exit 2 and no output, 
 
 TEST_CASE("numbers a command line must refuse: a clear error, exit 2, no output") {
     // Each of these was accepted (or crashed) when this test was written; the
-    // render options must check their range (src/app/main.cpp).
+    // render options must check their range (src/app/flag_rules.h).
     const fs::path dir = scratch_dir("refuse");
     const std::string out = (dir / "out.pfm").string();
     for (const std::vector<std::string>& flags : std::vector<std::vector<std::string>>{
