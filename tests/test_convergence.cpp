@@ -586,7 +586,7 @@ TEST_CASE("converge's flags: CLI11 validators refuse bad values in one line") {
         {"--algos pt:max_path_length=-1", "max_path_length=-1: " + max_path_length_problem(-1)},
         {"--algos pt:colour=red", "--algos: run \"pt:colour=red\": colour=red: unknown key"},
         {"--study colour", "--study: colour not in"},
-        {"--reference-algo best", "--reference-algo: best not in"},
+        {"--reference-algo best", "--reference-algo: unknown algorithm \"best\": expected pt,"},
         {"--reference no-such-reference.exr", "--reference: File does not exist"},
         {"--resolution 8x6x", "--resolution: 8x6x: expected WIDTHxHEIGHT"},
         {"--threads 1025", "--threads: must be between 0 (all cores) and 1024"},

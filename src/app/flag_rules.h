@@ -223,17 +223,18 @@ inline std::optional<std::pair<int, int>> parse_whole_pair(const std::string& te
     return std::make_pair(std::stoi(text.substr(0, at)), std::stoi(text.substr(at + 1)));
 }
 
+// "" if `text` is WIDTHxHEIGHT with each side in lo..hi, else the message.
+inline std::string image_size_problem(const std::string& text, int lo, int hi, const std::string& example) {
+    const auto size = parse_whole_pair(text, 'x');
+    if (size && size->first >= lo && size->first <= hi && size->second >= lo && size->second <= hi) return "";
+    return text + ": expected WIDTHxHEIGHT, each " + std::to_string(lo) + ".." + std::to_string(hi) + ", e.g. " +
+           example;
+}
+
 // WIDTHxHEIGHT, each side in lo..hi (--side-size, --resolution).
 inline CLI::Validator image_size(int lo, int hi, const std::string& example = "800x600") {
-    const std::string message =
-        ": expected WIDTHxHEIGHT, each " + std::to_string(lo) + ".." + std::to_string(hi) + ", e.g. " + example;
     return CLI::Validator(
-        [lo, hi, message](std::string& text) -> std::string {
-            const auto size = parse_whole_pair(text, 'x');
-            if (size && size->first >= lo && size->first <= hi && size->second >= lo && size->second <= hi) return "";
-            return text + message;
-        },
-        "WxH");
+        [lo, hi, example](std::string& text) { return image_size_problem(text, lo, hi, example); }, "WxH");
 }
 
 // S,T: a BDPT connection, s light vertices and t eye vertices (--select).

@@ -39,12 +39,6 @@ std::vector<std::string> study_choices() {
     return names;
 }
 
-std::vector<std::string> algorithm_names() {
-    std::vector<std::string> names;
-    for (const auto& a : algorithms()) names.push_back(a.name);
-    return names;
-}
-
 // "0.123 s", or "-" for a quality never reached.
 std::string seconds_or_dash(const std::optional<double>& v) {
     if (!v) return "-";
@@ -89,13 +83,13 @@ CLI::App* add_converge_command(CLI::App& app, ConvergeArgs& a) {
                   "default: made by a long run, recorded in OUT/reference.json")
         ->check(CLI::ExistingFile);
     c->add_option("--reference-algo", a.reference_algo, "algorithm of the reference run [default bdpt, else pt]")
-        ->check(CLI::IsMember(algorithm_names()));
+        ->check(rules::algorithm());
     c->add_option("--reference-time", a.reference_seconds, "reference run time, seconds [default 8 x --time]")
         ->check(rules::seconds());
     c->add_option("--reference-spp", a.reference_spp, "reference passes instead of --reference-time")
         ->check(rules::samples_per_pixel_or_zero("use --reference-time"));
     c->add_option("--resolution", a.resolution, "WIDTHxHEIGHT instead of the scene's (same sensor, fewer pixels)")
-        ->check(rule_of(parse_resolution, "WxH"));
+        ->check(rules::image_size(2, kMaxImageSide, "320x240"));
     c->add_option("--threads", a.threads, "threads (0: all cores)")->check(rules::threads())->capture_default_str();
     c->add_option("--seed", a.seed, "random seed of the runs (default: the scene's); the reference uses another")
         ->check(rules::seed());

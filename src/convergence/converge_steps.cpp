@@ -18,6 +18,7 @@
 
 #include "app/algorithms.h"
 #include "app/cli_errors.h"
+#include "app/flag_rules.h"
 #include "core/image.h"
 #include "core/input_error.h"
 #include "core/memory_budget.h"
@@ -338,17 +339,9 @@ std::string run_image_path(const std::string& label) {
 }
 
 std::pair<int, int> parse_resolution(const std::string& text) {
-    // Digits, one x, digits: nothing before, between or after.
-    const auto x = text.find('x');
-    const auto digits = [](const std::string& d) {
-        return !d.empty() && d.size() <= 5 && d.find_first_not_of("0123456789") == std::string::npos;
-    };
-    const bool ok = x != std::string::npos && digits(text.substr(0, x)) && digits(text.substr(x + 1));
-    const int w = ok ? std::stoi(text.substr(0, x)) : 0, h = ok ? std::stoi(text.substr(x + 1)) : 0;
-    if (!ok || w < 2 || h < 2 || w > kMaxImageSide || h > kMaxImageSide)
-        throw InputError("--resolution", text + ": expected WIDTHxHEIGHT, each 2.." + std::to_string(kMaxImageSide) +
-                                             ", e.g. 320x240");
-    return {w, h};
+    if (const std::string problem = flag_rules::image_size_problem(text, 2, kMaxImageSide, "320x240"); !problem.empty())
+        throw InputError("--resolution", problem);
+    return *flag_rules::parse_whole_pair(text, 'x');
 }
 
 ConvergePlan plan_converge(const ConvergeArgs& a) {
