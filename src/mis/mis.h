@@ -73,4 +73,8 @@ inline double heuristic_term(Heuristic h, double ratio) {
 }
 // ANCHOR_END: heuristic_term
 
+// The heuristics of the ratio form, which the BDPT can use, the default first:
+// the viewer offers these.
+inline constexpr Heuristic kBdptHeuristics[] = {Heuristic::Power, Heuristic::Balance, Heuristic::Uniform};
+
 }  // namespace edubpt
