@@ -104,4 +104,17 @@ inline CLI::Validator whole_number_in(long long lo, long long hi) {
     });
 }
 
+// A number in [lo, hi], for the flags of a real number with a range of their own
+// (NaN is outside every range): "must be in [LO, HI], found VALUE", numbers as %g.
+inline CLI::Validator number_in(double lo, double hi) {
+    std::ostringstream range;
+    range << "[" << lo << ", " << hi << "]";
+    return number_rule<double>(range.str(), [lo, hi, text = range.str()](double v) -> std::string {
+        if (v >= lo && v <= hi) return "";
+        std::ostringstream found;
+        found << v;
+        return "must be in " + text + ", found " + found.str();
+    });
+}
+
 }  // namespace edubpt::flag_rules
