@@ -5,6 +5,8 @@
 // is driven in-process too, for its images in double precision.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -12,15 +14,21 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <stb/stb_image.h>
 
 #include "app/algorithms.h"
 #include "core/image.h"
+#include "core/render_rules.h"
 #ifdef EDUBPT_VIEWER_SESSION  // viewer/CMakeLists.txt links the session library
 #include "convergence/convergence.h"
 #include "core/scene_file.h"
+#include "viewer/backend.h"
+#include "viewer/display.h"
+#include "viewer/layout.h"
 #include "viewer/session.h"
 #endif
 
@@ -30,6 +38,13 @@ namespace fs = std::filesystem;
 namespace {
 
 const fs::path kWork = fs::path(EDUBPT_BINARY_DIR) / "test-viewer";
+
+std::string read_text(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
 
 std::string algo() { return find_algorithm("bdpt") ? "bdpt" : "pt"; }
 bool has_grid() { return algo() == "bdpt"; }
@@ -46,6 +61,20 @@ fs::path small_scene() {
     const auto at = s.find(from);
     REQUIRE(at != std::string::npos);
     s.replace(at, from.size(), "resolution = [96, 72]");
+    std::ofstream(out) << s;
+    return out;
+}
+
+// The small Cornell box without Russian roulette, its paths ended at 4 segments.
+fs::path no_roulette_scene() {
+    std::string s = read_text(small_scene());
+    for (const auto& [from, to] : {std::pair<std::string, std::string>{"russian_roulette = true", "russian_roulette = false"},
+                                   {"# max_path_length = 0", "max_path_length = 4"}}) {
+        const auto at = s.find(from);
+        REQUIRE(at != std::string::npos);
+        s.replace(at, from.size(), to);
+    }
+    const fs::path out = kWork / "cornell-small-no-roulette.toml";
     std::ofstream(out) << s;
     return out;
 }
@@ -82,22 +111,17 @@ Png read_png(const fs::path& path) {
     return p;
 }
 
-// The numbers after `"key": [` in the layout's JSON.
-std::vector<double> json_array(const std::string& json, const std::string& key, size_t from = 0) {
-    const auto k = json.find("\"" + key + "\": [", from);
-    REQUIRE_MESSAGE(k != std::string::npos, "no " << key << " in the layout");
-    std::vector<double> v;
-    std::istringstream in(json.substr(json.find('[', k) + 1, json.find(']', k) - json.find('[', k) - 1));
-    std::string item;
-    while (std::getline(in, item, ',')) v.push_back(std::stod(item));
-    return v;
+// The layout the viewer wrote (--dump-layout), parsed.
+nlohmann::json read_layout(const fs::path& p) {
+    const std::string text = read_text(p);
+    REQUIRE_MESSAGE(nlohmann::json::accept(text), p << " is not JSON");
+    return nlohmann::json::parse(text);
 }
 
-std::string read_text(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
+// The rectangle `key` of the layout: x, y, w, h.
+std::vector<double> layout_rect(const nlohmann::json& layout, const std::string& key) {
+    REQUIRE_MESSAGE(layout.contains(key), "no " << key << " in the layout");
+    return layout[key].get<std::vector<double>>();
 }
 
 // Spread of the grey levels in a screen region: a blank panel has none.
@@ -161,8 +185,8 @@ TEST_CASE("the headless viewer draws the image and the strategy grid, and its im
     const Png shot = read_png(dir / "shot.png");
     CHECK(shot.w == 1000);
     CHECK(shot.h == 620);
-    const std::string layout = read_text(dir / "layout.json");
-    const auto img = json_array(layout, "main_image");
+    const nlohmann::json layout = read_layout(dir / "layout.json");
+    const auto img = layout_rect(layout, "main_image");
     REQUIRE(img.size() == 4);
 
     SUBCASE("the main image sits where the layout says, and equals the command line's PNG") {
@@ -188,19 +212,18 @@ TEST_CASE("the headless viewer draws the image and the strategy grid, and its im
     }
     SUBCASE("the strategy grid has tiles, laid out like Veach's figure, none of them blank") {
         if (!has_grid()) return;
-        size_t at = layout.find("\"tiles\"");
+        REQUIRE(layout["tiles"].is_array());
         int tiles = 0, nonblank = 0;
         std::map<int, double> row_y;  // path length -> top of its row
-        while ((at = layout.find("{\"s\": ", at)) != std::string::npos) {
-            const int s = std::stoi(layout.substr(at + 6));
-            const int t = std::stoi(layout.substr(layout.find("\"t\": ", at) + 5));
-            const auto r = json_array(layout, "rect", at);
+        for (const nlohmann::json& tile : layout["tiles"]) {
+            const int s = tile["s"], t = tile["t"];
+            const auto r = layout_rect(tile, "rect");
+            REQUIRE(r.size() == 4);
             ++tiles;
             const int k = s + t - 1;
             if (row_y.count(k)) CHECK(r[1] == doctest::Approx(row_y[k]));  // one row per path length
             row_y[k] = r[1];
             if (region_stddev(shot, int(r[0]), int(r[1]), int(r[2]), int(r[3])) > 1) ++nonblank;
-            ++at;
         }
         CHECK(tiles >= 3 + 4 + 5);  // path lengths 1 .. 3 at least
         CHECK(nonblank >= tiles / 2);
@@ -280,8 +303,8 @@ TEST_CASE("clicking a tile of the grid enlarges it") {
     REQUIRE(run(headless() + " " + scene.string() + " --spp 2 --algo bdpt --width 1000 --height 620 -q" +
                 " --select-tile 2,2 --dump-layout " + (dir / "layout.json").string() + " --screenshot " +
                 (dir / "shot.png").string()) == 0);
-    const std::string layout = read_text(dir / "layout.json");
-    const auto r = json_array(layout, "enlarged_tile");
+    const auto r = layout_rect(read_layout(dir / "layout.json"), "enlarged_tile");
+    REQUIRE(r.size() == 4);
     CHECK(r[2] > 100);
     CHECK(region_stddev(read_png(dir / "shot.png"), int(r[0]), int(r[1]), int(r[2]), int(r[3])) > 1);
 }
@@ -370,3 +393,191 @@ TEST_CASE("against a reference, the viewer's relMSE is the convergence report's"
     MESSAGE("skipped: no viewer session library");
 #endif
 }
+
+TEST_CASE("without Russian roulette the viewer never lets paths run without end") {
+    if (no_viewer()) return;
+    const fs::path scene = no_roulette_scene();
+    const fs::path dir = kWork / "no-roulette";
+    fs::create_directories(dir);
+    // The command line: --max-path-length 0 (no limit) is refused before any work.
+    const fs::path err = dir / "err.txt", shot = dir / "shot.png";
+    fs::remove(shot);
+    CHECK(run(headless() + " " + scene.string() + " --spp 1 -q --max-path-length 0 --screenshot " + shot.string() +
+              " 2>" + err.string()) == 2);
+    const std::string text = read_text(err);
+    CHECK(text.find("--max-path-length: ") != std::string::npos);
+    CHECK(text.find("never end") != std::string::npos);
+    CHECK(std::count(text.begin(), text.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(shot));
+    // A length the scene allows renders, and the roulette stays off.
+    CHECK(run(headless() + " " + scene.string() + " --spp 1 -q --width 640 --height 400 --max-path-length 3 --algo " + algo()) == 0);
+#ifdef EDUBPT_VIEWER_SESSION
+    const Scene loaded = load_scene(scene.string());
+    REQUIRE_FALSE(loaded.render.russian_roulette);
+    CHECK(viewer::lowest_max_path_length(loaded) == 1);  // the slider's minimum
+    CHECK(viewer::lowest_max_path_length(load_scene(small_scene().string())) == 0);
+    viewer::RenderSettings settings = viewer::Session::defaults_for(loaded);
+    CHECK(settings.max_path_length == 4);
+    CHECK(viewer::settings_problem(loaded, settings).empty());
+    CHECK_FALSE(viewer::apply_settings(loaded, settings).render.russian_roulette);
+    settings.max_path_length = 0;
+    CHECK(viewer::endless_paths_problem(loaded, settings).find("never end") != std::string::npos);
+    CHECK(viewer::settings_problem(loaded, settings) == viewer::endless_paths_problem(loaded, settings));
+    CHECK_THROWS_AS(viewer::apply_settings(loaded, settings), std::invalid_argument);
+    // Settings the session is given anyway: an error to show, nothing rendered.
+    viewer::Session session(loaded);
+    settings.target_passes = 1;
+    session.start(settings);
+    REQUIRE(session.wait_until_done(60));
+    CHECK(session.snapshot()->error == viewer::endless_paths_problem(loaded, settings));
+    CHECK(session.snapshot()->passes == 0);
+    // The lesson's BDPT without roulette: at most kMaxLessonPathLengthWithoutRoulette.
+    settings.algorithm = "bdpt";
+    settings.engine = Engine::Lesson;
+    settings.max_path_length = kMaxLessonPathLengthWithoutRoulette;
+    CHECK(viewer::settings_problem(loaded, settings).empty());
+    settings.max_path_length = kMaxLessonPathLengthWithoutRoulette + 1;
+    CHECK(viewer::lesson_length_problem(loaded, settings) ==
+          lesson_bdpt_length_problem({loaded.render.seed, false, kMaxLessonPathLengthWithoutRoulette + 1}));
+    CHECK_FALSE(viewer::settings_problem(loaded, settings).empty());
+#endif
+}
+
+#ifdef EDUBPT_VIEWER_SESSION
+TEST_CASE("after a restart, the snapshots keep the last images until the first pass") {
+    const Scene scene = load_scene(small_scene().string());
+    viewer::RenderSettings settings = viewer::Session::defaults_for(scene);
+    settings.algorithm = algo();
+    settings.seed = 3;
+    settings.target_passes = 2;
+    viewer::Session session(scene);
+    session.request_probe(40, 30);
+    session.start(settings);
+    REQUIRE(session.wait_until_done(300));
+    const auto before = session.snapshot();
+    REQUIRE(before->passes == 2);
+    session.set_paused(true);  // the restart renders no pass
+    settings.seed = 4;
+    session.restart(settings);
+    std::shared_ptr<const viewer::Snapshot> after;
+    for (int i = 0; i < 5000 && !(after && after->generation > before->generation); ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        after = session.snapshot();
+    }
+    REQUIRE(after->generation > before->generation);
+    CHECK(after->passes == 0);
+    CHECK(after->settings.seed == 4);
+    CHECK(after->mean.pixels == before->mean.pixels);
+    REQUIRE(after->tiles.size() == before->tiles.size());
+    for (size_t i = 0; i < after->tiles.size(); ++i) CHECK(after->tiles[i].image.pixels == before->tiles[i].image.pixels);
+    CHECK(after->probe.size() == before->probe.size());
+    // Its first pass replaces them.
+    session.set_paused(false);
+    REQUIRE(session.wait_until_done(300));
+    CHECK(session.snapshot()->passes == 2);
+    CHECK_FALSE(session.snapshot()->mean.pixels == before->mean.pixels);
+}
+
+TEST_CASE("the display mapping: sRGB as the command line's PNG, gamma 2.2, clamped, NaN black") {
+    using viewer::display_byte;
+    CHECK(display_byte(0.5, true) == 188);   // mid grey
+    CHECK(display_byte(0.5, false) == 186);
+    CHECK(display_byte(0.18, true) == 118);  // 18% grey
+    CHECK(display_byte(0.18, false) == 117);
+    for (bool srgb : {true, false}) {
+        CAPTURE(srgb);
+        CHECK(display_byte(0, srgb) == 0);
+        CHECK(display_byte(-1, srgb) == 0);
+        CHECK(display_byte(-INFINITY, srgb) == 0);
+        CHECK(display_byte(NAN, srgb) == 0);
+        CHECK(display_byte(1, srgb) == 255);
+        CHECK(display_byte(7, srgb) == 255);
+        CHECK(display_byte(INFINITY, srgb) == 255);
+    }
+    // The table gives what the mappings give, at every step and between; it never decreases.
+    int srgb_apart = 0, gamma_apart = 0, decreasing = 0;
+    unsigned previous = 0;
+    for (int i = 0; i <= 200000; ++i) {
+        const double v = std::pow(i / 200000.0, 3) * 1.01;  // dense in the dark, where sRGB is steep
+        if (display_byte(v, true) != to_srgb8(v)) ++srgb_apart;
+        const long gamma = v >= 1 ? 255 : std::lround(std::pow(v, 1 / 2.2) * 255);
+        if (display_byte(v, false) != gamma) ++gamma_apart;
+        if (display_byte(v, true) < previous) ++decreasing;
+        previous = display_byte(v, true);
+    }
+    CHECK(srgb_apart == 0);
+    CHECK(gamma_apart == 0);
+    CHECK(decreasing == 0);
+
+    // Whole images: exposure in stops, red in the low byte, alpha 255.
+    CHECK(viewer::pack_rgba(1, 2, 3) == 0xff030201u);
+    Image im(3, 1);
+    im.pixels = {{0.25, 0.5, 1}, {0, -1, NAN}, {0.5, 0.5, 0.5}};
+    const viewer::Rgba shown = viewer::tonemap(im, 1, true);  // x 2
+    CHECK(shown[0] == viewer::pack_rgba(188, 255, 255));
+    CHECK(shown[1] == viewer::pack_rgba(0, 0, 0));
+    CHECK(shown[2] == viewer::pack_rgba(255, 255, 255));
+    CHECK(viewer::tonemap(im, -1, false)[2] == viewer::pack_rgba(136, 136, 136));  // 0.25^(1/2.2) 255
+    // MIS weights: linear grey, clamped to [0, 1].
+    im.pixels = {{0.5, 0, 0}, {-1, 0, 0}, {2, 0, 0}};
+    CHECK(viewer::weight_map(im) == viewer::Rgba{viewer::pack_rgba(128, 128, 128), viewer::pack_rgba(0, 0, 0),
+                                                 viewer::pack_rgba(255, 255, 255)});
+}
+
+TEST_CASE("the error map's colours: a log scale from 1e-4 (dark) to 10 (bright), clamped, NaN at the top") {
+    const viewer::Colour dark = viewer::error_ramp(0), bright = viewer::error_ramp(1);
+    CHECK(dark.r == doctest::Approx(0));
+    CHECK(dark.b == doctest::Approx(0.02));
+    CHECK(bright.r == doctest::Approx(0.99));
+    CHECK(bright.g == doctest::Approx(1));
+    CHECK(bright.b == doctest::Approx(0.64));
+    const viewer::Colour between = viewer::error_ramp(0.1);  // halfway from the first stop to the second
+    CHECK(between.r == doctest::Approx(0.13));
+    CHECK(between.b == doctest::Approx(0.215));
+    const viewer::Colour below = viewer::error_ramp(-3), above = viewer::error_ramp(9), nan = viewer::error_ramp(NAN);
+    CHECK(below.b == dark.b);
+    CHECK(above.g == bright.g);
+    CHECK((nan.r == bright.r && nan.g == bright.g && nan.b == bright.b));
+    // Brighter with the error: the ramp's luminance grows along it.
+    double last = -1;
+    for (int i = 0; i <= 50; ++i) {
+        const viewer::Colour c = viewer::error_ramp(i / 50.0);
+        const double y = 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+        CHECK(y > last);
+        last = y;
+    }
+    Image errors(6, 1);
+    errors.pixels = {{1e-4, 0, 0}, {1e-3, 0, 0}, {10, 0, 0}, {1e3, 0, 0}, {0, 0, 0}, {NAN, 0, 0}};
+    const viewer::Rgba c = viewer::error_colours(errors);
+    CHECK(c[0] == viewer::pack_rgba(0, 0, 5));       // the first stop
+    CHECK(c[1] == viewer::pack_rgba(66, 10, 104));   // a decade up: the second
+    CHECK(c[2] == viewer::pack_rgba(252, 255, 163)); // the last
+    CHECK(c[3] == c[2]);                             // clamped
+    CHECK(c[4] == c[0]);                             // no error at all: the darkest
+    CHECK(c[5] == c[2]);                             // NaN
+}
+
+TEST_CASE("the layout as JSON: every window, the image's scale and the tiles") {
+    viewer::Layout layout;
+    viewer::place_windows(layout, 1000, 620, 0.5f);
+    layout.main_image = {350, 40, 96, 72};
+    layout.image_scale = 1.5f;
+    layout.tiles = {{0, 2, {600, 30, 40, 30}}, {1, 1, {642, 30, 40, 30}}};
+    const nlohmann::json j = nlohmann::json::parse(layout.to_json());
+    CHECK(j["controls"] == nlohmann::json::array({0, 0, 240, 620}));  // 24% of the width
+    CHECK(j["main_view"] == nlohmann::json::array({240, 0, 380, 384}));
+    CHECK(j["grid_view"] == nlohmann::json::array({620, 0, 380, 384}));
+    CHECK(j["error_view"] == nlohmann::json::array({620, 384, 380, 236}));
+    CHECK(j["main_image"] == nlohmann::json::array({350, 40, 96, 72}));
+    CHECK(j["enlarged_tile"] == nlohmann::json::array({0, 0, 0, 0}));
+    CHECK(j["image_scale"] == 1.5);
+    REQUIRE(j["tiles"].size() == 2);
+    CHECK(j["tiles"][1]["s"] == 1);
+    CHECK(j["tiles"][1]["t"] == 1);
+    CHECK(j["tiles"][1]["rect"] == nlohmann::json::array({642, 30, 40, 30}));
+    float x = 0, y = 0;  // the centre of pixel (10, 20), on a whole screen pixel
+    REQUIRE(layout.pixel_to_screen(10, 20, x, y));
+    CHECK(x == 365);
+    CHECK(y == 70);
+}
+#endif

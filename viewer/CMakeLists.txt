@@ -14,9 +14,18 @@ add_library(edubpt_viewer_session STATIC session.cpp backend.cpp bdpt_backend.cp
 target_include_directories(edubpt_viewer_session PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(edubpt_viewer_session PUBLIC edubpt_algorithms)
 
-add_library(edubpt_viewer_ui STATIC ui.cpp inspect_panel.cpp options.cpp app.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl2.cpp)
+# The display mapping and the layout draw nothing either: tested in-process too.
+add_library(edubpt_viewer_display STATIC display.cpp layout.cpp)
+target_include_directories(edubpt_viewer_display PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(edubpt_viewer_display PUBLIC edubpt_lib)
+
+# The interface: the glue (ui.cpp), one file per window, the plot, the textures.
+add_library(edubpt_viewer_ui STATIC ui.cpp controls_panel.cpp image_panel.cpp grid_panel.cpp pixel_panel.cpp
+            error_panel.cpp inspect_panel.cpp plot.cpp gl_images.cpp options.cpp app.cpp
+            ${IMGUI_BACKENDS}/imgui_impl_opengl2.cpp)
 target_include_directories(edubpt_viewer_ui PUBLIC ${CMAKE_SOURCE_DIR} /usr/include/imgui/backends)
-target_link_libraries(edubpt_viewer_ui PUBLIC edubpt_viewer_session PkgConfig::IMGUI CLI11::CLI11 PRIVATE PkgConfig::STB)
+target_link_libraries(edubpt_viewer_ui PUBLIC edubpt_viewer_session edubpt_viewer_display PkgConfig::IMGUI CLI11::CLI11
+                      PRIVATE PkgConfig::STB)
 # The ImGui backends are third-party code: no warnings of ours for them.
 set_source_files_properties(${IMGUI_BACKENDS}/imgui_impl_opengl2.cpp ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp
                             PROPERTIES COMPILE_OPTIONS "-w")
@@ -45,7 +54,7 @@ set_tests_properties("viewer: the window program renders under xvfb-run" PROPERT
 # tests/test_viewer.cpp runs the headless program, and the session in-process.
 if(TARGET test_viewer)
   add_dependencies(test_viewer edubpt-viewer-headless)
-  target_link_libraries(test_viewer PRIVATE edubpt_viewer_session)
+  target_link_libraries(test_viewer PRIVATE edubpt_viewer_session edubpt_viewer_display)
   target_compile_definitions(test_viewer PRIVATE EDUBPT_VIEWER_SESSION)
 endif()
 # tests/test_inspect.cpp clicks a pixel in the headless viewer's inspect mode.

@@ -20,152 +20,195 @@
 #include "viewer/inspect_panel.h"
 #include "viewer/options.h"
 #include "viewer/session.h"
+#include "viewer/gl_images.h"
 #include "viewer/ui.h"
 
 namespace edubpt::viewer {
 
 namespace {
 
-int run(const ViewerArgs& a, Platform& platform) {
-    using clock = std::chrono::steady_clock;
+using clock = std::chrono::steady_clock;
+
+double ms_since(clock::time_point t0) { return std::chrono::duration<double, std::milli>(clock::now() - t0).count(); }
+
+// The largest buffers: the image's, the per-strategy buffers, and the
+// snapshots the interface is drawn from (as many again).
+void check_viewer_memory(const Scene& scene, const RenderSettings& settings, double limit_gib) {
+    const int w = scene.camera.width, h = scene.camera.height;
+    check_memory(2 * (render_image_bytes(w, h) + StrategyFilm::bytes_for(w, h, strategy_slot_count(settings.grid_length))),
+                 "the viewer at " + std::to_string(w) + "x" + std::to_string(h), limit_gib);
+}
+
+// A reference must be readable, of the image's size (w x h), finite and not negative.
+Image read_reference(const std::string& path, int w, int h) {
+    Image reference;
+    try {
+        reference = read_image(path);
+    } catch (const std::runtime_error& e) {
+        throw InputError("--reference", e.what());
+    }
+    if (reference.width != w || reference.height != h)
+        throw InputError("--reference", path + ": " + std::to_string(reference.width) + "x" +
+                                            std::to_string(reference.height) + ", the image is " +
+                                            std::to_string(w) + "x" + std::to_string(h));
+    if (const std::string bad = first_bad_pixel(reference); !bad.empty())
+        throw InputError("--reference", path + ": " + bad + ": a reference must be finite and not negative");
+    return reference;
+}
+
+void announce(const ViewerArgs& a, const RenderSettings& settings, bool headless) {
+    if (a.quiet) return;
+    std::fprintf(stderr, "edubpt-viewer%s: %s, %s (%s code), %d threads%s\n", headless ? "-headless" : "",
+                 a.scene.c_str(), settings.algorithm.c_str(), engine_name(settings.engine),
+                 resolve_threads(settings.threads),
+                 settings.target_passes > 0 ? (", until " + std::to_string(settings.target_passes) + " spp").c_str()
+                                            : "");
+}
+
+// Whether the program is done after `frames` frames and `elapsed` seconds: the
+// user quit, or the run asked for is over; the headless program also gives up
+// after --timeout (then `status` is 1).
+bool should_stop(const ViewerArgs& a, const ViewerUi& ui, const InputScript& script, bool headless, int frames,
+                 double elapsed, int& status) {
+    if (ui.quit_requested()) return true;
+    const bool rendered = a.spp == 0 || (ui.shown() && ui.shown()->done);
+    const bool settled = rendered && script.finished() && ui.settled();
+    if (headless) {
+        if (settled && frames >= std::max(a.frames, 3) && elapsed >= a.seconds) return true;
+        if (elapsed <= a.timeout) return false;
+        std::fprintf(stderr, "edubpt-viewer-headless: timed out after %.0f s (rendering %s)\n", elapsed,
+                     rendered ? "done" : "not done");
+        status = 1;
+        return true;
+    }
+    return (a.frames > 0 || a.seconds > 0) && (a.frames == 0 || frames >= a.frames) && elapsed >= a.seconds &&
+           settled;
+}
+
+// --expect-rendered: the last frame shows passes and an image that is not blank.
+bool image_rendered(const ViewerArgs& a, const ViewerUi& ui, const Platform& platform) {
+    const double spread = framebuffer_spread(ui.layout().main_image, platform.framebuffer_height());
+    const long long passes = ui.shown() ? static_cast<long long>(ui.shown()->passes) : 0;
+    if (passes == 0 || spread < 2) {
+        std::fprintf(stderr, "edubpt-viewer: --expect-rendered: %lld passes shown, image region spread %.2f\n", passes,
+                     spread);
+        return false;
+    }
+    if (!a.quiet)
+        std::fprintf(stderr, "edubpt-viewer: the image shows %lld passes (grey-level spread %.1f)\n", passes, spread);
+    return true;
+}
+
+// Leave the cores to the renderer: a window needs no more than 60 frames per
+// second, and off-screen (software OpenGL) 10 are plenty.
+void wait_for_next_frame(const ViewerArgs& a, bool headless, clock::time_point frame_start) {
+    const double fps = a.fps > 0 ? a.fps : headless ? 10 : 60;
+    const auto period = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(1 / fps));
+    const auto spent = clock::now() - frame_start;
+    if (spent < period) std::this_thread::sleep_for(period - spent);
+}
+
+// The main loop: input (the platform's, then the script's), the interface, its
+// drawing and the screenshots, until should_stop. Returns the exit status.
+int run_frames(const ViewerArgs& a, Platform& platform, ViewerUi& ui, InputScript& script, FrameTimes& times) {
     const bool headless = platform.headless();
+    const auto start = clock::now();
+    int frames = 0, status = 0;
+    for (;;) {
+        const auto f0 = clock::now();
+        if (!platform.begin_frame()) break;
+        script.apply(ImGui::GetIO(), ui.layout(), frames >= 2 && ui.shown() && ui.shown()->passes > 0);
+        ImGui::NewFrame();
+        ui.frame();
+        ImGui::Render();
+        const auto d0 = clock::now();
+        platform.draw();
+        times.draw_ms.push_back(ms_since(d0));
+        const std::string shot = ui.take_screenshot_request();
+        if (!shot.empty()) save_framebuffer_png(shot, platform.framebuffer_width(), platform.framebuffer_height());
+        ++frames;
+        const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
+        const bool stop = should_stop(a, ui, script, headless, frames, elapsed, status);
+        times.ui_ms.push_back(ui.last_frame_ms());
+        times.pickup_ms.push_back(ui.last_pickup_ms());
+        times.frame_ms.push_back(ms_since(f0));
+        if (stop && !a.screenshot.empty())
+            save_framebuffer_png(a.screenshot, platform.framebuffer_width(), platform.framebuffer_height());
+        if (stop && a.expect_rendered && !image_rendered(a, ui, platform)) status = 3;
+        const auto p0 = clock::now();
+        platform.present();
+        times.present_ms.push_back(ms_since(p0));
+        ui.frame_drawn();  // drawn and presented
+        if (stop) break;
+        wait_for_next_frame(a, headless, f0);
+    }
+    return status;
+}
+
+// What the flags asked to write at the end: the image, the pixel table, the
+// layout, the inspected sample, the strategies' images.
+void write_outputs(const ViewerArgs& a, const ViewerUi& ui, Session& session) {
+    const Snapshot* shown = ui.shown();
+    if (!a.save_image.empty() && shown)
+        write_image(a.save_image, shown->mean, image_format_of(a.save_image) == ImageFormat::Png ? a.exposure : 0);
+    if (!a.dump_pixel_table.empty()) write_text_file(a.dump_pixel_table, ui.pixel_table_csv());
+    if (!a.dump_layout.empty()) write_text_file(a.dump_layout, ui.layout().to_json());
+    const InspectPanel& inspect = ui.inspect_panel();
+    if (!a.dump_inspection.empty() && inspect.inspection())
+        write_text_file(a.dump_inspection, inspection_json(*inspect.inspection()));
+    if (!a.save_strategies.empty()) save_strategy_images(session, a.save_strategies);
+}
+
+std::string median_and_max(std::vector<double> ms) {
+    std::sort(ms.begin(), ms.end());
+    char b[64];
+    std::snprintf(b, sizeof b, "median %.2f ms, max %.2f ms", ms.empty() ? 0.0 : ms[ms.size() / 2],
+                  ms.empty() ? 0.0 : ms.back());
+    return b;
+}
+
+// The script's clicks, the inspection's latency, the render and the frame times.
+void print_summary(const ViewerArgs& a, const ViewerUi& ui, const InputScript& script, const FrameTimes& times) {
+    if (a.quiet) return;
+    for (const auto& line : script.log()) std::fprintf(stderr, "  script: %s\n", line.c_str());
+    const InspectPanel& inspect = ui.inspect_panel();
+    if (inspect.inspection())
+        std::fprintf(stderr, "edubpt-viewer: inspection of %zu clicks: from the frame that takes the click to "
+                     "its drawing presented %s; tracing and listing the sample %s\n",
+                     inspect.latencies_ms().size(), median_and_max(inspect.latencies_ms()).c_str(),
+                     median_and_max(inspect.trace_ms()).c_str());
+    if (const Snapshot* shown = ui.shown())
+        std::fprintf(stderr, "edubpt-viewer: %lld spp in %.2f s of rendering (restarts: %llu, last snapshot %.0f ms); %s\n",
+                     static_cast<long long>(shown->passes), shown->seconds,
+                     static_cast<unsigned long long>(shown->generation - 1), shown->snapshot_ms, times.summary().c_str());
+}
+
+int run(const ViewerArgs& a, Platform& platform) {
     Scene scene = load_scene(a.scene);
     const RenderSettings settings = initial_settings(scene, a);
     const UiOptions ui_options = initial_ui_options(a);
     InputScript script(a);
-    // The largest buffers: the image's, the per-strategy buffers, and the
-    // snapshots the interface is drawn from (as many again).
-    const int w = scene.camera.width, h = scene.camera.height;
-    check_memory(2 * (render_image_bytes(w, h) + StrategyFilm::bytes_for(w, h, strategy_slot_count(settings.grid_length))),
-                 "the viewer at " + std::to_string(w) + "x" + std::to_string(h), a.memory_limit_gib);
-    // A reference must be readable, of the image's size, finite and not negative.
+    check_viewer_memory(scene, settings, a.memory_limit_gib);
     Image reference;
-    if (!a.reference.empty()) {
-        try {
-            reference = read_image(a.reference);
-        } catch (const std::runtime_error& e) {
-            throw InputError("--reference", e.what());
-        }
-        if (reference.width != w || reference.height != h)
-            throw InputError("--reference", a.reference + ": " + std::to_string(reference.width) + "x" +
-                                                std::to_string(reference.height) + ", the image is " +
-                                                std::to_string(w) + "x" + std::to_string(h));
-        if (const std::string bad = first_bad_pixel(reference); !bad.empty())
-            throw InputError("--reference", a.reference + ": " + bad + ": a reference must be finite and not negative");
-    }
+    if (!a.reference.empty()) reference = read_reference(a.reference, scene.camera.width, scene.camera.height);
     for (const auto& warning : scene.warnings) std::fprintf(stderr, "%s\n", warning.c_str());
     Session session(std::move(scene));
     if (!a.reference.empty()) session.set_reference(std::move(reference), a.reference);
     if (a.start_paused) session.set_paused(true);
     session.start(settings);
-    if (!a.quiet)
-        std::fprintf(stderr, "edubpt-viewer%s: %s, %s (%s code), %d threads%s\n", headless ? "-headless" : "",
-                     a.scene.c_str(), settings.algorithm.c_str(), engine_name(settings.engine),
-                     resolve_threads(settings.threads),
-                     settings.target_passes > 0 ? (", until " + std::to_string(settings.target_passes) + " spp").c_str()
-                                                : "");
+    announce(a, settings, platform.headless());
 
     ImGui::CreateContext();
     setup_imgui(a.font_size);
     platform.set_vsync(!a.no_vsync);
     platform.open(a.width, a.height, "edubpt viewer");
     int status = 0;
-    FrameTimes times;
     {
         ViewerUi ui(session, settings, ui_options);
-        const auto start = clock::now();
-        int frames = 0;
-        for (;;) {
-            const auto f0 = clock::now();
-            if (!platform.begin_frame()) break;
-            ImGuiIO& io = ImGui::GetIO();
-            const bool ready = frames >= 2 && ui.shown() && ui.shown()->passes > 0;
-            script.apply(io, ui.layout(), ready);
-            ImGui::NewFrame();
-            ui.frame();
-            ImGui::Render();
-            const auto d0 = clock::now();
-            platform.draw();
-            times.draw_ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - d0).count());
-            const std::string shot = ui.take_screenshot_request();
-            if (!shot.empty()) save_framebuffer_png(shot, platform.framebuffer_width(), platform.framebuffer_height());
-            ++frames;
-
-            const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
-            const bool rendered = a.spp == 0 || (ui.shown() && ui.shown()->done);
-            bool stop = ui.quit_requested();
-            if (headless) {
-                if (rendered && script.finished() && frames >= std::max(a.frames, 3) && elapsed >= a.seconds &&
-                    ui.settled())
-                    stop = true;
-                if (!stop && elapsed > a.timeout) {
-                    std::fprintf(stderr, "edubpt-viewer-headless: timed out after %.0f s (rendering %s)\n", elapsed,
-                                 rendered ? "done" : "not done");
-                    status = 1;
-                    stop = true;
-                }
-            } else if (a.frames > 0 || a.seconds > 0) {
-                if ((a.frames == 0 || frames >= a.frames) && elapsed >= a.seconds && script.finished() && rendered &&
-                    ui.settled())
-                    stop = true;
-            }
-            times.ui_ms.push_back(ui.last_frame_ms());
-            times.pickup_ms.push_back(ui.last_pickup_ms());
-            times.present_ms.push_back(0);
-            times.frame_ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - f0).count());
-            if (stop && !a.screenshot.empty())
-                save_framebuffer_png(a.screenshot, platform.framebuffer_width(), platform.framebuffer_height());
-            if (stop && a.expect_rendered) {
-                const double spread = framebuffer_spread(ui.layout().main_image, platform.framebuffer_height());
-                const long long passes = ui.shown() ? static_cast<long long>(ui.shown()->passes) : 0;
-                if (passes == 0 || spread < 2) {
-                    std::fprintf(stderr, "edubpt-viewer: --expect-rendered: %lld passes shown, image region spread %.2f\n",
-                                 passes, spread);
-                    status = 3;
-                } else if (!a.quiet) {
-                    std::fprintf(stderr, "edubpt-viewer: the image shows %lld passes (grey-level spread %.1f)\n", passes,
-                                 spread);
-                }
-            }
-            const auto p0 = clock::now();
-            platform.present();
-            times.present_ms.back() = std::chrono::duration<double, std::milli>(clock::now() - p0).count();
-            ui.frame_drawn();  // drawn and presented
-            if (stop) break;
-            // Leave the cores to the renderer: a window needs no more than 60
-            // frames per second, and off-screen (software OpenGL) 10 are plenty.
-            const double fps = a.fps > 0 ? a.fps : headless ? 10 : 60;
-            const auto period = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(1 / fps));
-            const auto spent = clock::now() - f0;
-            if (spent < period) std::this_thread::sleep_for(period - spent);
-        }
-        for (const auto& line : script.log())
-            if (!a.quiet) std::fprintf(stderr, "  script: %s\n", line.c_str());
-        const Snapshot* shown = ui.shown();
-        if (!a.save_image.empty() && shown)
-            write_image(a.save_image, shown->mean, image_format_of(a.save_image) == ImageFormat::Png ? a.exposure : 0);
-        if (!a.dump_pixel_table.empty()) write_text_file(a.dump_pixel_table, ui.pixel_table_csv());
-        if (!a.dump_layout.empty()) write_text_file(a.dump_layout, ui.layout().to_json());
-        const InspectPanel& inspect = ui.inspect_panel();
-        if (!a.dump_inspection.empty() && inspect.inspection())
-            write_text_file(a.dump_inspection, inspection_json(*inspect.inspection()));
-        if (!a.quiet && inspect.inspection()) {
-            auto median_max = [](std::vector<double> ms) {
-                std::sort(ms.begin(), ms.end());
-                char b[64];
-                std::snprintf(b, sizeof b, "median %.2f ms, max %.2f ms", ms.empty() ? 0.0 : ms[ms.size() / 2],
-                              ms.empty() ? 0.0 : ms.back());
-                return std::string(b);
-            };
-            std::fprintf(stderr, "edubpt-viewer: inspection of %zu clicks: from the frame that takes the click to "
-                         "its drawing presented %s; tracing and listing the sample %s\n",
-                         inspect.latencies_ms().size(), median_max(inspect.latencies_ms()).c_str(),
-                         median_max(inspect.trace_ms()).c_str());
-        }
-        if (!a.save_strategies.empty()) save_strategy_images(session, a.save_strategies);
-        if (!a.quiet && shown)
-            std::fprintf(stderr, "edubpt-viewer: %lld spp in %.2f s of rendering (restarts: %llu, last snapshot %.0f ms); %s\n",
-                         static_cast<long long>(shown->passes), shown->seconds, static_cast<unsigned long long>(shown->generation - 1), shown->snapshot_ms, times.summary().c_str());
+        FrameTimes times;
+        status = run_frames(a, platform, ui, script, times);
+        write_outputs(a, ui, session);
+        print_summary(a, ui, script, times);
     }
     platform.close();
     ImGui::DestroyContext();
@@ -188,7 +231,7 @@ int run_viewer(int argc, char** argv, Platform& platform) {
         return report_parse_error(app, e, program);
     }
     try {
-        check_viewer_args(app, args);
+        check_viewer_outputs(args);
         return run(args, platform);
     } catch (const SceneError& e) {
         std::fprintf(stderr, "%s\n", e.what());

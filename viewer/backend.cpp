@@ -4,6 +4,7 @@
 
 #include "app/algorithms.h"
 #include "core/render_loop.h"
+#include "core/render_rules.h"
 
 namespace edubpt::viewer {
 
@@ -20,17 +21,35 @@ Scene apply_settings(const Scene& base, const RenderSettings& st) {
     c.lens_to_object_plane = st.focus_distance;
     scene.render.seed = st.seed;
     scene.render.max_path_length = st.max_path_length;
-    if (!scene.render.russian_roulette && scene.render.max_path_length == 0)
-        scene.render.russian_roulette = true;  // paths must end
+    if (const std::string problem = settings_problem(base, st); !problem.empty())
+        throw std::invalid_argument(problem);
     scene.prepare();
     return scene;
 }
 
-std::vector<Image> Backend::strategy_tiles(TileKind kind, int width, Image& longer) const {
-    std::vector<Image> out;
-    for (int i = 0; i < int(strategies().size()); ++i) out.push_back(downsample(strategy_image(i, kind), width));
-    longer = downsample(longer_paths(), width);
-    return out;
+std::string endless_paths_problem(const Scene& base, const RenderSettings& st) {
+    edubpt::RenderSettings render = base.render;
+    render.max_path_length = st.max_path_length;
+    if (paths_end(render)) return "";
+    return "the scene turns Russian roulette off: paths need a maximum length (> 0), or they never end";
+}
+
+std::string lesson_length_problem(const Scene& base, const RenderSettings& st) {
+    if (st.engine != Engine::Lesson || !Session::algorithm_has_strategies(st.algorithm)) return "";
+    edubpt::RenderSettings render = base.render;
+    render.max_path_length = st.max_path_length;
+    return lesson_bdpt_length_problem(render);
+}
+
+std::string settings_problem(const Scene& base, const RenderSettings& st) {
+    const std::string endless = endless_paths_problem(base, st);
+    return endless.empty() ? lesson_length_problem(base, st) : endless;
+}
+
+int lowest_max_path_length(const Scene& base) {
+    edubpt::RenderSettings render = base.render;
+    render.max_path_length = 0;  // no limit
+    return paths_end(render) ? 0 : 1;
 }
 
 // ANCHOR: one_pass

@@ -31,12 +31,11 @@ public:
     virtual std::vector<std::pair<int, int>> strategies() const { return {}; }
     virtual Image strategy_image(int /*index*/, TileKind /*kind*/) const { return {}; }
     // Every strategy's image of `kind`, box-filtered down to at most `width`
-    // columns, and the same for the longer paths (weighted): what the grid shows.
-    virtual std::vector<Image> strategy_tiles(TileKind kind, int width, Image& longer) const;
+    // columns: what the grid shows.
+    virtual std::vector<Image> strategy_tiles(TileKind /*kind*/, int /*width*/) const { return {}; }
     // Every strategy at one pixel, in the order of strategies().
     virtual std::vector<StrategyPixel> pixel_strategies(int /*x*/, int /*y*/) const { return {}; }
-    // The weighted sum of the paths longer than the grid shows (they close the sum).
-    virtual Image longer_paths() const { return {}; }
+    // The weighted sum at one pixel of the paths longer than the grid shows (they close the sum).
     virtual Vec3 longer_paths_at(int /*x*/, int /*y*/) const { return {}; }
 };
 
@@ -47,8 +46,19 @@ public:
 bool render_one_pass(const Camera& camera, RenderOptions options, std::int64_t pass, std::atomic<bool>& cancel,
                      const PixelEstimator& estimator, Film& film, SampleCounters& counters);
 
-// The scene with the settings applied (focus, lens, path length, seed).
+// The scene with the settings applied (focus, lens, path length, seed). Throws
+// std::invalid_argument when the settings break a rule (settings_problem).
 Scene apply_settings(const Scene& base, const RenderSettings& settings);
+
+// The rules of core/render_rules.h for the viewer's settings on the scene `base`,
+// whose Russian roulette they keep: "" or what is wrong. Paths must end (without
+// roulette at a maximum length), and the lesson's BDPT must finish in time.
+std::string endless_paths_problem(const Scene& base, const RenderSettings& settings);
+std::string lesson_length_problem(const Scene& base, const RenderSettings& settings);
+std::string settings_problem(const Scene& base, const RenderSettings& settings);  // either
+// The smallest maximum path length the controls offer: 0 (no limit) when the
+// scene's paths end by Russian roulette, else 1.
+int lowest_max_path_length(const Scene& base);
 
 // Throws std::invalid_argument for an unknown algorithm.
 std::unique_ptr<Backend> make_backend(const Scene& scene, const RenderSettings& settings);

@@ -57,25 +57,24 @@ public:
     }
     // One sweep over the film in memory order (pixel by pixel, all slots of a
     // pixel together): much faster than one strided image per slot.
-    std::vector<Image> strategy_tiles(TileKind kind, int width, Image& longer) const override {
+    std::vector<Image> strategy_tiles(TileKind kind, int width) const override {
         const Camera& camera = renderer_.camera();
         const int W = camera.width(), H = camera.height(), K = renderer_.strategy_max_length();
         const int f = std::max(1, (W + width - 1) / width);
         const int w = std::max(1, W / f), h = std::max(1, H / f);
-        const int slots = strategy_slot_count(K), longer_slot = longer_paths_slot(K);
-        std::vector<Image> tiles(slots - 1, Image(w, h));
-        longer = Image(w, h);
+        const int strategies = longer_paths_slot(K);  // the slots before the longer paths'
+        std::vector<Image> tiles(strategies, Image(w, h));
         const StrategyFilm* film = renderer_.strategy_film();
         if (!film) return tiles;  // forgotten after a cancelled pass: nothing yet
         const double norm = 1.0 / (double(f) * f);
         for (int y = 0; y < h * f; ++y)
             for (int x = 0; x < w * f; ++x)
-                for (int slot = 0; slot < slots; ++slot) {
+                for (int slot = 0; slot < strategies; ++slot) {
                     Vec3 v;
-                    if (slot == longer_slot || kind == TileKind::Weighted) v = film->weighted_at(slot, x, y);
+                    if (kind == TileKind::Weighted) v = film->weighted_at(slot, x, y);
                     else if (kind == TileKind::Unweighted) v = film->unweighted_at(slot, x, y);
                     else v = Vec3(film->mean_weight_at(slot, x, y));
-                    (slot == longer_slot ? longer : tiles[slot]).at(x / f, y / f) += v * norm;
+                    tiles[slot].at(x / f, y / f) += v * norm;
                 }
         return tiles;
     }
@@ -85,7 +84,6 @@ public:
             out.push_back({p.strategy.s, p.strategy.t, p.weighted, p.unweighted, p.mean_weight});
         return out;
     }
-    Image longer_paths() const override { return renderer_.longer_paths(); }
     Vec3 longer_paths_at(int x, int y) const override { return renderer_.longer_paths_at(x, y); }
 
 private:

@@ -14,7 +14,7 @@
 #include "bdpt/inspect.h"
 #include "bdpt/inspect_drawing.h"
 #include "viewer/session.h"
-#include "viewer/ui.h"
+#include "viewer/layout.h"
 
 struct ImDrawList;
 
@@ -41,17 +41,16 @@ public:
     void frame_drawn();
 
     const SampleInspection* inspection() const { return inspection_ ? &*inspection_ : nullptr; }
-    int selected() const { return selected_; }
-    // Milliseconds from the frame that took the click to the end of its drawing,
-    // and the inspection's own share (tracing and listing the sample).
-    double last_latency_ms() const { return latency_ms_; }
-    const std::vector<double>& latencies_ms() const { return latencies_; }  // every click's
+    // Every click's milliseconds from the frame that took it to the end of its
+    // drawing, and the inspection's own share (tracing and listing the sample).
+    const std::vector<double>& latencies_ms() const { return latencies_; }
     const std::vector<double>& trace_ms() const { return traces_; }
-    double last_trace_ms() const { return trace_ms_; }
-    const Drawing& side_drawing() const { return side_; }
 
 private:
     void retrace();
+    void sample_lines();
+    void connection_columns();
+    void connection_row(int i);
     Scene base_;
     RenderSettings settings_;
     int px_ = -1, py_ = -1;

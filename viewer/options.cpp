@@ -7,60 +7,118 @@
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include "app/algorithms.h"
+#include "app/cli_errors.h"
+#include "app/flag_rules.h"
 #include "core/input_error.h"
-#include "core/memory_budget.h"
 #include "core/scene_file.h"
+#include "viewer/backend.h"
 
 namespace edubpt::viewer {
 
-void add_viewer_options(CLI::App& app, ViewerArgs& a, bool headless) {
+namespace {
+
+std::vector<std::string> heuristic_names() {
+    std::vector<std::string> names;
+    for (Heuristic h : kBdptHeuristics) names.push_back(heuristic_name(h));
+    return names;
+}
+
+// --font-size: 0 (ImGui's own small font) or 6 to 64 pixels.
+CLI::Validator font_size_rule() {
+    return flag_rules::number_rule<double>("0 or [6, 64]", [](double v) -> std::string {
+        if (v == 0 || (v >= 6 && v <= 64)) return "";
+        std::ostringstream found;
+        found << v;
+        return "must be 0 (ImGui's default font) or in [6, 64], found " + found.str();
+    });
+}
+
+// What the render does: algorithm, its settings, when it stops.
+void add_render_options(CLI::App& app, ViewerArgs& a) {
     app.add_option("scene", a.scene, "scene file (TOML)")->required();
     std::string algo_help = "algorithm (default: bdpt when built, else pt):";
     for (const auto& al : algorithms()) algo_help += "\n  " + al.name + ": " + al.description;
     app.add_option("--algo", a.algorithm, algo_help);
     app.add_option("--heuristic", a.heuristic, "MIS heuristic of the BDPT: power, balance or uniform")
+        ->check(CLI::IsMember(heuristic_names()))
         ->capture_default_str();
     app.add_option("--engine", a.engine,
                    "fast: the engine (lanes, rows, caches); lesson: the plain code the chapters quote (slower, "
                    "the same image to 1e-9)")
         ->check(CLI::IsMember({"fast", "lesson"}))
         ->capture_default_str();
-    app.add_option("--max-path-length", a.max_path_length, "at most this many segments (0: no limit)");
-    app.add_option("--focus-distance", a.focus_distance, "lens to the plane in focus (A); default: the scene's");
-    app.add_option("--lens-radius", a.lens_radius, "lens radius (0: pinhole); default: the scene's");
+    app.add_option("--max-path-length", a.max_path_length, "at most this many segments (0: no limit)")
+        ->check(flag_rules::max_path_length());
+    app.add_option("--focus-distance", a.focus_distance, "lens to the plane in focus (A); default: the scene's")
+        ->check(flag_rules::number_in(1e-6, 1e9));
+    app.add_option("--lens-radius", a.lens_radius, "lens radius (0: pinhole); default: the scene's")
+        ->check(flag_rules::number_in(0, 1e9));
     app.add_flag("--no-keep-brightness", a.no_keep_brightness,
                  "changing the lens radius changes the exposure too, as on a real camera");
-    app.add_option("--seed", a.seed, "random seed (default: the scene's)");
-    app.add_option("--threads", a.threads, "render threads (0: all cores)")->capture_default_str();
-    app.add_option("--spp", a.spp, "stop at this many samples per pixel (0: render until paused)");
+    app.add_option("--seed", a.seed, "random seed (default: the scene's)")->check(flag_rules::seed());
+    app.add_option("--threads", a.threads, "render threads (0: all cores)")
+        ->check(flag_rules::threads())
+        ->capture_default_str();
+    app.add_option("--spp", a.spp, "stop at this many samples per pixel (0: render until paused)")
+        ->check(flag_rules::number_in(0, 1e9));
     app.add_option("--grid-length", a.grid_length, "per-strategy images for path lengths 1 .. K (BDPT)")
+        ->check(flag_rules::whole_number_in(1, 8))
         ->capture_default_str();
     app.add_flag("--paused", a.start_paused, "start paused");
-    app.add_option("--exposure", a.exposure, "display exposure in stops")->capture_default_str();
+    app.add_option("--memory-limit", a.memory_limit_gib,
+                   "refuse to start when the image and per-strategy buffers would take more than this many GiB")
+        ->check(flag_rules::memory_limit())
+        ->capture_default_str();
+}
+
+// How the interface shows it.
+void add_display_options(CLI::App& app, ViewerArgs& a) {
+    app.add_option("--exposure", a.exposure, "display exposure in stops")
+        ->check(flag_rules::exposure_stops())
+        ->capture_default_str();
     app.add_flag("--gamma22", a.gamma22, "display with gamma 2.2 instead of sRGB");
-    app.add_option("--zoom", a.zoom, "screen pixels per image pixel (0: fit)")->capture_default_str();
+    app.add_option("--zoom", a.zoom, "screen pixels per image pixel (0: fit)")
+        ->check(flag_rules::number_in(0, 64))
+        ->capture_default_str();
     app.add_option("--tile-exposure", a.tile_exposure, "extra display exposure of the strategy tiles, in stops")
+        ->check(flag_rules::exposure_stops())
         ->capture_default_str();
     app.add_option("--grid-share", a.grid_share, "share of the width (right of the controls) for the grid, 0.2 to 0.8")
+        ->check(flag_rules::number_in(0.2, 0.8))
         ->capture_default_str();
+    app.add_option("--font-size", a.font_size, "font size in pixels (0: ImGui's small default font)")
+        ->check(font_size_rule())
+        ->capture_default_str();
+    app.add_option("--tiles", a.tile_kind, "the grid shows: weighted, unweighted or weight")
+        ->check(CLI::IsMember({"weighted", "unweighted", "weight"}))
+        ->capture_default_str();
+    app.add_option("--reference", a.reference, "reference image (PFM or EXR) for the error plot");
+    app.add_option("--width", a.width, "window width in pixels")
+        ->check(flag_rules::whole_number_in(64, 8192))
+        ->capture_default_str();
+    app.add_option("--height", a.height, "window height in pixels")
+        ->check(flag_rules::whole_number_in(64, 8192))
+        ->capture_default_str();
+}
+
+// How long the program runs, what it writes at the end, and scripted input.
+void add_run_options(CLI::App& app, ViewerArgs& a, bool headless) {
     app.add_flag("--expect-rendered", a.expect_rendered,
                  "exit with status 3 unless the last frame shows a rendered, non-blank image (for tests)");
-    app.add_option("--font-size", a.font_size, "font size in pixels (0: ImGui's small default font)")
-        ->capture_default_str();
-    app.add_option("--tiles", a.tile_kind, "the grid shows: weighted, unweighted or weight")->capture_default_str();
-    app.add_option("--reference", a.reference, "reference image (PFM or EXR) for the error plot");
-    app.add_option("--width", a.width, "window width in pixels")->capture_default_str();
-    app.add_option("--height", a.height, "window height in pixels")->capture_default_str();
     app.add_option("--frames", a.frames, headless ? "draw at least this many frames (default 3)"
-                                                  : "quit after this many frames (0: when closed)");
+                                                  : "quit after this many frames (0: when closed)")
+        ->check(flag_rules::whole_number_in(0, 1000000));
     app.add_option("--seconds", a.seconds, headless ? "run at least this many seconds"
-                                                    : "quit after this many seconds (0: when closed)");
+                                                    : "quit after this many seconds (0: when closed)")
+        ->check(flag_rules::number_in(0, 1e5));
     if (!headless) app.add_flag("--no-vsync", a.no_vsync, "do not wait for the display's refresh");
-    app.add_option("--fps", a.fps, "frames per second at most (default: 60 in a window, 10 off-screen)");
+    app.add_option("--fps", a.fps, "frames per second at most (default: 60 in a window, 10 off-screen)")
+        ->check(flag_rules::number_in(0.1, 1000));
     app.add_option("--screenshot", a.screenshot, "at the end, write a PNG of the whole interface");
     app.add_option("--save-image", a.save_image, "at the end, write the rendered image (.png, .pfm, .exr)");
     app.add_option("--save-strategies", a.save_strategies,
@@ -77,41 +135,20 @@ void add_viewer_options(CLI::App& app, ViewerArgs& a, bool headless) {
     app.add_option("--select-tile", a.select_tiles, "click the grid tile of strategy S,T");
     if (headless)
         app.add_option("--timeout", a.timeout, "give up waiting for --spp after this many seconds")
+            ->check(flag_rules::number_in(0.1, 1e5))
             ->capture_default_str();
     app.add_flag("-q,--quiet", a.quiet, "print nothing but errors");
-    app.add_option("--memory-limit", a.memory_limit_gib,
-                   "refuse to start when the image and per-strategy buffers would take more than this many GiB")
-        ->capture_default_str();
 }
 
-void check_viewer_args(const CLI::App& app, const ViewerArgs& a) {
-    auto given = [&](const char* flag) { return app.count(flag) > 0; };
-    auto in_range = [](const char* flag, double v, double lo, double hi) {
-        if (!(v >= lo && v <= hi)) {
-            char b[160];
-            std::snprintf(b, sizeof b, "must be in [%g, %g], found %g", lo, hi, v);
-            throw InputError(flag, b);
-        }
-    };
-    if (given("--max-path-length")) in_range("--max-path-length", a.max_path_length, 0, kMaxPathLengthLimit);
-    if (given("--focus-distance")) in_range("--focus-distance", a.focus_distance, 1e-6, 1e9);
-    if (given("--lens-radius")) in_range("--lens-radius", a.lens_radius, 0, 1e9);
-    if (given("--seed") && a.seed < 0) throw InputError("--seed", "must be >= 0");
-    in_range("--threads", a.threads, 0, 1024);
-    in_range("--spp", double(a.spp), 0, 1e9);
-    in_range("--grid-length", a.grid_length, 1, 8);
-    in_range("--exposure", a.exposure, -64, 64);
-    in_range("--tile-exposure", a.tile_exposure, -64, 64);
-    in_range("--zoom", a.zoom, 0, 64);
-    in_range("--grid-share", a.grid_share, 0.2, 0.8);
-    if (a.font_size != 0) in_range("--font-size", a.font_size, 6, 64);
-    in_range("--width", a.width, 64, 8192);
-    in_range("--height", a.height, 64, 8192);
-    in_range("--frames", a.frames, 0, 1e6);
-    in_range("--seconds", a.seconds, 0, 1e5);
-    if (given("--fps")) in_range("--fps", a.fps, 0.1, 1000);
-    in_range("--timeout", a.timeout, 0.1, 1e5);
-    check_memory_limit_flag(a.memory_limit_gib);
+}  // namespace
+
+void add_viewer_options(CLI::App& app, ViewerArgs& a, bool headless) {
+    add_render_options(app, a);
+    add_display_options(app, a);
+    add_run_options(app, a, headless);
+}
+
+void check_viewer_outputs(const ViewerArgs& a) {
     if (!a.screenshot.empty()) {
         std::string ext = std::filesystem::path(a.screenshot).extension().string();
         for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -131,18 +168,20 @@ RenderSettings initial_settings(const Scene& scene, const ViewerArgs& a) {
             throw std::invalid_argument("--algo " + a.algorithm + ": unknown algorithm");
         s.algorithm = a.algorithm;
     }
-    s.heuristic = parse_heuristic(a.heuristic);
-    if (s.heuristic == Heuristic::Maximum) throw std::invalid_argument("--heuristic: power, balance or uniform");
-    s.engine = *parse_engine(a.engine);  // CLI11 checked the name
-    if (a.max_path_length >= 0) s.max_path_length = a.max_path_length;  // check_viewer_args checked the ranges
+    s.heuristic = parse_heuristic(a.heuristic);  // CLI11 checked the names (add_render_options)
+    s.engine = *parse_engine(a.engine);
+    if (a.max_path_length >= 0) s.max_path_length = a.max_path_length;  // and the ranges
     if (a.focus_distance > 0) s.focus_distance = a.focus_distance;
     if (a.lens_radius >= 0) s.lens_radius = a.lens_radius;
-    if (a.seed >= 0) s.seed = std::uint64_t(a.seed);
+    if (!a.seed.empty()) s.seed = parse_seed("--seed", a.seed);
     s.threads = a.threads;
     s.target_passes = a.spp;
     s.keep_brightness = !a.no_keep_brightness;
-    if (a.grid_length < 1 || a.grid_length > 8) throw std::invalid_argument("--grid-length: 1 to 8");
     s.grid_length = a.grid_length;
+    if (const std::string problem = endless_paths_problem(scene, s); !problem.empty())
+        throw InputError("--max-path-length", problem);
+    if (const std::string problem = lesson_length_problem(scene, s); !problem.empty())
+        throw InputError("--engine", problem);
     return s;
 }
 
@@ -155,10 +194,8 @@ UiOptions initial_ui_options(const ViewerArgs& a) {
     o.grid_share = a.grid_share;
     o.reference = a.reference;
     o.font_size = a.font_size;
-    if (a.tile_kind == "weighted") o.tile_kind = TileKind::Weighted;
-    else if (a.tile_kind == "unweighted") o.tile_kind = TileKind::Unweighted;
-    else if (a.tile_kind == "weight") o.tile_kind = TileKind::Weight;
-    else throw std::invalid_argument("--tiles " + a.tile_kind + ": weighted, unweighted or weight");
+    for (TileKind kind : {TileKind::Weighted, TileKind::Unweighted, TileKind::Weight})
+        if (a.tile_kind == tile_kind_name(kind)) o.tile_kind = kind;  // CLI11 checked the name
     o.inspect = a.inspect;
     if (a.inspect_sample < 0) throw std::invalid_argument("--inspect-sample: must be >= 0");
     o.inspect_sample = a.inspect_sample;

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "viewer/session.h"
+#include "viewer/layout.h"
 #include "viewer/ui.h"
 
 struct ImGuiIO;
@@ -20,7 +21,7 @@ struct ViewerArgs {
     std::string engine = "fast";
     int max_path_length = -1;  // -1: the scene's
     double focus_distance = -1, lens_radius = -1;
-    std::int64_t seed = -1;
+    std::string seed;  // empty: the scene's
     int threads = 0;
     std::int64_t spp = 0;  // stop rendering at this many samples per pixel (0: never)
     bool no_keep_brightness = false;
@@ -60,12 +61,14 @@ struct ViewerArgs {
     double memory_limit_gib = 4;     // refuse to start above this (core/memory_budget.h)
 };
 
+// The flags, each with its rule (app/flag_rules.h): CLI11 checks them as it parses.
 void add_viewer_options(CLI::App& app, ViewerArgs& args, bool headless);
-// Every flag's range, and every output path, before any work: throws InputError
-// ("--flag: message"). `app` tells which flags were given.
-void check_viewer_args(const CLI::App& app, const ViewerArgs& args);
+// Every output path, before any work: throws InputError ("--flag: message").
+void check_viewer_outputs(const ViewerArgs& args);
 
-// Scene + options -> the settings the render starts with. Throws std::invalid_argument.
+// Scene + options -> the settings the render starts with. Throws InputError when
+// they break a rule of core/render_rules.h (paths must end), std::invalid_argument
+// for an unknown algorithm.
 RenderSettings initial_settings(const Scene& scene, const ViewerArgs& args);
 UiOptions initial_ui_options(const ViewerArgs& args);
 

@@ -9,6 +9,19 @@
 
 namespace edubpt::viewer {
 
+namespace {
+
+// A snapshot before the first pass of a restart shows the images of `before`.
+void keep_images(Snapshot& s, const Snapshot& before) {
+    s.mean = before.mean;
+    s.tiles = before.tiles;
+    s.enlarged = before.enlarged;
+    s.enlarged_image = before.enlarged_image;
+    s.probe = before.probe;
+}
+
+}  // namespace
+
 const char* tile_kind_name(TileKind k) {
     switch (k) {
     case TileKind::Weighted: return "weighted";
@@ -149,75 +162,65 @@ bool Session::wait_until_done(double seconds) const {
 }
 
 void Session::run() {
-    using clock = std::chrono::steady_clock;
-    std::unique_ptr<Backend> backend;
-    std::string error;
-    std::uint64_t published_version = ~0ull;
-    auto last_publish = clock::now();
-
     for (;;) {
-        Requests req;
-        {
-            std::unique_lock lock(mutex_);
-            auto running = [&] {
-                const bool done = backend && requests_.settings.target_passes > 0 &&
-                                  backend->passes() >= requests_.settings.target_passes;
-                return backend && !requests_.paused && !done && error.empty();
-            };
-            wake_.wait(lock, [&] {
-                return requests_.quit || requests_.restart || requests_.version != published_version ||
-                       running();
-            });
-            req = requests_;
-            requests_.restart = false;
-            if (req.restart) cancel_ = false;
-        }
+        const Requests req = next_requests();
         if (req.quit) return;
-        if (req.restart) {
-            ++generation_;
-            seconds_ = 0;
-            history_.clear();
-            error.clear();
-            backend.reset();
-            try {
-                backend = make_backend(apply_settings(base_scene_, req.settings), req.settings);
-            } catch (const std::exception& e) {
-                error = e.what();
-            }
-            publish(backend.get(), req, false, error);
-            published_version = req.version;
-            last_publish = clock::now();
-            continue;
-        }
-        // ANCHOR: render_step
-        const bool done = backend && req.settings.target_passes > 0 &&
-                          backend->passes() >= req.settings.target_passes;
-        if (backend && !req.paused && !done && error.empty()) {
-            const auto t0 = clock::now();
-            const bool ok = backend->render_pass(backend->passes(), cancel_);
-            seconds_ += std::chrono::duration<double>(clock::now() - t0).count();
-            if (!ok) continue;  // cancelled: a restart is waiting
-            const bool now_done = req.settings.target_passes > 0 &&
-                                  backend->passes() >= req.settings.target_passes;
-            // Snapshots at most every 1/15 s while running, and at most a fifth of
-            // the time (they copy the per-strategy buffers); always at the end.
-            const auto gap = std::max<clock::duration>(std::chrono::milliseconds(66), 4 * last_publish_cost_);
-            if (now_done || req.version != published_version || clock::now() - last_publish > gap) {
-                publish(backend.get(), req, now_done, error);
-                published_version = req.version;
-                last_publish = clock::now();
-            }
-            continue;
-        }
-        // ANCHOR_END: render_step
-        // Paused, done or failed: answer the interface's requests (probe, tiles).
-        publish(backend.get(), req, done, error);
-        published_version = req.version;
-        last_publish = clock::now();
+        if (req.restart) restart_backend(req);
+        else if (rendering(req)) render_step(req);
+        else publish(req, target_reached(req.settings));  // paused, done or failed: answer the requests
     }
 }
 
-void Session::publish(Backend* backend, const Requests& req, bool done, const std::string& error) {
+Session::Requests Session::next_requests() {
+    std::unique_lock lock(mutex_);
+    wake_.wait(lock, [&] {
+        return requests_.quit || requests_.restart || requests_.version != published_version_ ||
+               rendering(requests_);
+    });
+    Requests req = requests_;
+    requests_.restart = false;
+    if (req.restart) cancel_ = false;
+    return req;
+}
+
+bool Session::target_reached(const RenderSettings& settings) const {
+    return backend_ && settings.target_passes > 0 && backend_->passes() >= settings.target_passes;
+}
+
+bool Session::rendering(const Requests& req) const {
+    return backend_ && !req.paused && !target_reached(req.settings) && error_.empty();
+}
+
+void Session::restart_backend(const Requests& req) {
+    ++generation_;
+    seconds_ = 0;
+    history_.clear();
+    error_.clear();
+    backend_.reset();
+    try {
+        backend_ = make_backend(apply_settings(base_scene_, req.settings), req.settings);
+    } catch (const std::exception& e) {
+        error_ = e.what();
+    }
+    publish(req, false);
+}
+
+// ANCHOR: render_step
+void Session::render_step(const Requests& req) {
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
+    const bool ok = backend_->render_pass(backend_->passes(), cancel_);
+    seconds_ += std::chrono::duration<double>(clock::now() - t0).count();
+    if (!ok) return;  // cancelled: a restart is waiting
+    const bool done = target_reached(req.settings);
+    // Snapshots at most every 1/15 s while running, and at most a fifth of
+    // the time (they copy the per-strategy buffers); always at the end.
+    const auto gap = std::max<clock::duration>(std::chrono::milliseconds(66), 4 * last_publish_cost_);
+    if (done || req.version != published_version_ || clock::now() - last_publish_ > gap) publish(req, done);
+}
+// ANCHOR_END: render_step
+
+void Session::publish(const Requests& req, bool done) {
     const auto t0 = std::chrono::steady_clock::now();
     auto s = std::make_shared<Snapshot>();
     s->generation = generation_;
@@ -225,54 +228,24 @@ void Session::publish(Backend* backend, const Requests& req, bool done, const st
     s->settings = req.settings;
     s->paused = req.paused;
     s->done = done;
-    s->error = error;
+    s->error = error_;
     s->seconds = seconds_;
     s->probe_x = req.probe_x;
     s->probe_y = req.probe_y;
     s->tile_kind = req.kind;
-    if (backend) {
+    if (backend_) {
         if (const AlgorithmInfo* a = find_algorithm(req.settings.algorithm)) s->algorithm_unit = a->unit;
-        s->passes = backend->passes();
-        s->counters = backend->counters();
+        s->passes = backend_->passes();
+        s->counters = backend_->counters();
         s->samples_per_second = seconds_ > 0 ? double(s->counters.samples) / seconds_ : 0;
-        s->mean = backend->mean();
-        s->has_strategies = backend->has_strategies();
-        if (s->has_strategies) {
-            s->max_length_shown = backend->max_length_shown();
-            const auto st = backend->strategies();
-            std::vector<Image> tiles = backend->strategy_tiles(req.kind, req.tile_width, s->longer_tile);
-            for (int i = 0; i < int(st.size()) && i < int(tiles.size()); ++i) {
-                if (st[i].first == req.enlarged_s && st[i].second == req.enlarged_t) {
-                    s->enlarged = i;
-                    s->enlarged_image = backend->strategy_image(i, req.kind);
-                }
-                s->tiles.push_back({st[i].first, st[i].second, std::move(tiles[i])});
-            }
-            if (req.probe_x >= 0 && req.probe_y >= 0 && req.probe_x < s->mean.width &&
-                req.probe_y < s->mean.height) {
-                s->probe = backend->pixel_strategies(req.probe_x, req.probe_y);
-                s->probe_longer = backend->longer_paths_at(req.probe_x, req.probe_y);
-            }
-        }
-        if (req.reference) {
-            s->has_reference = true;
-            s->reference_path = req.reference_path;
-            const Image& ref = *req.reference;
-            if (ref.width == s->mean.width && ref.height == s->mean.height) {
-                if (s->passes > 0 &&
-                    (history_.empty() || history_.back().passes != s->passes)) {
-                    const ErrorMetrics e = measure_error(s->mean, {}, ref, {});
-                    history_.push_back({seconds_, s->passes, e.rel_mse, e.rmse});
-                }
-                s->error_map = relative_error_map(s->mean, ref);
-            } else if (s->error.empty()) {
-                s->error = "reference " + req.reference_path + " is " + std::to_string(ref.width) + "x" +
-                           std::to_string(ref.height) + ", the image " + std::to_string(s->mean.width) +
-                           "x" + std::to_string(s->mean.height);
-            }
-            s->error_history = history_;
-        }
+        s->mean = backend_->mean();
+        s->has_strategies = backend_->has_strategies();
+        if (s->has_strategies) add_strategies(*s, req);
+        if (req.reference) add_error(*s, req);
     }
+    if (!s->error.empty()) last_with_images_.reset();
+    else if (s->passes > 0) last_with_images_ = s;
+    else if (last_with_images_) keep_images(*s, *last_with_images_);
     last_publish_cost_ = std::chrono::steady_clock::now() - t0;
     s->snapshot_ms = std::chrono::duration<double, std::milli>(last_publish_cost_).count();
     {
@@ -280,22 +253,44 @@ void Session::publish(Backend* backend, const Requests& req, bool done, const st
         snapshot_ = std::move(s);
     }
     snapshot_cv_.notify_all();
+    published_version_ = req.version;
+    last_publish_ = std::chrono::steady_clock::now();
 }
 
-Image downsample(const Image& image, int width) {
-    if (image.width <= width || image.width == 0) return image;
-    const int f = (image.width + width - 1) / width;  // integer box filter
-    const int w = image.width / f, h = image.height / f;
-    Image out(w, h);
-    const double norm = 1.0 / (f * f);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            Vec3 sum;
-            for (int j = 0; j < f; ++j)
-                for (int i = 0; i < f; ++i) sum += image.at(x * f + i, y * f + j);
-            out.at(x, y) = sum * norm;
+// The tiles of the kind asked for, the enlarged tile and the probed pixel's strategies.
+void Session::add_strategies(Snapshot& s, const Requests& req) const {
+    s.max_length_shown = backend_->max_length_shown();
+    const auto st = backend_->strategies();
+    std::vector<Image> tiles = backend_->strategy_tiles(req.kind, req.tile_width);
+    for (int i = 0; i < int(st.size()) && i < int(tiles.size()); ++i) {
+        if (st[i].first == req.enlarged_s && st[i].second == req.enlarged_t) {
+            s.enlarged = i;
+            s.enlarged_image = backend_->strategy_image(i, req.kind);
         }
-    return out;
+        s.tiles.push_back({st[i].first, st[i].second, std::move(tiles[i])});
+    }
+    if (req.probe_x >= 0 && req.probe_y >= 0 && req.probe_x < s.mean.width && req.probe_y < s.mean.height) {
+        s.probe = backend_->pixel_strategies(req.probe_x, req.probe_y);
+        s.probe_longer = backend_->longer_paths_at(req.probe_x, req.probe_y);
+    }
+}
+
+// The error against the reference: a point of the history at every new pass, the map.
+void Session::add_error(Snapshot& s, const Requests& req) {
+    s.has_reference = true;
+    const Image& ref = *req.reference;
+    if (ref.width == s.mean.width && ref.height == s.mean.height) {
+        if (s.passes > 0 && (history_.empty() || history_.back().passes != s.passes)) {
+            const ErrorMetrics e = measure_error(s.mean, {}, ref, {});
+            history_.push_back({seconds_, s.passes, e.rel_mse, e.rmse});
+        }
+        s.error_map = relative_error_map(s.mean, ref);
+    } else if (s.error.empty()) {
+        s.error = "reference " + req.reference_path + " is " + std::to_string(ref.width) + "x" +
+                  std::to_string(ref.height) + ", the image " + std::to_string(s.mean.width) + "x" +
+                  std::to_string(s.mean.height);
+    }
+    s.error_history = history_;
 }
 
 }  // namespace edubpt::viewer

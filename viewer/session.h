@@ -64,6 +64,9 @@ struct ErrorPoint {
 };
 
 // Everything the interface shows, as of one moment. Immutable once published.
+// After a restart, until its first pass, a snapshot keeps the images of the last
+// one that had a pass (the image, the tiles, the enlarged tile, the probe): the
+// screen shows the old images, not black ones, while the new render starts.
 struct Snapshot {
     std::uint64_t generation = 0;  // increases at every restart
     std::uint64_t serial = 0;      // increases at every snapshot
@@ -82,7 +85,6 @@ struct Snapshot {
     int max_length_shown = 0;      // rows of the grid: path lengths 1..max_length_shown
     TileKind tile_kind = TileKind::Weighted;
     std::vector<StrategyTile> tiles;
-    Image longer_tile;             // weighted sum of the longer paths, downsampled
     int enlarged = -1;             // index into tiles, or -1
     Image enlarged_image;          // full resolution
 
@@ -91,7 +93,6 @@ struct Snapshot {
     Vec3 probe_longer;             // weighted, paths longer than the grid
 
     bool has_reference = false;
-    std::string reference_path;
     std::vector<ErrorPoint> error_history;
     Image error_map;               // per-pixel relative squared error
 };
@@ -142,8 +143,17 @@ private:
         std::string reference_path;
         std::uint64_t version = 0;  // bumps at every request: a snapshot is due
     };
+    // The render thread: it waits for a request or a pass to render, restarts,
+    // renders one pass, or publishes a snapshot that answers the requests.
     void run();
-    void publish(Backend* backend, const Requests& req, bool done, const std::string& error);
+    Requests next_requests();
+    bool target_reached(const RenderSettings& settings) const;
+    bool rendering(const Requests& req) const;
+    void restart_backend(const Requests& req);
+    void render_step(const Requests& req);
+    void publish(const Requests& req, bool done);
+    void add_strategies(Snapshot& s, const Requests& req) const;
+    void add_error(Snapshot& s, const Requests& req);
 
     Scene base_scene_;
     mutable std::mutex mutex_;
@@ -156,13 +166,15 @@ private:
     std::thread thread_;
 
     // Owned by the render thread.
+    std::unique_ptr<Backend> backend_;
+    std::string error_;  // why the backend could not be made
     std::uint64_t generation_ = 0, serial_ = 0;
+    std::uint64_t published_version_ = ~0ull;  // of the requests the last snapshot answers
     double seconds_ = 0;
     std::vector<ErrorPoint> history_;
+    std::chrono::steady_clock::time_point last_publish_{};
     std::chrono::steady_clock::duration last_publish_cost_{};
+    std::shared_ptr<const Snapshot> last_with_images_;  // the last snapshot with a pass
 };
-
-// Box-filter an image down to `width` columns (keeping the aspect ratio).
-Image downsample(const Image& image, int width);
 
 }  // namespace edubpt::viewer

@@ -2,32 +2,22 @@
 // textures. The same code runs in the window (GLFW) and off-screen (OSMesa):
 // this library calls OpenGL 1.x functions but links no GL library; each
 // executable links the one it runs on.
+//
+// ViewerUi holds what the windows share (the snapshot shown, its textures, the
+// user's choices) and builds the five windows, one file each: controls_panel.cpp,
+// image_panel.cpp (the main view), grid_panel.cpp (the strategies), pixel_panel.cpp
+// (the per-strategy table of one pixel) and error_panel.cpp; inspect_panel.cpp
+// replaces the last three in the "inspect one sample" mode. ui.cpp is the glue.
 #pragma once
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "viewer/layout.h"
 #include "viewer/session.h"
 
 namespace edubpt::viewer {
-
-struct Rect {
-    float x = 0, y = 0, w = 0, h = 0;
-    bool contains(float px, float py) const { return px >= x && py >= y && px < x + w && py < y + h; }
-};
-
-// Where things are on the screen, as of the last frame (for tests and scripts).
-struct Layout {
-    Rect controls, main_view, main_image, grid_view, inspector, error_view;
-    struct Tile { int s, t; Rect rect; };
-    std::vector<Tile> tiles;
-    Rect enlarged_tile;
-    float image_scale = 1;  // screen pixels per image pixel
-    std::string to_json() const;
-    // Screen position of the centre of image pixel (px, py); false when off-screen.
-    bool pixel_to_screen(int px, int py, float& x, float& y) const;
-};
 
 struct UiOptions {
     double exposure = 0;
@@ -49,13 +39,8 @@ struct UiOptions {
 // Fonts and style; call after ImGui::CreateContext, before the first frame.
 void setup_imgui(float font_size);
 
-// Read the framebuffer (bottom-up) and write it as a PNG, top row first.
-void save_framebuffer_png(const std::string& path, int width, int height);
-// Standard deviation of the grey levels of a screen region of the framebuffer
-// (of height `fb_height`): about 0 for a blank region.
-double framebuffer_spread(const Rect& region, int fb_height);
-
 class InspectPanel;
+class Texture;
 
 class ViewerUi {
 public:
@@ -68,14 +53,11 @@ public:
     const Layout& layout() const { return layout_; }
     // A screenshot the user asked for this frame: the caller saves it after drawing.
     std::string take_screenshot_request();
-    void request_screenshot(const std::string& path) { screenshot_request_ = path; }
     bool quit_requested() const { return quit_; }
 
     // The per-pixel table as shown (CSV). Empty rows when no pixel is selected.
     std::string pixel_table_csv() const;
     const Snapshot* shown() const { return snap_.get(); }
-    int selected_x() const { return sel_x_; }
-    int selected_y() const { return sel_y_; }
     double last_frame_ms() const { return frame_ms_; }
     double last_pickup_ms() const { return pick_ms_; }  // of which: taking up a new snapshot
     // The screen shows the latest snapshot and it answers every request made
@@ -86,23 +68,41 @@ public:
     void frame_drawn();
 
 private:
-    struct Texture;
+    // ui.cpp
     void pick_up_snapshot();
-    void controls_window();
-    void main_window();
-    void grid_window();
-    void inspector_window();
-    void error_window();
+    void upload_textures();
+    void show_settings_in_controls();
     void apply_settings_change();
+    // controls_panel.cpp
+    void controls_window();
+    void rendering_controls();
+    void run_buttons();
+    void display_controls();
+    void save_controls();
     void save_image(const std::string& ext);
-    void compute_layout();
+    void status_lines() const;
+    // image_panel.cpp
+    void main_window();
+    void zoom_and_pan(const Rect& view, float& scale, float& left, float& top);
+    void select_pixel(int px, int py);
+    void draw_image(const Rect& view, float scale, float left, float top) const;
+    // grid_panel.cpp
+    void grid_window();
+    void enlarged_tile_view(float aspect);
+    void tile_grid(float aspect);
+    void tile_cell(int s, int t, float x, float y, float width, float height);
+    // pixel_panel.cpp
+    void inspector_window();
+    // error_panel.cpp
+    void error_window();
+    void reference_field();
 
     Session& session_;
     RenderSettings settings_;
+    RenderSettings valid_settings_;  // the last settings that obey render_rules.h
     UiOptions opt_;
     std::shared_ptr<const Snapshot> snap_;
     std::uint64_t shown_serial_ = 0;
-    bool dirty_textures_ = true;
     std::unique_ptr<Texture> main_tex_, enlarged_tex_, error_tex_;
     std::vector<std::unique_ptr<Texture>> tile_tex_;
     Layout layout_;
