@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "app/cli_errors.h"
+#include "bdpt/inspect.h"
 #include "bdpt/strategies.h"
 #include "core/film.h"
 #include "core/image.h"
@@ -16,11 +17,10 @@
 #include "core/memory_budget.h"
 #include "core/render_loop.h"
 #include "core/scene_file.h"
-#include "bdpt/inspect.h"
+#include "viewer/gl_images.h"
 #include "viewer/inspect_panel.h"
 #include "viewer/options.h"
 #include "viewer/session.h"
-#include "viewer/gl_images.h"
 #include "viewer/ui.h"
 
 namespace edubpt::viewer {
@@ -236,14 +236,14 @@ int run_viewer(int argc, char** argv, Platform& platform) {
     } catch (const SceneError& e) {
         std::fprintf(stderr, "%s\n", e.what());
         return 2;
-    } catch (const InputError& e) {  // "--flag: message"
-        std::fprintf(stderr, "%s\n", e.what());
+    } catch (const InputError& e) {  // "program: --flag: message", as CLI11's errors
+        std::fprintf(stderr, "%s: %s\n", program, e.what());
         return 2;
     } catch (const std::invalid_argument& e) {
-        std::fprintf(stderr, "edubpt-viewer: %s\n", e.what());
+        std::fprintf(stderr, "%s: %s\n", program, e.what());
         return 2;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "edubpt-viewer: error: %s\n", e.what());
+        std::fprintf(stderr, "%s: error: %s\n", program, e.what());
         return 1;
     }
 }

@@ -6,8 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "viewer/session.h"
 #include "viewer/layout.h"
+#include "viewer/session.h"
 #include "viewer/ui.h"
 
 struct ImGuiIO;
