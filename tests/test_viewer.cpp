@@ -41,13 +41,6 @@ namespace {
 
 const fs::path kWork = fs::path(EDUBPT_BINARY_DIR) / "test-viewer";
 
-std::string read_text(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 std::string algo() { return find_algorithm("bdpt") ? "bdpt" : "pt"; }
 bool has_grid() { return algo() == "bdpt"; }
 
@@ -106,7 +99,7 @@ Png read_png(const fs::path& path) {
 
 // The layout the viewer wrote (--dump-layout), parsed.
 nlohmann::json read_layout(const fs::path& p) {
-    const std::string text = read_text(p);
+    const std::string text = testing::read_text(p);
     REQUIRE_MESSAGE(nlohmann::json::accept(text), p << " is not JSON");
     return nlohmann::json::parse(text);
 }
@@ -393,17 +386,16 @@ TEST_CASE("without Russian roulette the viewer never lets paths run without end"
     const fs::path dir = kWork / "no-roulette";
     fs::create_directories(dir);
     // The command line: --max-path-length 0 (no limit) is refused before any work.
-    const fs::path err = dir / "err.txt", shot = dir / "shot.png";
+    const fs::path shot = dir / "shot.png";
     fs::remove(shot);
-    CHECK(run(headless() + " " + scene.string() + " --spp 1 -q --max-path-length 0 --screenshot " + shot.string() +
-              " 2>" + err.string()) == 2);
-    const std::string text = read_text(err);
+    std::string text;
+    CHECK(run_headless(scene.string() + " --spp 1 -q --max-path-length 0 --screenshot " + shot.string(), &text) == 2);
     CHECK(text.find("--max-path-length: ") != std::string::npos);
     CHECK(text.find("never end") != std::string::npos);
     CHECK(std::count(text.begin(), text.end(), '\n') == 1);
     CHECK_FALSE(fs::exists(shot));
     // A length the scene allows renders, and the roulette stays off.
-    CHECK(run(headless() + " " + scene.string() + " --spp 1 -q --width 640 --height 400 --max-path-length 3 --algo " + algo()) == 0);
+    CHECK(run_headless(scene.string() + " --spp 1 -q --width 640 --height 400 --max-path-length 3 --algo " + algo()) == 0);
 #ifdef EDUBPT_VIEWER_SESSION
     const Scene loaded = load_scene(scene.string());
     REQUIRE_FALSE(loaded.render.russian_roulette);
