@@ -34,13 +34,6 @@ using Run = edubpt::testing::ProcessResult;
 // Run edubpt with `args` (words separated by spaces), capturing stdout and stderr.
 Run run(const std::string& args) { return edubpt::testing::run_edubpt(words(args)); }
 
-fs::path scratch_dir(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("edubpt-test-" + name + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
 // Run `program`, which must succeed: what it printed, stdout and stderr together,
 // line by line.
 std::vector<std::string> output_lines(const std::string& program, const std::vector<std::string>& args,
@@ -185,7 +178,7 @@ TEST_CASE("--help lists the commands and the render options") {
 }
 
 TEST_CASE("a bad scene file: one line file:line: field: message, exit 2, no output") {
-    const fs::path dir = scratch_dir("bad-scene");
+    const fs::path dir = edubpt::testing::scratch_dir("cli", "bad-scene");
     const fs::path scene =
         SceneText::file("scenes/cornell.toml").replace("lens_radius = 5", "lens_radius = -5").write(dir / "bad.toml");
     const fs::path out = dir / "out.png";
@@ -204,7 +197,7 @@ TEST_CASE("a bad scene file: one line file:line: field: message, exit 2, no outp
 }
 
 TEST_CASE("bad flags: a clear message, exit 2, no output") {
-    const fs::path dir = scratch_dir("bad-flags");
+    const fs::path dir = edubpt::testing::scratch_dir("cli", "bad-flags");
     const std::string out = (dir / "out.png").string();
     for (const char* flags : {"--spp -3", "--algo nope", "--threads -1", "--time -1", "--spp many",
                                      "--no-russian-roulette", "--frobnicate", "--engine turbo"}) {
@@ -224,7 +217,7 @@ TEST_CASE("bad flags: a clear message, exit 2, no output") {
 }
 
 TEST_CASE("the same seed and sample count give the same image for any thread count") {
-    const fs::path dir = scratch_dir("threads");
+    const fs::path dir = edubpt::testing::scratch_dir("cli", "threads");
     // A small copy of the Cornell box keeps this fast.
     SceneText::file("scenes/cornell.toml").resolution(80, 60).write(dir / "small.toml");
     const std::string base = "render " + (dir / "small.toml").string() + " --spp 4 --seed 7 -q ";
@@ -241,7 +234,7 @@ TEST_CASE("the same seed and sample count give the same image for any thread cou
 }
 
 TEST_CASE("--engine lesson renders every algorithm with the lesson's code: the engine's image to float precision") {
-    const fs::path dir = scratch_dir("engines");
+    const fs::path dir = edubpt::testing::scratch_dir("cli", "engines");
     SceneText::file("scenes/cornell.toml").resolution(32, 24).write(dir / "small.toml");
     for (const char* algo : {"pt", "lt", "lt-connect", "bdpt"}) {
         CAPTURE(algo);
@@ -269,7 +262,7 @@ TEST_CASE("--engine lesson renders every algorithm with the lesson's code: the e
 }
 
 TEST_CASE("Ctrl-C stops the render and saves the image so far, never half-written") {
-    const fs::path dir = scratch_dir("sigint");
+    const fs::path dir = edubpt::testing::scratch_dir("cli", "sigint");
     const std::string out = (dir / "partial.pfm").string();
     bool written_early = false;  // nothing is written before the end
     ProcessOptions ctrl_c;
@@ -378,7 +371,7 @@ TEST_CASE("bench-original times the original code and edubpt in turns and prints
 
 TEST_CASE("bench-compare times two builds in turns and prints new / old per algorithm" * doctest::test_suite("slow")) {
     // Two copies of this build: the ratios are about 1, and above all numbers.
-    const fs::path dir = scratch_dir("bench-compare");
+    const fs::path dir = edubpt::testing::scratch_dir("cli", "bench-compare");
     for (const char* build : {"old", "new"}) {
         fs::create_directories(dir / build);
         fs::copy_file(kEdubpt, dir / build / "edubpt");
@@ -524,7 +517,7 @@ TEST_CASE("each flag rule accepts its edges and refuses just beyond them with it
 }
 
 TEST_CASE("each file rule accepts what can be written or read and refuses the rest, writing nothing") {
-    const fs::path dir = scratch_dir("file-rules");
+    const fs::path dir = edubpt::testing::scratch_dir("cli", "file-rules");
     const std::string d = dir.string();
     fs::create_directories(dir / "sub.png");
     std::ofstream(dir / "file") << "x";

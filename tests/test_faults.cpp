@@ -27,20 +27,7 @@ namespace {
 using edubpt::testing::kEdubpt;
 const std::string kViewer = std::string(EDUBPT_BINARY_DIR) + "/edubpt-viewer-headless";
 
-std::string read_text(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-// A fresh, empty directory for one case.
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("edubpt-faults-" + std::to_string(::getpid())) / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+using edubpt::testing::read_text;
 
 // The program run for one case: killed past `deadline_seconds`.
 ProcessResult run_for(const std::string& program, const std::vector<std::string>& args, double deadline_seconds) {
@@ -88,7 +75,7 @@ struct BadInput {
 
 void check_bad_input(const BadInput& c) {
     CAPTURE(c.name);
-    const fs::path dir = scratch("bad-input");
+    const fs::path dir = edubpt::testing::scratch_dir("faults", "bad-input");
     small_cornell(c.scene_edits).write(dir / "scene.toml");
     if (c.prepare) c.prepare(dir);
     std::vector<std::string> inputs;
@@ -268,7 +255,7 @@ TEST_CASE("signals during rendering and during writing: every output complete or
           doctest::test_suite("slow")) {
     // A render whose writing takes a good share of its time: 229 per-strategy
     // files (path lengths 1..10) besides the -o images.
-    const fs::path base = scratch("signals");
+    const fs::path base = edubpt::testing::scratch_dir("faults", "signals");
     SceneText::file("scenes/cornell.toml").resolution(48, 36).write(base / "scene.toml");
     auto args_for = [&](const fs::path& dir) {
         return std::vector<std::string>{"render", (base / "scene.toml").string(), "-q", "--algo", "bdpt", "--spp", "8",
@@ -355,7 +342,7 @@ ProcessResult furnace_run(int max_path_length, const std::string& engine, const 
 // and the one-sample scratch, 2 x 3000 x 400 x 5 = 12 MB, on top of the program's
 // own ~10 MB: 64 MiB bounds it with room.
 TEST_CASE("one BDPT sample's memory is linear in the path length: furnace, length 3000") {
-    const fs::path dir = scratch("furnace-3000");
+    const fs::path dir = edubpt::testing::scratch_dir("faults", "furnace-3000");
     const ProcessResult r = furnace_run(3000, "fast", dir);
     CAPTURE(r.err);
     CHECK(r.status == 0);
@@ -370,7 +357,7 @@ TEST_CASE("one BDPT sample's memory is linear in the path length: furnace, lengt
 // program's ~10 MB: 96 MiB bounds it. The time: ~5e7 connections, one shadow ray
 // each, about 4 s on this machine; 60 s says it ends.
 TEST_CASE("one BDPT sample at the longest path allowed: bounded memory and time" * doctest::test_suite("slow")) {
-    const fs::path dir = scratch("furnace-limit");
+    const fs::path dir = edubpt::testing::scratch_dir("faults", "furnace-limit");
     const ProcessResult r = furnace_run(edubpt::kMaxPathLengthLimit, "fast", dir);
     CAPTURE(r.err);
     CHECK(r.status == 0);

@@ -28,12 +28,7 @@ namespace {
 
 using edubpt::testing::ProcessResult;
 
-std::string read_text(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using testing::read_text;
 
 std::vector<fs::path> scene_files() {
     std::vector<fs::path> files;
@@ -122,19 +117,12 @@ int count_lines(const std::string& s) {
     return n;
 }
 
-fs::path scratch_dir(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("edubpt-fuzz-" + name + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
 }  // namespace
 
 TEST_CASE("mutated scene files: a SceneError file:line: field: message, or a valid scene") {
     const auto files = scene_files();
     REQUIRE(files.size() >= 20);
-    const fs::path dir = scratch_dir("scenes");
+    const fs::path dir = testing::scratch_dir("fuzz", "scenes");
     Rng rng(20261212);
     constexpr int kMutants = 600;
     constexpr int kEveryCli = 12;  // every 12th goes through the command line too
@@ -210,7 +198,7 @@ TEST_CASE("mutated scene files: a SceneError file:line: field: message, or a val
 }
 
 TEST_CASE("mutated command lines: exit 0 with an image or exit 2 and no output, never a crash or a hang" * doctest::test_suite("slow")) {
-    const fs::path dir = scratch_dir("flags");
+    const fs::path dir = testing::scratch_dir("fuzz", "flags");
     Rng rng(7);
     // Options and values at the edges; none asks for a long render by itself.
     const std::vector<std::string> options = {"--spp", "--time", "--threads", "--seed", "--max-path-length",
@@ -264,7 +252,7 @@ TEST_CASE("mutated command lines: exit 0 with an image or exit 2 and no output, 
 TEST_CASE("numbers a command line must refuse: a clear error, exit 2, no output") {
     // Each of these was accepted (or crashed) when this test was written; the
     // render options must check their range (src/app/flag_rules.h).
-    const fs::path dir = scratch_dir("refuse");
+    const fs::path dir = testing::scratch_dir("fuzz", "refuse");
     const std::string out = (dir / "out.pfm").string();
     for (const std::vector<std::string>& flags : std::vector<std::vector<std::string>>{
              {"--threads", "100000"},         // crashed (SIGSEGV): one OpenMP thread each

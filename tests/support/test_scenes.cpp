@@ -66,4 +66,12 @@ std::string read_text(const std::filesystem::path& path) {
     return text.str();
 }
 
+std::filesystem::path scratch_dir(const std::string& program, const std::string& name) {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                      ("edubpt-" + program + "-" + name + "-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
 }  // namespace edubpt::testing

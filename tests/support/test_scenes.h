@@ -40,5 +40,8 @@ Scene diffuse_cornell(int width, int height);
 
 // The whole of a file, as bytes.
 std::string read_text(const std::filesystem::path& path);
+// A fresh, empty directory for one case, in the system's temporary directory:
+// edubpt-PROGRAM-NAME-PID (the process id keeps parallel runs apart).
+std::filesystem::path scratch_dir(const std::string& program, const std::string& name);
 
 }  // namespace edubpt::testing
