@@ -11,6 +11,7 @@
 #include "app/cli_errors.h"
 #include "bdpt/inspect.h"
 #include "bdpt/strategies.h"
+#include "convergence/convergence.h"
 #include "core/film.h"
 #include "core/image.h"
 #include "core/input_error.h"
@@ -37,23 +38,6 @@ void check_viewer_memory(const Scene& scene, const RenderSettings& settings, dou
     const int w = scene.camera.width, h = scene.camera.height;
     check_memory(2 * (render_image_bytes(w, h) + StrategyFilm::bytes_for(w, h, strategy_slot_count(settings.grid_length))),
                  "the viewer at " + std::to_string(w) + "x" + std::to_string(h), limit_gib);
-}
-
-// A reference must be readable, of the image's size (w x h), finite and not negative.
-Image read_reference(const std::string& path, int w, int h) {
-    Image reference;
-    try {
-        reference = read_image(path);
-    } catch (const std::runtime_error& e) {
-        throw InputError("--reference", e.what());
-    }
-    if (reference.width != w || reference.height != h)
-        throw InputError("--reference", path + ": " + std::to_string(reference.width) + "x" +
-                                            std::to_string(reference.height) + ", the image is " +
-                                            std::to_string(w) + "x" + std::to_string(h));
-    if (const std::string bad = first_bad_pixel(reference); !bad.empty())
-        throw InputError("--reference", path + ": " + bad + ": a reference must be finite and not negative");
-    return reference;
 }
 
 void announce(const ViewerArgs& a, const RenderSettings& settings, bool headless) {
@@ -190,7 +174,8 @@ int run(const ViewerArgs& a, Platform& platform) {
     InputScript script(a);
     check_viewer_memory(scene, settings, a.memory_limit_gib);
     Image reference;
-    if (!a.reference.empty()) reference = read_reference(a.reference, scene.camera.width, scene.camera.height);
+    if (!a.reference.empty())
+        reference = read_given_reference_image(a.reference, scene.camera.width, scene.camera.height, "the image is");
     for (const auto& warning : scene.warnings) std::fprintf(stderr, "%s\n", warning.c_str());
     Session session(std::move(scene));
     if (!a.reference.empty()) session.set_reference(std::move(reference), a.reference);

@@ -246,17 +246,20 @@ inline CLI::Validator connection() {
         "S,T");
 }
 
-// A rule on a path given to a flag: `check(path)` throws InputError(flag, ...) as the
-// checks of core/image.h do; the validator gives its message.
+// A validator from a check that throws: `check(text)` throws InputError(flag, ...)
+// as the checks of core/image.h do, or std::invalid_argument as the parsers of
+// convergence.h do; the validator gives the message (without the flag).
 template <typename Check>
-CLI::Validator path_rule(const std::string& description, Check check) {
+CLI::Validator rule_from(const std::string& description, Check check) {
     return CLI::Validator(
-        [check](std::string& path) -> std::string {
+        [check](std::string& text) -> std::string {
             try {
-                check(path);
+                check(text);
                 return "";
             } catch (const InputError& e) {
                 return e.message();
+            } catch (const std::invalid_argument& e) {
+                return e.what();
             }
         },
         description);
@@ -264,12 +267,12 @@ CLI::Validator path_rule(const std::string& description, Check check) {
 
 // An image to write: .png, .pfm or .exr, in a directory that takes a new file.
 inline CLI::Validator output_image() {
-    return path_rule("IMAGE", [](const std::string& path) { check_output_file("", path); });
+    return rule_from("IMAGE", [](const std::string& path) { check_output_file("", path); });
 }
 
 // A PNG to write (a drawing, a screenshot).
 inline CLI::Validator output_png() {
-    return path_rule("PNG", [](const std::string& path) {
+    return rule_from("PNG", [](const std::string& path) {
         if (std::filesystem::path(path).extension() != ".png") throw InputError("", path + ": must end in .png");
         check_writable_file("", path);
     });
@@ -277,17 +280,17 @@ inline CLI::Validator output_png() {
 
 // Any file to write (CSV, JSON), whatever its extension.
 inline CLI::Validator output_file() {
-    return path_rule("FILE", [](const std::string& path) { check_writable_file("", path); });
+    return rule_from("FILE", [](const std::string& path) { check_writable_file("", path); });
 }
 
 // A directory to write into: it exists and takes new files, or can be made.
 inline CLI::Validator output_directory() {
-    return path_rule("DIR", [](const std::string& dir) { check_creatable_directory("", dir); });
+    return rule_from("DIR", [](const std::string& dir) { check_creatable_directory("", dir); });
 }
 
 // A linear image to read (a reference, a background): an .exr or .pfm file that exists.
 inline CLI::Validator linear_image_input() {
-    return path_rule("EXR|PFM", [](const std::string& path) {
+    return rule_from("EXR|PFM", [](const std::string& path) {
         const auto ext = std::filesystem::path(path).extension();
         if (ext != ".exr" && ext != ".pfm") throw InputError("", path + ": must be .exr or .pfm");
         if (!std::filesystem::is_regular_file(path)) throw InputError("", path + ": no such file");

@@ -14,25 +14,6 @@ namespace edubpt {
 
 namespace {
 
-// A validator from a parser that throws: what it throws is the flag's message. For
-// --algos (every run parses: its keys, values and max_path_length's range; what depends
-// on the scene, such as rr=off without a maximum length, is the plan's) and --resolution.
-template <class Parse>
-CLI::Validator rule_of(Parse parse, const std::string& description) {
-    return CLI::Validator(
-        [parse](std::string& text) -> std::string {
-            try {
-                parse(text);
-                return "";
-            } catch (const InputError& e) {
-                return e.message();
-            } catch (const std::invalid_argument& e) {
-                return e.what();
-            }
-        },
-        description);
-}
-
 std::vector<std::string> study_choices() {
     std::vector<std::string> names = study_names();
     names.push_back("all");
@@ -71,7 +52,9 @@ CLI::App* add_converge_command(CLI::App& app, ConvergeArgs& a) {
     c->add_option("--algos", a.algos,
                   "comma-separated runs: ALGO[:KEY=VALUE...], keys heuristic=power|balance|uniform (bdpt), "
                   "max_path_length=K, rr=on|off, lens=pinhole|RADIUS [default pt,lt,bdpt]")
-        ->check(rule_of(parse_run_list, "RUNS"));
+        // Each run parses: its keys, values and max_path_length's range. What depends on
+        // the scene (rr=off without a maximum length) is the plan's to refuse.
+        ->check(rules::rule_from("RUNS", parse_run_list));
     c->add_option("--study", a.studies, "preset runs: algorithms, heuristics, path-length, lens, or all; repeatable")
         ->delimiter(',')
         ->check(CLI::IsMember(study_choices()));

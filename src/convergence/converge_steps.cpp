@@ -138,15 +138,9 @@ ConvergenceOptions reference_options(const ConvergeArgs& a, int threads, std::ui
 // A given reference, read and checked before any work: readable, the runs' size,
 // every pixel finite and not negative (and its variance beside it).
 Reference checked_reference(const std::string& path, int width, int height) {
+    // The image alone first: refused before read_reference() says anything about its side files.
+    read_given_reference_image(path, width, height, "the runs are");
     try {
-        // The image alone first: refused before read_reference() says anything about its side files.
-        const Image mean = read_image(path);
-        if (mean.width != width || mean.height != height)
-            throw InputError("--reference", path + ": " + std::to_string(mean.width) + "x" +
-                                                std::to_string(mean.height) + ", the runs are " +
-                                                std::to_string(width) + "x" + std::to_string(height));
-        if (const std::string bad = first_bad_pixel(mean); !bad.empty())
-            throw InputError("--reference", path + ": " + bad + ": a reference must be finite and not negative");
         Reference ref = read_reference(path);
         if (const std::string bad = first_bad_pixel(ref.variance); !bad.empty())
             throw InputError("--reference", path + ": its variance image: " + bad);

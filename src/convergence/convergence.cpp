@@ -313,6 +313,21 @@ void read_reference_record(const std::string& json_path, Reference& ref) {
     ref.seconds = fields.seconds("seconds");
 }
 
+Image read_given_reference_image(const std::string& path, int width, int height, const std::string& sized) {
+    Image image;
+    try {
+        image = read_image(path);
+    } catch (const std::runtime_error& e) {
+        throw InputError("--reference", e.what());
+    }
+    if (image.width != width || image.height != height)
+        throw InputError("--reference", path + ": " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                                            ", " + sized + " " + std::to_string(width) + "x" + std::to_string(height));
+    if (const std::string bad = first_bad_pixel(image); !bad.empty())
+        throw InputError("--reference", path + ": " + bad + ": a reference must be finite and not negative");
+    return image;
+}
+
 Reference read_reference(const std::string& exr_path) {
     Reference ref;
     ref.mean = read_image(exr_path);

@@ -101,6 +101,10 @@ Reference read_reference(const std::string& exr_path);
 void read_reference_record(const std::string& json_path, Reference& ref);
 std::string reference_variance_path(const std::string& exr_path);
 std::string reference_json_path(const std::string& exr_path);
+// A reference image given by --reference, read and checked before any work: readable,
+// of the size `width` x `height` (what has that size: "the runs", "the image"),
+// every pixel finite and not negative. Throws InputError("--reference", ...).
+Image read_given_reference_image(const std::string& path, int width, int height, const std::string& sized);
 
 struct Checkpoint {
     double seconds = 0;     // render time so far (scoring excluded)
