@@ -528,7 +528,7 @@ TEST_CASE("each file rule accepts what can be written or read and refuses the re
           {d + "/sub.png", d + "/sub.png is a directory"},
           {d + "/none/a.png", d + "/none/a.png: directory " + d + "/none does not exist"}}},
         {"output_png", fr::output_png(), {d + "/a.png"},
-         {{d + "/a.pfm", d + "/a.pfm: must end in .png"}, {d + "/sub.png", d + "/sub.png is a directory"}}},
+         {{d + "/a.pfm", d + "/a.pfm: a drawing is a PNG (.png)"}, {d + "/sub.png", d + "/sub.png is a directory"}}},
         {"output_file", fr::output_file(), {d + "/a.csv", d + "/file"},
          {{d + "/none/a.csv", d + "/none/a.csv: directory " + d + "/none does not exist"}}},
         {"output_directory", fr::output_directory(), {d, d + "/new/deeper"},

@@ -216,7 +216,6 @@ int run_viewer(int argc, char** argv, Platform& platform) {
         return report_parse_error(app, e, program);
     }
     try {
-        check_viewer_outputs(args);
         return run(args, platform);
     } catch (const SceneError& e) {
         std::fprintf(stderr, "%s\n", e.what());

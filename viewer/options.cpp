@@ -22,12 +22,6 @@ namespace edubpt::viewer {
 
 namespace {
 
-std::vector<std::string> heuristic_names() {
-    std::vector<std::string> names;
-    for (Heuristic h : kBdptHeuristics) names.push_back(heuristic_name(h));
-    return names;
-}
-
 // --font-size: 0 (ImGui's own small font) or 6 to 64 pixels.
 CLI::Validator font_size_rule() {
     return flag_rules::number_rule<double>("0 or [6, 64]", [](double v) -> std::string {
@@ -45,12 +39,12 @@ void add_render_options(CLI::App& app, ViewerArgs& a) {
     for (const auto& al : algorithms()) algo_help += "\n  " + al.name + ": " + al.description;
     app.add_option("--algo", a.algorithm, algo_help);
     app.add_option("--heuristic", a.heuristic, "MIS heuristic of the BDPT: power, balance or uniform")
-        ->check(CLI::IsMember(heuristic_names()))
+        ->check(flag_rules::bdpt_heuristic())
         ->capture_default_str();
     app.add_option("--engine", a.engine,
                    "fast: the engine (lanes, rows, caches); lesson: the plain code the chapters quote (slower, "
                    "the same image to 1e-9)")
-        ->check(CLI::IsMember({"fast", "lesson"}))
+        ->check(flag_rules::engine())
         ->capture_default_str();
     app.add_option("--max-path-length", a.max_path_length, "at most this many segments (0: no limit)")
         ->check(flag_rules::max_path_length());
@@ -95,7 +89,8 @@ void add_display_options(CLI::App& app, ViewerArgs& a) {
         ->check(font_size_rule())
         ->capture_default_str();
     app.add_option("--tiles", a.tile_kind, "the grid shows: weighted, unweighted or weight")
-        ->check(CLI::IsMember({"weighted", "unweighted", "weight"}))
+        ->check(flag_rules::one_of({tile_kind_name(TileKind::Weighted), tile_kind_name(TileKind::Unweighted),
+                                    tile_kind_name(TileKind::Weight)}))
         ->capture_default_str();
     app.add_option("--reference", a.reference, "reference image (PFM or EXR) for the error plot");
     app.add_option("--width", a.width, "window width in pixels")
@@ -119,17 +114,25 @@ void add_run_options(CLI::App& app, ViewerArgs& a, bool headless) {
     if (!headless) app.add_flag("--no-vsync", a.no_vsync, "do not wait for the display's refresh");
     app.add_option("--fps", a.fps, "frames per second at most (default: 60 in a window, 10 off-screen)")
         ->check(flag_rules::number_in(0.1, 1000));
-    app.add_option("--screenshot", a.screenshot, "at the end, write a PNG of the whole interface");
-    app.add_option("--save-image", a.save_image, "at the end, write the rendered image (.png, .pfm, .exr)");
+    app.add_option("--screenshot", a.screenshot, "at the end, write a PNG of the whole interface")
+        ->check(flag_rules::output_png("a screenshot"));
+    app.add_option("--save-image", a.save_image, "at the end, write the rendered image (.png, .pfm, .exr)")
+        ->check(flag_rules::output_image());
     app.add_option("--save-strategies", a.save_strategies,
-                   "at the end, write every strategy's images (PFM) into this directory (BDPT)");
-    app.add_option("--dump-pixel-table", a.dump_pixel_table, "at the end, write the pixel table as CSV");
-    app.add_option("--dump-layout", a.dump_layout, "at the end, write where the panels and tiles are (JSON)");
+                   "at the end, write every strategy's images (PFM) into this directory (BDPT)")
+        ->check(flag_rules::output_directory());
+    app.add_option("--dump-pixel-table", a.dump_pixel_table, "at the end, write the pixel table as CSV")
+        ->check(flag_rules::output_file());
+    app.add_option("--dump-layout", a.dump_layout, "at the end, write where the panels and tiles are (JSON)")
+        ->check(flag_rules::output_file());
     app.add_flag("--inspect", a.inspect, "start in the inspect-one-sample mode: a click traces that pixel's sample");
     app.add_option("--inspect-sample", a.inspect_sample, "--inspect: the sample (pass) a click traces")
+        ->check(flag_rules::whole_number_at_least(0))
         ->capture_default_str();
-    app.add_option("--inspect-select", a.inspect_select, "--inspect: highlight connection S,T of the sample");
-    app.add_option("--dump-inspection", a.dump_inspection, "at the end, write the inspected sample (JSON)");
+    app.add_option("--inspect-select", a.inspect_select, "--inspect: highlight connection S,T of the sample")
+        ->check(flag_rules::connection());
+    app.add_option("--dump-inspection", a.dump_inspection, "at the end, write the inspected sample (JSON)")
+        ->check(flag_rules::output_file());
     app.add_option("--click", a.clicks, "click the left button at window position X,Y (repeatable)");
     app.add_option("--click-pixel", a.click_pixels, "click image pixel PX,PY where the main view shows it");
     app.add_option("--select-tile", a.select_tiles, "click the grid tile of strategy S,T");
@@ -146,19 +149,6 @@ void add_viewer_options(CLI::App& app, ViewerArgs& a, bool headless) {
     add_render_options(app, a);
     add_display_options(app, a);
     add_run_options(app, a, headless);
-}
-
-void check_viewer_outputs(const ViewerArgs& a) {
-    if (!a.screenshot.empty()) {
-        std::string ext = std::filesystem::path(a.screenshot).extension().string();
-        for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-        if (ext != ".png") throw InputError("--screenshot", a.screenshot + ": a screenshot is a PNG (.png)");
-        check_writable_file("--screenshot", a.screenshot);
-    }
-    if (!a.save_image.empty()) check_output_file("--save-image", a.save_image);
-    if (!a.save_strategies.empty()) check_creatable_directory("--save-strategies", a.save_strategies);
-    if (!a.dump_pixel_table.empty()) check_writable_file("--dump-pixel-table", a.dump_pixel_table);
-    if (!a.dump_layout.empty()) check_writable_file("--dump-layout", a.dump_layout);
 }
 
 RenderSettings initial_settings(const Scene& scene, const ViewerArgs& a) {
@@ -197,13 +187,8 @@ UiOptions initial_ui_options(const ViewerArgs& a) {
     for (TileKind kind : {TileKind::Weighted, TileKind::Unweighted, TileKind::Weight})
         if (a.tile_kind == tile_kind_name(kind)) o.tile_kind = kind;  // CLI11 checked the name
     o.inspect = a.inspect;
-    if (a.inspect_sample < 0) throw std::invalid_argument("--inspect-sample: must be >= 0");
-    o.inspect_sample = a.inspect_sample;
-    char extra = 0;
-    if (!a.inspect_select.empty() &&
-        (std::sscanf(a.inspect_select.c_str(), "%d,%d%c", &o.inspect_s, &o.inspect_t, &extra) != 2 ||
-         o.inspect_s < 0 || o.inspect_t < 0))
-        throw std::invalid_argument("--inspect-select: " + a.inspect_select + ": expected S,T, e.g. 1,2");
+    o.inspect_sample = a.inspect_sample;  // CLI11 checked it and --inspect-select
+    if (!a.inspect_select.empty()) std::tie(o.inspect_s, o.inspect_t) = *flag_rules::parse_whole_pair(a.inspect_select, ',');
     return o;
 }
 

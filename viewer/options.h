@@ -63,8 +63,6 @@ struct ViewerArgs {
 
 // The flags, each with its rule (app/flag_rules.h): CLI11 checks them as it parses.
 void add_viewer_options(CLI::App& app, ViewerArgs& args, bool headless);
-// Every output path, before any work: throws InputError ("--flag: message").
-void check_viewer_outputs(const ViewerArgs& args);
 
 // Scene + options -> the settings the render starts with. Throws InputError when
 // they break a rule of core/render_rules.h (paths must end), std::invalid_argument

@@ -6,6 +6,7 @@
 #pragma once
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -197,8 +198,8 @@ inline CLI::Validator algorithm_list() {
 // --heuristic NAME for the BDPT: the heuristics of mis/mis.h that its ratio
 // recurrence supports (all but the maximum).
 inline CLI::Validator bdpt_heuristic() {
-    const std::vector<std::string> names = {heuristic_name(Heuristic::Power), heuristic_name(Heuristic::Balance),
-                                            heuristic_name(Heuristic::Uniform)};
+    std::vector<std::string> names;
+    for (Heuristic h : kBdptHeuristics) names.push_back(heuristic_name(h));
     const std::string unknown = ": expected " + listed(names);
     const std::string maximum = ": the BDPT's ratio recurrence supports " + listed(names, "and");
     return CLI::Validator(
@@ -270,10 +271,13 @@ inline CLI::Validator output_image() {
     return rule_from("IMAGE", [](const std::string& path) { check_output_file("", path); });
 }
 
-// A PNG to write (a drawing, a screenshot).
-inline CLI::Validator output_png() {
-    return rule_from("PNG", [](const std::string& path) {
-        if (std::filesystem::path(path).extension() != ".png") throw InputError("", path + ": must end in .png");
+// A PNG to write: `what` names it in the message ("a drawing", "a screenshot").
+inline CLI::Validator output_png(const std::string& what = "a drawing") {
+    return rule_from("PNG", [what](const std::string& path) {
+        std::string ext = std::filesystem::path(path).extension().string();
+        for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+        if (ext != ".png")
+            throw InputError("", path + ": " + what + " is a PNG (.png)");
         check_writable_file("", path);
     });
 }
