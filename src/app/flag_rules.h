@@ -30,6 +30,12 @@ constexpr double kMaxSeconds = 1e6;  // 11.6 days
 constexpr int kMaxThreads = 1024;
 constexpr double kMaxExposureStops = 64;
 
+// Per-strategy images for path lengths 1 .. this at most: 3 files per strategy, and
+// 44 bytes per pixel and slot (10: 229 files, 85 slots, 1.1 GiB at 640x480).
+constexpr int kMaxStrategyLength = 10;
+
+// ---- How a rule becomes a validator
+
 // A validator for a number of type T: `problem(value)` returns "" or the message.
 // Text that is not a T fails with "expected a number, found TEXT".
 template <typename T, typename Problem>
@@ -43,11 +49,69 @@ CLI::Validator number_rule(const std::string& description, Problem problem) {
         description);
 }
 
+// A validator from a check that throws: `check(text)` throws InputError(flag, ...)
+// as the checks of core/image.h do, or std::invalid_argument as the parsers of
+// convergence.h do; the validator gives the message (without the flag).
+template <typename Check>
+CLI::Validator rule_from(const std::string& description, Check check) {
+    return CLI::Validator(
+        [check](std::string& text) -> std::string {
+            try {
+                check(text);
+                return "";
+            } catch (const InputError& e) {
+                return e.message();
+            } catch (const std::invalid_argument& e) {
+                return e.what();
+            }
+        },
+        description);
+}
+
+// ---- Numbers in a range
+
+// A whole number in lo..hi, for the flags with a range of their own.
+inline CLI::Validator whole_number_in(long long lo, long long hi) {
+    return number_rule<long long>(std::to_string(lo) + ".." + std::to_string(hi), [lo, hi](long long n) {
+        return n >= lo && n <= hi ? std::string() : "must be in " + std::to_string(lo) + ".." + std::to_string(hi);
+    });
+}
+
+// A whole number of lo or more, for counts without a bound of their own (--sample).
+inline CLI::Validator whole_number_at_least(long long lo) {
+    return number_rule<long long>(std::to_string(lo) + "..", [lo](long long n) {
+        return n >= lo ? std::string() : "must be >= " + std::to_string(lo);
+    });
+}
+
+// A number in [lo, hi], for the flags of a real number with a range of their own
+// (NaN is outside every range): "must be in [LO, HI], found VALUE", numbers as %g.
+inline CLI::Validator number_in(double lo, double hi) {
+    std::ostringstream range;
+    range << "[" << lo << ", " << hi << "]";
+    return number_rule<double>(range.str(), [lo, hi, text = range.str()](double v) -> std::string {
+        if (v >= lo && v <= hi) return "";
+        std::ostringstream found;
+        found << v;
+        return "must be in " + text + ", found " + found.str();
+    });
+}
+
+// ---- The render's numbers
+
 // --spp N: samples (passes) per pixel.
 inline CLI::Validator samples_per_pixel() {
     return number_rule<std::int64_t>("1.." + std::to_string(kMaxSpp), [](std::int64_t n) -> std::string {
         if (n >= 1 && n <= kMaxSpp) return "";
         return "must be between 1 and " + std::to_string(kMaxSpp);
+    });
+}
+
+// --spp N where 0 leaves the budget to something else (`zero_means`: "use --time").
+inline CLI::Validator samples_per_pixel_or_zero(const std::string& zero_means) {
+    return number_rule<std::int64_t>("0.." + std::to_string(kMaxSpp), [zero_means](std::int64_t n) -> std::string {
+        if (n >= 0 && n <= kMaxSpp) return "";
+        return "must be between 0 (" + zero_means + ") and " + std::to_string(kMaxSpp);
     });
 }
 
@@ -88,6 +152,9 @@ inline CLI::Validator max_path_length() {
                                   [](long long k) { return max_path_length_problem(k); });
 }
 
+// --strategy-max-length K: path lengths 1..K get their own images or buffers.
+inline CLI::Validator strategy_max_length() { return whole_number_in(1, kMaxStrategyLength); }
+
 // --exposure STOPS.
 inline CLI::Validator exposure_stops() {
     return number_rule<double>("-64..64", [](double stops) -> std::string {
@@ -107,34 +174,7 @@ inline CLI::Validator memory_limit() {
     });
 }
 
-// A whole number in lo..hi, for the flags with a range of their own.
-inline CLI::Validator whole_number_in(long long lo, long long hi) {
-    return number_rule<long long>(std::to_string(lo) + ".." + std::to_string(hi), [lo, hi](long long n) {
-        return n >= lo && n <= hi ? std::string() : "must be in " + std::to_string(lo) + ".." + std::to_string(hi);
-    });
-}
-
-// --spp N where 0 leaves the budget to something else (`zero_means`: "use --time").
-inline CLI::Validator samples_per_pixel_or_zero(const std::string& zero_means) {
-    return number_rule<std::int64_t>("0.." + std::to_string(kMaxSpp), [zero_means](std::int64_t n) -> std::string {
-        if (n >= 0 && n <= kMaxSpp) return "";
-        return "must be between 0 (" + zero_means + ") and " + std::to_string(kMaxSpp);
-    });
-}
-
-// Per-strategy images for path lengths 1 .. this at most: 3 files per strategy, and
-// 44 bytes per pixel and slot (10: 229 files, 85 slots, 1.1 GiB at 640x480).
-constexpr int kMaxStrategyLength = 10;
-
-// --strategy-max-length K: path lengths 1..K get their own images or buffers.
-inline CLI::Validator strategy_max_length() { return whole_number_in(1, kMaxStrategyLength); }
-
-// A whole number of lo or more, for counts without a bound of their own (--sample).
-inline CLI::Validator whole_number_at_least(long long lo) {
-    return number_rule<long long>(std::to_string(lo) + "..", [lo](long long n) {
-        return n >= lo ? std::string() : "must be >= " + std::to_string(lo);
-    });
-}
+// ---- Names
 
 // "a, b or c" (`last` "or"), "a, b and c" (`last` "and").
 inline std::string listed(const std::vector<std::string>& words, const std::string& last = "or") {
@@ -213,6 +253,8 @@ inline CLI::Validator bdpt_heuristic() {
         word_set(names));
 }
 
+// ---- Pairs of numbers
+
 // "800x600" (sep 'x') or "1,2" (sep ','): two whole numbers of at most 9 digits,
 // with nothing before, between or after them; nullopt for anything else.
 inline std::optional<std::pair<int, int>> parse_whole_pair(const std::string& text, char sep) {
@@ -247,24 +289,7 @@ inline CLI::Validator connection() {
         "S,T");
 }
 
-// A validator from a check that throws: `check(text)` throws InputError(flag, ...)
-// as the checks of core/image.h do, or std::invalid_argument as the parsers of
-// convergence.h do; the validator gives the message (without the flag).
-template <typename Check>
-CLI::Validator rule_from(const std::string& description, Check check) {
-    return CLI::Validator(
-        [check](std::string& text) -> std::string {
-            try {
-                check(text);
-                return "";
-            } catch (const InputError& e) {
-                return e.message();
-            } catch (const std::invalid_argument& e) {
-                return e.what();
-            }
-        },
-        description);
-}
+// ---- Files
 
 // An image to write: .png, .pfm or .exr, in a directory that takes a new file.
 inline CLI::Validator output_image() {
@@ -298,19 +323,6 @@ inline CLI::Validator linear_image_input() {
         const auto ext = std::filesystem::path(path).extension();
         if (ext != ".exr" && ext != ".pfm") throw InputError("", path + ": must be .exr or .pfm");
         if (!std::filesystem::is_regular_file(path)) throw InputError("", path + ": no such file");
-    });
-}
-
-// A number in [lo, hi], for the flags of a real number with a range of their own
-// (NaN is outside every range): "must be in [LO, HI], found VALUE", numbers as %g.
-inline CLI::Validator number_in(double lo, double hi) {
-    std::ostringstream range;
-    range << "[" << lo << ", " << hi << "]";
-    return number_rule<double>(range.str(), [lo, hi, text = range.str()](double v) -> std::string {
-        if (v >= lo && v <= hi) return "";
-        std::ostringstream found;
-        found << v;
-        return "must be in " + text + ", found " + found.str();
     });
 }
 
