@@ -216,6 +216,21 @@ TEST_CASE("bad flags: a clear message, exit 2, no output") {
     fs::remove_all(dir);
 }
 
+TEST_CASE("a flag's error points at the help of the command it belongs to") {
+    for (const auto& [command, flag] : std::vector<std::pair<std::string, std::string>>{
+             {"render", "--spp 0"}, {"converge", "--resolution 1x1"}, {"bench", "--threads -1"},
+             {"inspect", "--view front"}}) {
+        CAPTURE(command);
+        const Run r = run(command + " scenes/cornell.toml " + flag);
+        CHECK(r.status == 2);
+        CHECK(r.err.find("(see edubpt " + command + " --help)\n") != std::string::npos);
+        CHECK(count_lines(r.err) == 1);
+    }
+    const Run top = run("--frobnicate");
+    CHECK(top.status == 2);
+    CHECK(top.err.find("(see edubpt --help)\n") != std::string::npos);
+}
+
 TEST_CASE("the same seed and sample count give the same image for any thread count") {
     const fs::path dir = edubpt::testing::scratch_dir("cli", "threads");
     // A small copy of the Cornell box keeps this fast.

@@ -14,7 +14,13 @@ inline int report_parse_error(const CLI::App& app, const CLI::ParseError& e, con
     std::string what = e.what();
     for (char& c : what)
         if (c == '\n') c = ' ';
-    std::fprintf(stderr, "%s: %s (see %s --help)\n", program, what.c_str(), program);
+    // The help to see is the command's being parsed: "edubpt converge --help".
+    std::string help = program;
+    for (const CLI::App* command = &app; !command->get_subcommands().empty();) {
+        command = command->get_subcommands().back();
+        help += " " + command->get_name();
+    }
+    std::fprintf(stderr, "%s: %s (see %s --help)\n", program, what.c_str(), help.c_str());
     return kExitBadInput;
 }
 
