@@ -1,17 +1,18 @@
 // build/chapters/bdpt: the lecture's worked MIS example (MISの重み計算の例) on a
 // path the lesson's BDPT really made in scenes/cornell.toml, and the densities
 // behind chapter 8's "next to a small light, light tracing wins".
-// 1. A path of 5 vertices made by strategy (3, 2): its vertices, both area pdfs
-//    of each (path_pdfs), every p_i, the balance and power weights from the p_i
-//    and by the ratio recurrence (mis_weight), and its contribution two ways: the
-//    code's stored throughputs (beta = f cos / p per vertex) and the lecture's
-//    product of f and G over the product of the area pdfs.
-// 2. The same weights with Russian roulette left out of the ratios, as the
-//    original code computes them: other weights, also summing to 1.
-// 3. Direct light on the ceiling beside the light (pixel 160, 24): the eye's and
-//    the light's density of the surface point, per subpath and per pass.
-// 4. The lens, transparent to light subpaths here, where the original ends them:
-//    how much of the image the light subpaths' vertices behind the lens carry.
+// Its eight numbered sections of output cover:
+// - A path of 5 vertices made by strategy (3, 2): its vertices, both area pdfs
+//   of each (path_pdfs), every p_i, the balance and power weights from the p_i
+//   and by the ratio recurrence (mis_weight), and its contribution two ways: the
+//   code's stored throughputs (beta = f cos / p per vertex) and the lecture's
+//   product of f and G over the product of the area pdfs.
+// - The same weights with Russian roulette left out of the ratios, as the
+//   original code computes them: other weights, also summing to 1.
+// - Direct light on the ceiling beside the light (pixel 160, 24): the eye's and
+//   the light's density of the surface point, per subpath and per pass.
+// - The lens, transparent to light subpaths here, where the original ends them:
+//   how much of the image the light subpaths' vertices behind the lens carry.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
