@@ -101,10 +101,11 @@ std::vector<RunSpec> distinct_runs(const std::vector<Study>& studies, const Scen
     std::vector<RunSpec> runs;
     std::set<std::string> seen;
     for (const auto& st : studies)
-        for (const auto& r : st.runs) {
-            setup_run(base, r);
-            if (seen.insert(r.label).second) runs.push_back(r);
-        }
+        for (const auto& r : st.runs)
+            if (seen.insert(r.label).second) {
+                setup_run(base, r);
+                runs.push_back(r);
+            }
     return runs;
 }
 
@@ -138,10 +139,10 @@ ConvergenceOptions reference_options(const ConvergeArgs& a, int threads, std::ui
 // A given reference, read and checked before any work: readable, the runs' size,
 // every pixel finite and not negative (and its variance beside it).
 Reference checked_reference(const std::string& path, int width, int height) {
-    // The image alone first: refused before read_reference() says anything about its side files.
-    read_given_reference_image(path, width, height, "the runs are");
+    // The image alone first: refused before its side files are read and said anything about.
+    Image mean = read_given_reference_image(path, width, height, "the runs are");
     try {
-        Reference ref = read_reference(path);
+        Reference ref = read_reference_beside(std::move(mean), path);
         if (const std::string bad = first_bad_pixel(ref.variance); !bad.empty())
             throw InputError("--reference", path + ": its variance image: " + bad);
         return ref;

@@ -329,8 +329,12 @@ Image read_given_reference_image(const std::string& path, int width, int height,
 }
 
 Reference read_reference(const std::string& exr_path) {
+    return read_reference_beside(read_image(exr_path), exr_path);
+}
+
+Reference read_reference_beside(Image mean, const std::string& exr_path) {
     Reference ref;
-    ref.mean = read_image(exr_path);
+    ref.mean = std::move(mean);
     const std::string vpath = reference_variance_path(exr_path);
     if (std::filesystem::exists(vpath)) {
         ref.variance = read_image(vpath);

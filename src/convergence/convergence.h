@@ -96,6 +96,8 @@ void write_reference(const std::string& exr_path, const Reference& ref, const st
 // Read them back; the variance is zero (with a warning to stderr) when its file is missing,
 // the record (algorithm, spp, seed, seconds) empty when the side-car is.
 Reference read_reference(const std::string& exr_path);
+// The same with the image at `exr_path` already read (`mean`): its side files only.
+Reference read_reference_beside(Image mean, const std::string& exr_path);
 // The side-car's record into `ref`. Throws InputError naming the file and the field:
 // "ref.json: spp: expected an integer, found \"lots\"", "ref.json: byte 12: parse error ...".
 void read_reference_record(const std::string& json_path, Reference& ref);
