@@ -253,7 +253,7 @@ void InspectPanel::connection_columns() {
     ImGui::TableSetupScrollFreeze(0, 1);
     ImGui::TableSetupColumn("s, t", ImGuiTableColumnFlags_WidthFixed);
     ImGui::TableSetupColumn("status", ImGuiTableColumnFlags_WidthFixed);
-    for (Heuristic h : kInspectHeuristicList)
+    for (Heuristic h : kBdptHeuristics)
         ImGui::TableSetupColumn((std::string("w ") + heuristic_name(h)).c_str(), ImGuiTableColumnFlags_WidthFixed);
     ImGui::TableSetupColumn("f / p (unweighted)");
     ImGui::TableSetupColumn("added");
@@ -278,7 +278,7 @@ void InspectPanel::connection_row(int i) {
     for (int h = 0; h < kInspectHeuristics; ++h) {
         ImGui::TableNextColumn();
         const std::string w = weight_text(c.weights[h][c.s]);
-        if (kInspectHeuristicList[h] == inspection_->request.heuristic) ImGui::Text("[%s]", w.c_str());
+        if (kBdptHeuristics[h] == inspection_->request.heuristic) ImGui::Text("[%s]", w.c_str());
         else ImGui::TextUnformatted(w.c_str());
     }
     ImGui::TableNextColumn();

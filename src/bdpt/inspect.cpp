@@ -38,7 +38,7 @@ const char* connection_status_name(ConnectionStatus s) {
 
 double InspectedConnection::weight(Heuristic h) const {
     for (int i = 0; i < kInspectHeuristics; ++i)
-        if (kInspectHeuristicList[i] == h) return weights[i][s];
+        if (kBdptHeuristics[i] == h) return weights[i][s];
     throw std::invalid_argument("inspection: weights are listed for power, balance and uniform only");
 }
 
@@ -105,7 +105,7 @@ void fill_strategies(InspectedConnection& c) {
     for (int h = 0; h < kInspectHeuristics; ++h) {
         c.weights[h].assign(k + 2, 0.0);
         for (int i = 0; i <= k + 1; ++i)
-            if (c.possible[i]) c.weights[h][i] = mis_weight(pdfs, i, kInspectHeuristicList[h]);
+            if (c.possible[i]) c.weights[h][i] = mis_weight(pdfs, i, kBdptHeuristics[h]);
     }
 }
 
@@ -393,8 +393,8 @@ Json connection_json(const InspectedConnection& c) {
     x["possible"] = c.possible;
     Json weights, all;
     for (int h = 0; h < kInspectHeuristics; ++h) {
-        weights[heuristic_name(kInspectHeuristicList[h])] = c.weights[h][c.s];
-        all[heuristic_name(kInspectHeuristicList[h])] = c.weights[h];
+        weights[heuristic_name(kBdptHeuristics[h])] = c.weights[h][c.s];
+        all[heuristic_name(kBdptHeuristics[h])] = c.weights[h];
     }
     x["weight"] = weights;
     x["weights_of_path"] = all;

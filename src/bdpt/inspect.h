@@ -8,12 +8,14 @@
 // of to_json() is in src/bdpt/inspect.md.
 #pragma once
 #include <array>
+#include <iterator>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "bdpt/bdpt.h"
+#include "mis/mis.h"
 
 namespace edubpt {
 
@@ -57,9 +59,8 @@ enum class ConnectionStatus : std::uint8_t {
 };
 const char* connection_status_name(ConnectionStatus s);
 
-constexpr int kInspectHeuristics = 3;  // power, balance, uniform, in this order
-constexpr std::array<Heuristic, kInspectHeuristics> kInspectHeuristicList{Heuristic::Power, Heuristic::Balance,
-                                                                         Heuristic::Uniform};
+// The weights are given for each heuristic of kBdptHeuristics (mis/mis.h), in its order.
+constexpr int kInspectHeuristics = int(std::size(kBdptHeuristics));
 
 struct InspectedConnection {
     int s = 0, t = 0;
@@ -77,7 +78,7 @@ struct InspectedConnection {
     PathPdfs pdfs;                // both area pdfs of every z_i
     std::vector<double> p;        // p_i, i = 0 .. k + 1 (0 where strategy i is impossible)
     std::vector<bool> possible;   // strategy_possible(pdfs, i) and p_i > 0
-    // MIS weights of every strategy i of the path, per heuristic (kInspectHeuristicList);
+    // MIS weights of every strategy i of the path, per heuristic (kBdptHeuristics);
     // weight[h][s] is this connection's.
     std::array<std::vector<double>, kInspectHeuristics> weights;
     Vec3 contribution;   // unweighted, as the lesson computed it (0 unless Contributes)
