@@ -164,14 +164,8 @@ inline CLI::Validator exposure_stops() {
 
 // --memory-limit GIB: the rule of memory_budget.h.
 inline CLI::Validator memory_limit() {
-    return number_rule<double>("(0," + std::to_string(int(kMaxMemoryLimitGiB)) + "]", [](double gib) -> std::string {
-        try {
-            check_memory_limit_flag(gib);
-            return "";
-        } catch (const InputError& e) {
-            return e.message();
-        }
-    });
+    return number_rule<double>("(0," + std::to_string(int(kMaxMemoryLimitGiB)) + "]",
+                               [](double gib) { return memory_limit_problem(gib); });
 }
 
 // ---- Names

@@ -22,10 +22,9 @@ std::string format_bytes(std::size_t bytes) {
     return b;
 }
 
-void check_memory_limit_flag(double gib) {
-    if (!(gib > 0 && gib <= kMaxMemoryLimitGiB))
-        throw InputError("--memory-limit", "must be a number of GiB > 0 and <= " +
-                                               std::to_string(int(kMaxMemoryLimitGiB)));
+std::string memory_limit_problem(double gib) {
+    if (gib > 0 && gib <= kMaxMemoryLimitGiB) return "";
+    return "must be a number of GiB > 0 and <= " + std::to_string(int(kMaxMemoryLimitGiB));
 }
 
 void check_memory(std::size_t bytes, const std::string& what, double limit_gib) {

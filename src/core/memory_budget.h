@@ -19,8 +19,8 @@ std::size_t render_image_bytes(int width, int height);
 // than `limit_gib` GiB, saying both figures and how to raise the limit.
 void check_memory(std::size_t bytes, const std::string& what, double limit_gib);
 
-// Throws InputError("--memory-limit", ...) unless 0 < gib <= kMaxMemoryLimitGiB.
-void check_memory_limit_flag(double gib);
+// "" if 0 < gib <= kMaxMemoryLimitGiB (a limit one may ask for), else what is wrong.
+std::string memory_limit_problem(double gib);
 
 std::string format_bytes(std::size_t bytes);  // "335.0 MiB", "19.3 GiB"
 
