@@ -156,11 +156,11 @@ std::string first_bad_pixel(const Image& image) {
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x) {
             const Vec3& v = image.at(x, y);
+            const auto where = [&] { return "pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") "; };
             for (int c = 0; c < 3; ++c) {
-                const std::string where = "pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") ";
-                if (std::isnan(v[c])) return where + "is NaN";
-                if (std::isinf(v[c])) return where + "is infinite";
-                if (v[c] < 0) return where + "is negative";
+                if (std::isnan(v[c])) return where() + "is NaN";
+                if (std::isinf(v[c])) return where() + "is infinite";
+                if (v[c] < 0) return where() + "is negative";
             }
         }
     return {};
