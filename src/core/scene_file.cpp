@@ -7,6 +7,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "core/image.h"
 #include "core/sampling.h"
 
 namespace edubpt {
@@ -155,8 +156,8 @@ void read_camera(const Reader& r, const toml::table& root, Scene& scene) {
     if (!ra || ra->size() != 2) r.fail(res, "camera.resolution", "expected [width, height]");
     const auto w = r.integer(ra->get(0), "camera.resolution[0]");
     const auto h = r.integer(ra->get(1), "camera.resolution[1]");
-    if (w <= 0 || h <= 0 || w > 16384 || h > 16384)
-        r.fail(res, "camera.resolution", "width and height must be in 1..16384");
+    if (w <= 0 || h <= 0 || w > kMaxImageSide || h > kMaxImageSide)
+        r.fail(res, "camera.resolution", "width and height must be in 1.." + std::to_string(kMaxImageSide));
     c.width = static_cast<int>(w);
     c.height = static_cast<int>(h);
     c.sensor_center =
