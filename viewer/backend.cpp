@@ -27,18 +27,25 @@ Scene apply_settings(const Scene& base, const RenderSettings& st) {
     return scene;
 }
 
-std::string endless_paths_problem(const Scene& base, const RenderSettings& st) {
+namespace {
+
+// The scene's render settings with the viewer's maximum path length.
+edubpt::RenderSettings with_max_path_length(const Scene& base, int max_path_length) {
     edubpt::RenderSettings render = base.render;
-    render.max_path_length = st.max_path_length;
-    if (paths_end(render)) return "";
+    render.max_path_length = max_path_length;
+    return render;
+}
+
+}  // namespace
+
+std::string endless_paths_problem(const Scene& base, const RenderSettings& st) {
+    if (paths_end(with_max_path_length(base, st.max_path_length))) return "";
     return "the scene turns Russian roulette off: paths need a maximum length (> 0), or they never end";
 }
 
 std::string lesson_length_problem(const Scene& base, const RenderSettings& st) {
     if (st.engine != Engine::Lesson || !Session::algorithm_has_strategies(st.algorithm)) return "";
-    edubpt::RenderSettings render = base.render;
-    render.max_path_length = st.max_path_length;
-    return lesson_bdpt_length_problem(render);
+    return lesson_bdpt_length_problem(with_max_path_length(base, st.max_path_length));
 }
 
 std::string settings_problem(const Scene& base, const RenderSettings& st) {
@@ -47,9 +54,7 @@ std::string settings_problem(const Scene& base, const RenderSettings& st) {
 }
 
 int lowest_max_path_length(const Scene& base) {
-    edubpt::RenderSettings render = base.render;
-    render.max_path_length = 0;  // no limit
-    return paths_end(render) ? 0 : 1;
+    return paths_end(with_max_path_length(base, 0)) ? 0 : 1;  // 0: no limit
 }
 
 // ANCHOR: one_pass
