@@ -28,9 +28,12 @@ def check(files):
 
 
 failures = []
+cases = 0
 
 
 def expect(what, files, code, text=""):
+    global cases
+    cases += 1
     rc, out = check(files)
     if rc != code or text not in out:
         failures.append(f"{what}: expected exit {code} and {text!r}, got exit {rc}: {out.strip()}")
@@ -51,5 +54,5 @@ expect("an error message with a quoted name", {"src/j.cpp": 'auto m = "run \\"" 
 
 for f in failures:
     print(f)
-print(f"code shape checker: {9 - len(failures)} of 9 cases as expected")
+print(f"code shape checker: {cases - len(failures)} of {cases} cases as expected")
 sys.exit(1 if failures else 0)
