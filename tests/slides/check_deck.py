@@ -128,8 +128,7 @@ class Browser:
     def _page_socket(self):
         deadline = time.time() + 30
         while time.time() < deadline:
-            with urllib.request.urlopen(f"http://127.0.0.1:{self.port}/json/list") as r:
-                pages = [t for t in json.load(r) if t["type"] == "page"]
+            pages = self.targets()
             if pages:
                 return pages[0]["webSocketDebuggerUrl"]
             time.sleep(0.1)
