@@ -101,10 +101,18 @@ class Browser:
     """Headless Chromium with one page, spoken to through the DevTools protocol."""
 
     def __init__(self, url):
-        self.profile = tempfile.mkdtemp(prefix="edubpt-chromium-")
         exe = shutil.which("chromium") or shutil.which("chromium-browser")
         if not exe:
             raise RuntimeError(needs.problem("chromium"))
+        self.profile = tempfile.mkdtemp(prefix="edubpt-chromium-")
+        self.process = None
+        try:
+            self._start(exe, url)
+        except BaseException:
+            self.close()
+            raise
+
+    def _start(self, exe, url):
         self.process = subprocess.Popen(
             [exe, "--headless=new", "--no-sandbox", "--disable-gpu", "--no-first-run",
              "--disable-extensions", "--disable-background-networking", "--hide-scrollbars",
@@ -179,11 +187,12 @@ class Browser:
         self.call("Input.dispatchKeyEvent", type="keyUp", **common)
 
     def close(self):
-        self.process.terminate()
-        try:
-            self.process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            self.process.kill()
+        if self.process is not None:
+            self.process.terminate()
+            try:
+                self.process.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
         shutil.rmtree(self.profile, ignore_errors=True)
 
 
