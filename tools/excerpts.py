@@ -92,8 +92,7 @@ def program_output(path, start=None, stop=None):
     cog.outl(f"[`{path}`](../{path})")
     cog.outl("")
     cog.outl("```")
-    for line in output_lines(path, start, stop):
-        cog.outl(line)
+    include_output(path, start, stop)
     cog.outl("```")
 
 
