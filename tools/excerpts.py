@@ -389,7 +389,7 @@ class _Expressions(__import__("string").Formatter):
 def results_text(template):
     """`template` with its fields filled from chapter 10's files: C is the Cornell box's
     results, S the small-light scene's (scene_results); also `sig2` (two significant
-    digits) and `pct` (a fraction in per cent)."""
+    digits)."""
     names = {"C": scene_results("cornell"), "S": scene_results("small-light-glass"), "sig2": sig2}
     for line in _Expressions(names).format(template).split("\n"):
         cog.outl(line)
@@ -503,7 +503,7 @@ def pixel_table(path):
 
 
 class _PixelTable:
-    """t[s, t] for a strategy's row; t.image, t.longer, t.passes, and t.sum(lengths)."""
+    """t[s, t] for a strategy's row; t.image, t.longer, t.passes, and t.red_of(lengths)."""
 
     def __init__(self, path):
         self._t = pixel_table(path)
