@@ -10,8 +10,12 @@ and the source marks the excerpt with `// ANCHOR: sensor_point` and
 `tools/excerpts check` (run by ctest, label `book`) fails when any chapter's
 excerpt differs from its source.
 """
+import csv
+import json
+import math
 import os
 import re
+import string
 
 try:
     import cog  # inside cog; the lint below (python3 tools/excerpts.py) runs without it
@@ -322,7 +326,6 @@ def kernel_sentence(path, name):
 
 def summary_runs(path):
     """SCENE-summary.csv as {study: {run: Figures}}, numbers as floats (None when empty)."""
-    import csv
     studies = {}
     with open(os.path.join(ROOT, path), encoding="utf-8", newline="") as f:
         for row in csv.DictReader(f):
@@ -342,7 +345,6 @@ def scene_results(scene):
     .ref (reference.json), .ref_pinhole when the lens study made one, .meta (the
     run's meta.json: machine, threads, date, seed) and .rise(run): the largest rise
     of the relMSE between two checkpoints (convergence.csv)."""
-    import json
     studies = summary_runs(f"chapters/results/{scene}-summary.csv")
     figures = Figures(alg=studies.get("algorithms", {}), length=studies.get("path-length", {}),
                       lens=studies.get("lens", {}),
@@ -359,7 +361,6 @@ def scene_results(scene):
 def largest_rise(path, run):
     """The largest rise of a run's relMSE from one checkpoint to the next in
     SCENE-convergence.csv: Figures(before, after, seconds_before, seconds_after)."""
-    import csv
     with open(os.path.join(ROOT, path), encoding="utf-8", newline="") as f:
         rows = [r for r in csv.DictReader(f) if r["algorithm"] == run]
     best = None
@@ -374,7 +375,7 @@ def largest_rise(path, run):
                    seconds_after=float(b["seconds"]))
 
 
-class _Expressions(__import__("string").Formatter):
+class _Expressions(string.Formatter):
     """str.format whose fields are Python expressions: "{C.alg['pt'].rel_mse / C.alg['bdpt'].rel_mse:.0f}"."""
 
     def __init__(self, names):
@@ -397,7 +398,6 @@ def results_text(template):
 
 def sig2(x):
     """x to two significant digits, as text: 3.5, 40, 2 800, 28 000."""
-    import math
     if x == 0:
         return "0"
     digits = 1 - int(math.floor(math.log10(abs(x))))
@@ -484,7 +484,6 @@ def results_table(kind):
 def pixel_table(path):
     """A dumped pixel table: Figures(image=[r, g, b], longer=[r, g, b], passes, at)
     indexable by (s, t): Figures(weighted=[r, g, b], unweighted=[r, g, b], weight, length)."""
-    import csv
     table = Figures(image=None, longer=None, passes=None, strategies={})
     with open(os.path.join(ROOT, path), encoding="utf-8", newline="") as f:
         rows = list(csv.reader(f))
