@@ -230,10 +230,9 @@ def cmd_reset(exercises):
     e = find(exercises, state["id"])
     path = ROOT / e["file"]
     text = path.read_text()
-    attempt = current_body(text, e["function"])
-    kept = STATE_DIR / f"{e['id']}-{e['function'].replace('::', '_')}-{time.strftime('%Y%m%d-%H%M%S')}.txt"
-    kept.write_text(attempt)
     start, end = body_span(text, e["function"])
+    kept = STATE_DIR / f"{e['id']}-{e['function'].replace('::', '_')}-{time.strftime('%Y%m%d-%H%M%S')}.txt"
+    kept.write_text(text[start:end])
     path.write_text(text[:start] + state["original"] + text[end:])
     STATE.unlink()
     print(f"{e['function']} is the original again; your attempt is kept in {kept.relative_to(ROOT)}.")
