@@ -263,20 +263,28 @@ def object_deps():
     return deps
 
 
+def compile_commands():
+    """The build's compile commands by the object each writes."""
+    commands = {}
+    with open(DEV_BUILD / "compile_commands.json") as f:
+        for c in json.load(f):
+            args = shlex.split(c["command"])
+            output = args[args.index("-o") + 1]
+            commands[os.path.normpath(os.path.join(c["directory"], output))] = c
+    return commands
+
+
 class Overlay:
-    def __init__(self, program):
+    def __init__(self, program, deps, compile_by_object):
+        """`deps` (object_deps) and `compile_by_object` (compile_commands) are the
+        build's, the same for every program."""
         self.program = program
         commands = ninja("-t", "commands", program).splitlines()[-1]
         self.link = next(part for part in commands.split(" && ")
                          if f" -o {program} " in part + " ")
-        self.deps = object_deps()
+        self.deps = deps
         self.members = {}  # archive -> its member objects in the build
-        with open(DEV_BUILD / "compile_commands.json") as f:
-            self.compile = {}
-            for c in json.load(f):
-                args = shlex.split(c["command"])
-                output = args[args.index("-o") + 1]
-                self.compile[os.path.normpath(os.path.join(c["directory"], output))] = c
+        self.compile = compile_by_object
         # The objects the linker takes: given on its line, or archive members that its
         # map lists as included.
         with tempfile.TemporaryDirectory() as tmp:
@@ -371,9 +379,10 @@ def cmd_selftest(exercises, ids):
     if not prebuilt and not build_dev([e["program"] for e in chosen]):
         return 1
     failures = 0
+    deps, compile_by_object = object_deps(), compile_commands()
     for e in chosen:
         original_text = (ROOT / e["file"]).read_text()
-        overlay = Overlay(e["program"])
+        overlay = Overlay(e["program"], deps, compile_by_object)
         t0 = time.monotonic()
         # The original passes every claim.
         for claim in e["claims"]:
