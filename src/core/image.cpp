@@ -39,6 +39,13 @@ void commit(const std::string& tmp, const std::string& path) {
     }
 }
 
+// tinyexr's error `err` (freed here) as "PATH: WHAT: MESSAGE".
+[[noreturn]] void throw_exr_error(const std::string& path, const char* what, const char* err) {
+    const std::string message = err ? err : "unknown error";
+    if (err) FreeEXRErrorMessage(err);
+    throw std::runtime_error(path + ": " + what + ": " + message);
+}
+
 // The writers write `file` (the temporary name) and name `path` (the final one) in messages.
 void write_pfm(const std::string& file, const std::string& path, const Image& im) {
     std::FILE* f = std::fopen(file.c_str(), "wb");
@@ -62,9 +69,7 @@ void write_exr(const std::string& file, const std::string& path, const Image& im
     const char* err = nullptr;
     // save_as_fp16 = 0: full 32-bit floats.
     if (SaveEXR(rgb.data(), im.width, im.height, 3, 0, file.c_str(), &err) != TINYEXR_SUCCESS) {
-        std::string msg = err ? err : "unknown error";
-        if (err) FreeEXRErrorMessage(err);
-        throw std::runtime_error(path + ": cannot write EXR: " + msg);
+        throw_exr_error(path, "cannot write EXR", err);
     }
 }
 
@@ -120,9 +125,7 @@ Image read_exr(const std::string& path) {
     InitEXRHeader(&header);
     const char* header_err = nullptr;
     if (ParseEXRHeaderFromFile(&header, &version, path.c_str(), &header_err) != TINYEXR_SUCCESS) {
-        std::string msg = header_err ? header_err : "unknown error";
-        if (header_err) FreeEXRErrorMessage(header_err);
-        throw std::runtime_error(path + ": cannot read EXR: " + msg);
+        throw_exr_error(path, "cannot read EXR", header_err);
     }
     const long long hw = (long long)header.data_window.max_x - header.data_window.min_x + 1;
     const long long hh = (long long)header.data_window.max_y - header.data_window.min_y + 1;
@@ -133,9 +136,7 @@ Image read_exr(const std::string& path) {
     int w = 0, h = 0;
     const char* err = nullptr;
     if (LoadEXR(&rgba, &w, &h, path.c_str(), &err) != TINYEXR_SUCCESS) {
-        std::string msg = err ? err : "unknown error";
-        if (err) FreeEXRErrorMessage(err);
-        throw std::runtime_error(path + ": cannot read EXR: " + msg);
+        throw_exr_error(path, "cannot read EXR", err);
     }
     Image im(w, h);
     for (size_t i = 0; i < im.pixels.size(); ++i)
@@ -241,16 +242,15 @@ unsigned char to_srgb8(double v) {
     return static_cast<unsigned char>(std::lround(s * 255.0));
 }
 
-void write_image(const std::string& path, const Image& image, double exposure) {
-    const ImageFormat format = image_format_of(path);
+// Writes `path` through a temporary file beside it, renamed into place when
+// `write(tmp)` has written it whole: a reader never sees half a file, and a
+// second Ctrl-C during the writing removes the temporary (core/stop_signals.h).
+template <typename Write>
+void write_through_temporary(const std::string& path, Write write) {
     const std::string tmp = temporary_name(path);
-    set_file_being_written(tmp.c_str());  // a second Ctrl-C removes it
+    set_file_being_written(tmp.c_str());
     try {
-        switch (format) {
-        case ImageFormat::Png: write_png(tmp, path, image, exposure); break;
-        case ImageFormat::Pfm: write_pfm(tmp, path, image); break;
-        case ImageFormat::Exr: write_exr(tmp, path, image); break;
-        }
+        write(tmp);
         commit(tmp, path);
     } catch (...) {
         std::filesystem::remove(tmp);
@@ -258,6 +258,17 @@ void write_image(const std::string& path, const Image& image, double exposure) {
         throw;
     }
     set_file_being_written(nullptr);
+}
+
+void write_image(const std::string& path, const Image& image, double exposure) {
+    const ImageFormat format = image_format_of(path);
+    write_through_temporary(path, [&](const std::string& tmp) {
+        switch (format) {
+        case ImageFormat::Png: write_png(tmp, path, image, exposure); break;
+        case ImageFormat::Pfm: write_pfm(tmp, path, image); break;
+        case ImageFormat::Exr: write_exr(tmp, path, image); break;
+        }
+    });
 }
 
 Image read_image(const std::string& path) {
@@ -269,25 +280,12 @@ Image read_image(const std::string& path) {
 }
 
 void write_text_file(const std::string& path, const std::string& text) {
-    const std::string tmp = temporary_name(path);
-    set_file_being_written(tmp.c_str());
-    {
+    write_through_temporary(path, [&](const std::string& tmp) {
         std::ofstream out(tmp, std::ios::binary);
         out << text;
         out.close();
-        if (!out) {
-            std::filesystem::remove(tmp);
-            set_file_being_written(nullptr);
-            throw std::runtime_error(path + ": cannot write");
-        }
-    }
-    try {
-        commit(tmp, path);
-    } catch (...) {
-        set_file_being_written(nullptr);
-        throw;
-    }
-    set_file_being_written(nullptr);
+        if (!out) throw std::runtime_error(path + ": cannot write");
+    });
 }
 
 }  // namespace edubpt
