@@ -78,6 +78,8 @@ struct PathPdfs {
 // Whether strategy s (s light vertices) can make the path at all: no connection
 // touches a specular vertex. Pdfs that are zero (a pinhole's lens) come on top.
 bool strategy_possible(const PathPdfs& pdfs, int s);
+// p_i of every strategy i = 0 .. k+1 (i light vertices), 0 where it is not possible.
+std::vector<double> strategy_pdfs(const PathPdfs& pdfs);
 
 // ANCHOR: mis_weight_decl
 // MIS weight of strategy s for a path, by the ratio recurrence (the lesson's BDPT

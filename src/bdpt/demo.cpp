@@ -46,22 +46,6 @@ const char* what(const Scene& scene, const PathPoint& p) {
     return "diffuse";
 }
 
-// p_i of every strategy i = 0 .. k+1 (i light vertices): the product of the
-// light side's pdfs of z_0 .. z_{i-1} and the eye side's of z_i .. z_k; 0 where a
-// connection would touch a specular vertex.
-std::vector<double> strategy_pdfs(const PathPdfs& pdfs) {
-    const int k = pdfs.length();
-    std::vector<double> p(k + 2, 0.0);
-    for (int i = 0; i <= k + 1; ++i) {
-        if (!strategy_possible(pdfs, i)) continue;
-        double product = 1.0;
-        for (int j = 0; j < i; ++j) product *= pdfs.light[j];
-        for (int j = i; j <= k; ++j) product *= pdfs.eye[j];
-        p[i] = product;
-    }
-    return p;
-}
-
 // w_s = p_s^beta / sum_i p_i^beta straight from the p_i (beta 1: balance, 2: power).
 double weight_from(const std::vector<double>& p, int s, double beta) {
     double sum = 0;

@@ -93,14 +93,12 @@ InspectedVertex inspected(const Scene& scene, const Camera& camera, const Vec3& 
 void fill_strategies(InspectedConnection& c) {
     const PathPdfs& pdfs = c.pdfs;
     const int k = pdfs.length();
+    const std::vector<double> p = strategy_pdfs(pdfs);
     c.p.assign(k + 2, 0.0);
     c.possible.assign(k + 2, false);
     for (int i = 0; i <= k + 1; ++i) {
-        double p = 1;
-        for (int j = 0; j < i; ++j) p *= pdfs.light[j];
-        for (int j = i; j <= k; ++j) p *= pdfs.eye[j];
-        c.possible[i] = strategy_possible(pdfs, i) && p > 0;
-        if (c.possible[i]) c.p[i] = p;
+        c.possible[i] = p[i] > 0;  // possible, and no zero pdf (a pinhole's lens)
+        if (c.possible[i]) c.p[i] = p[i];
     }
     for (int h = 0; h < kInspectHeuristics; ++h) {
         c.weights[h].assign(k + 2, 0.0);

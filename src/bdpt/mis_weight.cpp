@@ -26,6 +26,23 @@ bool strategy_possible(const PathPdfs& pdfs, int s) {
 }
 // ANCHOR_END: strategy_possible
 
+// p_i of every strategy i = 0 .. k+1 written out (lecture Part 6): the product of
+// the light side's pdfs of z_0 .. z_{i-1} and the eye side's of z_i .. z_k; 0 where
+// the strategy cannot make the path. The worked example and the inspector show
+// these; mis_weight itself never multiplies them (it takes their ratios).
+std::vector<double> strategy_pdfs(const PathPdfs& pdfs) {
+    const int k = pdfs.length();
+    std::vector<double> p(k + 2, 0.0);
+    for (int i = 0; i <= k + 1; ++i) {
+        if (!strategy_possible(pdfs, i)) continue;
+        double product = 1.0;
+        for (int j = 0; j < i; ++j) product *= pdfs.light[j];
+        for (int j = i; j <= k; ++j) product *= pdfs.eye[j];
+        p[i] = product;
+    }
+    return p;
+}
+
 // ANCHOR: mis_weight
 // The weight of strategy s by the ratio recurrence (lecture Part 6,
 // MISの重みの効率的計算): no products, O(k) for a path of k segments.
