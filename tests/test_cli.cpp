@@ -11,7 +11,6 @@
 #include <regex>
 #include <set>
 #include <sstream>
-#include <unistd.h>
 
 #include "core/image.h"
 #include "support/needs.h"
@@ -434,18 +433,8 @@ namespace fr = edubpt::flag_rules;
 
 // What edubpt prints and returns for `e` (report_parse_error), stderr captured.
 std::pair<int, std::string> reported(const CLI::App& app, const CLI::ParseError& e) {
-    std::fflush(stderr);
-    FILE* captured = std::tmpfile();
-    const int saved = ::dup(2);
-    ::dup2(::fileno(captured), 2);
-    const int status = edubpt::report_parse_error(app, e, "edubpt");
-    std::fflush(stderr);
-    ::dup2(saved, 2);
-    ::close(saved);
-    std::rewind(captured);
-    std::string text;
-    for (int c; (c = std::fgetc(captured)) != EOF;) text += char(c);
-    std::fclose(captured);
+    int status = 0;
+    const std::string text = edubpt::testing::stderr_of([&] { status = edubpt::report_parse_error(app, e, "edubpt"); });
     return {status, text};
 }
 

@@ -5,8 +5,6 @@
 // Then `edubpt converge`'s steps one by one (plan, files, the reference's side-car,
 // the flags), without long renders.
 #include <doctest/doctest.h>
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -23,6 +21,7 @@
 #include "core/input_error.h"
 #include "core/render_rules.h"
 #include "core/scene_file.h"
+#include "support/process.h"
 
 using namespace edubpt;
 
@@ -334,21 +333,6 @@ std::string input_error_of(F&& f) {
     return "";
 }
 
-// What `f` writes to stderr (file descriptor 2), through a file.
-template <class F>
-std::string stderr_of(F&& f, const fs::path& file) {
-    std::fflush(stderr);
-    const int saved = dup(2), fd = open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(fd, 2);
-    close(fd);
-    f();
-    std::fflush(stderr);
-    dup2(saved, 2);
-    close(saved);
-    std::ifstream in(file);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 // A result of two checkpoints, as a run of `spp` passes would leave it.
 ConvergenceResult fabricated_result(double rel_mse, std::int64_t spp) {
     ConvergenceResult r;
@@ -551,7 +535,7 @@ TEST_CASE("the reference's side-car: written and read back as JSON; each fault n
         a.reference = exr;
         CHECK(input_error_of([&] { run_converge(a); }) == json + R"(: spp: expected an integer, found "lots")");
         int status = 0;
-        const std::string err = stderr_of([&] { status = run_converge_command(a); }, dir / "stderr.txt");
+        const std::string err = testing::stderr_of([&] { status = run_converge_command(a); });
         CHECK(status == kExitBadInput);
         CHECK(err == "edubpt: " + json + ": spp: expected an integer, found \"lots\"\n");
         CHECK_FALSE(fs::exists(out));

@@ -5,7 +5,9 @@
 // moments. No shell: the arguments reach the program as they are.
 #pragma once
 #include <sys/types.h>
+#include <unistd.h>
 
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <utility>
@@ -44,6 +46,25 @@ struct ProcessOptions {
     std::function<void(double seconds)> while_running;  // called about every half millisecond
     bool merge_stderr = false;  // stderr into `out`, interleaved as written (as 2>&1)
 };
+
+// What `f` writes to this process's stderr (file descriptor 2) while it runs, through
+// a temporary file (std::tmpfile).
+template <class F>
+std::string stderr_of(F&& f) {
+    std::fflush(stderr);
+    FILE* captured = std::tmpfile();
+    const int saved = ::dup(2);
+    ::dup2(::fileno(captured), 2);
+    f();
+    std::fflush(stderr);
+    ::dup2(saved, 2);
+    ::close(saved);
+    std::rewind(captured);
+    std::string text;
+    for (int c; (c = std::fgetc(captured)) != EOF;) text += char(c);
+    std::fclose(captured);
+    return text;
+}
 
 // Run `program` (a path, or a name looked up in PATH) with `args`; stdin is /dev/null.
 ProcessResult run_process(const std::string& program, const std::vector<std::string>& args,
