@@ -60,12 +60,6 @@ bool check_round_line(const std::string& line, const std::string& a, const std::
     return true;
 }
 
-int count_lines(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n;
-}
-
 // The commands `edubpt --help` lists under "Subcommands:".
 std::set<std::string> listed_commands(const std::string& help) {
     std::set<std::string> names;
@@ -183,7 +177,7 @@ TEST_CASE("a bad scene file: one line file:line: field: message, exit 2, no outp
     const fs::path out = dir / "out.png";
     const Run r = run("render " + scene.string() + " --spp 1 -q -o " + out.string());
     CHECK(r.status == 2);
-    CHECK(count_lines(r.err) == 1);
+    CHECK(r.err_lines() == 1);
     CHECK(r.err.rfind(scene.string() + ":12: camera.lens_radius: must be >= 0", 0) == 0);
     CHECK_FALSE(fs::exists(out));
     for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename() != "out.png");
@@ -223,7 +217,7 @@ TEST_CASE("a flag's error points at the help of the command it belongs to") {
         const Run r = run(command + " scenes/cornell.toml " + flag);
         CHECK(r.status == 2);
         CHECK(r.err.find("(see edubpt " + command + " --help)\n") != std::string::npos);
-        CHECK(count_lines(r.err) == 1);
+        CHECK(r.err_lines() == 1);
     }
     const Run top = run("--frobnicate");
     CHECK(top.status == 2);
@@ -414,7 +408,7 @@ TEST_CASE("bench-compare times two builds in turns and prints new / old per algo
         CAPTURE(args);
         const Run bad = run_process("tools/bench-compare", words(args));
         CHECK(bad.status == 2);
-        CHECK(count_lines(bad.err) == 1);
+        CHECK(bad.err_lines() == 1);
     }
     CHECK(run_process("tools/bench-compare", {old_dir, "/nonexistent"}).err.find("/nonexistent/edubpt") !=
           std::string::npos);

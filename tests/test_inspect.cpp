@@ -407,7 +407,7 @@ TEST_CASE("edubpt inspect prints the sample as JSON and refuses bad input before
         CHECK(run(args) == 2);
         const std::string e = last.err;
         CHECK(e.rfind(b.message, 0) == 0);
-        CHECK(std::count(e.begin(), e.end(), '\n') == 1);
+        CHECK(last.err_lines() == 1);
         CHECK(!fs::exists(fresh));
         CHECK(last.out.empty());
     }

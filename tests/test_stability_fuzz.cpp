@@ -111,12 +111,6 @@ ProcessResult run_within(const std::vector<std::string>& args, double seconds) {
     return edubpt::testing::run_edubpt(args, deadline);
 }
 
-int count_lines(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n;
-}
-
 }  // namespace
 
 TEST_CASE("mutated scene files: a SceneError file:line: field: message, or a valid scene") {
@@ -181,7 +175,7 @@ TEST_CASE("mutated scene files: a SceneError file:line: field: message, or a val
             cli_rendered += fs::exists(out);
         } else {
             CHECK(r.status == 2);
-            CHECK(count_lines(r.err) == 1);
+            CHECK(r.err_lines() == 1);
             CHECK(r.err == message + "\n");  // the same one line as the parser's
             CHECK_FALSE(fs::exists(out));
         }
@@ -239,7 +233,7 @@ TEST_CASE("mutated command lines: exit 0 with an image or exit 2 and no output, 
         if (r.status == 2) {
             ++bad;
             CHECK_FALSE(r.err.empty());
-            CHECK(count_lines(r.err) <= 2);  // CLI11 adds "Run with --help for more information."
+            CHECK(r.err_lines() <= 2);  // CLI11 adds "Run with --help for more information."
             CHECK_FALSE(fs::exists(out));
         } else if (r.status == 0) {
             ++ok;
@@ -274,7 +268,7 @@ TEST_CASE("numbers a command line must refuse: a clear error, exit 2, no output"
         CHECK_FALSE(r.timed_out);
         CHECK(r.signal == 0);
         CHECK(r.status == 2);
-        CHECK(count_lines(r.err) <= 2);
+        CHECK(r.err_lines() <= 2);
         CHECK_FALSE(fs::exists(out));
     }
     fs::remove_all(dir);
