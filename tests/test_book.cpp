@@ -14,7 +14,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-#include <unistd.h>
 
 #include "bdpt/bdpt.h"
 #include "core/material.h"
@@ -23,6 +22,7 @@
 #include "russian_roulette/roulette_step.h"
 #include "support/needs.h"
 #include "support/process.h"
+#include "support/test_scenes.h"
 
 namespace fs = std::filesystem;
 using namespace edubpt;
@@ -332,8 +332,7 @@ TEST_CASE("the book's lint passes on the chapters and fails on deliberate drifts
     drifts.push_back({"pasted.md", chapter + "\n```\n| 0.95 | 1.999809 |   0.000268 |\n```\n",
                       {"block typed by hand"}});
 
-    const fs::path dir = fs::temp_directory_path() / ("edubpt-book-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
+    const fs::path dir = testing::scratch_dir("book", "drifts");
     std::vector<std::string> files = {"tools/excerpts.py"};
     for (const Drift& d : drifts) {
         std::ofstream(dir / d.name) << d.text;

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <filesystem>
 #include <sstream>
-#include <unistd.h>
 
 #include "core/image.h"
 #include "core/rng.h"
@@ -74,11 +73,9 @@ std::string mutate_scene(const std::string& text, edubpt::Rng& rng) {
     return out;
 }
 
-// One case: a scene (mutated or not) and flags (random or not), run and checked.
-// Returns the exit status.
+// One case: a scene (mutated or not) and flags (random or not), run and checked in
+// `dir` (empty). Returns the exit status.
 int fuzz_case(const std::string& base_scene, edubpt::Rng& rng, const fs::path& dir, bool slow, int index) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
     const std::string scene = rng.uniform() < 0.7 ? mutate_scene(base_scene, rng) : base_scene;
     SceneText(scene).write(dir / "scene.toml");
     const fs::path out = dir / "out.pfm";
@@ -130,9 +127,10 @@ int fuzz_case(const std::string& base_scene, edubpt::Rng& rng, const fs::path& d
 void fuzz(int cases, bool slow, std::uint64_t seed) {
     const std::string base = SceneText::file("scenes/cornell.toml").resolution(4, 3).text();
     edubpt::Rng rng(seed);
-    const fs::path dir = fs::temp_directory_path() / ("edubpt-fuzz-" + std::to_string(::getpid()));
+    fs::path dir;
     int rendered = 0, refused = 0;
     for (int i = 0; i < cases; ++i) {
+        dir = edubpt::testing::scratch_dir("fuzz", "render");  // fresh for each case
         const int status = fuzz_case(base, rng, dir, slow, i);
         rendered += status == 0;
         refused += status == 2;

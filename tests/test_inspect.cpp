@@ -356,9 +356,7 @@ TEST_CASE("t = 0: a light subpath that crosses the lens is listed with the pixel
 }
 
 TEST_CASE("edubpt inspect prints the sample as JSON and refuses bad input before writing anything") {
-    const fs::path dir = fs::temp_directory_path() / ("edubpt-inspect-" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = scratch_dir("inspect", "command");
     ProcessResult last;  // of the last run: its stdout and stderr
     auto run = [&](const std::vector<std::string>& args) {
         last = run_edubpt(args);
