@@ -32,14 +32,8 @@ namespace {
 const fs::path kSource = EDUBPT_SOURCE_DIR;
 const fs::path kBinary = EDUBPT_BINARY_DIR;
 
-std::string file_text(const fs::path& path) {
-    std::ifstream in(path);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
 using testing::ProcessResult;
+using testing::read_text;
 
 // `program` run from the top of the repository: its status, and its stdout and
 // stderr together in `out`.
@@ -67,7 +61,7 @@ void check_program_output(const std::string& name) {
     REQUIRE_MESSAGE(fs::exists(program), program.string() << " is not built");
     const ProcessResult run = run_from_top(program.string(), {});
     REQUIRE(run.status == 0);
-    const std::string committed = file_text(kSource / "chapters" / "results" / (name + ".txt"));
+    const std::string committed = read_text(kSource / "chapters" / "results" / (name + ".txt"));
     CHECK_MESSAGE(run.out == committed, "chapters/results/" << name << ".txt is stale: tools/make-figures --outputs");
 }
 
@@ -122,7 +116,7 @@ TEST_CASE("chapter 2's chi-square lines are what test_sampling prints" * doctest
     this_build.env = {{"EDUBPT_BUILD", kBinary.string()}};
     const ProcessResult run = run_from_top("tools/make-figures", {"--sampling-lines"}, this_build);
     REQUIRE(run.status == 0);
-    CHECK(run.out == file_text(kSource / "chapters/results/sampling.txt"));
+    CHECK(run.out == read_text(kSource / "chapters/results/sampling.txt"));
 }
 
 TEST_CASE("the worked MIS example: a traced 5-vertex path, its p_i recomputed, weights explicit = recurrence") {
@@ -270,7 +264,7 @@ TEST_CASE("chapter 8: beside the light, N light subpaths per pass outweigh the p
 
 TEST_CASE("chapter 5: glass choosing reflection by F or by 1/2 gives the same mean, a larger variance by 1/2") {
     // chapters/results/path_tracing.txt, rerun by the test above.
-    const std::string text = file_text(kSource / "chapters/results/path_tracing.txt");
+    const std::string text = read_text(kSource / "chapters/results/path_tracing.txt");
     const std::vector<std::string> exact = row_cells(text, "F: the path tracer (trace_radiance)");
     const std::vector<std::string> fresnel = row_cells(text, "F: this code's choice, step by step");
     const std::vector<std::string> half = row_cells(text, "1/2: the original code's choice");
@@ -296,7 +290,7 @@ TEST_CASE("the book's lint passes on the chapters and fails on deliberate drifts
 
     // Copies of chapter 1, each with one drift, linted in one run: each must get
     // its own problem line, "FILE:LINE: message".
-    const std::string chapter = file_text(kSource / "chapters/01-russian-roulette.md");
+    const std::string chapter = read_text(kSource / "chapters/01-russian-roulette.md");
     auto replaced = [&](const std::string& text, const std::string& from, const std::string& to) {
         const auto at = text.find(from);
         REQUIRE_MESSAGE(at != std::string::npos, from);
