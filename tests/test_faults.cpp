@@ -25,7 +25,7 @@ using edubpt::testing::SceneText;
 namespace {
 
 using edubpt::testing::kEdubpt;
-const std::string kViewer = std::string(EDUBPT_BINARY_DIR) + "/edubpt-viewer-headless";
+const std::string& kViewer = edubpt::testing::kViewerHeadless;  // a short name for the cases' table
 
 using edubpt::testing::read_text;
 

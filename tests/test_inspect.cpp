@@ -414,9 +414,8 @@ TEST_CASE("edubpt inspect prints the sample as JSON and refuses bad input before
 
 TEST_CASE("the viewer's inspect mode: a scripted click traces the sample and draws x1 on the clicked pixel" *
           doctest::test_suite("slow")) {
-    const fs::path headless = fs::path(EDUBPT_BINARY_DIR) / "edubpt-viewer-headless";
-    if (!fs::exists(headless)) {
-        MESSAGE("skipped: " << headless << " was not built (EDUBPT_VIEWER=OFF?)");
+    if (!fs::exists(kViewerHeadless)) {
+        MESSAGE("skipped: " << kViewerHeadless << " was not built (EDUBPT_VIEWER=OFF?)");
         return;
     }
     const fs::path dir = fs::path(EDUBPT_BINARY_DIR) / "test-inspect";
@@ -430,7 +429,7 @@ TEST_CASE("the viewer's inspect mode: a scripted click traces the sample and dra
     const fs::path json = dir / "inspection.json", layout = dir / "layout.json", shot = dir / "screen.png";
     fs::remove(json);
     const ProcessResult viewer = run_process(
-        headless.string(), {scene_file.string(), "--spp", "1", "--fps", "30", "--width", "1200", "--height", "700", "-q",
+        kViewerHeadless, {scene_file.string(), "--spp", "1", "--fps", "30", "--width", "1200", "--height", "700", "-q",
                             "--inspect", "--inspect-sample", std::to_string(sample), "--click-pixel",
                             std::to_string(px) + "," + std::to_string(py), "--dump-inspection", json.string(),
                             "--dump-layout", layout.string(), "--screenshot", shot.string()});

@@ -69,15 +69,14 @@ int run(const std::string& program, const std::string& args, std::string* err = 
     return r.status;
 }
 
-const fs::path kHeadless = fs::path(EDUBPT_BINARY_DIR) / "edubpt-viewer-headless";
 int run_headless(const std::string& args, std::string* err = nullptr) {
-    return run(kHeadless.string(), "--fps 30 " + args, err);
+    return run(testing::kViewerHeadless, "--fps 30 " + args, err);
 }
 int run_cli(const std::string& args) { return run(testing::kEdubpt, args); }
 // Configured with -DEDUBPT_VIEWER=OFF there is no viewer to test.
 bool no_viewer() {
-    if (fs::exists(kHeadless)) return false;
-    MESSAGE("skipped: " << kHeadless << " was not built (EDUBPT_VIEWER=OFF?)");
+    if (fs::exists(testing::kViewerHeadless)) return false;
+    MESSAGE("skipped: " << testing::kViewerHeadless << " was not built (EDUBPT_VIEWER=OFF?)");
     return true;
 }
 

@@ -17,6 +17,9 @@ namespace edubpt::testing {
 
 // build/edubpt, the program the command-line tests run.
 inline const std::string kEdubpt = std::string(EDUBPT_BINARY_DIR) + "/edubpt";
+// build/edubpt-viewer-headless, the viewer without a window (absent if built with
+// EDUBPT_VIEWER=OFF).
+inline const std::string kViewerHeadless = std::string(EDUBPT_BINARY_DIR) + "/edubpt-viewer-headless";
 
 struct ProcessResult {
     bool started = false;    // false: the program could not be started (no such file, not executable)
