@@ -40,7 +40,11 @@ foreach(source ${test_sources})
   if(test_text MATCHES "kEdubpt|run_edubpt|EDUBPT_BINARY_DIR")
     add_dependencies(${stem} edubpt)
   endif()
-  if(test_text MATCHES "app/bench\\.h|converge_command\\.h")  # tests a subcommand's code
+  # A program that includes a header of src/app/ other than algorithms.h (a subcommand's
+  # code, the flags' rules and errors: CLI11), or converge's command, links edubpt_app.
+  string(REGEX MATCHALL "#include \"app/[A-Za-z0-9_]+\\.h\"" app_headers "${test_text}")
+  list(REMOVE_ITEM app_headers "#include \"app/algorithms.h\"")
+  if(app_headers OR test_text MATCHES "converge_command\\.h")
     target_link_libraries(${stem} PRIVATE edubpt_app)
   endif()
   # OMP_WAIT_POLICY=PASSIVE (set by discover_tests.py): threads that wait at the end of
