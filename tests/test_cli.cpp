@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "app/flag_rules.h"
 #include "core/image.h"
 #include "support/needs.h"
 #include "support/process.h"
@@ -419,8 +420,6 @@ TEST_CASE("bench-compare times two builds in turns and prints new / old per algo
 // The flags' rules (src/app/flag_rules.h), in-process: each validator on a flag of
 // a CLI::App parsed as edubpt parses its command line, and the line
 // report_parse_error prints for what it refuses.
-#include "app/flag_rules.h"
-
 namespace {
 
 namespace fr = edubpt::flag_rules;

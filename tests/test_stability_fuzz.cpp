@@ -9,10 +9,6 @@
 #include <doctest/doctest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <unistd.h>
-
 #include <string>
 #include <vector>
 
