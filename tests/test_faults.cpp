@@ -25,15 +25,8 @@ namespace {
 
 using edubpt::testing::kEdubpt;
 const std::string& kViewer = edubpt::testing::kViewerHeadless;  // a short name for the cases' table
-
 using edubpt::testing::read_text;
-
-// The program run for one case: killed past `deadline_seconds`.
-ProcessResult run_for(const std::string& program, const std::vector<std::string>& args, double deadline_seconds) {
-    edubpt::testing::ProcessOptions options;
-    options.timeout_seconds = deadline_seconds;
-    return edubpt::testing::run_process(program, args, options);
-}
+using edubpt::testing::run_with_deadline;
 
 // scenes/cornell.toml at 8x6 pixels, with `from` replaced by `to` (once each).
 SceneText small_cornell(const std::vector<std::pair<std::string, std::string>>& edits = {}) {
@@ -86,7 +79,7 @@ void check_bad_input(const BadInput& c) {
     std::vector<std::string> args;
     for (const std::string& a : c.args) args.push_back(in_dir(a));
     const std::string words = in_dir(c.words);
-    const ProcessResult r = run_for(c.program, args, 20);
+    const ProcessResult r = run_with_deadline(c.program, args, 20);
     CAPTURE(r.err);
     REQUIRE(r.started);
     CHECK_FALSE(r.timed_out);
@@ -264,7 +257,7 @@ TEST_CASE("signals during rendering and during writing: every output complete or
     };
     const fs::path whole = base / "whole";
     fs::create_directories(whole);
-    const ProcessResult full = run_for(kEdubpt, args_for(whole), 120);
+    const ProcessResult full = run_with_deadline(kEdubpt, args_for(whole), 120);
     REQUIRE(full.status == 0);
     const double total = full.seconds;
     MESSAGE("an uninterrupted run takes " << total << " s");
@@ -324,10 +317,11 @@ SceneText furnace_one_pixel(int max_path_length) {
 // One sample of that pixel with `engine`: its exit status, its peak memory, its time.
 ProcessResult furnace_run(int max_path_length, const std::string& engine, const fs::path& dir) {
     furnace_one_pixel(max_path_length).write(dir / "furnace.toml");
-    const ProcessResult r =
-        run_for(kEdubpt, {"render", (dir / "furnace.toml").string(), "-q", "--algo", "bdpt", "--engine", engine,
-                          "--spp", "1", "--threads", "1", "-o", (dir / "furnace.pfm").string()},
-                600);
+    const ProcessResult r = run_with_deadline(kEdubpt,
+                                              {"render", (dir / "furnace.toml").string(), "-q", "--algo", "bdpt",
+                                               "--engine", engine, "--spp", "1", "--threads", "1", "-o",
+                                               (dir / "furnace.pfm").string()},
+                                              600);
     MESSAGE(engine << ", max path length " << max_path_length << ": " << r.seconds << " s, max RSS "
                    << r.max_rss_kib / 1024 << " MiB");
     return r;
@@ -371,9 +365,10 @@ TEST_CASE("one BDPT sample at the longest path allowed: bounded memory and time"
     CHECK(lesson.seconds < 60);
     // One more and it is refused, saying the limit.
     furnace_one_pixel(edubpt::kMaxLessonPathLengthWithoutRoulette + 1).write(dir / "furnace.toml");
-    const ProcessResult refused = run_for(kEdubpt, {"render", (dir / "furnace.toml").string(), "-q", "--algo", "bdpt",
-                                                    "--engine", "lesson", "-o", (dir / "x.pfm").string()},
-                                          20);
+    const ProcessResult refused = run_with_deadline(kEdubpt,
+                                                    {"render", (dir / "furnace.toml").string(), "-q", "--algo", "bdpt",
+                                                     "--engine", "lesson", "-o", (dir / "x.pfm").string()},
+                                                    20);
     CHECK(refused.status == 2);
     CHECK(refused.err.find("at most " + std::to_string(edubpt::kMaxLessonPathLengthWithoutRoulette)) !=
           std::string::npos);

@@ -23,8 +23,9 @@ using namespace edubpt;
 namespace {
 
 using edubpt::testing::ProcessResult;
-
+using testing::kEdubpt;
 using testing::read_text;
+using testing::run_with_deadline;
 
 std::vector<fs::path> scene_files() {
     std::vector<fs::path> files;
@@ -100,13 +101,6 @@ std::string mutate(const std::string& text, Rng& rng) {
     return t;
 }
 
-// Run edubpt with `args`, killed after `seconds`.
-ProcessResult run_within(const std::vector<std::string>& args, double seconds) {
-    edubpt::testing::ProcessOptions deadline;
-    deadline.timeout_seconds = seconds;
-    return edubpt::testing::run_edubpt(args, deadline);
-}
-
 }  // namespace
 
 TEST_CASE("mutated scene files: a SceneError file:line: field: message, or a valid scene") {
@@ -160,7 +154,8 @@ TEST_CASE("mutated scene files: a SceneError file:line: field: message, or a val
             continue;
         testing::SceneText(text, name).write(name);
         const fs::path out = dir / ("out" + std::to_string(i) + ".pfm");
-        const ProcessResult r = run_within({"render", name, "--spp", "1", "-q", "-o", out.string()}, 60);
+        const ProcessResult r =
+            run_with_deadline(kEdubpt, {"render", name, "--spp", "1", "-q", "-o", out.string()}, 60);
         ++cli_runs;
         CAPTURE(r.err);
         CHECK_FALSE(r.timed_out);
@@ -221,7 +216,7 @@ TEST_CASE("mutated command lines: exit 0 with an image or exit 2 and no output, 
         for (const auto& a : args) line += a + " ";
         CAPTURE(line);
         fs::remove(out);
-        const ProcessResult r = run_within(args, 60);
+        const ProcessResult r = run_with_deadline(kEdubpt, args, 60);
         CAPTURE(r.err);
         CHECK_FALSE(r.timed_out);
         CHECK(r.signal == 0);
@@ -259,7 +254,7 @@ TEST_CASE("numbers a command line must refuse: a clear error, exit 2, no output"
         args.insert(args.end(), flags.begin(), flags.end());
         CAPTURE(flags[0] + " " + flags[1]);
         fs::remove(out);
-        const ProcessResult r = run_within(args, 5);
+        const ProcessResult r = run_with_deadline(kEdubpt, args, 5);
         CAPTURE(r.err);
         CHECK_FALSE(r.timed_out);
         CHECK(r.signal == 0);

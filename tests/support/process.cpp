@@ -157,6 +157,13 @@ ProcessResult run_edubpt(const std::vector<std::string>& args, const ProcessOpti
     return run_process(kEdubpt, args, options);
 }
 
+ProcessResult run_with_deadline(const std::string& program, const std::vector<std::string>& args,
+                                double deadline_seconds) {
+    ProcessOptions options;
+    options.timeout_seconds = deadline_seconds;
+    return run_process(program, args, options);
+}
+
 std::vector<std::string> words(const std::string& text) {
     std::vector<std::string> all;
     std::istringstream in(text);

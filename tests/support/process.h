@@ -76,6 +76,10 @@ ProcessResult run_process(const std::string& program, const std::vector<std::str
 // The same for build/edubpt.
 ProcessResult run_edubpt(const std::vector<std::string>& args, const ProcessOptions& options = {});
 
+// `program` run with `args`, killed (SIGKILL) past `deadline_seconds`.
+ProcessResult run_with_deadline(const std::string& program, const std::vector<std::string>& args,
+                                double deadline_seconds);
+
 // `text` line by line.
 std::vector<std::string> lines_of(const std::string& text);
 
