@@ -11,8 +11,8 @@
 #include <regex>
 #include <set>
 #include <sstream>
-#include <unistd.h>
 
+#include "app/flag_rules.h"
 #include "core/image.h"
 #include "support/needs.h"
 #include "support/process.h"
@@ -59,12 +59,6 @@ bool check_round_line(const std::string& line, const std::string& a, const std::
     CHECK(rate_b > 0);
     CHECK(std::abs(printed - rate_b / rate_a) <= tolerance);
     return true;
-}
-
-int count_lines(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n;
 }
 
 // The commands `edubpt --help` lists under "Subcommands:".
@@ -184,7 +178,7 @@ TEST_CASE("a bad scene file: one line file:line: field: message, exit 2, no outp
     const fs::path out = dir / "out.png";
     const Run r = run("render " + scene.string() + " --spp 1 -q -o " + out.string());
     CHECK(r.status == 2);
-    CHECK(count_lines(r.err) == 1);
+    CHECK(r.err_lines() == 1);
     CHECK(r.err.rfind(scene.string() + ":12: camera.lens_radius: must be >= 0", 0) == 0);
     CHECK_FALSE(fs::exists(out));
     for (const auto& e : fs::directory_iterator(dir)) CHECK(e.path().filename() != "out.png");
@@ -224,7 +218,7 @@ TEST_CASE("a flag's error points at the help of the command it belongs to") {
         const Run r = run(command + " scenes/cornell.toml " + flag);
         CHECK(r.status == 2);
         CHECK(r.err.find("(see edubpt " + command + " --help)\n") != std::string::npos);
-        CHECK(count_lines(r.err) == 1);
+        CHECK(r.err_lines() == 1);
     }
     const Run top = run("--frobnicate");
     CHECK(top.status == 2);
@@ -415,7 +409,7 @@ TEST_CASE("bench-compare times two builds in turns and prints new / old per algo
         CAPTURE(args);
         const Run bad = run_process("tools/bench-compare", words(args));
         CHECK(bad.status == 2);
-        CHECK(count_lines(bad.err) == 1);
+        CHECK(bad.err_lines() == 1);
     }
     CHECK(run_process("tools/bench-compare", {old_dir, "/nonexistent"}).err.find("/nonexistent/edubpt") !=
           std::string::npos);
@@ -426,26 +420,14 @@ TEST_CASE("bench-compare times two builds in turns and prints new / old per algo
 // The flags' rules (src/app/flag_rules.h), in-process: each validator on a flag of
 // a CLI::App parsed as edubpt parses its command line, and the line
 // report_parse_error prints for what it refuses.
-#include "app/flag_rules.h"
-
 namespace {
 
 namespace fr = edubpt::flag_rules;
 
 // What edubpt prints and returns for `e` (report_parse_error), stderr captured.
 std::pair<int, std::string> reported(const CLI::App& app, const CLI::ParseError& e) {
-    std::fflush(stderr);
-    FILE* captured = std::tmpfile();
-    const int saved = ::dup(2);
-    ::dup2(::fileno(captured), 2);
-    const int status = edubpt::report_parse_error(app, e, "edubpt");
-    std::fflush(stderr);
-    ::dup2(saved, 2);
-    ::close(saved);
-    std::rewind(captured);
-    std::string text;
-    for (int c; (c = std::fgetc(captured)) != EOF;) text += char(c);
-    std::fclose(captured);
+    int status = 0;
+    const std::string text = edubpt::testing::stderr_of([&] { status = edubpt::report_parse_error(app, e, "edubpt"); });
     return {status, text};
 }
 

@@ -356,9 +356,7 @@ TEST_CASE("t = 0: a light subpath that crosses the lens is listed with the pixel
 }
 
 TEST_CASE("edubpt inspect prints the sample as JSON and refuses bad input before writing anything") {
-    const fs::path dir = fs::temp_directory_path() / ("edubpt-inspect-" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = scratch_dir("inspect", "command");
     ProcessResult last;  // of the last run: its stdout and stderr
     auto run = [&](const std::vector<std::string>& args) {
         last = run_edubpt(args);
@@ -407,7 +405,7 @@ TEST_CASE("edubpt inspect prints the sample as JSON and refuses bad input before
         CHECK(run(args) == 2);
         const std::string e = last.err;
         CHECK(e.rfind(b.message, 0) == 0);
-        CHECK(std::count(e.begin(), e.end(), '\n') == 1);
+        CHECK(last.err_lines() == 1);
         CHECK(!fs::exists(fresh));
         CHECK(last.out.empty());
     }
@@ -416,9 +414,8 @@ TEST_CASE("edubpt inspect prints the sample as JSON and refuses bad input before
 
 TEST_CASE("the viewer's inspect mode: a scripted click traces the sample and draws x1 on the clicked pixel" *
           doctest::test_suite("slow")) {
-    const fs::path headless = fs::path(EDUBPT_BINARY_DIR) / "edubpt-viewer-headless";
-    if (!fs::exists(headless)) {
-        MESSAGE("skipped: " << headless << " was not built (EDUBPT_VIEWER=OFF?)");
+    if (!fs::exists(kViewerHeadless)) {
+        MESSAGE("skipped: " << kViewerHeadless << " was not built (EDUBPT_VIEWER=OFF?)");
         return;
     }
     const fs::path dir = fs::path(EDUBPT_BINARY_DIR) / "test-inspect";
@@ -432,7 +429,7 @@ TEST_CASE("the viewer's inspect mode: a scripted click traces the sample and dra
     const fs::path json = dir / "inspection.json", layout = dir / "layout.json", shot = dir / "screen.png";
     fs::remove(json);
     const ProcessResult viewer = run_process(
-        headless.string(), {scene_file.string(), "--spp", "1", "--fps", "30", "--width", "1200", "--height", "700", "-q",
+        kViewerHeadless, {scene_file.string(), "--spp", "1", "--fps", "30", "--width", "1200", "--height", "700", "-q",
                             "--inspect", "--inspect-sample", std::to_string(sample), "--click-pixel",
                             std::to_string(px) + "," + std::to_string(py), "--dump-inspection", json.string(),
                             "--dump-layout", layout.string(), "--screenshot", shot.string()});

@@ -5,7 +5,9 @@
 // moments. No shell: the arguments reach the program as they are.
 #pragma once
 #include <sys/types.h>
+#include <unistd.h>
 
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <utility>
@@ -15,6 +17,9 @@ namespace edubpt::testing {
 
 // build/edubpt, the program the command-line tests run.
 inline const std::string kEdubpt = std::string(EDUBPT_BINARY_DIR) + "/edubpt";
+// build/edubpt-viewer-headless, the viewer without a window (absent if built with
+// EDUBPT_VIEWER=OFF).
+inline const std::string kViewerHeadless = std::string(EDUBPT_BINARY_DIR) + "/edubpt-viewer-headless";
 
 struct ProcessResult {
     bool started = false;    // false: the program could not be started (no such file, not executable)
@@ -45,12 +50,35 @@ struct ProcessOptions {
     bool merge_stderr = false;  // stderr into `out`, interleaved as written (as 2>&1)
 };
 
+// What `f` writes to this process's stderr (file descriptor 2) while it runs, through
+// a temporary file (std::tmpfile).
+template <class F>
+std::string stderr_of(F&& f) {
+    std::fflush(stderr);
+    FILE* captured = std::tmpfile();
+    const int saved = ::dup(2);
+    ::dup2(::fileno(captured), 2);
+    f();
+    std::fflush(stderr);
+    ::dup2(saved, 2);
+    ::close(saved);
+    std::rewind(captured);
+    std::string text;
+    for (int c; (c = std::fgetc(captured)) != EOF;) text += char(c);
+    std::fclose(captured);
+    return text;
+}
+
 // Run `program` (a path, or a name looked up in PATH) with `args`; stdin is /dev/null.
 ProcessResult run_process(const std::string& program, const std::vector<std::string>& args,
                           const ProcessOptions& options = {});
 
 // The same for build/edubpt.
 ProcessResult run_edubpt(const std::vector<std::string>& args, const ProcessOptions& options = {});
+
+// `program` run with `args`, killed (SIGKILL) past `deadline_seconds`.
+ProcessResult run_with_deadline(const std::string& program, const std::vector<std::string>& args,
+                                double deadline_seconds);
 
 // `text` line by line.
 std::vector<std::string> lines_of(const std::string& text);
