@@ -61,3 +61,7 @@ endif()
 if(TARGET test_inspect)
   add_dependencies(test_inspect edubpt-viewer-headless)
 endif()
+# tests/test_faults.cpp gives the headless viewer bad input.
+if(TARGET test_faults)
+  add_dependencies(test_faults edubpt-viewer-headless)
+endif()
