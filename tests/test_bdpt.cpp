@@ -403,13 +403,14 @@ TEST_CASE("four samples in flight give bit for bit the image of one sample at a 
                 BdptSettings settings;
                 settings.heuristic = h;
                 const BdptContext bc(scene, camera, settings);
+                const BdptEngineContext engine(bc);
                 RenderOptions options;
                 options.passes = 4;
                 options.threads = 2;
                 const PixelEstimator both = bdpt_estimator(bc);
                 REQUIRE(both.row());
                 const PixelEstimator one_at_a_time = [&](int px, int py, SampleContext& ctx) {
-                    return bdpt_pixel(bc, px, py, ctx);
+                    return bdpt_pixel(engine, px, py, ctx);
                 };
                 const RenderResult rows = render_passes(width, 23, options, both);
                 const RenderResult pixels = render_passes(width, 23, options, one_at_a_time);

@@ -122,7 +122,7 @@ TEST_CASE("four points projected at once give, lane by lane, the bits of project
             CHECK(four.dist2[lane] == one->dist2);
             CHECK(four.sensor_dist2[lane] == one->sensor_dist2);
             CHECK(w[lane] == camera.importance(*one));
-            CHECK(pdf[lane] == camera.area_pdf(*one, 0.5, cos_x1_dist[lane]));
+            CHECK(pdf[lane] == CameraLanes::area_pdf(camera, *one, 0.5, cos_x1_dist[lane]));
         }
     }
     // All three cases were tried many times.
@@ -181,7 +181,7 @@ TEST_CASE("the area pdf at x1 is the Jacobian of the map from x1 to the sensor")
         CHECK(pdf_a / pdf_sensor_a == doctest::Approx(jacobian).epsilon(1e-5));
         // area_pdf, the BDPT's form without a square root, is the same density.
         const double cos_x1_dist = std::abs(dot(x1 - x0, normal));
-        CHECK(camera.area_pdf(*p, pdf_sensor_a, cos_x1_dist) == doctest::Approx(pdf_a).epsilon(1e-12));
+        CHECK(CameraLanes::area_pdf(camera, *p, pdf_sensor_a, cos_x1_dist) == doctest::Approx(pdf_a).epsilon(1e-12));
         // And W' G / (p_lens p_A) equals the sensor form W cos^4 / B^2 / (p_lens p_sensor).
         const double lens_normal_g = geometry_factor(x0, camera.axis(), x1, normal);
         const double path_form = camera.importance(*p) * lens_normal_g / pdf_a;

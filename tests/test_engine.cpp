@@ -115,6 +115,7 @@ public:
             if (!fresh) ++duplicates;  // (s, t) is one connection per sample
         };
         context_ = std::make_unique<BdptContext>(scene, camera, settings);
+        engine_context_ = std::make_unique<BdptEngineContext>(*context_);
     }
     SampleTrace sample(int px, int py, std::int64_t pass, std::uint64_t seed) {
         trace_ = {};
@@ -122,7 +123,7 @@ public:
         const int width = context_->camera.width();
         SampleContext ctx{Rng(seed, pixel_stream(pass, std::uint64_t(py) * width + px)), trace_.counters, splats, 0};
         trace_.value = engine_ == Engine::Lesson ? bdpt_lesson_pixel(*context_, px, py, ctx)
-                                                 : bdpt_pixel(*context_, px, py, ctx);
+                                                 : bdpt_pixel(*engine_context_, px, py, ctx);
         trace_.splats = splats.entries();
         trace_.rng_after = ctx.rng.state();
         return trace_;
@@ -132,6 +133,7 @@ public:
 private:
     Engine engine_;
     std::unique_ptr<BdptContext> context_;
+    std::unique_ptr<BdptEngineContext> engine_context_;
     SampleTrace trace_;
 };
 

@@ -154,11 +154,6 @@ struct BdptContext {
     const Camera& camera;
     LightSampler lights;
     BdptSettings settings;
-    // The spheres that hold every point of the lens, and of each light sphere (by
-    // index), when that is one mask (Scene::enclosing_ball): the subpaths' first
-    // vertices then need no Scene::enclosing_spheres() of their own.
-    std::optional<std::uint64_t> lens_enclosing;
-    std::vector<std::optional<std::uint64_t>> light_enclosing;
     BdptContext(const Scene& s, const Camera& c, BdptSettings st);
 };
 

@@ -8,16 +8,11 @@ namespace edubpt {
 PixelEstimator bdpt_estimator(const BdptContext& bc) {
     if (bc.settings.engine == Engine::Lesson)
         return [&bc](int px, int py, SampleContext& ctx) { return bdpt_lesson_pixel(bc, px, py, ctx); };
-    return PixelEstimator([&bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(bc, px, py, ctx); },
-                          [&bc](RowContext& row, Vec3* out) { bdpt_pixels_of_row(bc, row, out); });
+    return bdpt_engine_estimator(bc);
 }
 
 BdptContext::BdptContext(const Scene& s, const Camera& c, BdptSettings st)
-    : scene(s), camera(c), lights(s), settings(std::move(st)),
-      lens_enclosing(s.enclosing_ball(c.lens_center(), c.lens_radius(), -1)),
-      light_enclosing(s.spheres.size()) {
-    for (int i : s.emitters) light_enclosing[i] = s.enclosing_ball(s.spheres[i].center, s.spheres[i].radius, i);
-}
+    : scene(s), camera(c), lights(s), settings(std::move(st)) {}
 
 BdptRenderer::BdptRenderer(const Scene& scene, BdptSettings settings)
     : scene_(scene), camera_((scene_.prepare(), scene_.camera)),

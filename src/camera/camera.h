@@ -68,9 +68,6 @@ public:
     // Solid-angle pdf at x0 of the direction towards x1, for sensor points drawn
     // with area density pdf_sensor_a: pdf_sensor_a * B^2 / cos^3(theta_1).
     double direction_pdf_w(const Projection& p, double pdf_sensor_a) const;
-    // The same moved to the area at x1 (to_area_pdf), given cos_x1_dist = |x1 - x0|
-    // cos at x1: pdf_sensor_a B^2 cos_x1_dist / axial^3, without a square root.
-    double area_pdf(const Projection& p, double pdf_sensor_a, double cos_x1_dist) const;
 
     // A ray from the scene that crosses the lens from the front before t_max:
     // the lens point x0 (for light tracing, strategy t = 0). Never for a pinhole.

@@ -136,7 +136,7 @@ struct SubpathStart {
 // x0 on the lens, x_I in the pixel: the path tracer's camera ray (its throughput
 // at x1 is the path tracer's weight), while the pdf of x1 uses the whole
 // sensor's density (see the chapter).
-SubpathStart start_eye_subpath(const BdptContext& bc, const CameraRay& ray, SampleCounters& counters,
+SubpathStart start_eye_subpath(const BdptEngineContext& bc, const CameraRay& ray, SampleCounters& counters,
                                std::vector<Vertex>& v) {
     const Camera& camera = bc.camera;
     // Built in place: a copy would read it back with wide loads that wait for its
@@ -159,7 +159,7 @@ SubpathStart start_eye_subpath(const BdptContext& bc, const CameraRay& ray, Samp
     return {ray.dir, camera.direction_pdf_w(proj, 1.0 / camera.sensor_area()), Vec3(ray.weight)};
 }
 
-void eye_subpath(const BdptContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& v,
+void eye_subpath(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& v,
                  std::size_t max_vertices) {
     const CameraRay ray = sample_camera_ray(bc.camera, double(px), double(py), ctx.rng);
     const SubpathStart x = start_eye_subpath(bc, ray, ctx.counters, v);
@@ -179,7 +179,7 @@ struct LensHit {
 // ANCHOR: light_subpath
 // The light subpath's first vertex, from the lesson's start (start_light_subpath):
 // y0 stored in place, the first direction handed on.
-SubpathStart begin_light_subpath(const BdptContext& bc, Rng& rng, std::vector<Vertex>& v,
+SubpathStart begin_light_subpath(const BdptEngineContext& bc, Rng& rng, std::vector<Vertex>& v,
                                  std::vector<LensHit>& lens_hits) {
     const Scene& scene = bc.scene;
     v.clear();
@@ -213,7 +213,7 @@ void record_lens_crossing(const Camera& camera, const std::vector<Vertex>& v, st
                              static_cast<int>(v.size()) - 1});
 }
 
-void light_subpath(const BdptContext& bc, SampleContext& ctx, std::vector<Vertex>& v,
+void light_subpath(const BdptEngineContext& bc, SampleContext& ctx, std::vector<Vertex>& v,
                    std::vector<LensHit>& lens_hits, std::size_t max_vertices) {
     const SubpathStart y = begin_light_subpath(bc, ctx.rng, v, lens_hits);
     extend_subpath<SubpathKind::Light>(
@@ -405,7 +405,7 @@ Scratch& scratch() {
 }
 
 // For BdptSettings::inspect: the path as geometry, and its pdfs from scratch.
-void inspect(const BdptContext& bc, int s, int t, const std::vector<Vertex>& light,
+void inspect(const BdptEngineContext& bc, int s, int t, const std::vector<Vertex>& light,
              const std::vector<Vertex>& eye, const PathPoint* lens, const Vec3& c, double w) {
     ConnectionRecord r;
     r.s = s;
@@ -427,11 +427,11 @@ void inspect(const BdptContext& bc, int s, int t, const std::vector<Vertex>& lig
 
 namespace {
 template <Heuristic h>
-Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& eye,
+Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& eye,
                       std::vector<Vertex>& light, const std::vector<LensHit>& lens_hits);
 
 template <Heuristic h>
-Vec3 bdpt_sample(const BdptContext& bc, int px, int py, SampleContext& ctx) {
+Vec3 bdpt_sample(const BdptEngineContext& bc, int px, int py, SampleContext& ctx) {
     Scratch& sc = scratch();
     eye_subpath(bc, px, py, ctx, sc.eye, max_eye_vertices(bc.scene));
     if (bc.lights.empty()) return {};
@@ -442,7 +442,7 @@ Vec3 bdpt_sample(const BdptContext& bc, int px, int py, SampleContext& ctx) {
 // Every connection of one sample's subpaths (the heuristic as a template
 // parameter, so that its terms compile to r, r^2 or [r > 0]).
 template <Heuristic h>
-Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& eye,
+Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& eye,
                       std::vector<Vertex>& light, const std::vector<LensHit>& lens_hits) {
     const Scene& scene = bc.scene;
     const Camera& camera = bc.camera;
@@ -451,7 +451,7 @@ Vec3 connect_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx,
     mis_partial_sums<h>(eye);
     mis_partial_sums<h>(light);
 
-    ContributionSink sink{bc, ctx, std::size_t(py) * camera.width() + px, {}, 1.0 / camera.pixel_count()};
+    ContributionSink sink{bc.lesson, ctx, std::size_t(py) * camera.width() + px, {}, 1.0 / camera.pixel_count()};
     const int n_eye = static_cast<int>(eye.size());
     const int n_light = static_cast<int>(light.size());
     const double sensor_pdf_a = 1.0 / camera.sensor_area();
@@ -639,7 +639,7 @@ struct LaneSample {
 // they join the row's in pixel order, as one sample at a time adds them (sums in
 // another order would round differently).
 template <Heuristic h>
-void bdpt_row(const BdptContext& bc, RowContext& row, Vec3* out) {
+void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
     const Scene& scene = bc.scene;
     const Camera& camera = bc.camera;
     if (bc.lights.empty()) {  // bdpt_sample() returns after the eye subpath
@@ -819,12 +819,26 @@ decltype(auto) with_heuristic(Heuristic h, F&& f) {
 }
 }  // namespace
 
-Vec3 bdpt_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx) {
+Vec3 bdpt_pixel(const BdptEngineContext& bc, int px, int py, SampleContext& ctx) {
     return with_heuristic(bc.settings.heuristic, [&](auto h) { return bdpt_sample<h()>(bc, px, py, ctx); });
 }
 
-void bdpt_pixels_of_row(const BdptContext& bc, RowContext& row, Vec3* out) {
+void bdpt_pixels_of_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
     with_heuristic(bc.settings.heuristic, [&](auto h) { bdpt_row<h()>(bc, row, out); });
+}
+
+BdptEngineContext::BdptEngineContext(const BdptContext& l)
+    : lesson(l), scene(l.scene), camera(l.camera), lights(l.lights), settings(l.settings),
+      lens_enclosing(scene.enclosing_ball(camera.lens_center(), camera.lens_radius(), -1)),
+      light_enclosing(scene.spheres.size()) {
+    for (int i : scene.emitters)
+        light_enclosing[i] = scene.enclosing_ball(scene.spheres[i].center, scene.spheres[i].radius, i);
+}
+
+PixelEstimator bdpt_engine_estimator(const BdptContext& lesson) {
+    auto bc = std::make_shared<const BdptEngineContext>(lesson);
+    return PixelEstimator([bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(*bc, px, py, ctx); },
+                          [bc](RowContext& row, Vec3* out) { bdpt_pixels_of_row(*bc, row, out); });
 }
 
 }  // namespace edubpt

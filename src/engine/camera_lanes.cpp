@@ -43,6 +43,13 @@ Lanes CameraLanes::importance(const Camera& c, const Projection& p) {
     return c.sensitivity() * ratio * ratio;
 }
 
+double CameraLanes::area_pdf(const Camera& c, const Camera::Projection& p, double pdf_sensor_a,
+                             double cos_x1_dist) {
+    // direction_pdf_w = pdf B^2 |d|^3 / axial^3 moved to the area at x1: passed as
+    // p_w / |d|^3 and |d| cos_x1, so that |d|^2 / |d|^2 = 1 is left over.
+    return area_pdf_from_solid_angle(pdf_sensor_a * c.B_ * c.B_ / (p.axial * p.axial * p.axial), cos_x1_dist, 1.0);
+}
+
 Lanes CameraLanes::area_pdf(const Camera& c, const Projection& p, double pdf_sensor_a, Lanes cos_x1_dist) {
     return area_pdf_from_solid_angle(pdf_sensor_a * c.B_ * c.B_ / (p.axial * p.axial * p.axial), cos_x1_dist, 1.0);
 }

@@ -24,6 +24,10 @@ struct CameraLanes {
     };
     static Projection project(const Camera& c, const Vec3& x0, const LaneVec3& x1);
     static Lanes importance(const Camera& c, const Projection& p);
+    // direction_pdf_w() moved to the area at x1 (to_area_pdf), given cos_x1_dist =
+    // |x1 - x0| cos at x1: pdf_sensor_a B^2 cos_x1_dist / axial^3, without a square
+    // root; for one point (the form the lanes are held to) and for four.
+    static double area_pdf(const Camera& c, const Camera::Projection& p, double pdf_sensor_a, double cos_x1_dist);
     static Lanes area_pdf(const Camera& c, const Projection& p, double pdf_sensor_a, Lanes cos_x1_dist);
     // The lanes where intersect_lens() finds a lens point.
     static LaneMask crosses_lens(const Camera& c, const LaneVec3& origin, const LaneVec3& dir, Lanes t_max);

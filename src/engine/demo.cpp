@@ -172,7 +172,7 @@ struct Fact {
 struct Bench {
     explicit Bench(const Scene& s)
         : scene(s), camera(s.camera), width(camera.width()), height(camera.height()),
-          bc(scene, camera, bdpt_settings), out(width) {}
+          bc(scene, camera, bdpt_settings), engine(bc), out(width) {}
     Bench(const Bench&) = delete;
     Bench& operator=(const Bench&) = delete;
 
@@ -192,6 +192,7 @@ struct Bench {
     const int width, height;
     const BdptSettings bdpt_settings;  // the power heuristic, no per-strategy buffers
     const BdptContext bc;
+    const BdptEngineContext engine;
     SampleCounters counters;
     std::vector<Vec3> out;
     std::vector<Kernel> kernels;
@@ -233,7 +234,7 @@ void add_row_kernels(Bench& b) {
         return path_trace_pixel(b.scene, b.camera, px, py, ctx);
     };
     auto lesson_pixel = [&b](int px, int py, SampleContext& ctx) { return bdpt_lesson_pixel(b.bc, px, py, ctx); };
-    auto engine_pixel = [&b](int px, int py, SampleContext& ctx) { return bdpt_pixel(b.bc, px, py, ctx); };
+    auto engine_pixel = [&b](int px, int py, SampleContext& ctx) { return bdpt_pixel(b.engine, px, py, ctx); };
     b.kernels.push_back({"pt_four_paths", "path_trace_pixel, one path at a time", "path_trace_row, four paths in flight",
                          "path", one_at_a_time(b, path_pixel),
                          by_rows(b, [&b](RowContext& row, Vec3* o) { path_trace_row(b.scene, b.camera, row, o); }),
@@ -243,7 +244,7 @@ void add_row_kernels(Bench& b) {
                          one_at_a_time(b, engine_pixel), rows_from_start});
     b.kernels.push_back({"bdpt_four_samples", "bdpt_pixel, one sample at a time",
                          "bdpt_pixels_of_row, four samples in flight", "sample", one_at_a_time(b, engine_pixel),
-                         by_rows(b, [&b](RowContext& row, Vec3* o) { bdpt_pixels_of_row(b.bc, row, o); }),
+                         by_rows(b, [&b](RowContext& row, Vec3* o) { bdpt_pixels_of_row(b.engine, row, o); }),
                          rows_from_start});
 }
 
@@ -262,10 +263,10 @@ void row_facts(Bench& b) {
             SampleContext ctx{row.pixel_rng(px), b.counters, pixels_splats, 0};
             differ_pt += !(path_trace_pixel(b.scene, b.camera, px, py, ctx) == rows_out[px]);
         }
-        bdpt_pixels_of_row(b.bc, row, rows_out.data());
+        bdpt_pixels_of_row(b.engine, row, rows_out.data());
         for (int px = 0; px < b.width; ++px) {
             SampleContext ctx{row.pixel_rng(px), b.counters, pixels_splats, 0};
-            differ_bdpt += !(bdpt_pixel(b.bc, px, py, ctx) == rows_out[px]);
+            differ_bdpt += !(bdpt_pixel(b.engine, px, py, ctx) == rows_out[px]);
         }
         const auto &ea = rows_splats.entries(), &eb = pixels_splats.entries();
         differ_bdpt += ea.size() != eb.size();
@@ -547,7 +548,7 @@ struct PassSplats {
         for (std::size_t c = 0; c < chunks.size(); ++c)
             for (int py = int(c) * kRowsPerChunk; py < std::min(b.height, int(c + 1) * kRowsPerChunk); ++py) {
                 RowContext row{py, width, b.scene.render.seed, 0, counters, chunks[c], 0};
-                bdpt_pixels_of_row(b.bc, row, b.out.data());
+                bdpt_pixels_of_row(b.engine, row, b.out.data());
             }
         grouped = chunks;
         for (const SplatBuffer& s : chunks) count += s.entries().size();

@@ -62,6 +62,7 @@ inline StabilityRun stability_render(const Scene& scene, const std::string& algo
 
     PixelEstimator inner;
     std::unique_ptr<BdptContext> bdpt;
+    std::unique_ptr<BdptEngineContext> engine;
     if (algo == "bdpt") {
         BdptSettings settings;
         if (inspect_weights) settings.inspect = [&weights](const ConnectionRecord& r) {
@@ -72,7 +73,8 @@ inline StabilityRun stability_render(const Scene& scene, const std::string& algo
             w.hi = std::max(w.hi, x);
         };
         bdpt = std::make_unique<BdptContext>(scene, camera, settings);
-        inner = [&bdpt](int px, int py, SampleContext& ctx) { return bdpt_pixel(*bdpt, px, py, ctx); };
+        engine = std::make_unique<BdptEngineContext>(*bdpt);
+        inner = [&engine](int px, int py, SampleContext& ctx) { return bdpt_pixel(*engine, px, py, ctx); };
     } else {
         inner = make_estimator(algo, scene, camera);
     }
