@@ -6,6 +6,7 @@
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "core/scene_file.h"
+#include "engine/scene_lanes.h"
 #include "engine/surface_lanes.h"
 
 #include <optional>
@@ -67,19 +68,29 @@ TEST_CASE("the four-spheres-at-once and four-rays-at-once intersections find the
     far.center = {300, 40, 80};
     scene.spheres.push_back(far);
     scene.prepare();
+    const SceneLanes scene_lanes(scene);
     Rng rng(11);
     int compared = 0, hits = 0;
     double worst_t = 0, worst_normal = 0, worst_position = 0;
     auto compare = [&](const Vec3& o, const Vec3& d, int from, double t_max) {
-        const auto fast = scene.intersect(o, d, from, t_max);
+        const auto fast = scene_lanes.intersect(o, d, from, t_max);
         const auto ref = intersect_reference(scene, o, d, from, t_max);
+        // The lesson's one-sphere loop: the same hit, bit for bit.
+        const auto loop = scene.intersect(o, d, from, t_max);
+        REQUIRE(loop.has_value() == fast.has_value());
+        if (loop) {
+            REQUIRE(loop->sphere == fast->sphere);
+            REQUIRE(loop->t == fast->t);
+            REQUIRE(loop->position == fast->position);
+            REQUIRE(loop->normal == fast->normal);
+        }
         if (t_max == INFINITY) {
             // Four rays at once: this ray in lane `compared % 4`, others beside it.
             const Ray ray{o, d, from}, other{{50, 40, 80}, normalize(Vec3{1, 2, 3}), -1};
             const Ray* rays[4] = {&other, &other, &other, &other};
             rays[compared % 4] = &ray;
             Hit lanes[4];
-            scene.intersect_rays(rays, lanes);
+            scene_lanes.intersect_rays(rays, lanes);
             const Hit& lane = lanes[compared % 4];
             REQUIRE((lane.sphere >= 0) == fast.has_value());
             if (fast) {
@@ -158,9 +169,10 @@ bool visible_by_roots(const Scene& scene, const Vec3& p, int a, const Vec3& q, i
 
 TEST_CASE("visibility is symmetric, also between two points of one huge wall, and four at a time the same") {
     const Scene scene = load_scene("scenes/cornell.toml");
+    const SceneLanes scene_lanes(scene);
     Rng rng(21);
     int pairs = 0, blocked = 0, skipped = 0;
-    std::vector<Scene::Segment> segments, with_enclosing;
+    std::vector<SceneLanes::Segment> segments, with_enclosing;
     for (int i = 0; i < 100000; ++i) {
         const int a = static_cast<int>(rng.uniform() * scene.spheres.size());
         const int b = rng.uniform() < 0.5 ? a : static_cast<int>(rng.uniform() * scene.spheres.size());
@@ -181,13 +193,13 @@ TEST_CASE("visibility is symmetric, also between two points of one huge wall, an
         // Four at a time: the same answer, whichever lane the segment is in, also
         // when the spheres that hold both ends are skipped.
         segments.push_back({p, a, q, b});
-        const std::uint64_t enclosing = scene.enclosing_spheres(p, a) & scene.enclosing_spheres(q, b);
+        const std::uint64_t enclosing = scene_lanes.enclosing_spheres(p, a) & scene_lanes.enclosing_spheres(q, b);
         with_enclosing.push_back({p, a, q, b, enclosing});
         skipped += std::popcount(enclosing);
         if (segments.size() == 7) {  // not a multiple of four lanes
             bool lanes[7], lanes_skipping[7];
-            scene.visible_segments(segments.data(), 7, lanes);
-            scene.visible_segments(with_enclosing.data(), 7, lanes_skipping);
+            scene_lanes.visible_segments(segments.data(), 7, lanes);
+            scene_lanes.visible_segments(with_enclosing.data(), 7, lanes_skipping);
             for (int k = 0; k < 7; ++k) {
                 const bool one = scene.visible(segments[k].p, segments[k].a, segments[k].q, segments[k].b);
                 CHECK(lanes[k] == one);
@@ -206,12 +218,13 @@ TEST_CASE("visibility is symmetric, also between two points of one huge wall, an
 
 TEST_CASE("the spheres that hold a point: the room lies inside all six walls, four points at once the same") {
     const Scene scene = load_scene("scenes/cornell.toml");
+    const SceneLanes scene_lanes(scene);
     // Spheres 1..6 are the walls; 0 the light, 7..9 the balls (scenes/cornell.toml).
     const std::uint64_t walls = 0b1111110;
-    CHECK(scene.enclosing_spheres({50, 40, 100}, -1) == walls);
-    CHECK(scene.enclosing_spheres({50, 20, 50}, -1) == (walls | 1u << 7));   // the green ball's centre
-    CHECK(scene.enclosing_spheres({50, 40, 300}, -1) == (walls & ~(1u << 4)));  // behind the front wall
-    CHECK(scene.enclosing_spheres({50, 40, 300}, 4) == walls);  // a point said to be on it counts
+    CHECK(scene_lanes.enclosing_spheres({50, 40, 100}, -1) == walls);
+    CHECK(scene_lanes.enclosing_spheres({50, 20, 50}, -1) == (walls | 1u << 7));   // the green ball's centre
+    CHECK(scene_lanes.enclosing_spheres({50, 40, 300}, -1) == (walls & ~(1u << 4)));  // behind the front wall
+    CHECK(scene_lanes.enclosing_spheres({50, 40, 300}, 4) == walls);  // a point said to be on it counts
     Rng rng(5);
     for (int i = 0; i < 1000; ++i) {
         LaneVec3 p;
@@ -220,19 +233,20 @@ TEST_CASE("the spheres that hold a point: the room lies inside all six walls, fo
             set_lane(p, k, Vec3{rng.uniform() * 120 - 10, rng.uniform() * 100 - 10, rng.uniform() * 280 - 10});
             on[k] = std::floor(rng.uniform() * 11) - 1;  // -1 .. 9
         }
-        const LaneBits four = scene.enclosing_spheres(p, on);
+        const LaneBits four = scene_lanes.enclosing_spheres(p, on);
         for (int k = 0; k < 4; ++k)
-            CHECK(four[k] == scene.enclosing_spheres(lane(p, k), static_cast<int>(on[k])));
+            CHECK(four[k] == scene_lanes.enclosing_spheres(lane(p, k), static_cast<int>(on[k])));
     }
 }
 
 TEST_CASE("one mask for a whole ball: the light sphere and the lens, and none where a surface passes near") {
     Scene scene = load_scene("scenes/cornell.toml");
     scene.prepare();
+    const SceneLanes scene_lanes(scene);
     const std::uint64_t walls = 0b1111110;
     const Camera camera(scene.camera);
-    const auto lens = scene.enclosing_ball(camera.lens_center(), camera.lens_radius(), -1);
-    const auto light = scene.enclosing_ball(scene.spheres[0].center, scene.spheres[0].radius, 0);
+    const auto lens = scene_lanes.enclosing_ball(camera.lens_center(), camera.lens_radius(), -1);
+    const auto light = scene_lanes.enclosing_ball(scene.spheres[0].center, scene.spheres[0].radius, 0);
     REQUIRE(lens);
     REQUIRE(light);
     CHECK(*lens == walls);
@@ -244,14 +258,14 @@ TEST_CASE("one mask for a whole ball: the light sphere and the lens, and none wh
         const Vec3 on_lens = camera.sample_lens(rng);
         const Vec3 on_light =
             scene.spheres[0].center + sample_uniform_sphere(rng.uniform(), rng.uniform()) * scene.spheres[0].radius;
-        differ += scene.enclosing_spheres(on_lens, -1) != *lens;
-        differ += scene.enclosing_spheres(on_light, 0) != *light;
+        differ += scene_lanes.enclosing_spheres(on_lens, -1) != *lens;
+        differ += scene_lanes.enclosing_spheres(on_light, 0) != *light;
     }
     CHECK(differ == 0);
     // A ball across the floor (its surface at y = 0), or just touching it: no single mask.
-    CHECK_FALSE(scene.enclosing_ball({50, 0.5, 80}, 1.0, -1));
-    CHECK_FALSE(scene.enclosing_ball({50, 1.0, 80}, 1.0, -1));
+    CHECK_FALSE(scene_lanes.enclosing_ball({50, 0.5, 80}, 1.0, -1));
+    CHECK_FALSE(scene_lanes.enclosing_ball({50, 1.0, 80}, 1.0, -1));
     // Inside the green ball, and wholly outside the room behind the front wall.
-    CHECK(scene.enclosing_ball({50, 20, 50}, 1.0, -1) == (walls | 1u << 7));
-    CHECK(scene.enclosing_ball({50, 40, 300}, 10.0, -1) == (walls & ~(1u << 4)));
+    CHECK(scene_lanes.enclosing_ball({50, 20, 50}, 1.0, -1) == (walls | 1u << 7));
+    CHECK(scene_lanes.enclosing_ball({50, 40, 300}, 10.0, -1) == (walls & ~(1u << 4)));
 }

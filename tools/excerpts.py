@@ -168,8 +168,8 @@ def bench_table(path):
         cog.outl(f"| {names.get(name, name)} | {float(per_second):.3g} M {unit} | {float(per_cpu):.3g} M "
                  f"| {float(rays_per_second):.1f} M | {shares.get(name, '')} |")
     cog.outl(f"| bare `Scene::intersect` | | | {float(bares['rays']):.1f} M | 100 % |")
-    cog.outl(f"| bare `Scene::intersect_rays`, four at once | | | {float(bares['rays4']):.1f} M | 100 % |")
-    cog.outl(f"| bare `Scene::visible_segments`, four at once | | | {float(bares['shadow']):.1f} M | 100 % |")
+    cog.outl(f"| bare `SceneLanes::intersect_rays`, four at once | | | {float(bares['rays4']):.1f} M | 100 % |")
+    cog.outl(f"| bare `SceneLanes::visible_segments`, four at once | | | {float(bares['shadow']):.1f} M | 100 % |")
     own, shadow, percent, most = rays
     cog.outl("")
     cog.outl(f"A BDPT sample casts {own} rays of its own and {shadow} shadow rays. At the bare rates (its own "

@@ -34,8 +34,9 @@ PixelEstimator make_estimator(const std::string& name, const Scene& scene, const
             return path_trace_pixel(scene, camera, px, py, ctx);
         };
         if (options.engine == Engine::Lesson) return PixelEstimator(one, {});  // one path at a time
-        return PixelEstimator(one, [&scene, &camera](RowContext& row, Vec3* out) {
-            path_trace_row(scene, camera, row, out);  // the engine: four paths in flight
+        auto lanes = std::make_shared<const SceneLanes>(scene);
+        return PixelEstimator(one, [lanes, &camera](RowContext& row, Vec3* out) {
+            path_trace_row(*lanes, camera, row, out);  // the engine: four paths in flight
         });
     }
     if (name == "lt" || name == "lt-connect") {

@@ -152,11 +152,11 @@ void compare_with_bare_rays(const BenchArgs& a, const Scene& scene, int threads,
     const double bare = bare_ray_rate(scene, threads, a.seconds);
     const double bare4 = bare_ray_rate(scene, threads, a.seconds, true);
     const double bare_shadow = bare_shadow_ray_rate(scene, threads, a.seconds);
-    std::printf("%-10s %10s   %8.1f M rays/s   (Scene::intersect only, random rays through the scene)\n", "bare rays",
+    std::printf("%-10s %10s   %8.1f M rays/s   (SceneLanes::intersect only, random rays through the scene)\n", "bare rays",
                 "", bare / 1e6);
-    std::printf("%-10s %10s   %8.1f M rays/s   (Scene::intersect_rays, the same rays four at once)\n", "bare rays4",
+    std::printf("%-10s %10s   %8.1f M rays/s   (SceneLanes::intersect_rays, the same rays four at once)\n", "bare rays4",
                 "", bare4 / 1e6);
-    std::printf("%-10s %10s   %8.1f M rays/s   (Scene::visible_segments, random segments in the room, four at once)\n",
+    std::printf("%-10s %10s   %8.1f M rays/s   (SceneLanes::visible_segments, random segments in the room, four at once)\n",
                 "bare shadow", "", bare_shadow / 1e6);
     for (const auto& [algo, rate] : rates.ray_rates) {
         const bool four = algo == "pt";  // the path tracer casts four rays at once

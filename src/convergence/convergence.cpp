@@ -20,6 +20,7 @@
 #include "core/render_rules.h"
 #include "core/rng.h"
 #include "core/sampling.h"
+#include "engine/scene_lanes.h"
 
 namespace edubpt {
 
@@ -570,6 +571,7 @@ double cast_rate(int threads, double seconds, Make&& make, Cast&& cast, std::uin
 
 double bare_ray_rate(const Scene& scene, int threads, double seconds, bool four_at_once) {
     const RoomBox box(scene);
+    const SceneLanes scene_lanes(scene);
     auto make = [&](Rng& rng, std::vector<Ray>& rays) {
         for (Ray& r : rays) {
             r.origin = box.point(rng);
@@ -578,14 +580,14 @@ double bare_ray_rate(const Scene& scene, int threads, double seconds, bool four_
     };
     auto cast = [&](const std::vector<Ray>& rays, Hit* four) {
         std::uint64_t hits = 0;
-        for (std::size_t i = 0; i < rays.size(); i += Scene::kRayLanes) {
+        for (std::size_t i = 0; i < rays.size(); i += SceneLanes::kRayLanes) {
             if (four_at_once) {
-                const Ray* lanes[Scene::kRayLanes] = {&rays[i], &rays[i + 1], &rays[i + 2], &rays[i + 3]};
-                scene.intersect_rays(lanes, &four[i]);
-                for (int k = 0; k < Scene::kRayLanes; ++k) hits += four[i + k].sphere >= 0;
+                const Ray* lanes[SceneLanes::kRayLanes] = {&rays[i], &rays[i + 1], &rays[i + 2], &rays[i + 3]};
+                scene_lanes.intersect_rays(lanes, &four[i]);
+                for (int k = 0; k < SceneLanes::kRayLanes; ++k) hits += four[i + k].sphere >= 0;
             } else {
-                for (int k = 0; k < Scene::kRayLanes; ++k)
-                    if (scene.intersect(rays[i + k].origin, rays[i + k].dir, -1)) ++hits;
+                for (int k = 0; k < SceneLanes::kRayLanes; ++k)
+                    if (scene_lanes.intersect(rays[i + k].origin, rays[i + k].dir, -1)) ++hits;
             }
         }
         return hits;
@@ -598,18 +600,19 @@ double bare_ray_rate(const Scene& scene, int threads, double seconds, bool four_
 
 double bare_shadow_ray_rate(const Scene& scene, int threads, double seconds) {
     const RoomBox box(scene);
-    auto make = [&](Rng& rng, std::vector<Scene::Segment>& segments) {
-        for (Scene::Segment& s : segments) {
+    const SceneLanes scene_lanes(scene);
+    auto make = [&](Rng& rng, std::vector<SceneLanes::Segment>& segments) {
+        for (SceneLanes::Segment& s : segments) {
             const Vec3 p = box.point(rng), q = box.point(rng);
-            s = {p, -1, q, -1, scene.enclosing_spheres(p, -1) & scene.enclosing_spheres(q, -1)};
+            s = {p, -1, q, -1, scene_lanes.enclosing_spheres(p, -1) & scene_lanes.enclosing_spheres(q, -1)};
         }
     };
-    auto cast = [&](const std::vector<Scene::Segment>& segments, bool* visible) {
-        scene.visible_segments(segments.data(), static_cast<int>(segments.size()), visible);
+    auto cast = [&](const std::vector<SceneLanes::Segment>& segments, bool* visible) {
+        scene_lanes.visible_segments(segments.data(), static_cast<int>(segments.size()), visible);
         return static_cast<std::uint64_t>(std::count(visible, visible + segments.size(), true));
     };
     std::uint64_t visible = 0;
-    const double rate = cast_rate<Scene::Segment, bool>(threads, seconds, make, cast, visible);
+    const double rate = cast_rate<SceneLanes::Segment, bool>(threads, seconds, make, cast, visible);
     if (visible == 0) std::fprintf(stderr, "bare_shadow_ray_rate: every segment blocked\n");
     return rate;
 }

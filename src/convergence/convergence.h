@@ -171,14 +171,14 @@ struct CropRegion {
 std::vector<CropRegion> crop_regions(const Scene& scene);
 
 // Bare ray-scene intersection rate: random rays through the scene (origins in the
-// box around its small spheres and the lens, directions uniform), Scene::intersect
-// only, nothing else; with four_at_once, Scene::intersect_rays on four rays at a
+// box around its small spheres and the lens, directions uniform), SceneLanes::intersect
+// only, nothing else; with four_at_once, SceneLanes::intersect_rays on four rays at a
 // time (as the path tracer casts them). Rays per second over `threads` threads
 // (0: all cores). The rays are made before the clock starts, then cast again and
 // again: only the casting is timed.
 double bare_ray_rate(const Scene& scene, int threads, double seconds, bool four_at_once = false);
 // The same for shadow rays: random segments between two points of that box,
-// Scene::visible_segments four at a time, the spheres that hold both ends (in a
+// SceneLanes::visible_segments four at a time, the spheres that hold both ends (in a
 // box of walls, the walls) skipped as the BDPT's connections skip them.
 double bare_shadow_ray_rate(const Scene& scene, int threads, double seconds);
 

@@ -2,11 +2,11 @@
 // render settings, as read from a scene file (src/core/scene_file.h).
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "engine/lanes.h"
 #include "core/vec3.h"
 
 namespace edubpt {
@@ -77,17 +77,6 @@ struct Scene {
     std::vector<int> emitters;
     bool has_specular = false;
 
-    // Derived data for speed: the spheres' centres and r^2 as structure of arrays,
-    // so intersect() tests four spheres at once (one AVX register of doubles).
-    // Padded to a multiple of kLanes with spheres that nothing hits (r^2 = -1).
-    static constexpr int kLanes = 4;
-    static constexpr int kMaxLaneHits = 32;  // scenes up to this size keep every lane's hit
-    struct SphereLanes {
-        std::vector<double> cx, cy, cz, r2;
-        std::vector<double> inv_r;  // 1 / radius, for the normal at a hit
-        int count = 0;  // spheres.size() when prepare() filled them
-    } lanes;
-
     // Fill the derived data. Called once after loading or editing.
     void prepare();
 
@@ -98,50 +87,17 @@ struct Scene {
     std::optional<Hit> intersect(const Vec3& origin, const Vec3& dir, int from_sphere,
                                  double t_max = INFINITY) const;
 
-    // Four rays at once (the path tracer's four paths in flight, chapter "results"):
-    // hits[k] is exactly what intersect(rays[k]->origin, rays[k]->dir,
-    // rays[k]->from_sphere) returns, with hits[k].sphere = -1 for no hit.
-    static constexpr int kRayLanes = 4;
-    void intersect_rays(const Ray* const* rays, Hit* hits) const;
-    // The same for rays given lane by lane: each lane's nearest t and its sphere
-    // (-1: no hit), as intersect() finds them; the hit itself is make_hit()'s.
-    void nearest_hits(const LaneVec3& origin, const LaneVec3& dir, Lanes from_sphere, Lanes& t,
-                      Lanes& sphere) const;
-
     // Whether the segment between a point on sphere `a` and a point on sphere `b`
     // is free of other surfaces (V in the geometry factor, lecture 1.4).
     bool visible(const Vec3& p, int a, const Vec3& q, int b) const;
-
-    // visible() for n segments, four at a time in the lanes of an AVX register:
-    // result[i] is exactly visible(segments[i].p, .a, .q, .b). For the BDPT's
-    // connections, which are all known before any of them is tested.
-    // The sphere indices are stored as doubles, so that each end is a row of four
-    // doubles (x, y, z, sphere) that visible_segments() reads by transposing.
-    struct Segment {
-        Vec3 p;
-        double a;
-        Vec3 q;
-        double b;
-        std::uint64_t enclosing = 0;  // spheres that hold both ends: enclosing_spheres(p, a) & (q, b)
-        Segment() = default;
-        Segment(const Vec3& p_, int a_, const Vec3& q_, int b_, std::uint64_t enclosing_ = 0)
-            : p(p_), a(a_), q(q_), b(b_), enclosing(enclosing_) {}
-    };
-    static_assert(offsetof(Segment, a) == offsetof(Segment, p) + 3 * sizeof(double) &&
-                  offsetof(Segment, b) == offsetof(Segment, q) + 3 * sizeof(double));
-    std::uint64_t enclosing_spheres(const Vec3& p, int on) const;
-    // enclosing_spheres(p, on) for every p within `radius` of `center`, when that is
-    // one mask: each sphere holds all of the ball or none of it, with a margin far
-    // wider than rounding. nullopt if a sphere's surface passes near the ball. For
-    // points that are sampled anew for every path: the lens, a light.
-    std::optional<std::uint64_t> enclosing_ball(const Vec3& center, double radius, int on) const;
-    LaneBits enclosing_spheres(const LaneVec3& p, Lanes on) const;  // four points, the same bits
-    void visible_segments(const Segment* segments, int n, bool* result) const;
 };
 
 // The hit at distance t along the ray on sphere `index`: its normal and its point,
 // put back on the sphere.
 Hit make_hit(const Sphere& s, int index, const Vec3& origin, const Vec3& dir, double t);
+// The same from v, the hit point relative to the centre, and e2 = (|v|/r)^2 - 1
+// (the engine's intersection has both before it knows which sphere is nearest).
+Hit make_hit_from(const Sphere& s, int index, double t, const Vec3& v, double inv_r, double e2);
 
 // Distance to the nearest intersection of a ray with one sphere, for a ray whose
 // origin is not on that sphere; INFINITY for a miss. Numerically robust form

@@ -2,7 +2,7 @@
 // (src/bdpt/lesson.cpp) with four samples of a row in flight, one per AVX lane
 // (bdpt_row), the connections of four light vertices at once (LightGroup), the
 // MIS recurrence cached on the vertices (mis_partial_sums), and the shadow rays
-// tested four at a time (Scene::visible_segments). tests/test_engine.cpp holds
+// tested four at a time (SceneLanes::visible_segments). tests/test_engine.cpp holds
 // it to the lesson connection by connection; tests/test_bdpt.cpp holds its row
 // form to its one-sample form bit for bit.
 #include "engine/bdpt_engine.h"
@@ -74,12 +74,13 @@ double reverse_area_pdf(const Camera& camera, const Vertex& at, const Vertex& pr
 // included) are the first direction and its pdf. on_segment(from, dir, t_hit,
 // beta, pdf_w) sees every segment (the light subpath's lens crossings, t = 0).
 template <SubpathKind kind, typename OnSegment>
-void extend_subpath(const Scene& scene, const Camera& camera, SampleContext& ctx, std::vector<Vertex>& v,
+void extend_subpath(const SceneLanes& lanes, const Camera& camera, SampleContext& ctx, std::vector<Vertex>& v,
                     Vec3 dir, double pdf_w, Vec3 beta, std::size_t max_vertices, OnSegment&& on_segment) {
+    const Scene& scene = lanes.scene();
     while (true) {
         const Vertex& last = v.back();
         ++ctx.counters.rays;
-        const auto hit = scene.intersect(last.p, dir, last.sphere);
+        const auto hit = lanes.intersect(last.p, dir, last.sphere);
         on_segment(last, dir, hit ? hit->t : INFINITY, beta, pdf_w);
         if (!hit || v.size() >= max_vertices) return;
         const Sphere& s = scene.spheres[hit->sphere];
@@ -96,7 +97,7 @@ void extend_subpath(const Scene& scene, const Camera& camera, SampleContext& ctx
         x.pdf_fwd = area_pdf_from_solid_angle(pdf_w, std::abs(dot(x.n, dir)), inv_t2);
         x.inv_pdf_fwd = 1.0 / x.pdf_fwd;
         x.sphere = hit->sphere;
-        x.enclosing = scene.enclosing_spheres(x.p, x.sphere);
+        x.enclosing = lanes.enclosing_spheres(x.p, x.sphere);
         x.specular = s.is_specular();
         x.q = q;
         if (!x.specular) {
@@ -146,7 +147,7 @@ SubpathStart start_eye_subpath(const BdptEngineContext& bc, const CameraRay& ray
     x0.p = ray.origin;
     if (!camera.is_pinhole()) ++counters.lens_samples;
     x0.n = camera.axis();
-    x0.enclosing = bc.lens_enclosing ? *bc.lens_enclosing : bc.scene.enclosing_spheres(x0.p, -1);
+    x0.enclosing = bc.lens_enclosing ? *bc.lens_enclosing : bc.scene_lanes.enclosing_spheres(x0.p, -1);
     x0.role = VertexRole::Lens;
     x0.pdf_fwd = camera.lens_pdf_a();
     x0.inv_pdf_fwd = 1.0 / x0.pdf_fwd;
@@ -163,7 +164,7 @@ void eye_subpath(const BdptEngineContext& bc, int px, int py, SampleContext& ctx
                  std::size_t max_vertices) {
     const CameraRay ray = sample_camera_ray(bc.camera, double(px), double(py), ctx.rng);
     const SubpathStart x = start_eye_subpath(bc, ray, ctx.counters, v);
-    extend_subpath<SubpathKind::Eye>(bc.scene, bc.camera, ctx, v, x.dir, x.pdf_w, x.beta, max_vertices,
+    extend_subpath<SubpathKind::Eye>(bc.scene_lanes, bc.camera, ctx, v, x.dir, x.pdf_w, x.beta, max_vertices,
                                      [](auto&&...) {});
 }
 // ANCHOR_END: eye_subpath
@@ -191,7 +192,7 @@ SubpathStart begin_light_subpath(const BdptEngineContext& bc, Rng& rng, std::vec
     y0.n = y.n;
     y0.sphere = y.sphere;
     const std::optional<std::uint64_t>& known = bc.light_enclosing[y.sphere];
-    y0.enclosing = known ? *known : scene.enclosing_spheres(y0.p, y0.sphere);
+    y0.enclosing = known ? *known : bc.scene_lanes.enclosing_spheres(y0.p, y0.sphere);
     y0.role = VertexRole::Light;
     y0.pdf_fwd = y.pdf_a;
     y0.inv_pdf_fwd = 1.0 / y0.pdf_fwd;
@@ -217,7 +218,7 @@ void light_subpath(const BdptEngineContext& bc, SampleContext& ctx, std::vector<
                    std::vector<LensHit>& lens_hits, std::size_t max_vertices) {
     const SubpathStart y = begin_light_subpath(bc, ctx.rng, v, lens_hits);
     extend_subpath<SubpathKind::Light>(
-        bc.scene, bc.camera, ctx, v, y.dir, y.pdf_w, y.beta, max_vertices,
+        bc.scene_lanes, bc.camera, ctx, v, y.dir, y.pdf_w, y.beta, max_vertices,
         [&](const Vertex&, const Vec3& d, double t_hit, const Vec3& b, double pdf_w) {
             record_lens_crossing(bc.camera, v, lens_hits, d, t_hit, b, pdf_w);
         });
@@ -396,7 +397,7 @@ struct Scratch {
     std::vector<Vertex> eye, light;
     std::vector<LensHit> lens_hits;
     std::vector<Connection> connections;
-    std::vector<Scene::Segment> segments;  // connections[i]'s segment
+    std::vector<SceneLanes::Segment> segments;  // connections[i]'s segment
     std::unique_ptr<bool[]> visible;       // whether it is, as many as connections
 };
 Scratch& scratch() {
@@ -505,7 +506,7 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
     // four light vertices at once, one per lane (LightGroup). t = 1, x the lens: W'
     // instead of a BSDF, onto whichever pixel y images. Each connection's contribution
     // and weight first, its visibility after, in batches of kConnectionBatch (flush:
-    // their shadow rays, four segments per AVX register (Scene::visible_segments),
+    // their shadow rays, four segments per AVX register (SceneLanes::visible_segments),
     // then what the visible ones add, in order).
     if (sc.connections.empty()) [[unlikely]] {
         sc.connections.resize(kConnectionBatch);
@@ -513,13 +514,13 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
         sc.visible = std::make_unique<bool[]>(kConnectionBatch);
     }
     Connection* const connections = sc.connections.data();
-    Scene::Segment* const segments = sc.segments.data();
+    SceneLanes::Segment* const segments = sc.segments.data();
     bool* const visible = sc.visible.get();
     int n_connections = 0;
     auto flush = [&] {
         ctx.counters.rays += n_connections;
         ctx.counters.shadow_rays += n_connections;
-        scene.visible_segments(segments, n_connections, visible);
+        bc.scene_lanes.visible_segments(segments, n_connections, visible);
         for (int i = 0; i < n_connections; ++i) {
             if (!visible[i]) continue;
             const Connection& k = connections[i];
@@ -631,7 +632,7 @@ struct LaneSample {
 // ANCHOR: bdpt_row
 // A row's samples, four at a time: lane k traces one sample's eye subpath, then,
 // from where its stream stands, its light subpath, as bdpt_sample() does; each
-// step intersects the four lanes' rays at once (Scene::nearest_hits) and builds
+// step intersects the four lanes' rays at once (SceneLanes::nearest_hits) and builds
 // their vertices lane by lane in the registers, with extend_subpath()'s
 // arithmetic, so that every vertex has the same bits. A sample whose light
 // subpath has ended is connected (connect_subpaths, one sample at a time) and
@@ -712,7 +713,7 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
     while (in_flight > 0) {
         row.counters.rays += in_flight;
         Lanes t, sphere;
-        scene.nearest_hits(origin, dir, from, t, sphere);
+        bc.scene_lanes.nearest_hits(origin, dir, from, t, sphere);
         LaneMask ended = (sphere < 0) | ~active;
         if (!camera.is_pinhole()) {  // t = 0: light subpath segments that cross the lens
             const Lanes t_max = select(sphere < 0, splat(INFINITY), t);
@@ -739,7 +740,7 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
         const Lanes inv_t2 = 1.0 / (t * t);
         const Lanes pdf_fwd = area_pdf_from_solid_angle(pdf_w, lane_abs(dot(n, dir)), inv_t2);
         const Lanes inv_pdf_fwd = 1.0 / pdf_fwd;
-        const LaneBits enclosing = scene.enclosing_spheres(position, sphere);
+        const LaneBits enclosing = bc.scene_lanes.enclosing_spheres(position, sphere);
         const Lanes cos_x = dot(wo, n);
         const Lanes prev_rev =
             select(last_reachable,
@@ -828,11 +829,11 @@ void bdpt_pixels_of_row(const BdptEngineContext& bc, RowContext& row, Vec3* out)
 }
 
 BdptEngineContext::BdptEngineContext(const BdptContext& l)
-    : lesson(l), scene(l.scene), camera(l.camera), lights(l.lights), settings(l.settings),
-      lens_enclosing(scene.enclosing_ball(camera.lens_center(), camera.lens_radius(), -1)),
+    : lesson(l), scene(l.scene), camera(l.camera), lights(l.lights), settings(l.settings), scene_lanes(scene),
+      lens_enclosing(scene_lanes.enclosing_ball(camera.lens_center(), camera.lens_radius(), -1)),
       light_enclosing(scene.spheres.size()) {
     for (int i : scene.emitters)
-        light_enclosing[i] = scene.enclosing_ball(scene.spheres[i].center, scene.spheres[i].radius, i);
+        light_enclosing[i] = scene_lanes.enclosing_ball(scene.spheres[i].center, scene.spheres[i].radius, i);
 }
 
 PixelEstimator bdpt_engine_estimator(const BdptContext& lesson) {

@@ -6,13 +6,15 @@
 #include <vector>
 
 #include "bdpt/bdpt.h"
+#include "engine/scene_lanes.h"
 
 namespace edubpt {
 
-// The lesson's BdptContext and what the engine derives from it once: the spheres
-// that hold every point of the lens, and of each light sphere (by index), when
-// that is one mask (Scene::enclosing_ball), so that the subpaths' first vertices
-// need no Scene::enclosing_spheres() of their own. `lesson` must outlive it.
+// The lesson's BdptContext and what the engine derives from it once: the scene
+// in lanes, and the spheres that hold every point of the lens, and of each light
+// sphere (by index), when that is one mask (SceneLanes::enclosing_ball), so that
+// the subpaths' first vertices need no enclosing_spheres() of their own.
+// `lesson` must outlive it.
 struct BdptEngineContext {
     explicit BdptEngineContext(const BdptContext& lesson);
     const BdptContext& lesson;
@@ -20,6 +22,7 @@ struct BdptEngineContext {
     const Camera& camera;
     const LightSampler& lights;
     const BdptSettings& settings;
+    SceneLanes scene_lanes;
     std::optional<std::uint64_t> lens_enclosing;
     std::vector<std::optional<std::uint64_t>> light_enclosing;
 };

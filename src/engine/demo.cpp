@@ -237,7 +237,7 @@ void add_row_kernels(Bench& b) {
     auto engine_pixel = [&b](int px, int py, SampleContext& ctx) { return bdpt_pixel(b.engine, px, py, ctx); };
     b.kernels.push_back({"pt_four_paths", "path_trace_pixel, one path at a time", "path_trace_row, four paths in flight",
                          "path", one_at_a_time(b, path_pixel),
-                         by_rows(b, [&b](RowContext& row, Vec3* o) { path_trace_row(b.scene, b.camera, row, o); }),
+                         by_rows(b, [&b](RowContext& row, Vec3* o) { path_trace_row(b.engine.scene_lanes, b.camera, row, o); }),
                          rows_from_start});
     b.kernels.push_back({"bdpt_engine_sample", "bdpt_lesson_pixel, the lesson's sample",
                          "bdpt_pixel, the engine's sample, one at a time", "sample", one_at_a_time(b, lesson_pixel),
@@ -258,7 +258,7 @@ void row_facts(Bench& b) {
         SplatBuffer rows_splats, pixels_splats;
         const int py = spread_row(i, b.height);
         RowContext row{py, b.width, b.scene.render.seed, 0, b.counters, rows_splats, 0};
-        path_trace_row(b.scene, b.camera, row, rows_out.data());
+        path_trace_row(b.engine.scene_lanes, b.camera, row, rows_out.data());
         for (int px = 0; px < b.width; ++px) {
             SampleContext ctx{row.pixel_rng(px), b.counters, pixels_splats, 0};
             differ_pt += !(path_trace_pixel(b.scene, b.camera, px, py, ctx) == rows_out[px]);
@@ -358,36 +358,37 @@ constexpr int kItems = 4096;  // a multiple of four, as a sample's rays: in the 
 // Shadow rays between consecutive points, with the masks of the spheres that
 // hold both ends, as the engine makes them with each vertex.
 struct Segments {
-    std::vector<Scene::Segment> all = std::vector<Scene::Segment>(kItems);
+    std::vector<SceneLanes::Segment> all = std::vector<SceneLanes::Segment>(kItems);
     std::unique_ptr<bool[]> visible{new bool[kItems]};
 };
 
 void add_shadow_ray_kernels(Bench& b, const std::vector<SurfacePoint>& points) {
     const Scene& scene = b.scene;
+    const SceneLanes& lanes = b.engine.scene_lanes;
     auto segments = std::make_shared<Segments>();
     for (int i = 0; i < kItems; ++i) {
         const SurfacePoint &p = points[i], &q = points[i + 1];
         segments->all[i] = {p.p, p.sphere, q.p, q.sphere,
-                            scene.enclosing_spheres(p.p, p.sphere) & scene.enclosing_spheres(q.p, q.sphere)};
+                            lanes.enclosing_spheres(p.p, p.sphere) & lanes.enclosing_spheres(q.p, q.sphere)};
     }
     b.kernels.push_back({"shadow_rays", "Scene::visible, one segment at a time",
-                         "Scene::visible_segments, four at a time", "segment",
+                         "SceneLanes::visible_segments, four at a time", "segment",
                          [&scene, segments]() -> std::size_t {
                              int n = 0;
-                             for (const Scene::Segment& s : segments->all)
+                             for (const SceneLanes::Segment& s : segments->all)
                                  n += scene.visible(s.p, int(s.a), s.q, int(s.b));
                              g_sink = g_sink + n;
                              return kItems;
                          },
-                         [&scene, segments]() -> std::size_t {
-                             scene.visible_segments(segments->all.data(), kItems, segments->visible.get());
+                         [&lanes, segments]() -> std::size_t {
+                             lanes.visible_segments(segments->all.data(), kItems, segments->visible.get());
                              g_sink = g_sink + segments->visible[kItems / 2];
                              return kItems;
                          }});
-    scene.visible_segments(segments->all.data(), kItems, segments->visible.get());
+    lanes.visible_segments(segments->all.data(), kItems, segments->visible.get());
     int differ = 0, seen = 0;
     for (int i = 0; i < kItems; ++i) {
-        const Scene::Segment& s = segments->all[i];
+        const SceneLanes::Segment& s = segments->all[i];
         differ += segments->visible[i] != scene.visible(s.p, int(s.a), s.q, int(s.b));
         seen += segments->visible[i];
     }
@@ -425,30 +426,30 @@ std::shared_ptr<Rays> rays_from(const std::vector<SurfacePoint>& points, Rng& rn
 }
 
 void add_ray_kernels(Bench& b, const std::shared_ptr<Rays>& r) {
-    const Scene& scene = b.scene;
-    auto intersect_one_at_a_time = [&scene, r]() -> std::size_t {
+    const SceneLanes& lanes = b.engine.scene_lanes;
+    auto intersect_one_at_a_time = [&lanes, r]() -> std::size_t {
         double sum = 0;
         for (const Ray& ray : r->rays)
-            if (const auto hit = scene.intersect(ray.origin, ray.dir, ray.from_sphere)) sum += hit->t;
+            if (const auto hit = lanes.intersect(ray.origin, ray.dir, ray.from_sphere)) sum += hit->t;
         g_sink = g_sink + sum;
         return kItems;
     };
-    b.kernels.push_back({"rays_four", "Scene::intersect, one ray at a time", "Scene::intersect_rays, four at once",
-                         "ray", intersect_one_at_a_time, [&scene, r]() -> std::size_t {
+    b.kernels.push_back({"rays_four", "SceneLanes::intersect, one ray at a time", "SceneLanes::intersect_rays, four at once",
+                         "ray", intersect_one_at_a_time, [&lanes, r]() -> std::size_t {
                              for (int i = 0; i < kItems; i += 4) {
                                  const Ray* four[4] = {&r->rays[i], &r->rays[i + 1], &r->rays[i + 2], &r->rays[i + 3]};
-                                 scene.intersect_rays(four, &r->hits[i]);
+                                 lanes.intersect_rays(four, &r->hits[i]);
                              }
                              g_sink = g_sink + r->hits[kItems / 2].t;
                              return kItems;
                          }});
-    b.kernels.push_back({"nearest_hits", "Scene::intersect, one ray at a time",
-                         "Scene::nearest_hits, four rays in the lanes", "ray", intersect_one_at_a_time,
-                         [&scene, r]() -> std::size_t {
+    b.kernels.push_back({"nearest_hits", "SceneLanes::intersect, one ray at a time",
+                         "SceneLanes::nearest_hits, four rays in the lanes", "ray", intersect_one_at_a_time,
+                         [&lanes, r]() -> std::size_t {
                              Lanes sum = splat(0.0);
                              for (int g = 0; g < kItems / 4; ++g) {
                                  Lanes t, sphere;
-                                 scene.nearest_hits(r->lane_origin[g], r->lane_dir[g], r->lane_from[g], t, sphere);
+                                 lanes.nearest_hits(r->lane_origin[g], r->lane_dir[g], r->lane_from[g], t, sphere);
                                  sum += select(sphere >= 0, t, splat(0.0));
                              }
                              g_sink = g_sink + sum[0] + sum[1] + sum[2] + sum[3];
@@ -458,12 +459,13 @@ void add_ray_kernels(Bench& b, const std::shared_ptr<Rays>& r) {
 
 void ray_facts(Bench& b, Rays& r) {
     const Scene& scene = b.scene;
+    const SceneLanes& lanes = b.engine.scene_lanes;
     int differ = 0;
     for (int g = 0; g < kItems / 4; ++g) {
         Lanes t, sphere;
-        scene.nearest_hits(r.lane_origin[g], r.lane_dir[g], r.lane_from[g], t, sphere);
+        lanes.nearest_hits(r.lane_origin[g], r.lane_dir[g], r.lane_from[g], t, sphere);
         const Ray* four[4] = {&r.rays[4 * g], &r.rays[4 * g + 1], &r.rays[4 * g + 2], &r.rays[4 * g + 3]};
-        scene.intersect_rays(four, &r.hits[4 * g]);
+        lanes.intersect_rays(four, &r.hits[4 * g]);
         for (int k = 0; k < 4; ++k) {
             const Ray& ray = r.rays[4 * g + k];
             const auto hit = scene.intersect(ray.origin, ray.dir, ray.from_sphere);

@@ -11,7 +11,8 @@
 namespace edubpt {
 
 // ANCHOR: path_trace_row
-void path_trace_row(const Scene& scene, const Camera& camera, RowContext& row, Vec3* out) {
+void path_trace_row(const SceneLanes& lanes, const Camera& camera, RowContext& row, Vec3* out) {
+    const Scene& scene = lanes.scene();
     const RenderSettings& settings = scene.render;
     const std::vector<SurfaceRow> rows = surface_rows(scene);
     // Lane k traces pixel pixel_of[k]'s path (-1: idle) with that pixel's stream.
@@ -47,7 +48,7 @@ void path_trace_row(const Scene& scene, const Camera& camera, RowContext& row, V
     while (in_flight > 0) {
         row.counters.rays += in_flight;
         Lanes t, sphere;
-        scene.nearest_hits(origin, dir, from, t, sphere);
+        lanes.nearest_hits(origin, dir, from, t, sphere);
         LaneMask ended = sphere < 0;  // the background is black
         sphere = select(ended, splat(0.0), sphere);  // a row to read, unused
         int sphere_of[4];

@@ -5,6 +5,7 @@
 #include "camera/camera.h"
 #include "engine/camera_lanes.h"
 #include "core/render_loop.h"
+#include "engine/scene_lanes.h"
 #include "engine/surface_lanes.h"
 #include "path_tracing/path_tracer.h"
 
@@ -62,6 +63,6 @@ private:
 
 // path_trace_pixel() for a whole row, four paths in flight at once: out[px] is
 // bit for bit what path_trace_pixel() returns for (px, row.py).
-void path_trace_row(const Scene& scene, const Camera& camera, RowContext& row, Vec3* out);
+void path_trace_row(const SceneLanes& lanes, const Camera& camera, RowContext& row, Vec3* out);
 
 }  // namespace edubpt

@@ -1,0 +1,260 @@
+#include "engine/scene_lanes.h"
+
+#include <algorithm>
+#include <bit>
+#include <cstring>
+
+namespace edubpt {
+
+SceneLanes::SceneLanes(const Scene& scene) : scene_(scene) {
+    const std::vector<Sphere>& spheres = scene.spheres;
+    const int n = static_cast<int>(spheres.size());
+    const int padded = (n + kLanes - 1) / kLanes * kLanes;
+    cx_.assign(padded, 0.0);
+    cy_.assign(padded, 0.0);
+    cz_.assign(padded, 0.0);
+    r2_.assign(padded, -1.0);  // disc = r^2 - |closest|^2 < 0: never hit
+    inv_r_.assign(padded, 0.0);
+    for (int i = 0; i < n; ++i) {
+        cx_[i] = spheres[i].center.x;
+        cy_[i] = spheres[i].center.y;
+        cz_[i] = spheres[i].center.z;
+        r2_[i] = spheres[i].radius * spheres[i].radius;
+        inv_r_[i] = 1.0 / spheres[i].radius;
+    }
+    count_ = n;
+}
+
+namespace {
+
+// sphere_blocks_segment() (src/core/scene.cpp) in each lane, without its early
+// exits: the same operations on the same numbers, so the same answer bit for bit.
+LaneMask lane_sphere_blocks_segment(Lanes fx, Lanes fy, Lanes fz, const LaneVec3& d, Lanes c_p, Lanes c_q,
+                                    Lanes len2, Lanes end, LaneMask on_a, LaneMask on_b) {
+    const Lanes b = -(fx * d.x + fy * d.y + fz * d.z);
+    const Lanes margin = len2 - end;
+    const Lanes chord_from_p = b + b, chord_to_q = chord_from_p - len2;
+    const LaneMask from_a = (chord_from_p > margin) & (chord_from_p < end);
+    const LaneMask to_b = (chord_to_q > margin) & (chord_to_q < end);
+    const LaneMask crosses = c_p * c_q < 0;
+    const LaneMask passes = (c_p > 0) & (c_q > 0) & (b > 0) & (b < end) & (b * b > c_p * len2);
+    const LaneMask blocks = select_mask(on_a, and_not(from_a, on_b), select_mask(on_b, to_b, crosses | passes));
+    return and_not(blocks, ((c_p <= 0) | on_a) & ((c_q <= 0) | on_b));
+}
+
+// sphere_offset() (src/core/scene.cpp) in each lane.
+template <class R>
+Lanes lane_sphere_offset(Lanes fx, Lanes fy, Lanes fz, R r2) {
+    return (fx * fx + fy * fy + fz * fz) - r2;
+}
+
+// intersect_sphere() in each lane, for rays along d from origins at f = origin - centre
+// of spheres with r^2 = r2: the distance t (NaN or <= 0: a miss), and b, the
+// distance to the closest point, whose double is sphere_chord() for a ray that
+// starts on the sphere.
+struct LaneSphereHit {
+    Lanes t, b;
+};
+LaneSphereHit lane_sphere_hit(Lanes fx, Lanes fy, Lanes fz, const LaneVec3& d, Lanes r2) {
+    const Lanes b = -(fx * d.x + fy * d.y + fz * d.z);
+    const Lanes px = fx + d.x * b, py = fy + d.y * b, pz = fz + d.z * b;  // closest point
+    const Lanes disc = r2 - (px * px + py * py + pz * pz);
+    const Lanes c = b * b - disc;
+    const Lanes q = b + with_sign_of(lane_sqrt(disc), b);
+    return {select((c <= 0) & (q > 0), q, c / q), b};
+}
+
+// One step of finding the nearest lane: each lane compares itself with the lane
+// `swap` names and keeps the nearer, on a tie the lower sphere index.
+void keep_nearer(Lanes& t, Lanes& index, LaneMask swap) {
+    const Lanes t_other = __builtin_shuffle(t, swap), index_other = __builtin_shuffle(index, swap);
+    const LaneMask take = (t_other < t) | ((t_other == t) & (index_other < index));
+    t = select(take, t_other, t);
+    index = select(take, index_other, index);
+}
+
+}  // namespace
+
+std::optional<Hit> SceneLanes::intersect(const Vec3& origin, const Vec3& dir, int from_sphere,
+                                         double t_max) const {
+    const std::vector<Sphere>& spheres = scene_.spheres;
+    // Scene::intersect()'s loop, four spheres per step and without branches: the
+    // scalar loop's sqrt and division each wait for the previous sphere's (latency
+    // bound); here they overlap.
+    // Each step computes, lane by lane, exactly intersect_sphere() / sphere_chord().
+    const Lanes ox = splat(origin.x), oy = splat(origin.y), oz = splat(origin.z);
+    const Lanes dx = splat(dir.x), dy = splat(dir.y), dz = splat(dir.z);
+    const Lanes inf = splat(INFINITY);
+    Lanes best_t = inf, best_index = splat(-1.0);  // per lane: nearest so far
+    Lanes index{0, 1, 2, 3};
+    const int n_lanes = static_cast<int>(r2_.size());
+    // Each lane's hit, while the nearest is being found (see the end): the hit
+    // point relative to the centre, v, and make_hit()'s e2 = (|v|/r)^2 - 1.
+    const bool keep_lane_hits = n_lanes <= kMaxLaneHits;
+    alignas(32) double vx_of[kMaxLaneHits], vy_of[kMaxLaneHits], vz_of[kMaxLaneHits], e2_of[kMaxLaneHits];
+    for (int k = 0; k < n_lanes; k += kLanes, index += kLanes) {
+        const Lanes fx = ox - load_lanes(&cx_[k]), fy = oy - load_lanes(&cy_[k]), fz = oz - load_lanes(&cz_[k]);
+        const LaneSphereHit h = lane_sphere_hit(fx, fy, fz, {dx, dy, dz}, load_lanes(&r2_[k]));
+        // sphere_chord for the sphere the origin lies on: 2 (c - origin).dir = 2 b.
+        const Lanes t = select(index == from_sphere, h.b + h.b, h.t);
+        if (keep_lane_hits) {
+            const Lanes vx = fx + dx * t, vy = fy + dy * t, vz = fz + dz * t;
+            const Lanes inv_r = load_lanes(&inv_r_[k]);
+            std::memcpy(&vx_of[k], &vx, sizeof vx);
+            std::memcpy(&vy_of[k], &vy, sizeof vy);
+            std::memcpy(&vz_of[k], &vz, sizeof vz);
+            const Lanes e2 = (vx * vx + vy * vy + vz * vz) * (inv_r * inv_r) - 1.0;
+            std::memcpy(&e2_of[k], &e2, sizeof e2);
+        }
+        const LaneMask closer = (t > 0) & (t < best_t);  // strict: the first sphere wins a tie
+        best_t = select(closer, t, best_t);
+        best_index = select(closer, index, best_index);
+    }
+    // The nearest of the four lanes; on a tie the lowest sphere index, as in the
+    // loop. Without branches (which lane wins is unpredictable): lanes swapped in
+    // pairs, then halves swapped, leave the winner in every lane.
+    keep_nearer(best_t, best_index, LaneMask{1, 0, 3, 2});
+    keep_nearer(best_t, best_index, LaneMask{2, 3, 0, 1});
+    if (!(best_t[0] < t_max)) return std::nullopt;
+    const double t_nearest = best_t[0];
+    const int nearest = static_cast<int>(best_index[0]);
+    if (nearest < 0) return std::nullopt;
+    // make_hit() from the winner's v and e2, computed above while the winner was
+    // not yet known: fewer steps once it is.
+    if (keep_lane_hits)
+        return make_hit_from(spheres[nearest], nearest, t_nearest, {vx_of[nearest], vy_of[nearest], vz_of[nearest]},
+                             inv_r_[nearest], e2_of[nearest]);
+    return make_hit(spheres[nearest], nearest, origin, dir, t_nearest);
+}
+
+void SceneLanes::nearest_hits(const LaneVec3& origin, const LaneVec3& dir, Lanes from, Lanes& t_out,
+                              Lanes& index_out) const {
+    const std::vector<Sphere>& spheres = scene_.spheres;
+    // The loop of Scene::intersect(), one sphere at a time but for four rays at
+    // once: each lane is one ray and computes exactly intersect_sphere() /
+    // sphere_chord(). (Copies in registers: the outputs might alias the inputs.)
+    const LaneVec3 o = origin, d = dir;
+    Lanes best_t = splat(INFINITY), best_index = splat(-1.0);
+    Lanes index = splat(0.0);
+    for (int i = 0; i < static_cast<int>(spheres.size()); ++i, index += 1.0) {
+        const Vec3& center = spheres[i].center;
+        const LaneSphereHit h = lane_sphere_hit(o.x - center.x, o.y - center.y, o.z - center.z, d,
+                                                splat(spheres[i].radius * spheres[i].radius));
+        const Lanes t = select(from == index, h.b + h.b, h.t);  // sphere_chord for the sphere a ray starts on
+        const LaneMask closer = (t > 0) & (t < best_t);  // strict: the first sphere wins a tie
+        best_t = select(closer, t, best_t);
+        best_index = select(closer, index, best_index);
+    }
+    t_out = best_t;
+    index_out = best_index;
+}
+
+void SceneLanes::intersect_rays(const Ray* const* rays, Hit* hits) const {
+    static_assert(kRayLanes == 4);
+    LaneVec3 o, d;
+    Lanes from;
+    for (int k = 0; k < kRayLanes; ++k) {
+        o.x[k] = rays[k]->origin.x, o.y[k] = rays[k]->origin.y, o.z[k] = rays[k]->origin.z;
+        d.x[k] = rays[k]->dir.x, d.y[k] = rays[k]->dir.y, d.z[k] = rays[k]->dir.z;
+        from[k] = rays[k]->from_sphere;
+    }
+    Lanes best_t, best_index;
+    nearest_hits(o, d, from, best_t, best_index);
+    for (int k = 0; k < kRayLanes; ++k) {
+        const int nearest = static_cast<int>(best_index[k]);
+        if (nearest < 0)
+            hits[k].sphere = -1;
+        else
+            hits[k] = make_hit(scene_.spheres[nearest], nearest, rays[k]->origin, rays[k]->dir, best_t[k]);
+    }
+}
+
+namespace {
+// The bit of the sphere a point lies on (none for -1, or beyond the mask's 64).
+std::uint64_t own_sphere_bit(int on) { return on >= 0 && on < 64 ? std::uint64_t(1) << on : 0; }
+}  // namespace
+
+std::uint64_t SceneLanes::enclosing_spheres(const Vec3& p, int on) const {
+    std::uint64_t bits = own_sphere_bit(on);
+    const int n = std::min(static_cast<int>(cx_.size()), 64);
+    for (int i = 0; i < n; i += kLanes) {  // the padding's r^2 = -1: never holds p
+        const Lanes fx = splat(p.x) - load_lanes(&cx_[i]), fy = splat(p.y) - load_lanes(&cy_[i]),
+                    fz = splat(p.z) - load_lanes(&cz_[i]);
+        bits |= lane_bits(lane_sphere_offset(fx, fy, fz, load_lanes(&r2_[i])) <= 0) << i;
+    }
+    return bits;
+}
+
+std::optional<std::uint64_t> SceneLanes::enclosing_ball(const Vec3& center, double radius, int on) const {
+    const std::vector<Sphere>& spheres = scene_.spheres;
+    std::uint64_t bits = own_sphere_bit(on);
+    for (int i = 0; i < std::min(static_cast<int>(spheres.size()), 64); ++i) {
+        if (i == on) continue;
+        const double dist = length(center - spheres[i].center), r = spheres[i].radius;
+        // enclosing_spheres() rounds |p - centre|^2 - r^2 to a few ulps of r^2:
+        // a relative 1e-9 of the lengths covers that, and p's own rounding, many times.
+        const double margin = 1e-9 * (dist + r + radius) + 1e-12;
+        if (dist + radius + margin < r)
+            bits |= std::uint64_t(1) << i;  // holds all of it
+        else if (!(dist - radius - margin > r))
+            return std::nullopt;  // neither all nor none
+    }
+    return bits;
+}
+
+LaneBits SceneLanes::enclosing_spheres(const LaneVec3& p, Lanes on) const {
+    // Sphere by sphere from the last, each one's bit shifted in; then the point's
+    // own sphere, as the one-point form.
+    LaneBits bits{};
+    for (int i = std::min(count_, 64) - 1; i >= 0; --i) {
+        const Lanes fx = p.x - cx_[i], fy = p.y - cy_[i], fz = p.z - cz_[i];
+        bits = (bits << 1) | ((LaneBits)(lane_sphere_offset(fx, fy, fz, r2_[i]) <= 0) & 1);
+    }
+    const LaneMask own = (on >= 0) & (on < 64);
+    const LaneBits shift = (LaneBits)__builtin_convertvector(select(own, on, splat(0.0)), LaneMask);
+    return bits | (((LaneBits{} + 1) << shift) & (LaneBits)own);
+}
+
+void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) const {
+    const std::vector<Sphere>& spheres = scene_.spheres;
+    // The loop of Scene::visible() in each lane, without its early exits: a
+    // segment is blocked if any sphere blocks it.
+    const int n_spheres = static_cast<int>(spheres.size());
+    const std::uint64_t all = n_spheres >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << n_spheres) - 1;
+    for (int first = 0; first < n; first += 4) {
+        const double* p_rows[4];
+        const double* q_rows[4];
+        std::uint64_t enclosing = ~std::uint64_t(0);  // spheres that hold all four segments
+        for (int k = 0; k < 4; ++k) {
+            const Segment& seg = segments[std::min(first + k, n - 1)];  // the last one again as padding
+            p_rows[k] = &seg.p.x, q_rows[k] = &seg.q.x;
+            enclosing &= seg.enclosing;
+        }
+        Lanes pa[4], qb[4];
+        transpose(p_rows, pa);  // x, y, z, sphere of the four segments' first ends
+        transpose(q_rows, qb);
+        const LaneVec3 p{pa[0], pa[1], pa[2]}, q{qb[0], qb[1], qb[2]};
+        const Lanes a = pa[3], b = qb[3];
+        const LaneVec3 d = q - p;
+        const Lanes len2 = dot(d, d);
+        const Lanes end = len2 * (1.0 - 1e-9);
+        LaneMask blocked = ~(len2 > 0);
+        auto test = [&](int i) {
+            const Vec3& center = spheres[i].center;
+            const double r2 = spheres[i].radius * spheres[i].radius;
+            const Lanes fx = p.x - center.x, fy = p.y - center.y, fz = p.z - center.z;
+            const Lanes gx = q.x - center.x, gy = q.y - center.y, gz = q.z - center.z;
+            const Lanes index = splat(double(i));
+            blocked |= lane_sphere_blocks_segment(fx, fy, fz, d, lane_sphere_offset(fx, fy, fz, r2),
+                                                  lane_sphere_offset(gx, gy, gz, r2), len2, end,
+                                                  LaneMask(index == a), LaneMask(index == b));
+        };
+        // Only the spheres that do not hold all four (in a box of walls, the few
+        // inside it): their set bits, lowest first, as the loop of visible().
+        for (std::uint64_t bits = all & ~enclosing; bits != 0; bits &= bits - 1) test(std::countr_zero(bits));
+        for (int i = 64; i < n_spheres; ++i) test(i);
+        for (int k = 0; k < 4 && first + k < n; ++k) result[first + k] = !blocked[k];
+    }
+}
+
+}  // namespace edubpt
