@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <map>
 
+#include "app/bdpt_renderer.h"
 #include "bdpt/bdpt.h"
 #include "engine/bdpt_engine.h"
 #include "support/test_scenes.h"
@@ -109,7 +110,6 @@ public:
     TracedLayer(const Scene& scene, const Camera& camera, Heuristic h, Engine engine) : engine_(engine) {
         BdptSettings settings;
         settings.heuristic = h;
-        settings.engine = engine;
         settings.inspect = [this](const ConnectionRecord& r) {
             const bool fresh = trace_.connections.emplace(std::make_pair(r.s, r.t), connection_of(r)).second;
             if (!fresh) ++duplicates;  // (s, t) is one connection per sample
@@ -222,9 +222,7 @@ TEST_CASE("the engine's and the lesson's BDPT images agree pixel by pixel" * doc
         BdptSettings settings;
         settings.heuristic = h;
         settings.strategy_max_length = 3;
-        BdptRenderer fast(scene, settings);
-        settings.engine = Engine::Lesson;
-        BdptRenderer lesson(scene, settings);
+        BdptRenderer fast(scene, settings, Engine::Fast), lesson(scene, settings, Engine::Lesson);
         fast.render(4, 2);  // the engine's row form, four samples in flight
         lesson.render(4, 2);
         const Image a = fast.image(), b = lesson.image();

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <stb/stb_image.h>
 
+#include "app/bdpt_renderer.h"
 #include "bdpt/inspect.h"
 #include "bdpt/inspect_drawing.h"
 #include "support/process.h"
@@ -62,9 +63,8 @@ TEST_CASE("the inspected sample is the renderer's: every pixel's listed addition
             const std::int64_t pass = 3;
             // The lesson renders passes 0 .. 3; passes 0 .. 2 alone: their difference is pass 3.
             BdptSettings settings;
-            settings.engine = Engine::Lesson;
             settings.heuristic = h;
-            BdptRenderer four(scene, settings), three(scene, settings);
+            BdptRenderer four(scene, settings, Engine::Lesson), three(scene, settings, Engine::Lesson);
             four.render(pass + 1, 1);
             three.render(pass, 1);
             Image expected(scene.camera.width, scene.camera.height);
@@ -120,7 +120,6 @@ TEST_CASE("the inspection's subpaths are the ones the lesson connected") {
         const Scene scene = small_scene(file, 16, 12);
         int compared = 0;
         BdptSettings settings;
-        settings.engine = Engine::Lesson;
         for (int pass = 0; pass < 2; ++pass)
             for (const SampleInspection& in : inspect_pass(scene, pass)) {
                 // The lesson's own records, from a second run of the same sample.

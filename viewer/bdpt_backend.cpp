@@ -1,9 +1,9 @@
 // The BDPT as the viewer sees it: the image and one image per strategy (s, t),
-// from a BdptRenderer (src/bdpt/bdpt.h) driven one pass at a time with the
+// from a BdptRenderer (src/app/bdpt_renderer.h) driven one pass at a time with the
 // session's cancel flag, so that a restart never waits for a pass to finish.
 #include <algorithm>
 
-#include "bdpt/bdpt.h"
+#include "app/bdpt_renderer.h"
 #include "viewer/backend.h"
 
 namespace edubpt::viewer {
@@ -15,7 +15,6 @@ namespace {
 BdptSettings bdpt_settings(const Scene& scene, const RenderSettings& st) {
     BdptSettings bs;
     bs.heuristic = st.heuristic;
-    bs.engine = st.engine;
     // Paths longer than the scene allows would only give empty rows.
     bs.strategy_max_length = std::clamp(st.grid_length, 1, 8);
     if (scene.render.max_path_length > 0)

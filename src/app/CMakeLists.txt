@@ -3,7 +3,7 @@
 # CLI11), and the command line itself, build/edubpt. A test program links only the
 # registry unless it tests a subcommand: an edit to a chapter's header then does not
 # recompile the subcommands for it.
-add_library(edubpt_algorithms STATIC algorithms.cpp)
+add_library(edubpt_algorithms STATIC algorithms.cpp bdpt_renderer.cpp strategy_images.cpp)
 target_include_directories(edubpt_algorithms PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(edubpt_algorithms PUBLIC edubpt_lib)
 add_library(edubpt_app STATIC bench.cpp inspect_command.cpp render_command.cpp)

@@ -6,6 +6,7 @@
 
 #include "bdpt/bdpt.h"
 #include "light_tracing/light_tracer.h"
+#include "engine/bdpt_engine.h"
 #include "engine/four_paths.h"
 #include "path_tracing/path_tracer.h"
 
@@ -52,9 +53,8 @@ PixelEstimator make_estimator(const std::string& name, const Scene& scene, const
     if (name == "bdpt") {
         BdptSettings settings;
         settings.heuristic = options.heuristic;
-        settings.engine = options.engine;
         auto bc = std::make_shared<BdptContext>(scene, camera, settings);
-        PixelEstimator estimator = bdpt_estimator(*bc);
+        PixelEstimator estimator = bdpt_estimator(*bc, options.engine);
         // The estimator holds bc by reference: keep it alive with the estimator.
         return PixelEstimator([bc, estimator](int px, int py, SampleContext& ctx) { return estimator(px, py, ctx); },
                               estimator.row() ? PixelEstimator::Row([bc, estimator](RowContext& row, Vec3* out) {
@@ -63,6 +63,12 @@ PixelEstimator make_estimator(const std::string& name, const Scene& scene, const
                                               : PixelEstimator::Row());
     }
     throw std::invalid_argument("unknown algorithm \"" + name + "\"");
+}
+
+PixelEstimator bdpt_estimator(const BdptContext& bc, Engine engine) {
+    if (engine == Engine::Lesson)
+        return [&bc](int px, int py, SampleContext& ctx) { return bdpt_lesson_pixel(bc, px, py, ctx); };
+    return bdpt_engine_estimator(bc);
 }
 
 std::vector<std::string> describe_effects(const Scene& scene) {

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "bdpt/bdpt.h"
 #include "camera/camera.h"
 #include "core/render_loop.h"
 #include "mis/mis.h"
@@ -28,6 +29,12 @@ struct AlgorithmOptions {
 // outlive it. Throws std::invalid_argument for an unknown name.
 PixelEstimator make_estimator(const std::string& name, const Scene& scene, const Camera& camera,
                               const AlgorithmOptions& options = {});
+
+// The BDPT's estimator for render_passes: the lesson's one sample at a time
+// (bdpt_lesson_pixel), or the engine's both forms (its row form: four samples in
+// flight). The one place, with make_estimator, where the engine or the lesson is
+// chosen. bc must outlive it.
+PixelEstimator bdpt_estimator(const BdptContext& bc, Engine engine);
 
 // One line per effect the scene calls for, and what is skipped because it does not.
 std::vector<std::string> describe_effects(const Scene& scene);

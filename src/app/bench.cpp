@@ -7,6 +7,7 @@
 
 #include "app/algorithms.h"
 #include "app/flag_rules.h"
+#include "app/bdpt_renderer.h"
 #include "bdpt/bdpt.h"
 #include "convergence/convergence.h"
 #include "core/progress.h"

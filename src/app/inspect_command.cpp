@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "app/bdpt_renderer.h"
 #include "app/flag_rules.h"
 #include "bdpt/inspect.h"
 #include "bdpt/inspect_drawing.h"

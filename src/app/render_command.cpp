@@ -9,6 +9,7 @@
 
 #include "app/algorithms.h"
 #include "app/flag_rules.h"
+#include "app/bdpt_renderer.h"
 #include "bdpt/bdpt.h"
 #include "core/image.h"
 #include "core/input_error.h"
@@ -184,10 +185,9 @@ struct Rendered {
 Rendered render_bdpt(const RenderArgs& a, const Scene& scene, const RenderPlan& p, ProgressBar& bar) {
     BdptSettings settings;
     settings.heuristic = p.heuristic;
-    settings.engine = p.engine;
     settings.strategy_max_length = p.strategy_max_length;
     Rendered r;
-    r.renderer = std::make_unique<BdptRenderer>(scene, settings);
+    r.renderer = std::make_unique<BdptRenderer>(scene, settings, p.engine);
     BdptRenderer& renderer = *r.renderer;
     if (!a.quiet && renderer.has_strategies())
         std::fprintf(stderr, "  per-strategy buffers: path lengths 1..%d, %.1f MiB\n", p.strategy_max_length,

@@ -286,7 +286,6 @@ SampleInspection inspect_sample(const Scene& scene, const InspectRequest& reques
     check_request(camera, request);
     BdptSettings settings;
     settings.heuristic = request.heuristic;
-    settings.engine = Engine::Lesson;
     std::vector<ConnectionRecord> records;
     settings.inspect = [&records](const ConnectionRecord& r) { records.push_back(r); };
     const BdptContext bc(scene, camera, settings);

@@ -1,21 +1,9 @@
-// The progressive BDPT (src/bdpt/bdpt.h): passes added one call after another,
-// the per-strategy buffers kept beside the image.
-#include "bdpt/bdpt.h"
-#include "engine/bdpt_engine.h"
+#include "app/bdpt_renderer.h"
 
 namespace edubpt {
 
-PixelEstimator bdpt_estimator(const BdptContext& bc) {
-    if (bc.settings.engine == Engine::Lesson)
-        return [&bc](int px, int py, SampleContext& ctx) { return bdpt_lesson_pixel(bc, px, py, ctx); };
-    return bdpt_engine_estimator(bc);
-}
-
-BdptContext::BdptContext(const Scene& s, const Camera& c, BdptSettings st)
-    : scene(s), camera(c), lights(s), settings(std::move(st)) {}
-
-BdptRenderer::BdptRenderer(const Scene& scene, BdptSettings settings)
-    : scene_(scene), camera_((scene_.prepare(), scene_.camera)),
+BdptRenderer::BdptRenderer(const Scene& scene, BdptSettings settings, Engine engine)
+    : scene_(scene), camera_((scene_.prepare(), scene_.camera)), engine_(engine),
       film_(camera_.width(), camera_.height()) {
     context_ = std::make_unique<BdptContext>(scene_, camera_, std::move(settings));
     make_strategy_film();
@@ -34,7 +22,7 @@ RenderResult BdptRenderer::run(const RenderOptions& o, const std::function<void(
     options.first_pass = film_.passes();
     options.strategies = strategy_film_.get();
     RenderResult r =
-        render_passes(camera_.width(), camera_.height(), options, bdpt_estimator(*context_), progress);
+        render_passes(camera_.width(), camera_.height(), options, bdpt_estimator(*context_, engine_), progress);
     film_.merge(r.film);
     counters_ += r.counters;
     seconds_ += r.seconds;

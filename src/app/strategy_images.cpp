@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "bdpt/bdpt.h"
+#include "app/bdpt_renderer.h"
 #include "bdpt/bitmap_font.h"
 
 namespace edubpt {
