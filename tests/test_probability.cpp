@@ -4,7 +4,7 @@
 
 #include "core/scene_file.h"
 #include "probability/probability.h"
-#include "support/chi2.h"
+#include "probability/chi2.h"
 
 using namespace edubpt;
 

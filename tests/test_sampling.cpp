@@ -1,12 +1,12 @@
 // Every sampling routine of the project against its pdf, with the chi-square
-// harness of tests/support/chi2.h: cosine hemisphere, uniform sphere, the lens
+// harness of src/probability/chi2.h: cosine hemisphere, uniform sphere, the lens
 // disk, the sensor point within a pixel, and glass's reflect/refract choice.
 #include <doctest/doctest.h>
 
 #include "camera/camera.h"
 #include "core/material.h"
 #include "core/sampling.h"
-#include "support/chi2.h"
+#include "probability/chi2.h"
 
 using namespace edubpt;
 

@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "probability/probability.h"
-#include "support/chi2.h"
+#include "probability/chi2.h"
 
 using namespace edubpt;
 
