@@ -14,11 +14,15 @@ function(edubpt_chapter_program name source)
                         RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/chapters)
 endfunction()
 
-set(EDUBPT_CHAPTERS core probability camera path_tracing russian_roulette mis light_tracing bdpt engine convergence)
+set(EDUBPT_CHAPTERS core probability camera path_tracing russian_roulette mis light_tracing bdpt engine)
 foreach(dir ${EDUBPT_CHAPTERS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
 
+# The layers above the library, each on the ones before it (tools/check_layers.py):
+# the algorithm registry, then the commands.
 add_subdirectory(app)
+add_subdirectory(convergence)
+add_subdirectory(cli)

@@ -34,26 +34,21 @@ foreach(source ${test_sources})
   string(REGEX REPLACE "^stability_.*" "stability" label ${label})  # test_stability_*.cpp: label stability
   add_executable(${stem} ${source})
   target_link_libraries(${stem} PRIVATE edubpt_test_support)
-  # Programs that run build/edubpt or a chapter program need them built; the others
-  # relink alone, so that a chapter's test rebuilds quickly after an edit.
-  file(READ ${source} test_text)
-  if(test_text MATCHES "kEdubpt|run_edubpt|EDUBPT_BINARY_DIR")
-    add_dependencies(${stem} edubpt)
-  endif()
-  # A program that includes a header of src/app/ other than algorithms.h (a subcommand's
-  # code, the flags' rules and errors: CLI11), or converge's command, links edubpt_app.
-  string(REGEX MATCHALL "#include \"app/[A-Za-z0-9_]+\\.h\"" app_headers "${test_text}")
-  list(REMOVE_ITEM app_headers "#include \"app/algorithms.h\"")
-  if(app_headers OR test_text MATCHES "converge_command\\.h")
-    target_link_libraries(${stem} PRIVATE edubpt_app)
-  endif()
   # OMP_WAIT_POLICY=PASSIVE (set by discover_tests.py): threads that wait at the end of
-  # a pass sleep instead of spinning. With `ctest -j2` two test processes share the 2
-  # cores, and spinning threads took the other process's core at every one of a test's
-  # thousands of small passes: `ctest -L "camera|bdpt" -j2` took 92 s with spinning,
-  # 17 s without.
+  # a pass sleep instead of spinning, so that two test processes sharing the cores
+  # (`ctest -j2`) do not take each other's core at every one of a test's small passes.
   edubpt_register_tests(${stem} ${label})
 endforeach()
+
+# What each test program needs beyond the registry, declared: the programs that run
+# build/edubpt (or a chapter program, built with it) need it built first; the others
+# relink alone, so that a chapter's test rebuilds quickly after an edit. A program
+# that tests converge's steps in-process links them.
+foreach(stem test_book test_cli test_convergence test_engine_figures test_faults test_fuzz test_inspect
+             test_stability_fuzz test_viewer)
+  add_dependencies(${stem} edubpt)
+endforeach()
+target_link_libraries(test_convergence PRIVATE edubpt_converge)
 
 # A test that needs tools beyond the build runs through support/needs.py, which checks
 # them first: for each one missing, the test fails with the command that installs it.
@@ -103,3 +98,11 @@ add_test(NAME "code shape: the checker finds a long function and JSON written by
          COMMAND ${needs} ctags -- python3 ${CMAKE_SOURCE_DIR}/tests/code_shape_check.py)
 set_tests_properties("code shape: the checker finds a long function and JSON written by hand"
                      PROPERTIES LABELS "code_shape;quick")
+# The layers (tools/check_layers.py): includes run one way only, core <- the lesson <-
+# the engine <- the registry <- the commands <- the viewer, never into tests/; and the
+# checker itself fails on each kind of include against that order.
+add_test(NAME "layers: includes run one way only" COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/check_layers.py)
+add_test(NAME "layers: the checker finds each include against the order"
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/layers_check.py)
+set_tests_properties("layers: includes run one way only" "layers: the checker finds each include against the order"
+                     PROPERTIES LABELS "layers;quick")

@@ -1,12 +1,7 @@
-# The algorithm registry (algorithms.cpp names every algorithm), which the tests and the
-# viewer use; the command line's subcommands render, bench, converge and inspect (with
-# CLI11), and the command line itself, build/edubpt. A test program links only the
-# registry unless it tests a subcommand: an edit to a chapter's header then does not
-# recompile the subcommands for it.
+# The algorithm registry (algorithms.cpp names every algorithm and chooses the
+# engine's code or the lesson's), the progressive BDPT with its per-strategy images,
+# and the rules every command's flags share (flag_rules.h, cli_errors.h: CLI11). The
+# tests, the commands (src/cli/, src/convergence/) and the viewer build on it.
 add_library(edubpt_algorithms STATIC algorithms.cpp bdpt_renderer.cpp strategy_images.cpp)
 target_include_directories(edubpt_algorithms PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(edubpt_algorithms PUBLIC edubpt_lib)
-add_library(edubpt_app STATIC bench.cpp inspect_command.cpp render_command.cpp)
-target_link_libraries(edubpt_app PUBLIC edubpt_algorithms CLI11::CLI11)
-add_executable(edubpt main.cpp)
-target_link_libraries(edubpt PRIVATE edubpt_app)
+target_link_libraries(edubpt_algorithms PUBLIC edubpt_lib CLI11::CLI11)

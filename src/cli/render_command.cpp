@@ -1,6 +1,6 @@
-// `edubpt render` (src/app/render_command.h): flags -> outputs -> scene -> memory
+// `edubpt render` (src/cli/render_command.h): flags -> outputs -> scene -> memory
 // check -> render -> outputs written -> summary.
-#include "app/render_command.h"
+#include "cli/render_command.h"
 
 #include <algorithm>
 #include <cstdio>

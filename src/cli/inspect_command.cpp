@@ -1,5 +1,5 @@
-// `edubpt inspect` (src/app/inspect_command.h).
-#include "app/inspect_command.h"
+// `edubpt inspect` (src/cli/inspect_command.h).
+#include "cli/inspect_command.h"
 
 #include <cmath>
 #include <cstdio>

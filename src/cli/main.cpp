@@ -3,10 +3,10 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "app/bench.h"
+#include "cli/bench.h"
 #include "app/cli_errors.h"
-#include "app/inspect_command.h"
-#include "app/render_command.h"
+#include "cli/inspect_command.h"
+#include "cli/render_command.h"
 #include "convergence/converge_command.h"
 #include "core/input_error.h"
 #include "core/scene_file.h"

@@ -1,4 +1,4 @@
-#include "app/bench.h"
+#include "cli/bench.h"
 
 #include <algorithm>
 #include <fstream>
