@@ -35,7 +35,7 @@ struct BdptBatches {
     std::map<std::pair<int, int>, Batches> unweighted, weighted;
 };
 BdptBatches bdpt_batches(Scene scene, BdptSettings settings, int batches, int passes, std::uint64_t seed,
-                         Engine engine = Engine::Fast) {
+                         CodePath engine = CodePath::Engine) {
     BdptBatches out;
     for (int b = 0; b < batches; ++b) {
         scene.render.seed = seed + static_cast<std::uint64_t>(b);
@@ -252,7 +252,7 @@ Scene furnace_scene(double lens_radius, bool glass) {
 // The image's mean against the camera's response to that radiance; `sharpness` is the
 // largest standard error allowed, as a fraction of the expected value (the test can tell
 // a bias of 4 times that).
-void check_furnace(const Scene& s, bool glass, Engine engine, int passes, double sharpness) {
+void check_furnace(const Scene& s, bool glass, CodePath engine, int passes, double sharpness) {
     const Camera camera(s.camera);
     double expected = 0;
     for (int y = 0; y < camera.height(); ++y)
@@ -261,7 +261,7 @@ void check_furnace(const Scene& s, bool glass, Engine engine, int passes, double
     expected /= camera.pixel_count();
     const BdptBatches bd = bdpt_batches(s, BdptSettings{}, 16, passes, 900, engine);
     const RegionEstimate e = region_estimate(bd.image, 0, 0, camera.width(), camera.height(), 1);
-    CAPTURE(engine_name(engine));
+    CAPTURE(code_path_name(engine));
     CAPTURE(glass);
     CAPTURE(e.mean);
     CAPTURE(expected);
@@ -275,7 +275,7 @@ TEST_CASE("white furnace: BDPT sees Le / (1 - rho), also through glass") {
     for (double lens : {5.0, 0.0}) {
         for (bool glass : {false, true}) {
             CAPTURE(lens);
-            check_furnace(furnace_scene(lens, glass), glass, Engine::Fast, 8, 0.02);
+            check_furnace(furnace_scene(lens, glass), glass, CodePath::Engine, 8, 0.02);
         }
     }
 }
@@ -284,7 +284,7 @@ TEST_CASE("white furnace: the lesson's BDPT sees Le / (1 - rho), also through gl
     // The chapter's code, quickly: fewer samples than above, sharp enough to see an 18 %
     // error (tests/test_engine.cpp, a slow test, holds the engine to it connection by
     // connection).
-    for (bool glass : {false, true}) check_furnace(furnace_scene(5.0, glass), glass, Engine::Lesson, 2, 0.04);
+    for (bool glass : {false, true}) check_furnace(furnace_scene(5.0, glass), glass, CodePath::Lesson, 2, 0.04);
 }
 
 TEST_CASE("the weighted per-strategy images add up to the final image, whatever the threads") {
@@ -407,7 +407,7 @@ TEST_CASE("four samples in flight give bit for bit the image of one sample at a 
                 RenderOptions options;
                 options.passes = 4;
                 options.threads = 2;
-                const PixelEstimator both = bdpt_estimator(bc, Engine::Fast);
+                const PixelEstimator both = bdpt_estimator(bc, CodePath::Engine);
                 REQUIRE(both.row());
                 const PixelEstimator one_at_a_time = [&](int px, int py, SampleContext& ctx) {
                     return bdpt_pixel(engine, px, py, ctx);

@@ -107,7 +107,7 @@ struct SampleTrace {
 
 class TracedLayer {
 public:
-    TracedLayer(const Scene& scene, const Camera& camera, Heuristic h, Engine engine) : engine_(engine) {
+    TracedLayer(const Scene& scene, const Camera& camera, Heuristic h, CodePath engine) : engine_(engine) {
         BdptSettings settings;
         settings.heuristic = h;
         settings.inspect = [this](const ConnectionRecord& r) {
@@ -122,7 +122,7 @@ public:
         SplatBuffer splats;
         const int width = context_->camera.width();
         SampleContext ctx{Rng(seed, pixel_stream(pass, std::uint64_t(py) * width + px)), trace_.counters, splats, 0};
-        trace_.value = engine_ == Engine::Lesson ? bdpt_lesson_pixel(*context_, px, py, ctx)
+        trace_.value = engine_ == CodePath::Lesson ? bdpt_lesson_pixel(*context_, px, py, ctx)
                                                  : bdpt_pixel(*engine_context_, px, py, ctx);
         trace_.splats = splats.entries();
         trace_.rng_after = ctx.rng.state();
@@ -131,7 +131,7 @@ public:
     int duplicates = 0;
 
 private:
-    Engine engine_;
+    CodePath engine_;
     std::unique_ptr<BdptContext> context_;
     std::unique_ptr<BdptEngineContext> engine_context_;
     SampleTrace trace_;
@@ -181,7 +181,7 @@ void compare(const SampleTrace& fast, const SampleTrace& lesson, ContractFigures
 
 ContractFigures run_contract(const Scene& scene, Heuristic h, int passes, std::uint64_t seed) {
     const Camera camera(scene.camera);
-    TracedLayer fast(scene, camera, h, Engine::Fast), lesson(scene, camera, h, Engine::Lesson);
+    TracedLayer fast(scene, camera, h, CodePath::Engine), lesson(scene, camera, h, CodePath::Lesson);
     ContractFigures f;
     for (int pass = 0; pass < passes; ++pass)
         for (int py = 0; py < camera.height(); ++py)
@@ -222,7 +222,7 @@ TEST_CASE("the engine's and the lesson's BDPT images agree pixel by pixel" * doc
         BdptSettings settings;
         settings.heuristic = h;
         settings.strategy_max_length = 3;
-        BdptRenderer fast(scene, settings, Engine::Fast), lesson(scene, settings, Engine::Lesson);
+        BdptRenderer fast(scene, settings, CodePath::Engine), lesson(scene, settings, CodePath::Lesson);
         fast.render(4, 2);  // the engine's row form, four samples in flight
         lesson.render(4, 2);
         const Image a = fast.image(), b = lesson.image();

@@ -64,7 +64,7 @@ TEST_CASE("the inspected sample is the renderer's: every pixel's listed addition
             // The lesson renders passes 0 .. 3; passes 0 .. 2 alone: their difference is pass 3.
             BdptSettings settings;
             settings.heuristic = h;
-            BdptRenderer four(scene, settings, Engine::Lesson), three(scene, settings, Engine::Lesson);
+            BdptRenderer four(scene, settings, CodePath::Lesson), three(scene, settings, CodePath::Lesson);
             four.render(pass + 1, 1);
             three.render(pass, 1);
             Image expected(scene.camera.width, scene.camera.height);

@@ -44,7 +44,7 @@ void check_furnace(const Scene& scene, double expected_radiance, std::int64_t pa
     options.passes = passes;
     options.seed = 4;
     const RenderResult r =
-        render_passes(W, H, options, make_estimator("pt", scene, camera, {.engine = Engine::Lesson}));
+        render_passes(W, H, options, make_estimator("pt", scene, camera, {.code = CodePath::Lesson}));
     CHECK(r.counters.rejected() == 0);
     const Image mean = r.film.mean(), var = r.film.variance_of_mean();
     double expected = 0;

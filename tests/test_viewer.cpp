@@ -339,7 +339,7 @@ TEST_CASE("the lesson engine renders in the viewer: the engine's image, to a rel
         settings.algorithm = a.name;
         settings.seed = 5;
         const Image fast = session_image(loaded, settings, 3);
-        settings.engine = Engine::Lesson;
+        settings.code = CodePath::Lesson;
         const Image lesson = session_image(loaded, settings, 3);
         CHECK(values_apart(fast, lesson, 1e-9) == 0);
         double sum = 0;
@@ -417,7 +417,7 @@ TEST_CASE("without Russian roulette the viewer never lets paths run without end"
     CHECK(session.snapshot()->passes == 0);
     // The lesson's BDPT without roulette: at most kMaxLessonPathLengthWithoutRoulette.
     settings.algorithm = "bdpt";
-    settings.engine = Engine::Lesson;
+    settings.code = CodePath::Lesson;
     settings.max_path_length = kMaxLessonPathLengthWithoutRoulette;
     CHECK(viewer::settings_problem(loaded, settings).empty());
     settings.max_path_length = kMaxLessonPathLengthWithoutRoulette + 1;

@@ -43,7 +43,7 @@ void check_viewer_memory(const Scene& scene, const RenderSettings& settings, dou
 void announce(const ViewerArgs& a, const RenderSettings& settings, bool headless) {
     if (a.quiet) return;
     std::fprintf(stderr, "edubpt-viewer%s: %s, %s (%s code), %d threads%s\n", headless ? "-headless" : "",
-                 a.scene.c_str(), settings.algorithm.c_str(), engine_name(settings.engine),
+                 a.scene.c_str(), settings.algorithm.c_str(), code_path_name(settings.code),
                  resolve_threads(settings.threads),
                  settings.target_passes > 0 ? (", until " + std::to_string(settings.target_passes) + " spp").c_str()
                                             : "");

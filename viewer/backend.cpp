@@ -44,7 +44,7 @@ std::string endless_paths_problem(const Scene& base, const RenderSettings& st) {
 }
 
 std::string lesson_length_problem(const Scene& base, const RenderSettings& st) {
-    if (st.engine != Engine::Lesson || !Session::algorithm_has_strategies(st.algorithm)) return "";
+    if (st.code != CodePath::Lesson || !Session::algorithm_has_strategies(st.algorithm)) return "";
     return lesson_bdpt_length_problem(with_max_path_length(base, st.max_path_length));
 }
 
@@ -79,7 +79,7 @@ class EstimatorBackend : public Backend {
 public:
     EstimatorBackend(const Scene& scene, const RenderSettings& st)
         : scene_(scene), camera_(scene_.camera), settings_(st),
-          estimator_(make_estimator(st.algorithm, scene_, camera_, {st.heuristic, st.engine})),
+          estimator_(make_estimator(st.algorithm, scene_, camera_, {st.heuristic, st.code})),
           film_(camera_.width(), camera_.height()) {}
 
     bool render_pass(std::int64_t pass, std::atomic<bool>& cancel) override {

@@ -148,7 +148,7 @@ void ViewerUi::status_lines() const {
         ImGui::Text("%lld samples per pixel%s", static_cast<long long>(snap_->passes),
                     snap_->done ? " (done)" : snap_->paused ? " (paused)" : "");
         ImGui::Text("%s%s/s (%s code)", format_rate(snap_->samples_per_second).c_str(), snap_->algorithm_unit.c_str(),
-                    engine_name(snap_->settings.engine));
+                    code_path_name(snap_->settings.code));
         ImGui::Text("rendering time %s", format_duration(snap_->seconds).c_str());
         ImGui::Text("snapshot %.1f ms", snap_->snapshot_ms);
         if (snap_->counters.rejected() > 0)

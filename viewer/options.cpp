@@ -159,7 +159,7 @@ RenderSettings initial_settings(const Scene& scene, const ViewerArgs& a) {
         s.algorithm = a.algorithm;
     }
     s.heuristic = parse_heuristic(a.heuristic);  // CLI11 checked the names (add_render_options)
-    s.engine = *parse_engine(a.engine);
+    s.code = *parse_code_path(a.engine);
     if (a.max_path_length >= 0) s.max_path_length = a.max_path_length;  // and the ranges
     if (a.focus_distance > 0) s.focus_distance = a.focus_distance;
     if (a.lens_radius >= 0) s.lens_radius = a.lens_radius;

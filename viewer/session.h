@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/algorithms.h"
 #include "core/film.h"
 #include "core/image.h"
 #include "core/render_loop.h"
@@ -25,7 +26,7 @@ namespace edubpt::viewer {
 struct RenderSettings {
     std::string algorithm = "bdpt";
     Heuristic heuristic = Heuristic::Power;
-    Engine engine = Engine::Fast;  // the lesson's code or the engine's: the same image to 1e-9
+    CodePath code = CodePath::Engine;  // the lesson's code or the engine's: the same image to 1e-9
     int max_path_length = 0;       // 0: no limit (Russian roulette only)
     double focus_distance = 140;   // A, lens to the plane in focus
     double lens_radius = 5;        // 0: pinhole

@@ -62,7 +62,7 @@ void ViewerUi::show_settings_in_controls() {
         if (algos_[i] == settings_.algorithm) algo_index_ = int(i);
     const auto h = std::find(std::begin(kBdptHeuristics), std::end(kBdptHeuristics), settings_.heuristic);
     heuristic_index_ = h == std::end(kBdptHeuristics) ? 0 : int(h - std::begin(kBdptHeuristics));
-    engine_index_ = settings_.engine == Engine::Lesson ? 1 : 0;
+    engine_index_ = settings_.code == CodePath::Lesson ? 1 : 0;
 }
 
 // A control changed the settings: restart with them if they obey the rules
@@ -70,7 +70,7 @@ void ViewerUi::show_settings_in_controls() {
 void ViewerUi::apply_settings_change() {
     settings_.algorithm = algos_[algo_index_];
     settings_.heuristic = kBdptHeuristics[heuristic_index_];
-    settings_.engine = engine_index_ == 1 ? Engine::Lesson : Engine::Fast;
+    settings_.code = engine_index_ == 1 ? CodePath::Lesson : CodePath::Engine;
     if (const std::string problem = settings_problem(session_.scene(), settings_); !problem.empty()) {
         status_ = problem;
         settings_ = valid_settings_;

@@ -34,7 +34,7 @@ PixelEstimator make_estimator(const std::string& name, const Scene& scene, const
         PixelEstimator::One one = [&scene, &camera](int px, int py, SampleContext& ctx) {
             return path_trace_pixel(scene, camera, px, py, ctx);
         };
-        if (options.engine == Engine::Lesson) return PixelEstimator(one, {});  // one path at a time
+        if (options.code == CodePath::Lesson) return PixelEstimator(one, {});  // one path at a time
         auto lanes = std::make_shared<const SceneLanes>(scene);
         return PixelEstimator(one, [lanes, &camera](RowContext& row, Vec3* out) {
             path_trace_row(*lanes, camera, row, out);  // the engine: four paths in flight
@@ -54,7 +54,7 @@ PixelEstimator make_estimator(const std::string& name, const Scene& scene, const
         BdptSettings settings;
         settings.heuristic = options.heuristic;
         auto bc = std::make_shared<BdptContext>(scene, camera, settings);
-        PixelEstimator estimator = bdpt_estimator(*bc, options.engine);
+        PixelEstimator estimator = bdpt_estimator(*bc, options.code);
         // The estimator holds bc by reference: keep it alive with the estimator.
         return PixelEstimator([bc, estimator](int px, int py, SampleContext& ctx) { return estimator(px, py, ctx); },
                               estimator.row() ? PixelEstimator::Row([bc, estimator](RowContext& row, Vec3* out) {
@@ -65,8 +65,8 @@ PixelEstimator make_estimator(const std::string& name, const Scene& scene, const
     throw std::invalid_argument("unknown algorithm \"" + name + "\"");
 }
 
-PixelEstimator bdpt_estimator(const BdptContext& bc, Engine engine) {
-    if (engine == Engine::Lesson)
+PixelEstimator bdpt_estimator(const BdptContext& bc, CodePath code) {
+    if (code == CodePath::Lesson)
         return [&bc](int px, int py, SampleContext& ctx) { return bdpt_lesson_pixel(bc, px, py, ctx); };
     return bdpt_engine_estimator(bc);
 }

@@ -1,5 +1,6 @@
 // The algorithms the command line and the viewer can run, by name.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,10 +20,23 @@ struct AlgorithmInfo {
 const std::vector<AlgorithmInfo>& algorithms();
 const AlgorithmInfo* find_algorithm(const std::string& name);
 
+// Which code renders: the lesson's (plain scalar code, one sample at a time, the
+// code the chapters quote) or the engine's (the same algorithm made fast: lanes,
+// rows, caches; chapter "Making it fast"). Both give the same image to 1e-9. On
+// the command line, --engine fast or lesson.
+enum class CodePath { Engine, Lesson };
+inline const char* code_path_name(CodePath c) { return c == CodePath::Lesson ? "lesson" : "fast"; }
+// The code path named "fast" or "lesson"; nothing for any other name.
+inline std::optional<CodePath> parse_code_path(const std::string& name) {
+    if (name == "fast") return CodePath::Engine;
+    if (name == "lesson") return CodePath::Lesson;
+    return std::nullopt;
+}
+
 // Settings some algorithms take.
 struct AlgorithmOptions {
     Heuristic heuristic = Heuristic::Power;  // bdpt
-    Engine engine = Engine::Fast;            // every algorithm: the lesson's code or the engine's
+    CodePath code = CodePath::Engine;            // every algorithm: the lesson's code or the engine's
 };
 
 // The pixel estimator of algorithm `name` for a scene; the scene and camera must
@@ -34,7 +48,7 @@ PixelEstimator make_estimator(const std::string& name, const Scene& scene, const
 // (bdpt_lesson_pixel), or the engine's both forms (its row form: four samples in
 // flight). The one place, with make_estimator, where the engine or the lesson is
 // chosen. bc must outlive it.
-PixelEstimator bdpt_estimator(const BdptContext& bc, Engine engine);
+PixelEstimator bdpt_estimator(const BdptContext& bc, CodePath code);
 
 // One line per effect the scene calls for, and what is skipped because it does not.
 std::vector<std::string> describe_effects(const Scene& scene);

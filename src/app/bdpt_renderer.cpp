@@ -2,8 +2,8 @@
 
 namespace edubpt {
 
-BdptRenderer::BdptRenderer(const Scene& scene, BdptSettings settings, Engine engine)
-    : scene_(scene), camera_((scene_.prepare(), scene_.camera)), engine_(engine),
+BdptRenderer::BdptRenderer(const Scene& scene, BdptSettings settings, CodePath code)
+    : scene_(scene), camera_((scene_.prepare(), scene_.camera)), code_(code),
       film_(camera_.width(), camera_.height()) {
     context_ = std::make_unique<BdptContext>(scene_, camera_, std::move(settings));
     make_strategy_film();
@@ -22,7 +22,7 @@ RenderResult BdptRenderer::run(const RenderOptions& o, const std::function<void(
     options.first_pass = film_.passes();
     options.strategies = strategy_film_.get();
     RenderResult r =
-        render_passes(camera_.width(), camera_.height(), options, bdpt_estimator(*context_, engine_), progress);
+        render_passes(camera_.width(), camera_.height(), options, bdpt_estimator(*context_, code_), progress);
     film_.merge(r.film);
     counters_ += r.counters;
     seconds_ += r.seconds;

@@ -8,7 +8,7 @@
 //   settings.heuristic = Heuristic::Balance;
 //   settings.strategy_max_length = 5;      // 0: no per-strategy buffers
 //   BdptRenderer r(scene, settings);       // keeps its own copy of the scene;
-//                                          // a third argument, Engine::Lesson,
+//                                          // a third argument, CodePath::Lesson,
 //                                          // renders with the lesson's code
 //   r.render(4);                           // 4 more passes (progressive: the
 //                                          // streams continue, the image equals
@@ -52,14 +52,14 @@ namespace edubpt {
 
 class BdptRenderer {
 public:
-    BdptRenderer(const Scene& scene, BdptSettings settings, Engine engine = Engine::Fast);
+    BdptRenderer(const Scene& scene, BdptSettings settings, CodePath code = CodePath::Engine);
     BdptRenderer(const BdptRenderer&) = delete;  // holds references to its own members
     BdptRenderer& operator=(const BdptRenderer&) = delete;
 
     const Scene& scene() const { return scene_; }
     const Camera& camera() const { return camera_; }
     const BdptSettings& settings() const { return context_->settings; }
-    Engine engine() const { return engine_; }  // the engine's code or the lesson's, the same image
+    CodePath code() const { return code_; }  // the engine's code or the lesson's, the same image
 
     // Render `passes` more passes with `threads` threads (0: all cores).
     // Returns false if interrupted (interrupt_flag()); completed passes are kept.
@@ -113,7 +113,7 @@ private:
 
     Scene scene_;
     Camera camera_;
-    Engine engine_;
+    CodePath code_;
     std::unique_ptr<BdptContext> context_;
     Film film_;
     std::unique_ptr<StrategyFilm> strategy_film_;

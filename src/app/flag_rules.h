@@ -196,7 +196,7 @@ inline CLI::Validator one_of(const std::vector<std::string>& words) {
 }
 
 // --engine: the engine's code or the lesson's (core/render_loop.h).
-inline CLI::Validator engine() { return one_of({engine_name(Engine::Fast), engine_name(Engine::Lesson)}); }
+inline CLI::Validator engine() { return one_of({code_path_name(CodePath::Engine), code_path_name(CodePath::Lesson)}); }
 
 // The names of the registry's algorithms (app/algorithms.h).
 inline std::vector<std::string> algorithm_names() {

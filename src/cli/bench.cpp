@@ -20,12 +20,12 @@ namespace {
 constexpr double kMaxBenchSeconds = 3600;
 
 // The engines of --engines, fast first whatever the order given.
-std::vector<Engine> parse_engines(const std::string& list) {
-    std::vector<Engine> engines;
+std::vector<CodePath> parse_engines(const std::string& list) {
+    std::vector<CodePath> engines;
     std::stringstream in(list);
     std::string name;
     while (std::getline(in, name, ','))
-        if (const auto engine = parse_engine(name)) engines.push_back(*engine);
+        if (const auto engine = parse_code_path(name)) engines.push_back(*engine);
         else throw std::invalid_argument("unknown engine \"" + name + "\" (fast or lesson)");
     if (engines.empty()) throw std::invalid_argument("no engine (fast, lesson or fast,lesson)");
     std::sort(engines.begin(), engines.end());
@@ -40,13 +40,13 @@ struct Measurement {
     double per_second() const { return double(counters.samples) / seconds; }
 };
 
-Measurement measure(const std::string& name, const Scene& scene, const Camera& camera, Engine engine,
+Measurement measure(const std::string& name, const Scene& scene, const Camera& camera, CodePath engine,
                     double seconds, int threads) {
     RenderOptions options;
     options.seconds = seconds;
     options.threads = threads;
     AlgorithmOptions ao;
-    ao.engine = engine;
+    ao.code = engine;
     const double cpu_start = process_cpu_seconds();
     const RenderResult r =
         render_passes(camera.width(), camera.height(), options, make_estimator(name, scene, camera, ao));
@@ -123,9 +123,9 @@ void measure_algorithm(const BenchArgs& a, const std::string& name, const Scene&
                        int threads, AlgorithmRates& rates) {
     const AlgorithmInfo& info = *find_algorithm(name);  // CLI11 checked the names
     double fast_rate = 0;
-    for (Engine engine : parse_engines(a.engines)) {
+    for (CodePath engine : parse_engines(a.engines)) {
         const Measurement m = measure(name, scene, camera, engine, a.seconds, threads);
-        if (engine == Engine::Lesson) {
+        if (engine == CodePath::Lesson) {
             char ratio[64] = "";
             if (fast_rate > 0) std::snprintf(ratio, sizeof ratio, "   fast / lesson = %.2f", fast_rate / m.per_second());
             print_rate(name + " lesson", info.unit, m, ratio);

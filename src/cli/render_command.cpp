@@ -118,7 +118,7 @@ Scene load_render_scene(const RenderArgs& a) {
 // What the flags and the scene decide about the render.
 struct RenderPlan {
     const AlgorithmInfo* algo = nullptr;
-    Engine engine = Engine::Fast;
+    CodePath code = CodePath::Engine;
     Heuristic heuristic = Heuristic::Power;
     int threads = 0;                // resolved: 0 became the number of cores
     int strategy_max_length = 0;    // 0: no per-strategy buffers
@@ -128,7 +128,7 @@ struct RenderPlan {
 RenderPlan plan_render(const RenderArgs& a, const Scene& scene) {
     RenderPlan p;
     p.algo = find_algorithm(a.algo);        // CLI11 checked the name,
-    p.engine = *parse_engine(a.engine);     // this one
+    p.code = *parse_code_path(a.engine);     // this one
     p.heuristic = parse_heuristic(a.heuristic);  // and this one
     p.threads = resolve_threads(a.threads);
     if (!a.strategies_dir.empty()) {
@@ -166,7 +166,7 @@ void print_start(const RenderArgs& a, const Scene& scene, const Camera& camera, 
     for (const auto& w : scene.warnings) std::fprintf(stderr, "%s\n", w.c_str());
     if (a.quiet) return;
     std::fprintf(stderr, "edubpt: %s, %dx%d, %s (%s code), %d threads, seed %llu\n", a.scene.c_str(), camera.width(),
-                 camera.height(), p.algo->name.c_str(), engine_name(p.engine), p.threads,
+                 camera.height(), p.algo->name.c_str(), code_path_name(p.code), p.threads,
                  static_cast<unsigned long long>(p.options.seed));
     for (const auto& line : describe_effects(scene)) std::fprintf(stderr, "  %s\n", line.c_str());
 }
@@ -187,7 +187,7 @@ Rendered render_bdpt(const RenderArgs& a, const Scene& scene, const RenderPlan& 
     settings.heuristic = p.heuristic;
     settings.strategy_max_length = p.strategy_max_length;
     Rendered r;
-    r.renderer = std::make_unique<BdptRenderer>(scene, settings, p.engine);
+    r.renderer = std::make_unique<BdptRenderer>(scene, settings, p.code);
     BdptRenderer& renderer = *r.renderer;
     if (!a.quiet && renderer.has_strategies())
         std::fprintf(stderr, "  per-strategy buffers: path lengths 1..%d, %.1f MiB\n", p.strategy_max_length,
@@ -208,7 +208,7 @@ Rendered render_estimator(const RenderArgs& a, const Scene& scene, const Camera&
                           ProgressBar& bar) {
     AlgorithmOptions ao;
     ao.heuristic = p.heuristic;
-    ao.engine = p.engine;
+    ao.code = p.code;
     const RenderResult result = render_passes(camera.width(), camera.height(), p.options,
                                               make_estimator(a.algo, scene, camera, ao),
                                               [&bar](const ProgressInfo& info) { bar.update(info); });

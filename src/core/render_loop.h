@@ -149,18 +149,6 @@ struct RowContext {
     }
 };
 
-// Which layer renders: the lesson (plain scalar code, one sample at a time, the
-// code the chapters quote) or the engine (the same algorithm made fast: lanes,
-// rows, caches; chapter "Making it fast"). Both give the same image to 1e-9.
-enum class Engine { Fast, Lesson };
-inline const char* engine_name(Engine e) { return e == Engine::Lesson ? "lesson" : "fast"; }
-// The engine named "fast" or "lesson"; nothing for any other name.
-inline std::optional<Engine> parse_engine(const std::string& name) {
-    if (name == "fast") return Engine::Fast;
-    if (name == "lesson") return Engine::Lesson;
-    return std::nullopt;
-}
-
 // One pixel sample: returns the value for pixel (px, py) and may splat.
 // Optionally also a row form, for speed: all of a row's samples at once, each
 // out[px] bit for bit the value the per-pixel form returns, and the same splats
