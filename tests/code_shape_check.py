@@ -3,9 +3,10 @@
 one of 80 passes; JSON keys written in a string literal fail, one in a comment
 passes; an engine kernel may be long."""
 import pathlib
-import subprocess
 import sys
-import tempfile
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "support"))
+from file_tree import run_on_tree  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 CHECK = ROOT / "tools" / "check_code_shape.py"
@@ -18,13 +19,7 @@ def function(name, lines):
 
 
 def check(files):
-    with tempfile.TemporaryDirectory() as d:
-        root = pathlib.Path(d)
-        for path, text in files.items():
-            (root / path).parent.mkdir(parents=True, exist_ok=True)
-            (root / path).write_text(text)
-        r = subprocess.run([sys.executable, str(CHECK), "--root", str(root)], capture_output=True, text=True)
-        return r.returncode, r.stdout + r.stderr
+    return run_on_tree(files, lambda root: [sys.executable, str(CHECK), "--root", str(root)])
 
 
 failures = []

@@ -4,9 +4,10 @@ an include down the layers passes and each kind of include against them fails, w
 its file and line: up a layer (core -> engine, the lesson -> the engine, the registry ->
 a command), into tests/, two folders of one layer both ways, and a folder in no layer."""
 import pathlib
-import subprocess
 import sys
-import tempfile
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "support"))
+from file_tree import run_on_tree  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 CHECK = ROOT / "tools" / "check_layers.py"
@@ -31,13 +32,7 @@ CLEAN = {
 
 
 def check(files):
-    with tempfile.TemporaryDirectory() as d:
-        root = pathlib.Path(d)
-        for path, text in files.items():
-            (root / path).parent.mkdir(parents=True, exist_ok=True)
-            (root / path).write_text(text)
-        r = subprocess.run([sys.executable, str(CHECK), str(root)], capture_output=True, text=True)
-        return r.returncode, r.stdout + r.stderr
+    return run_on_tree(files, lambda root: [sys.executable, str(CHECK), str(root)])
 
 
 failures = []
@@ -55,26 +50,29 @@ def expect(what, planted, code, text):
         failures.append(f"{what}: expected exit {code} and {text!r}, got exit {rc}: {out.strip()}")
 
 
-expect("every layer on the one below", {}, 0, "0 wrong-way includes in 14 files")
-expect("core includes the engine", {"src/core/scene.h": '#include "engine/lanes.h"\n'}, 1,
-       'src/core/scene.h:4: includes "engine/lanes.h": core is below engine')
-expect("the lesson includes the engine", {"src/bdpt/lesson.cpp": '#include "engine/bdpt_engine.h"\n'}, 1,
-       'src/bdpt/lesson.cpp:3: includes "engine/bdpt_engine.h": bdpt is below engine')
-expect("a chapter includes a later chapter", {"src/camera/camera.h": '#include "path_tracing/path_tracer.h"\n'}, 1,
-       'src/camera/camera.h:2: includes "path_tracing/path_tracer.h": camera is below path_tracing')
-expect("the registry includes a command", {"src/app/algorithms.cpp": '#include "convergence/convergence.h"\n'}, 1,
-       'src/app/algorithms.cpp:2: includes "convergence/convergence.h": app is below convergence')
-expect("a command includes the viewer", {"src/cli/main.cpp": '#include "viewer/session.h"\n'}, 1,
-       'src/cli/main.cpp:3: includes "viewer/session.h": cli is below viewer')
-expect("a chapter program includes tests/", {"src/probability/demo.cpp": '#include "support/chi2.h"\n'}, 1,
-       'src/probability/demo.cpp:1: includes "support/chi2.h": src/ and viewer/ never include tests/')
-expect("the viewer includes tests/", {"viewer/app.cpp": '#include "tests/support/process.h"\n'}, 1,
-       'viewer/app.cpp:1: includes "tests/support/process.h": src/ and viewer/ never include tests/')
-expect("one layer both ways", {"src/path_tracing/path_tracer.h": '#include "light_tracing/light_tracer.h"\n',
-                               "src/light_tracing/light_tracer.cpp": '#include "path_tracing/path_tracer.h"\n'}, 1,
-       "light_tracing and path_tracing include each other")
-expect("a folder in no layer", {"src/extras/thing.cpp": '#include "core/scene.h"\n'}, 1,
-       "src/extras/thing.cpp: folder `extras` is in no layer")
+CASES = [  # what is planted, {file: include line}, and what the checker must say
+    ("every layer on the one below", {}, 0, "0 wrong-way includes in 14 files"),
+    ("core includes the engine", {"src/core/scene.h": "engine/lanes.h"},
+     1, 'src/core/scene.h:4: includes "engine/lanes.h": core is below engine'),
+    ("the lesson includes the engine", {"src/bdpt/lesson.cpp": "engine/bdpt_engine.h"},
+     1, 'src/bdpt/lesson.cpp:3: includes "engine/bdpt_engine.h": bdpt is below engine'),
+    ("a chapter includes a later chapter", {"src/camera/camera.h": "path_tracing/path_tracer.h"},
+     1, 'src/camera/camera.h:2: includes "path_tracing/path_tracer.h": camera is below path_tracing'),
+    ("the registry includes a command", {"src/app/algorithms.cpp": "convergence/convergence.h"},
+     1, 'src/app/algorithms.cpp:2: includes "convergence/convergence.h": app is below convergence'),
+    ("a command includes the viewer", {"src/cli/main.cpp": "viewer/session.h"},
+     1, 'src/cli/main.cpp:3: includes "viewer/session.h": cli is below viewer'),
+    ("a chapter program includes tests/", {"src/probability/demo.cpp": "support/chi2.h"},
+     1, 'src/probability/demo.cpp:1: includes "support/chi2.h": src/ and viewer/ never include tests/'),
+    ("the viewer includes tests/", {"viewer/app.cpp": "tests/support/process.h"},
+     1, 'viewer/app.cpp:1: includes "tests/support/process.h": src/ and viewer/ never include tests/'),
+    ("one layer both ways", {"src/path_tracing/path_tracer.h": "light_tracing/light_tracer.h",
+                             "src/light_tracing/light_tracer.cpp": "path_tracing/path_tracer.h"},
+     1, "light_tracing and path_tracing include each other"),
+    ("a folder in no layer", {"src/extras/thing.cpp": "core/scene.h"}, 1, "src/extras/thing.cpp: folder `extras` is in no layer"),
+]
+for what, planted, code, text in CASES:
+    expect(what, {path: f'#include "{header}"\n' for path, header in planted.items()}, code, text)
 
 for f in failures:
     print(f)

@@ -192,21 +192,40 @@ ContractFigures run_contract(const Scene& scene, Heuristic h, int passes, std::u
     return f;
 }
 
+// The contract on one case's figures: every sample traced, the same draws and
+// connections, each within the tolerance; its connections counted by kind.
+void check_contract(const ContractFigures& f, long samples, long totals[4]) {
+    CHECK(f.samples == samples);
+    CHECK(f.mismatched_samples == 0);
+    CHECK(f.connections > 0);
+    CHECK(f.position <= kTolerance);
+    CHECK(f.contribution <= kTolerance);
+    CHECK(f.weight <= kTolerance);
+    CHECK(f.value <= kTolerance);
+    CHECK(f.splat <= kTolerance);
+    for (int k = 0; k < 4; ++k) totals[k] += f.by_kind[k];
+}
+
 }  // namespace
+
+TEST_CASE("the engine's BDPT equals the lesson's, connection by connection: two scenes, one pass") {
+    // The contract below in short, for the quick label: the wide lens makes t = 0
+    // connections, the glass specular vertices; every kind of strategy takes part.
+    long totals[4] = {};
+    const std::pair<ContractScene, Heuristic> cases[] = {{{"scenes/cornell.toml", 16, 12, 25.0}, Heuristic::Power},
+                                                         {{"scenes/small-light-glass.toml", 12, 9}, Heuristic::Balance}};
+    for (const auto& [cs, h] : cases) {
+        CAPTURE(cs.file);
+        check_contract(run_contract(contract_scene(cs), h, 1, 3), cs.width * cs.height, totals);
+    }
+    for (long n : totals) CHECK(n > 0);
+}
 
 TEST_CASE("the engine's BDPT equals the lesson's, connection by connection" * doctest::test_suite("slow")) {
     long totals[4] = {};
     for_each_case([&](const ContractScene& cs, const Scene& scene, Heuristic h, const std::string& name) {
         const ContractFigures f = run_contract(scene, h, 4, 7);
-        CHECK(f.samples == 4 * cs.width * cs.height);
-        CHECK(f.mismatched_samples == 0);
-        CHECK(f.connections > 0);
-        CHECK(f.position <= kTolerance);
-        CHECK(f.contribution <= kTolerance);
-        CHECK(f.weight <= kTolerance);
-        CHECK(f.value <= kTolerance);
-        CHECK(f.splat <= kTolerance);
-        for (int k = 0; k < 4; ++k) totals[k] += f.by_kind[k];
+        check_contract(f, 4 * cs.width * cs.height, totals);
         MESSAGE(name << ": " << f.connections << " connections, " << f.splats << " splats; worst relative "
                      << "differences: contribution " << f.contribution << ", weight " << f.weight
                      << ", position " << f.position << ", own value " << f.value << ", splat " << f.splat);

@@ -19,6 +19,7 @@
 #include "app/bdpt_renderer.h"
 #include "bdpt/inspect.h"
 #include "bdpt/inspect_drawing.h"
+#include "support/needs.h"
 #include "support/process.h"
 #include "support/test_scenes.h"
 
@@ -414,7 +415,7 @@ TEST_CASE("edubpt inspect prints the sample as JSON and refuses bad input before
 TEST_CASE("the viewer's inspect mode: a scripted click traces the sample and draws x1 on the clicked pixel" *
           doctest::test_suite("slow")) {
     if (!fs::exists(kViewerHeadless)) {
-        MESSAGE("skipped: " << kViewerHeadless << " was not built (EDUBPT_VIEWER=OFF?)");
+        skip_test(kViewerHeadless + " was not built (EDUBPT_VIEWER=OFF?)");
         return;
     }
     const fs::path dir = fs::path(EDUBPT_BINARY_DIR) / "test-inspect";

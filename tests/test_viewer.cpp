@@ -23,6 +23,7 @@
 #include "app/algorithms.h"
 #include "core/image.h"
 #include "core/render_rules.h"
+#include "support/needs.h"
 #include "support/process.h"
 #include "support/test_scenes.h"
 #ifdef EDUBPT_VIEWER_SESSION  // viewer/CMakeLists.txt links the session library
@@ -76,7 +77,7 @@ int run_cli(const std::string& args) { return run(testing::kEdubpt, args); }
 // Configured with -DEDUBPT_VIEWER=OFF there is no viewer to test.
 bool no_viewer() {
     if (fs::exists(testing::kViewerHeadless)) return false;
-    MESSAGE("skipped: " << testing::kViewerHeadless << " was not built (EDUBPT_VIEWER=OFF?)");
+    testing::skip_test(testing::kViewerHeadless + " was not built (EDUBPT_VIEWER=OFF?)");
     return true;
 }
 
@@ -218,7 +219,7 @@ TEST_CASE("the headless viewer draws the image and the strategy grid, and its im
 TEST_CASE("a click on the image fills the pixel table with the per-strategy images' numbers") {
     if (no_viewer()) return;
     if (!has_grid()) {
-        MESSAGE("skipped: needs the BDPT");
+        testing::skip_test("needs the BDPT");
         return;
     }
     const fs::path scene = small_scene();
@@ -278,7 +279,7 @@ TEST_CASE("a click on the image fills the pixel table with the per-strategy imag
 TEST_CASE("clicking a tile of the grid enlarges it") {
     if (no_viewer()) return;
     if (!has_grid()) {
-        MESSAGE("skipped: needs the BDPT");
+        testing::skip_test("needs the BDPT");
         return;
     }
     const fs::path scene = small_scene();
@@ -375,7 +376,7 @@ TEST_CASE("against a reference, the viewer's relMSE is the convergence report's"
     const Image map = relative_error_map(snap->mean, reference);
     CHECK(snap->error_map.pixels == map.pixels);
 #else
-    MESSAGE("skipped: no viewer session library");
+    testing::skip_test("no viewer session library");
 #endif
 }
 

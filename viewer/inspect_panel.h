@@ -1,4 +1,4 @@
-// The viewer's "inspect one sample" mode (issue "See one sample"): a click on
+// The viewer's "inspect one sample" mode: a click on
 // the image traces that pixel's sample with the lesson's BDPT
 // (src/bdpt/inspect.h), draws its subpaths and connections over the image, the
 // scene from the side (or above) with the same paths in a second view, and lists

@@ -1,4 +1,4 @@
-// Chapter "reading the strategy grid" (issue "See one sample"): one BDPT sample
+// Chapter "reading the strategy grid": one BDPT sample
 // taken apart. The lesson's BDPT (src/bdpt/lesson.cpp) traces the sample of one
 // pixel and one pass with the random numbers the renderer gives it; this lists
 // its eye subpath, its light subpath and every connection (s, t) the two allow:

@@ -39,7 +39,6 @@ public:
     struct Entry { int px, py; Vec3 value; };
     struct StrategyEntry { int px, py, slot; double weight; Vec3 weighted, unweighted; };
     const std::vector<Entry>& entries() const { return entries_; }
-    const std::vector<StrategyEntry>& strategy_entries() const { return strategy_entries_; }
 
     // The entries reordered by the band of rows they land in (band py / rows_per_band
     // of `bands`), each band's in the order they were added, so that the thread that

@@ -10,12 +10,12 @@ namespace edubpt {
 
 // The longest path (segments) a scene or a flag may ask for. Without Russian
 // roulette one sample of a closed furnace makes paths this long, and the BDPT's
-// connections grow with the square of the length: at 10 000 one sample takes the
-// engine about 4 s (at 20 000, 20 s; its memory stays linear).
+// connections grow with the square of the length (its memory only linearly): the
+// limit keeps the engine's sample to seconds.
 constexpr int kMaxPathLengthLimit = 10000;
 // The lesson's BDPT computes each connection's MIS weight from the whole path: its
-// time grows with the cube of the length (one sample of length 600: 8 s). Without
-// Russian roulette, paths run to the limit: then --engine lesson allows this much.
+// time grows with the cube of the length. Without Russian roulette, paths run to
+// the limit: then --engine lesson allows this much.
 constexpr int kMaxLessonPathLengthWithoutRoulette = 500;
 
 // "" if `k` is a maximum path length one may ask for, else what is wrong with it.

@@ -13,7 +13,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <type_traits>
 #ifdef __AVX__
 #include <immintrin.h>
 #endif
@@ -94,12 +93,10 @@ inline Lanes lane_max(Lanes a, Lanes b) { return select(a < b, b, a); }
 inline Lanes lane_max(double a, Lanes b) { return lane_max(splat(a), b); }
 inline double lane_max(double a, double b) { return a < b ? b : a; }
 
-// Four 3-vectors, one per lane; Vec3Of<T> is Vec3 for double, LaneVec3 for Lanes.
+// Four 3-vectors, one per lane.
 struct LaneVec3 {
     Lanes x, y, z;
 };
-template <class T>
-using Vec3Of = std::conditional_t<std::is_same_v<T, Lanes>, LaneVec3, Vec3>;
 
 // Vec3's arithmetic (glm::dvec3, vec3.h), lane by lane, in GLM's order
 // (glm/detail/func_geometric.inl): dot is (a.x * b.x + a.y * b.y) + a.z * b.z.
@@ -118,14 +115,6 @@ inline LaneMask is_black(const LaneVec3& v) { return (v.x == 0) & (v.y == 0) & (
 inline LaneVec3 normalize(const LaneVec3& v) {
     const Lanes inv = 1.0 / lane_sqrt(dot(v, v));  // as glm::normalize: v * inversesqrt(dot(v, v))
     return {v.x * inv, v.y * inv, v.z * inv};
-}
-// v in every lane (for T = Lanes), or v itself.
-template <class T>
-Vec3Of<T> broadcast(const Vec3& v) {
-    if constexpr (std::is_same_v<T, Lanes>)
-        return {splat(v.x), splat(v.y), splat(v.z)};
-    else
-        return v;
 }
 
 // Four rows of four doubles, rows[k] = {a, b, c, d} for lane k, turned into the

@@ -29,6 +29,11 @@ def bracket(text):
     return f"[{fence}[{text}]{fence}]"
 
 
+# What a test prints when a part it needs is not built (tests/support/needs.h,
+# skip_test): CTest then reports it as skipped, not passed.
+SKIPPED = "SKIPPED: "
+
+
 def main(program, label, working_dir, output):
     slow = set(test_cases(program, "--test-suite=slow"))
     lines = []
@@ -39,7 +44,8 @@ def main(program, label, working_dir, output):
         labels = "slow" if name in slow else f"quick;{label}"
         lines.append(f"add_test({bracket(test)} {bracket(program)} {bracket('--test-case=' + pattern)})")
         lines.append(f"set_tests_properties({bracket(test)} PROPERTIES WORKING_DIRECTORY {bracket(working_dir)}"
-                     f" LABELS {bracket(labels)} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)")
+                     f" LABELS {bracket(labels)} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE"
+                     f" SKIP_REGULAR_EXPRESSION {bracket(SKIPPED)})")
     with open(output + ".tmp", "w") as f:
         f.write("\n".join(lines) + "\n")
     os.replace(output + ".tmp", output)

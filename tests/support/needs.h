@@ -4,6 +4,7 @@
 #pragma once
 #include <doctest/doctest.h>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,14 @@ inline void require_tools(const std::vector<std::string>& things) {
     const ProcessResult r = run_process("python3", args);
     if (!r.started) FAIL("missing: python3; install it with: sudo apt-get install python3");
     if (r.status != 0) FAIL(r.err.substr(0, r.err.find_last_not_of('\n') + 1));
+}
+
+// For a test whose part is not built (the viewer, configured off): one line that
+// tests/cmake/discover_tests.py tells CTest to report as skipped, not passed. The
+// test returns after it.
+inline void skip_test(const std::string& why) {
+    std::printf("SKIPPED: %s\n", why.c_str());
+    std::fflush(stdout);
 }
 
 }  // namespace edubpt::testing
