@@ -28,7 +28,7 @@ public:
     virtual bool has_strategies() const { return false; }
     virtual int max_length_shown() const { return 0; }
     // The strategies (s, t), in the order of the grid.
-    virtual std::vector<std::pair<int, int>> strategies() const { return {}; }
+    virtual std::vector<Strategy> strategies() const { return {}; }
     virtual Image strategy_image(int /*index*/, TileKind /*kind*/) const { return {}; }
     // Every strategy's image of `kind`, box-filtered down to at most `width`
     // columns: what the grid shows.

@@ -40,11 +40,7 @@ public:
 
     bool has_strategies() const override { return true; }
     int max_length_shown() const override { return renderer_.strategy_max_length(); }
-    std::vector<std::pair<int, int>> strategies() const override {
-        std::vector<std::pair<int, int>> list;
-        for (Strategy st : renderer_.strategies()) list.push_back({st.s, st.t});
-        return list;
-    }
+    std::vector<Strategy> strategies() const override { return renderer_.strategies(); }
     Image strategy_image(int index, TileKind kind) const override {
         const Strategy st = renderer_.strategies()[index];
         switch (kind) {
@@ -78,10 +74,7 @@ public:
         return tiles;
     }
     std::vector<StrategyPixel> pixel_strategies(int x, int y) const override {
-        std::vector<StrategyPixel> out;
-        for (const auto& p : renderer_.pixel_strategies(x, y))
-            out.push_back({p.strategy.s, p.strategy.t, p.weighted, p.unweighted, p.mean_weight});
-        return out;
+        return renderer_.pixel_strategies(x, y);
     }
     Vec3 longer_paths_at(int x, int y) const override { return renderer_.longer_paths_at(x, y); }
 

@@ -19,7 +19,7 @@ namespace {
 int tile_index(const Snapshot& snap, int s, int t) {
     int index = -1;
     for (size_t i = 0; i < snap.tiles.size(); ++i)
-        if (snap.tiles[i].s == s && snap.tiles[i].t == t) index = int(i);
+        if (snap.tiles[i].strategy.s == s && snap.tiles[i].strategy.t == t) index = int(i);
     return index;
 }
 
@@ -74,8 +74,8 @@ void ViewerUi::enlarged_tile_view(float aspect) {
     const ImVec2 p{std::round(origin.x + (avail.x - w) / 2), origin.y};
     ImGui::SetCursorScreenPos(p);
     if (ImGui::InvisibleButton("##enlarged", {std::max(w, 1.0f), std::max(h, 1.0f)})) enlarged_s_ = enlarged_t_ = -1;
-    if (snap_->enlarged >= 0 && snap_->tiles[snap_->enlarged].s == enlarged_s_ &&
-        snap_->tiles[snap_->enlarged].t == enlarged_t_)
+    if (snap_->enlarged >= 0 && snap_->tiles[snap_->enlarged].strategy.s == enlarged_s_ &&
+        snap_->tiles[snap_->enlarged].strategy.t == enlarged_t_)
         ImGui::GetWindowDrawList()->AddImage(enlarged_tex_->handle(), p, {p.x + w, p.y + h});
     layout_.enlarged_tile = {p.x, p.y, w, h};
 }

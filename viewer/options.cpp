@@ -282,7 +282,7 @@ void save_strategy_images(Session& session, const std::string& dir) {
         }
         if (!snap->has_strategies) throw std::runtime_error("--save-strategies: this algorithm has no strategies");
         for (const StrategyTile& t : snap->tiles)
-            write_image((std::filesystem::path(dir) / ("s" + std::to_string(t.s) + "_t" + std::to_string(t.t) + "_" +
+            write_image((std::filesystem::path(dir) / ("s" + std::to_string(t.strategy.s) + "_t" + std::to_string(t.strategy.t) + "_" +
                                                        tile_kind_name(kind) + ".pfm"))
                             .string(),
                         t.image);

@@ -23,19 +23,19 @@ std::vector<StrategyPixel> rows_shown(const Snapshot& snap, bool hide_zero) {
     for (const StrategyPixel& p : snap.probe)
         if (!hide_zero || !is_black(p.weighted) || !is_black(p.unweighted)) rows.push_back(p);
     std::stable_sort(rows.begin(), rows.end(), [](const StrategyPixel& a, const StrategyPixel& b) {
-        return a.s + a.t != b.s + b.t ? a.s + a.t < b.s + b.t : a.s < b.s;
+        return a.strategy.length() != b.strategy.length() ? a.strategy.length() < b.strategy.length() : a.strategy.s < b.strategy.s;
     });
     return rows;
 }
 
 void strategy_row(const StrategyPixel& p) {
     ImGui::TableNextRow();
-    ImGui::TableNextColumn(); ImGui::Text("%d", p.s);
-    ImGui::TableNextColumn(); ImGui::Text("%d", p.t);
-    ImGui::TableNextColumn(); ImGui::Text("%d", p.s + p.t - 1);
+    ImGui::TableNextColumn(); ImGui::Text("%d", p.strategy.s);
+    ImGui::TableNextColumn(); ImGui::Text("%d", p.strategy.t);
+    ImGui::TableNextColumn(); ImGui::Text("%d", p.strategy.length());
     ImGui::TableNextColumn(); ImGui::TextUnformatted(rgb_text(p.weighted).c_str());
     ImGui::TableNextColumn(); ImGui::TextUnformatted(rgb_text(p.unweighted).c_str());
-    ImGui::TableNextColumn(); ImGui::Text("%.3f", p.weight);
+    ImGui::TableNextColumn(); ImGui::Text("%.3f", p.mean_weight);
 }
 
 // A row that is not a strategy: its name, "> K" for the paths longer than K
@@ -82,7 +82,7 @@ void histogram_tooltip(const std::vector<StrategyPixel>& rows, const std::vector
     if (!ImGui::IsItemHovered() || rows.empty()) return;
     const float u = (ImGui::GetIO().MousePos.x - ImGui::GetItemRectMin().x) / ImGui::GetItemRectSize().x;
     const int i = std::clamp(int(u * rows.size()), 0, int(rows.size()) - 1);
-    ImGui::SetTooltip(format, rows[i].s, rows[i].t, values[i]);
+    ImGui::SetTooltip(format, rows[i].strategy.s, rows[i].strategy.t, values[i]);
 }
 
 // Bar charts: the luminance of each strategy's weighted contribution, and its mean weight.
@@ -90,7 +90,7 @@ void bar_charts(const std::vector<StrategyPixel>& rows, float height) {
     std::vector<float> contrib, weights;
     for (const StrategyPixel& p : rows) {
         contrib.push_back(float(luminance(p.weighted)));
-        weights.push_back(float(p.weight));
+        weights.push_back(float(p.mean_weight));
     }
     const float bw = (ImGui::GetContentRegionAvail().x - ImGui::GetStyle().ItemSpacing.x) * 0.5f;
     ImGui::PlotHistogram("##contrib", contrib.data(), int(contrib.size()), 0, "weighted (luminance)", 0, FLT_MAX,
@@ -144,9 +144,9 @@ std::string ViewerUi::pixel_table_csv() const {
     const bool probed = snap_ && snap_->probe_x == sel_x_ && snap_->probe_y == sel_y_;
     if (probed)
         for (const StrategyPixel& p : snap_->probe)
-            o << p.s << "," << p.t << "," << (p.s + p.t - 1) << "," << p.weighted.x << "," << p.weighted.y << ","
+            o << p.strategy.s << "," << p.strategy.t << "," << p.strategy.length() << "," << p.weighted.x << "," << p.weighted.y << ","
               << p.weighted.z << "," << p.unweighted.x << "," << p.unweighted.y << "," << p.unweighted.z << ","
-              << p.weight << "\n";
+              << p.mean_weight << "\n";
     if (probed && snap_->has_strategies)
         o << "# longer," << snap_->probe_longer.x << "," << snap_->probe_longer.y << "," << snap_->probe_longer.z
           << "\n";

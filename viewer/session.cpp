@@ -263,11 +263,11 @@ void Session::add_strategies(Snapshot& s, const Requests& req) const {
     const auto st = backend_->strategies();
     std::vector<Image> tiles = backend_->strategy_tiles(req.kind, req.tile_width);
     for (int i = 0; i < int(st.size()) && i < int(tiles.size()); ++i) {
-        if (st[i].first == req.enlarged_s && st[i].second == req.enlarged_t) {
+        if (st[i].s == req.enlarged_s && st[i].t == req.enlarged_t) {
             s.enlarged = i;
             s.enlarged_image = backend_->strategy_image(i, req.kind);
         }
-        s.tiles.push_back({st[i].first, st[i].second, std::move(tiles[i])});
+        s.tiles.push_back({st[i], std::move(tiles[i])});
     }
     if (req.probe_x >= 0 && req.probe_y >= 0 && req.probe_x < s.mean.width && req.probe_y < s.mean.height) {
         s.probe = backend_->pixel_strategies(req.probe_x, req.probe_y);

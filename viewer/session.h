@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/algorithms.h"
+#include "bdpt/strategies.h"
 #include "core/film.h"
 #include "core/image.h"
 #include "core/render_loop.h"
@@ -43,16 +44,8 @@ struct RenderSettings {
 enum class TileKind { Weighted, Unweighted, Weight };
 const char* tile_kind_name(TileKind k);
 
-// One strategy (s light vertices, t eye vertices) at one pixel.
-struct StrategyPixel {
-    int s = 0, t = 0;
-    Vec3 weighted;     // mean of w * f / p: what the strategy adds to the pixel
-    Vec3 unweighted;   // mean of f / p: the strategy on its own
-    double weight = 0; // mean MIS weight of its samples
-};
-
 struct StrategyTile {
-    int s = 0, t = 0;
+    Strategy strategy;
     Image image;  // downsampled, of the requested TileKind
 };
 

@@ -117,8 +117,8 @@ bool ViewerUi::settled() const {
     if (!snap_->has_strategies) return true;
     if (snap_->tile_kind != opt_.tile_kind) return false;
     if (sel_x_ >= 0 && (snap_->probe_x != sel_x_ || snap_->probe_y != sel_y_)) return false;
-    if (enlarged_s_ >= 0 && (snap_->enlarged < 0 || snap_->tiles[snap_->enlarged].s != enlarged_s_ ||
-                             snap_->tiles[snap_->enlarged].t != enlarged_t_))
+    if (enlarged_s_ >= 0 && (snap_->enlarged < 0 || snap_->tiles[snap_->enlarged].strategy.s != enlarged_s_ ||
+                             snap_->tiles[snap_->enlarged].strategy.t != enlarged_t_))
         return false;
     return true;
 }

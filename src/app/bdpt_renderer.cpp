@@ -85,8 +85,8 @@ Vec3 BdptRenderer::longer_paths_at(int px, int py) const {
     return strategy_film_ ? strategy_film_->weighted_at(longer_paths_slot(strategy_max_length()), px, py) : Vec3();
 }
 
-std::vector<BdptRenderer::PixelStrategy> BdptRenderer::pixel_strategies(int px, int py) const {
-    std::vector<PixelStrategy> out;
+std::vector<StrategyPixel> BdptRenderer::pixel_strategies(int px, int py) const {
+    std::vector<StrategyPixel> out;
     if (!strategy_film_) return out;
     for (Strategy st : strategies()) {
         const int slot = strategy_slot(st.s, st.t);

@@ -89,13 +89,7 @@ public:
     Image mean_weight(Strategy st) const;
     Image longer_paths() const;  // weighted sum of all paths longer than K
     Vec3 longer_paths_at(int px, int py) const;
-    struct PixelStrategy {
-        Strategy strategy;
-        Vec3 weighted, unweighted;
-        double mean_weight = 0;
-        std::uint32_t samples = 0;  // samples in which the strategy reached this pixel
-    };
-    std::vector<PixelStrategy> pixel_strategies(int px, int py) const;
+    std::vector<StrategyPixel> pixel_strategies(int px, int py) const;
     // The buffers themselves (slots: src/bdpt/strategies.h); null after reset()
     // until the next pass (the accessors above then give empty images).
     const StrategyFilm* strategy_film() const { return strategy_film_.get(); }

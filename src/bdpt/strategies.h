@@ -4,7 +4,10 @@
 // by path length, s ascending, for k = 1 .. K; one last slot holds all paths
 // longer than K (their weighted sum only matters: it closes the sum).
 #pragma once
+#include <cstdint>
 #include <string>
+
+#include "core/vec3.h"
 
 namespace edubpt {
 
@@ -39,5 +42,14 @@ inline std::string strategy_name(int s, int t) {
     name += std::to_string(t);
     return name;
 }
+
+// One strategy's numbers at one pixel, as the per-strategy buffers hold them (the
+// progressive BDPT's pixel_strategies(), the viewer's pixel table).
+struct StrategyPixel {
+    Strategy strategy;
+    Vec3 weighted, unweighted;  // means of w f / p (what it adds) and of f / p (it alone)
+    double mean_weight = 0;     // mean MIS weight of its samples
+    std::uint32_t samples = 0;  // samples in which the strategy reached this pixel
+};
 
 }  // namespace edubpt
