@@ -584,7 +584,7 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
         const LaneVec3 c{y.beta_f.x * lens.beta_f.x * g_w, y.beta_f.y * lens.beta_f.y * g_w,
                          y.beta_f.z * lens.beta_f.z * g_w};
         // MIS: y as the lens would make it (the sensor's direction pdf moved to y's
-        // area, Camera::area_pdf), the lens point as y would (a pinhole: never).
+        // area, CameraLanes::area_pdf), the lens point as y would (a pinhole: never).
         const Lanes pdf_y = CameraLanes::area_pdf(camera, proj, sensor_pdf_a, cos_y_dist);
         const Lanes pdf_x = reachable(camera, lens) ? geo.cosine_area_pdf(y.q) : splat(0.0);
         keep(facing & proj.on_sensor & ~is_black(c), g, 1, c, connection_weight<h>(y, pdf_y, lens, pdf_x),
