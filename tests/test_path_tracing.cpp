@@ -100,6 +100,75 @@ TEST_CASE("white furnace: with a fixed maximum path length the truncated series 
     check_furnace(s, 0.5 * (1 + rho + rho * rho), 64);
 }
 
+TEST_CASE("materials: the diffuse, mirror and glass samples chapter 5 derives") {
+    const Vec3 n{0, 0, 1};
+    Sphere s;
+    s.reflectance = Vec3(0.5, 0.6, 0.7);
+    s.ior = 1.5;
+    const double sin_critical = 1 / s.ior;  // total internal reflection from inside beyond it
+    // Diffuse: the weight (rho/pi) cos / (cos/pi) is rho, the pdf cos/pi, on wo's side.
+    s.material = Material::Diffuse;
+    const Vec3 wo = glm::normalize(Vec3{0.3, -0.2, -0.9});  // seen from inside the sphere
+    const BsdfSample d = sample_bsdf(s, n, wo, 0.3, 0.7, 0.5, SubpathKind::Eye);
+    CHECK(d.weight == s.reflectance);
+    CHECK(d.wi.z < 0);
+    CHECK(d.pdf_w == doctest::Approx(std::abs(d.wi.z) / kPi).epsilon(1e-12));
+    CHECK_FALSE(d.specular);
+    // Mirror: equal angles, in the plane of wo and n, weight rho, pdf 1, specular.
+    s.material = Material::Mirror;
+    const BsdfSample m = sample_bsdf(s, n, wo, 0.3, 0.7, 0.5, SubpathKind::Eye);
+    CHECK(glm::dot(m.wi, n) == doctest::Approx(glm::dot(wo, n)));
+    CHECK(glm::length(glm::cross(m.wi + wo, n)) < 1e-12);
+    CHECK(m.weight == s.reflectance);
+    CHECK(m.pdf_w == 1.0);
+    CHECK(m.specular);
+    // Glass: Schlick's R0 = ((1.5 - 1) / (1.5 + 1))^2 = 0.04 head on, F -> 1 at grazing.
+    s.material = Material::Glass;
+    CHECK(glass_interface(s, n, n).fresnel == doctest::Approx(0.04).epsilon(1e-12));
+    CHECK(glass_interface(s, n, glm::normalize(Vec3{1, 0, 1e-9})).fresnel > 0.999);
+    for (double sin_o : {0.0, 0.3, 0.6, 0.9, 0.99}) {
+        const Vec3 outside{sin_o, 0, std::sqrt(1 - sin_o * sin_o)};
+        const GlassInterface g = glass_interface(s, n, outside);
+        const Vec3 t = refract(outside, g);
+        CAPTURE(sin_o);
+        // Snell: 1 sin(theta_o) = 1.5 sin(theta_t), on the far side, in the plane of wo and n.
+        CHECK(glm::length(t) == doctest::Approx(1).epsilon(1e-12));
+        CHECK(t.z < 0);
+        CHECK(std::abs(t.y) < 1e-15);
+        CHECK(std::sqrt(t.x * t.x + t.y * t.y) * s.ior == doctest::Approx(sin_o).epsilon(1e-12));
+        // The way back, arriving from inside along -t (so wo = t), has the same F (Schlick
+        // takes the outer angle from either side) and refracts out along `outside`.
+        const GlassInterface back = glass_interface(s, n, t);
+        CHECK_FALSE(back.total_internal_reflection);
+        CHECK(back.fresnel == doctest::Approx(g.fresnel).epsilon(1e-12));
+        CHECK(glm::length(refract(t, back) - outside) < 1e-12);
+        // Refraction: weight rho (eta_o / eta_t)^2 from the eye, rho for a light subpath.
+        const BsdfSample eye = sample_bsdf(s, n, outside, 0, 0, 0.9999, SubpathKind::Eye);
+        const BsdfSample light = sample_bsdf(s, n, outside, 0, 0, 0.9999, SubpathKind::Light);
+        REQUIRE(eye.refracted);
+        CHECK(eye.weight.x == doctest::Approx(0.5 / (1.5 * 1.5)).epsilon(1e-12));
+        CHECK(light.weight == s.reflectance);
+        CHECK(eye.pdf_w == doctest::Approx(1 - g.fresnel).epsilon(1e-12));
+        // Reflection is chosen with probability F: weight rho, pdf F.
+        const BsdfSample r = sample_bsdf(s, n, outside, 0, 0, 0.0, SubpathKind::Eye);
+        CHECK_FALSE(r.refracted);
+        CHECK(r.weight == s.reflectance);
+        CHECK(r.pdf_w == doctest::Approx(g.fresnel).epsilon(1e-12));
+    }
+    // From inside, total internal reflection begins at the critical angle asin(1/1.5) = 41.8 degrees.
+    CHECK(std::asin(sin_critical) * 180 / kPi == doctest::Approx(41.81).epsilon(1e-4));
+    for (double sin_o : {sin_critical - 1e-6, sin_critical + 1e-6}) {
+        const Vec3 inside{sin_o, 0, -std::sqrt(1 - sin_o * sin_o)};
+        const GlassInterface g = glass_interface(s, n, inside);
+        CAPTURE(sin_o);
+        CHECK(g.total_internal_reflection == (sin_o > sin_critical));
+        if (g.total_internal_reflection) {
+            CHECK(g.fresnel == 1.0);
+            CHECK_FALSE(sample_bsdf(s, n, inside, 0, 0, 0.9999, SubpathKind::Eye).refracted);
+        }
+    }
+}
+
 TEST_CASE("the Cornell box at a low sample count is finite everywhere") {
     for (const char* file : {"scenes/cornell.toml", "scenes/cornell-pinhole.toml", "scenes/small-light-glass.toml"}) {
         CAPTURE(file);

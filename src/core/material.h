@@ -34,8 +34,11 @@ inline double continuation_probability(const Sphere& s) {
 }
 // ANCHOR_END: continuation_probability
 
+// ANCHOR: reflect
 inline Vec3 reflect(const Vec3& wo, const Vec3& n) { return n * (2.0 * glm::dot(wo, n)) - wo; }
+// ANCHOR_END: reflect
 
+// ANCHOR: schlick_fresnel
 // Schlick's approximation of the Fresnel reflectance between media of indices
 // eta_a and eta_b, with cos_outer the cosine on the less dense side.
 inline double schlick_fresnel(double eta_a, double eta_b, double cos_outer) {
@@ -43,6 +46,7 @@ inline double schlick_fresnel(double eta_a, double eta_b, double cos_outer) {
     const double m = 1.0 - cos_outer;
     return r0 + (1.0 - r0) * m * m * m * m * m;
 }
+// ANCHOR_END: schlick_fresnel
 
 // Lambertian BRDF f = rho / pi for wo, wi on the same side of the surface
 // (spheres are two-sided: the lecture's walls are seen from inside).
@@ -56,6 +60,7 @@ inline double diffuse_pdf_w(const Vec3& n, const Vec3& wo, const Vec3& wi) {
     return cos_o * cos_i > 0 ? std::abs(cos_i) / kPi : 0.0;
 }
 
+// ANCHOR: glass_interface
 // Glass: the refraction geometry for wo seen at a surface with outward normal n.
 struct GlassInterface {
     double eta_o, eta_t;  // index on wo's side, and on the other side
@@ -82,11 +87,14 @@ inline GlassInterface glass_interface(const Sphere& s, const Vec3& n, const Vec3
     g.fresnel = g.total_internal_reflection ? 1.0 : schlick_fresnel(g.eta_o, g.eta_t, cos_outer);
     return g;
 }
+// ANCHOR_END: glass_interface
 
+// ANCHOR: refract
 inline Vec3 refract(const Vec3& wo, const GlassInterface& g) {
     const double ratio = g.eta_o / g.eta_t;
     return -wo * ratio + g.n_o * (ratio * g.cos_o - g.cos_t);
 }
+// ANCHOR_END: refract
 
 // Probability that glass chooses wi (reflection or refraction) when arriving
 // from wo: the Fresnel term or its complement, decided from the geometry. It is
@@ -110,6 +118,7 @@ inline Vec3 to_world_around(const Vec3& n, const Vec3& l) {
     return {l.x + n.x * w, s * l.y + n.y * w, n.z * l.z - m};
 }
 
+// ANCHOR: sample_bsdf_diffuse
 // Sample the next direction at a surface. u1, u2, u3 uniform in [0, 1).
 inline BsdfSample sample_bsdf(const Sphere& s, const Vec3& n, const Vec3& wo, double u1,
                               double u2, double u3, SubpathKind kind) {
@@ -123,12 +132,16 @@ inline BsdfSample sample_bsdf(const Sphere& s, const Vec3& n, const Vec3& wo, do
         bs.weight = s.reflectance;  // (rho/pi) cos / (cos/pi)
         break;
     }
+// ANCHOR_END: sample_bsdf_diffuse
+// ANCHOR: sample_bsdf_mirror
     case Material::Mirror:
         bs.wi = reflect(wo, n);
         bs.pdf_w = 1.0;  // the delta of f and of the pdf cancel (lecture Part 5)
         bs.weight = s.reflectance;
         bs.specular = true;
         break;
+// ANCHOR_END: sample_bsdf_mirror
+// ANCHOR: sample_bsdf_glass
     case Material::Glass: {
         const GlassInterface g = glass_interface(s, n, wo);
         bs.specular = true;
@@ -151,5 +164,6 @@ inline BsdfSample sample_bsdf(const Sphere& s, const Vec3& n, const Vec3& wo, do
     }
     return bs;
 }
+// ANCHOR_END: sample_bsdf_glass
 
 }  // namespace edubpt

@@ -40,6 +40,7 @@ inline CosSin cos_sin_2pi(double u) {
     return {back ? -c : c, back ? -s : s};
 }
 
+// ANCHOR: sample_cosine_hemisphere
 // Cosine-weighted direction on the hemisphere around +z (local frame).
 // pdf w.r.t. solid angle: cos(theta) / pi  (lecture 1.2, importance sampling).
 inline Vec3 sample_cosine_hemisphere(double u1, double u2) {
@@ -50,6 +51,7 @@ inline Vec3 sample_cosine_hemisphere(double u1, double u2) {
 inline double cosine_hemisphere_pdf_w(double cos_theta) {
     return cos_theta > 0 ? cos_theta / kPi : 0.0;
 }
+// ANCHOR_END: sample_cosine_hemisphere
 
 // Uniform direction on the unit sphere. pdf w.r.t. solid angle: 1 / (4 pi).
 inline Vec3 sample_uniform_sphere(double u1, double u2) {
