@@ -346,3 +346,77 @@ TEST_CASE("the book's lint passes on the chapters and fails on deliberate drifts
             }));
         }
 }
+
+// tools/check_book.py: the lecture map in chapters/README.md names a chapter heading
+// for every section of the lecture, chapter 7 keeps to its 600 lines, and chapters 1
+// to 7 leave the engine's lanes to chapter 11 (but for one line per chapter that links
+// to it). The rules and their word list are in the tool's docstring.
+TEST_CASE("the book's rules: every lecture section mapped, chapter 7 within its budget, no lanes in 1-7") {
+    testing::require_tools({"python3"});
+    const ProcessResult run = run_from_top("python3", {"tools/check_book.py"});
+    CHECK_MESSAGE(run.status == 0, run.out);
+}
+
+TEST_CASE("the book's rules fail on planted faults") {
+    testing::require_tools({"python3"});
+    const fs::path dir = testing::scratch_dir("book", "rules");
+    fs::create_directories(dir / "chapters");
+    for (const std::string& chapter : chapter_files()) fs::copy_file(kSource / chapter, dir / chapter);
+    auto rewrite = [&](const std::string& name, auto change) {
+        const fs::path path = dir / "chapters" / name;
+        const std::string text = change(read_text(path));
+        std::ofstream(path, std::ios::trunc) << text;
+    };
+    auto line_count = [](const std::string& text) { return std::count(text.begin(), text.end(), '\n'); };
+    auto line_of = [](const std::string& text, const std::string& what) {
+        const auto at = text.find(what);
+        REQUIRE_MESSAGE(at != std::string::npos, what);
+        return std::count(text.begin(), text.begin() + at, '\n') + 1;
+    };
+    auto problems = [&] {
+        const ProcessResult run = run_from_top("python3", {"tools/check_book.py", dir.string()});
+        return run.out;
+    };
+    auto has = [](const std::string& out, const std::string& problem) {
+        CAPTURE(problem);
+        CHECK(out.find(problem) != std::string::npos);
+    };
+    // (a) A map link to a heading that does not exist, and a section without a row.
+    const std::string readme = read_text(dir / "chapters/README.md");
+    const long wrong_link = line_of(readme, "01-russian-roulette.md#the-estimator");
+    const std::string geometry_row = "| 1.4 | ジオメトリファクタ |";
+    rewrite("README.md", [&](std::string text) {
+        text.replace(text.find("01-russian-roulette.md#the-estimator"), 36, "01-russian-roulette.md#the-estimatr");
+        const auto row = text.find(geometry_row);
+        REQUIRE(row != std::string::npos);
+        return text.erase(row, text.find('\n', row) + 1 - row);
+    });
+    // (b) Chapter 7 at 600 lines passes, at 601 it fails.
+    auto bdpt_lines = [&](long lines) {
+        rewrite("07-bdpt.md", [&](std::string text) {
+            while (line_count(text) > lines) text.erase(text.rfind('\n', text.size() - 2) + 1);
+            while (line_count(text) < lines) text += "\n";
+            return text;
+        });
+    };
+    bdpt_lines(600);
+    const std::string at_budget = problems();
+    CHECK(at_budget.find("chapters/07-bdpt.md:600:") == std::string::npos);
+    bdpt_lines(601);
+    // (c) Lane words in chapter 3: one on a line of its own, and two pointer lines to
+    // chapter 11 of which only the first is allowed.
+    const std::string pointer = "The engine runs four lanes at once ([chapter 11](11-making-it-fast.md)).\n";
+    const long lesson_lines = line_count(read_text(dir / "chapters/03-mis.md"));
+    rewrite("03-mis.md", [&](std::string text) {
+        return text + "\nEach lane of an AVX register holds one sample.\n" + pointer + pointer;
+    });
+    const std::string out = problems();
+    fs::remove_all(dir);
+    has(out, "chapters/README.md:" + std::to_string(wrong_link) +
+                 ": 01-russian-roulette.md#the-estimatr: 01-russian-roulette.md has no heading with this anchor");
+    has(out, "the lecture map has no row for section 1.4 ジオメトリファクタ");
+    has(out, "chapters/07-bdpt.md:601: 601 lines, more than its budget of 600");
+    has(out, "chapters/03-mis.md:" + std::to_string(lesson_lines + 2) + ": speaks of lanes (lane, AVX)");
+    CHECK(out.find("chapters/03-mis.md:" + std::to_string(lesson_lines + 3) + ":") == std::string::npos);
+    has(out, "chapters/03-mis.md:" + std::to_string(lesson_lines + 4) + ": speaks of lanes (four lanes at once)");
+}
