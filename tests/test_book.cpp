@@ -1,8 +1,10 @@
 // The book (label book): every program output a chapter quotes is what the
 // program prints today; the claims the chapters make from those outputs hold
 // (the worked MIS example of chapter 7, the densities of chapter 8, the glass's
-// two choice rules of chapter 5); and the book's lint (tools/excerpts check)
-// fails when prose names code that is gone or an excerpt lost its cog markers.
+// two choice rules of chapter 5); the book's lint (tools/excerpts check)
+// fails when prose names code that is gone or an excerpt lost its cog markers; and
+// the book's rules (tools/check_book.py) fail when a lecture section has no chapter
+// section in the lecture map, chapter 7 passes its budget, or chapters 1-7 speak of lanes.
 #include <doctest/doctest.h>
 
 #include <algorithm>
