@@ -18,6 +18,7 @@
 #include "bdpt/bdpt.h"
 #include "core/material.h"
 #include "core/scene_file.h"
+#include "mis/lobe_and_light.h"
 #include "probability/pdf_conversion.h"
 #include "russian_roulette/roulette_step.h"
 #include "support/needs.h"
@@ -279,6 +280,31 @@ TEST_CASE("chapter 5: glass choosing reflection by F or by 1/2 gives the same me
     const double var_f = std::stod(fresnel[3]), var_half = std::stod(half[3]);
     CHECK(var_half - var_f > 4 * std::hypot(std::stod(fresnel[4]), std::stod(half[4])));
     CHECK(std::abs(var_f - std::stod(exact[3])) < 4 * std::hypot(std::stod(fresnel[4]), std::stod(exact[4])));
+}
+
+TEST_CASE("chapter 3: uniform weights 1/M lose the sky's share that only one technique samples") {
+    // chapters/results/mis.txt, rerun by the test above: the rough lobe with the
+    // small light under a sky; the expectations recomputed here from the lesson's
+    // integrand, not read from the table.
+    const std::string text = read_text(kSource / "chapters/results/mis.txt");
+    std::smatch m;
+    REQUIRE(std::regex_search(text, m, std::regex("(rough lobe, small light) under a sky of radiance ([0-9.]+)")));
+    const double sky = std::stod(m[2]);
+    const auto set = lobe_and_light_set();
+    const auto s = std::find_if(set.begin(), set.end(), [&](const LobeAndLight& l) { return l.name == m[1].str(); });
+    REQUIRE(s != set.end());
+    const double exact = s->exact() + sky;  // the lobe integrates to 1
+    const double lobe_on_light =
+        s->lobe_cdf(s->light_center + s->light_width / 2) - s->lobe_cdf(s->light_center - s->light_width / 2);
+    // Columns: name, mean, std. error, expectation, z against it, z against I.
+    const std::vector<std::string> possible = row_cells(text, "1 / (techniques that can make x)");
+    const std::vector<std::string> over_m = row_cells(text, "1 / M, M = 2");
+    REQUIRE(possible.size() >= 3);
+    REQUIRE(over_m.size() >= 3);
+    CHECK(std::abs(std::stod(possible[1]) - exact) < 4 * std::stod(possible[2]));
+    const double biased = exact - sky * (1 - lobe_on_light) / 2;
+    CHECK(std::abs(std::stod(over_m[1]) - biased) < 4 * std::stod(over_m[2]));
+    CHECK(std::abs(std::stod(over_m[1]) - exact) > 10 * std::stod(over_m[2]));
 }
 
 TEST_CASE("the book's lint passes on the chapters and fails on deliberate drifts") {

@@ -61,7 +61,8 @@ inline double heuristic_weight(Heuristic h, std::span<const double> weighted_pdf
 // The same weights from pdf ratios, as the BDPT computes them (lecture Part 6):
 // with r_k = p_k / p_i, w_i = 1 / sum_k term(r_k), where term(r) is r for the
 // balance heuristic, r^2 for the power heuristic and [r > 0] for uniform weights.
-// (The maximum heuristic is not of this form.)
+// The maximum heuristic is a function of the ratios too, w_i = [every r_k <= 1]
+// (ties aside), but not a sum of this form, which is what the BDPT adds up.
 inline double heuristic_term(Heuristic h, double ratio) {
     switch (h) {
     case Heuristic::Uniform: return ratio > 0 ? 1.0 : 0.0;
@@ -69,7 +70,7 @@ inline double heuristic_term(Heuristic h, double ratio) {
     case Heuristic::Power: return ratio * ratio;
     case Heuristic::Maximum: break;
     }
-    throw std::invalid_argument("the maximum heuristic has no ratio form");
+    throw std::invalid_argument("the maximum heuristic is not of the form 1 / sum term(r)");
 }
 // ANCHOR_END: heuristic_term
 

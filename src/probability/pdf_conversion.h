@@ -8,10 +8,9 @@ namespace edubpt {
 
 // ANCHOR: to_area_pdf
 // p_A(y) = p_w(x -> y) |cos theta_y| / |x - y|^2     (lecture 1.3)
-// The conversion itself, the one place every caller goes through: the lesson
-// with doubles, the engine also with four values at once (chapter 11). Callers
-// that know p_w and the cosine only times powers of |x - y| (to spare a square
-// root) pass them so, with inv_dist2 the power that is left over.
+// The conversion itself, the one place every caller goes through. A caller
+// that knows p_w and the cosine only times powers of |x - y| (to spare a square
+// root) passes them so, with inv_dist2 the power that is left over.
 template <class T, class C, class D>
 T area_pdf_from_solid_angle(T pdf_w, C abs_cos_y, D inv_dist2) {
     return pdf_w * inv_dist2 * abs_cos_y;
