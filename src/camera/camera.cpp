@@ -82,13 +82,13 @@ double Camera::direction_pdf_w(const Projection& p, double pdf_sensor_a) const {
     const double cos_scene = p.cos_scene();
     return pdf_sensor_a * B_ * B_ / (cos_scene * cos_scene * cos_scene);
 }
+// ANCHOR_END: importance
 
 double Camera::area_pdf(const Projection& p, double pdf_sensor_a, double cos_x1_dist) const {
     // direction_pdf_w = pdf B^2 |d|^3 / axial^3 moved to the area at x1: passed as
     // p_w / |d|^3 and |d| cos_x1, so that |d|^2 / |d|^2 = 1 is left over.
     return area_pdf_from_solid_angle(pdf_sensor_a * B_ * B_ / (p.axial * p.axial * p.axial), cos_x1_dist, 1.0);
 }
-// ANCHOR_END: importance
 
 std::optional<Vec3> Camera::intersect_lens(const Vec3& origin, const Vec3& dir,
                                            double t_max) const {
