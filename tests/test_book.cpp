@@ -20,6 +20,7 @@
 #include "core/scene_file.h"
 #include "mis/lobe_and_light.h"
 #include "probability/pdf_conversion.h"
+#include "support/camera_quadrature.h"
 #include "russian_roulette/roulette_step.h"
 #include "support/needs.h"
 #include "support/process.h"
@@ -110,6 +111,10 @@ TEST_CASE("build/chapters/russian_roulette prints what chapters/results holds" *
 
 TEST_CASE("build/chapters/path_tracing prints what chapters/results holds" * doctest::test_suite("slow")) {
     check_program_output("path_tracing");
+}
+
+TEST_CASE("build/chapters/light_tracing prints what chapters/results holds" * doctest::test_suite("slow")) {
+    check_program_output("light_tracing");
 }
 
 TEST_CASE("chapter 2's chi-square lines are what test_sampling prints" * doctest::test_suite("slow")) {
@@ -280,6 +285,41 @@ TEST_CASE("chapter 5: glass choosing reflection by F or by 1/2 gives the same me
     const double var_f = std::stod(fresnel[3]), var_half = std::stod(half[3]);
     CHECK(var_half - var_f > 4 * std::hypot(std::stod(fresnel[4]), std::stod(half[4])));
     CHECK(std::abs(var_f - std::stod(exact[3])) < 4 * std::hypot(std::stod(fresnel[4]), std::stod(exact[4])));
+}
+
+TEST_CASE("chapter 6: in glass, unscaled light subpaths agree with the path tracer; the original's nnt2 is eta^2 off") {
+    // chapters/results/light_tracing.txt, rerun by the test above, against the
+    // furnace's closed form: inside lossless glass the radiance is eta^2 Le / (1 - rho),
+    // times the camera's response to a unit radiance (by quadrature, chapter 4).
+    const std::string text = read_text(kSource / "chapters/results/light_tracing.txt");
+    const Scene scene = load_scene((kSource / "scenes/camera-in-glass-furnace.toml").string());
+    const Camera camera(scene.camera);
+    const Sphere& furnace = scene.spheres[0];
+    const Sphere& glass = scene.spheres[1];
+    REQUIRE(glass.material == Material::Glass);
+    double response = 0;
+    for (int y = 0; y < camera.height(); ++y)
+        for (int x = 0; x < camera.width(); ++x) response += testing::uniform_radiance_response(camera, x, y);
+    response /= camera.pixel_count();
+    const double eta2 = glass.ior * glass.ior;
+    const double expected = eta2 * furnace.emission.y / (1 - furnace.reflectance.y) * response;
+    // Columns: name, samples, image mean, std. error, ratio.
+    auto mean_and_error = [&](const std::string& row) {
+        const std::vector<std::string> cells = row_cells(text, row);
+        REQUIRE(cells.size() >= 4);
+        return std::pair{std::stod(cells[2]), std::stod(cells[3])};
+    };
+    const auto [eye, eye_se] = mean_and_error("path tracing (eye subpath times (eta_o/eta_t)^2 at a refraction)");
+    const auto [lesson, lesson_se] = mean_and_error("light tracing, t = 0, this code (light subpath not scaled)");
+    const auto [original, original_se] = mean_and_error("light tracing, t = 0, the original's nnt2 = (eta_t/eta_o)^2");
+    CAPTURE(expected);
+    CHECK(std::abs(eye - expected) < 4 * eye_se);
+    CHECK(std::abs(lesson - expected) < 4 * lesson_se);
+    CHECK(lesson_se < 0.02 * expected);  // sharp enough to see a factor eta^2 = 2.25
+    // Every light subpath that reaches the lens has entered the glass once more than
+    // it left it: the original's rule gives eta^2 times the right value.
+    CHECK(std::abs(original - eta2 * expected) < 4 * original_se);
+    CHECK(std::abs(original - expected) > 10 * original_se);
 }
 
 TEST_CASE("chapter 3: uniform weights 1/M lose the sky's share that only one technique samples") {

@@ -26,8 +26,9 @@ Batches batches_of(const char* algo, const Scene& scene, int batches, int passes
 }
 
 // The furnace of tests/test_path_tracing.cpp: the camera inside a closed sphere
-// that emits Le and reflects rho; optionally a glass sphere around the camera.
-Scene furnace(double rho, double le, double lens_radius, bool glass_around_camera) {
+// that emits Le and reflects rho (the furnace of scenes/camera-in-glass-furnace.toml
+// without its glass).
+Scene furnace(double rho, double le, double lens_radius) {
     Scene s = load_scene("scenes/cornell.toml");
     s.camera.width = 32;
     s.camera.height = 24;  // 768 light subpaths per pass
@@ -39,16 +40,6 @@ Scene furnace(double rho, double le, double lens_radius, bool glass_around_camer
     room.emission = Vec3(le);
     room.reflectance = Vec3(rho);
     s.spheres = {room};
-    if (glass_around_camera) {
-        Sphere g;
-        g.name = "glass";
-        g.radius = 60;
-        g.center = s.camera.sensor_center + Vec3{0, 0, -30};  // the lens and sensor inside it
-        g.material = Material::Glass;
-        g.reflectance = Vec3(1.0);  // lossless: the furnace stays uniform
-        g.ior = 1.5;
-        s.spheres.push_back(g);
-    }
     s.prepare();
     return s;
 }
@@ -98,7 +89,7 @@ TEST_CASE("light tracing with connections (t = 1) agrees with path tracing where
 
 TEST_CASE("white furnace: the light tracers see Le / (1 - rho)" * doctest::test_suite("slow")) {
     for (double lens : {5.0, 0.0}) {
-        const Scene s = furnace(0.5, 0.5, lens, false);
+        const Scene s = furnace(0.5, 0.5, lens);
         CAPTURE(lens);
         check_uniform("lt-connect", s, 1.0, 16, 4);
         if (lens > 0) check_uniform("lt", s, 1.0, 16, 128);  // a pinhole cannot be hit
@@ -134,7 +125,8 @@ TEST_CASE("glass scatters radiance and importance differently, from either side"
     // radiance L times eta^2 (radiance grows by eta^2 in the denser medium). The
     // path tracer gets it through the eye-side scaling; the light tracer, whose
     // light subpaths cross into the glass unscaled, must get the same.
-    const Scene s = furnace(0.5, 0.5, 5.0, true);
+    // (The same scene is chapter 6's figure, build/chapters/light_tracing.)
+    const Scene s = load_scene("scenes/camera-in-glass-furnace.toml");
     check_uniform("pt", s, 2.25, 16, 4);
     check_uniform("lt", s, 2.25, 16, 96);
 }
