@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -203,19 +204,52 @@ TEST_CASE("the worked MIS example: a traced 5-vertex path, its p_i recomputed, w
     }
     CHECK(found->weight == doctest::Approx(mis_weight(pdfs, 3, Heuristic::Power)).epsilon(1e-12));
 
-    // The original's placement of Russian roulette: q out of the ratios. Other
-    // weights (the chapter's table 6), which also add up to 1, so also unbiased.
-    PathPdfs no_q = pdfs;
-    for (int i = 1; i <= k; ++i) no_q.light[i] /= i >= 2 ? q(i - 1) : 1.0;
-    for (int i = 0; i < k; ++i) no_q.eye[i] /= i + 1 < k ? q(i + 1) : 1.0;
-    double sum_no_q = 0, largest_change = 0;
-    for (int s = 0; s <= k + 1; ++s) {
-        const double w = mis_weight(no_q, s, Heuristic::Power);
-        sum_no_q += w;
-        largest_change = std::max(largest_change, std::abs(w - mis_weight(pdfs, s, Heuristic::Power)));
+    // Where Russian roulette is played (chapter 7, "Where the roulette is played:
+    // arrival or leaving"; build/chapters/bdpt's section 6). The lesson plays it
+    // on leaving a surface: q(z_i) is in the pdfs of z_i's neighbours, as above.
+    // The original plays it on arriving (its pathtracing.h, lighttracing.h):
+    // q(z_i) is in both of z_i's own pdfs, the emitter's q is 1, the lens's none.
+    // Both weight sets sum to 1 (both unbiased); q cancels in the arrival model's
+    // ratios at inner vertices; the weights differ. The committed table holds
+    // the arrival weights computed here, and the lesson's mis_weight.
+    std::vector<double> light_arriving(k + 1), eye_arriving(k + 1);
+    light_arriving[0] = light_pdf[0];
+    eye_arriving[k] = eye_pdf[k];
+    for (int i = 1; i <= k; ++i)
+        light_arriving[i] = light_pdf[i] / (i >= 2 ? q(i - 1) : 1.0) * (i < k ? q(i) : 1.0);
+    for (int i = 0; i < k; ++i)
+        eye_arriving[i] = eye_pdf[i] / (i + 1 < k ? q(i + 1) : 1.0) * (i > 0 ? q(i) : 1.0);
+    for (int i = 1; i < k; ++i) {
+        const double geometric_ratio = (eye_pdf[i] / (i + 1 < k ? q(i + 1) : 1.0)) / (light_pdf[i] / (i >= 2 ? q(i - 1) : 1.0));
+        CHECK(eye_arriving[i] / light_arriving[i] == doctest::Approx(geometric_ratio).epsilon(1e-12));
     }
-    CHECK(std::abs(sum_no_q - 1) < 1e-12);
-    CHECK(largest_change > 0.01);
+    const std::string bdpt_text = read_text(kSource / "chapters/results/bdpt.txt");
+    for (Heuristic h : {Heuristic::Power, Heuristic::Balance}) {
+        const double beta = h == Heuristic::Power ? 2.0 : 1.0;
+        const int column = h == Heuristic::Power ? 2 : 4;  // leaving; arriving is the next
+        std::vector<double> p(k + 2, 1.0);
+        double total = 0;
+        for (int s = 0; s <= k + 1; ++s) {
+            for (int j = 0; j < s; ++j) p[s] *= light_arriving[j];
+            for (int j = s; j <= k; ++j) p[s] *= eye_arriving[j];
+            total += std::pow(p[s], beta);
+        }
+        double sum_arriving = 0, largest_change = 0;
+        for (int s = 0; s <= k + 1; ++s) {
+            CAPTURE(s);
+            const double arriving = std::pow(p[s], beta) / total, leaving = mis_weight(pdfs, s, h);
+            char strategy[16];
+            std::snprintf(strategy, sizeof strategy, "(%d, %d)", s, k + 1 - s);
+            const std::vector<std::string> row = row_cells(bdpt_text, strategy);
+            REQUIRE(row.size() >= 5);
+            CHECK(std::stod(row[column - 1]) == doctest::Approx(leaving).epsilon(1e-9));
+            CHECK(std::stod(row[column]) == doctest::Approx(arriving).epsilon(1e-9));
+            sum_arriving += arriving;
+            largest_change = std::max(largest_change, std::abs(arriving - leaving));
+        }
+        CHECK(std::abs(sum_arriving - 1) < 1e-12);
+        CHECK(largest_change > 0.01);
+    }
 
     // The contribution the code made from its stored throughputs (beta) equals the
     // lecture's Le G f G f G f G W' over the product of the sampled area pdfs, the

@@ -12,6 +12,9 @@
                                                    one traced sample (edubpt inspect --json), side
                                                    and top view, one picture per vertex of each
                                                    subpath; the MIS weights of connection (S, T)
+    slide_figures.py joins OUT.png INSPECT.json
+                                                   chapter 7: one traced sample's two subpaths (side
+                                                   view) and what every join (s, t) of them gave
     slide_figures.py grid OUT.png LABEL=IMAGE.png ...
                                                    rendered images, two a row, labelled
 """
@@ -296,6 +299,71 @@ def walkthrough(outdir, inspection_file, strategy):
     save(fig, pathlib.Path(outdir, "walk-mis.png"))
 
 
+
+# ---------------------------------------------------------------------------
+# One sample's subpaths and every join (s, t) of them (chapter 7; lecture Part 6:
+# パスの接続の例, パスの接続とモンテカルロ積分)
+
+JOIN_COLORS = {"contributes": CONNECT, "blocked": "#c9c9c9", "specular": "#9fc3e6",
+               "not_on_sensor": "#e8d9a0", "zero": "#e0e0e0", "none": "#f4f4f4"}
+
+
+def joins(out, inspection_file):
+    """The eye subpath and the light subpath of one traced sample (edubpt inspect
+    --json) in a side view, and beside them the grid of every strategy (s, t): what
+    the join gave in this sample (the table build/chapters/bdpt prints, section 9)."""
+    data = json.loads(pathlib.Path(inspection_file).read_text())
+    eye, light = data["eye_subpath"], data["light_subpath"]
+    where = f"{pathlib.Path(data['scene']).name}, pixel ({data['pixel'][0]}, {data['pixel'][1]}), sample {data['sample']}"
+    fig, (ax, grid) = plt.subplots(1, 2, figsize=(15, 5.4), gridspec_kw={"width_ratios": [1.35, 1]})
+    draw_box(ax, data["spheres"], data["camera"], 1)
+    for vertices, color, letter in ((eye, EYE, "x"), (light, LIGHT, "y")):
+        zs = [v["position"][2] for v in vertices]
+        hs = [v["position"][1] for v in vertices]
+        ax.plot(zs, hs, color=color, lw=1.8, zorder=3, label=f"{'eye' if letter == 'x' else 'light'} subpath")
+        for i, v in enumerate(vertices):
+            ax.plot(zs[i], hs[i], "D" if v["kind"] == "specular" else "o", color=color, ms=6, zorder=4)
+            ax.annotate(f"{letter}$_{i}$", (zs[i], hs[i]), xytext=(4, 3), textcoords="offset points",
+                        color=color, fontsize=11, zorder=5)
+    for c in data["connections"]:
+        if c["status"] == "contributes" and c["segment"]:
+            a, b = (data[f"{r['subpath']}_subpath"][r["index"]]["position"] for r in c["segment"])
+            ax.plot([a[2], b[2]], [a[1], b[1]], color=CONNECT, lw=0.8, ls="--", zorder=2)
+    ax.legend(loc="upper right", fontsize=9)
+    ax.set_title(f"{len(eye)} eye and {len(light)} light vertices ({where});\n"
+                 "dashed: the joins that add light (◆ glass vertex)", fontsize=11)
+    ax.set_xlabel("z (the camera looks towards −z)", fontsize=9)
+
+    n_eye, n_light = len(eye), len(light)
+    made = {(c["s"], c["t"]): c for c in data["connections"]}
+    for s in range(n_light + 1):
+        for t in range(n_eye + 1):
+            c = made.get((s, t))
+            if s + t < 2:
+                status, label = "none", "no path"
+            elif c is None:
+                status, label = "none", "not on\na light" if s == 0 else "no\ncrossing"
+            elif c["status"] == "contributes":
+                status, label = "contributes", f"adds\nw = {c['weight']['power']:.2f}"
+            else:
+                status, label = c["status"], c["status"].replace("_", " ")
+            y = n_light - s
+            grid.add_patch(Rectangle((t, y), 0.94, 0.94, color=JOIN_COLORS[status]))
+            grid.text(t + 0.47, y + 0.47, label, ha="center", va="center", fontsize=8,
+                      color="white" if status == "contributes" else "#333")
+    for t in range(n_eye + 1):
+        grid.text(t + 0.47, n_light + 1.15, f"t = {t}", ha="center", fontsize=10, color=EYE)
+    for s in range(n_light + 1):
+        grid.text(-0.1, n_light - s + 0.47, f"s = {s}", ha="right", va="center", fontsize=10, color=LIGHT)
+    grid.set_xlim(-0.9, n_eye + 1.05)
+    grid.set_ylim(-0.2, n_light + 1.6)
+    grid.set_aspect("equal")
+    grid.axis("off")
+    grid.set_title(f"every join (s, t): s light vertices y$_0$..y$_{{s-1}}$ and t eye vertices, "
+                   f"{(n_eye + 1) * (n_light + 1) - 3} strategies;\nw: its power weight", fontsize=11)
+    save(fig, out)
+
+
 def sphere_name(spheres, index):
     return "the lens" if index < 0 else next(s["name"] for s in spheres if s["id"] == index)
 
@@ -353,7 +421,7 @@ def image_grid(out, *items):
 
 def main(argv):
     commands = {"camera": (camera, 2), "strategies": (strategies, 2), "mis": (mis, 2),
-                "walkthrough": (walkthrough, 3), "grid": (image_grid, None)}
+                "walkthrough": (walkthrough, 3), "joins": (joins, 2), "grid": (image_grid, None)}
     if len(argv) < 2 or argv[1] not in commands:
         sys.exit(__doc__)
     count = commands[argv[1]][1]

@@ -1,18 +1,21 @@
 // build/chapters/bdpt: the lecture's worked MIS example (MISの重み計算の例) on a
 // path the lesson's BDPT really made in scenes/cornell.toml, and the densities
 // behind chapter 8's "next to a small light, light tracing wins".
-// Its eight numbered sections of output cover:
+// Its nine numbered sections of output cover:
 // - A path of 5 vertices made by strategy (3, 2): its vertices, both area pdfs
 //   of each (path_pdfs), every p_i, the balance and power weights from the p_i
 //   and by the ratio recurrence (mis_weight), and its contribution two ways: the
 //   code's stored throughputs (beta = f cos / p per vertex) and the lecture's
 //   product of f and G over the product of the area pdfs.
-// - The same weights with Russian roulette left out of the ratios, as the
-//   original code computes them: other weights, also summing to 1.
+// - The same path's pdfs and weights with Russian roulette played where the
+//   original plays it, on arriving at a surface (roulette_at_arrival), beside
+//   the lesson's, on leaving it: other weights, also summing to 1.
 // - Direct light on the ceiling beside the light (pixel 160, 24): the eye's and
 //   the light's density of the surface point, per subpath and per pass.
 // - The lens, transparent to light subpaths here, where the original ends them:
 //   how much of the image the light subpaths' vertices behind the lens carry.
+// - One sample's two subpaths (pixel 420, 380, pass 8: 7 eye and 5 light
+//   vertices) and what every join (s, t) of them gave.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +23,7 @@
 #include <vector>
 
 #include "bdpt/bdpt.h"
+#include "bdpt/inspect.h"
 #include "core/material.h"
 #include "core/scene_file.h"
 #include "probability/pdf_conversion.h"
@@ -53,15 +57,26 @@ double weight_from(const std::vector<double>& p, int s, double beta) {
     return std::pow(p[s], beta) / sum;
 }
 
-// The path's pdfs with Russian roulette taken out of every ratio: each pdf that a
-// surface vertex made is divided by that vertex's q.
-PathPdfs without_roulette(const Scene& scene, const std::vector<PathPoint>& z, PathPdfs pdfs) {
+// The same path's pdfs had Russian roulette been played on arriving at a
+// surface, before the vertex is stored, as the original's pathtracing.h and
+// lighttracing.h do, instead of on leaving it, as the lesson's trace_subpath
+// does. path_pdfs puts q of the vertex that leaves into the pdf of the vertex it
+// makes (light[i] gets q(z_{i-1}), eye[i] gets q(z_{i+1})); on arrival q(z_i)
+// goes into both of z_i's own pdfs. The ends: the light and the lens play no
+// roulette on leaving; an eye subpath arriving at a light plays it with the
+// original's q = 1 for an emitter (its sampling.h), a light subpath arriving at
+// the lens plays none (lighttracing.h).
+PathPdfs roulette_at_arrival(const Scene& scene, const std::vector<PathPoint>& z, PathPdfs pdfs) {
     const int k = pdfs.length();
-    auto q = [&](int i) {
+    auto q_leaving = [&](int i) {
         return z[i].role == VertexRole::Surface ? roulette_probability(scene, scene.spheres[z[i].sphere]) : 1.0;
     };
-    for (int i = 1; i <= k; ++i) pdfs.light[i] /= q(i - 1);
-    for (int i = 0; i < k; ++i) pdfs.eye[i] /= q(i + 1);
+    auto q_arriving = [&](int i) {
+        if (z[i].role != VertexRole::Surface || scene.spheres[z[i].sphere].is_emitter()) return 1.0;
+        return roulette_probability(scene, scene.spheres[z[i].sphere]);
+    };
+    for (int i = 1; i <= k; ++i) pdfs.light[i] *= q_arriving(i) / q_leaving(i - 1);
+    for (int i = 0; i < k; ++i) pdfs.eye[i] *= q_arriving(i) / q_leaving(i + 1);
     return pdfs;
 }
 
@@ -318,6 +333,77 @@ bool direct_light_study(const Scene& scene, const Camera& camera, int light_sphe
     return true;
 }
 
+// Section 6: where q lands in each vertex's pdfs when roulette is played on
+// leaving a surface (the lesson, path_pdfs) and on arriving at it (the
+// original, roulette_at_arrival), and the same path's weights under both.
+void print_roulette_placements(const Scene& scene, const ConnectionRecord& r) {
+    const PathPdfs& leaving = r.pdfs;
+    const PathPdfs arriving = roulette_at_arrival(scene, r.path, r.pdfs);
+    const int k = leaving.length();
+    std::printf("\n6. Where Russian roulette is played: on leaving a surface (the lesson, path_pdfs: q(z_i) in the pdfs\n"
+                "   of z_(i-1) and z_(i+1)) or on arriving at it (the original: q(z_i) in both of z_i's own pdfs)\n\n");
+    std::printf("| i | light[i], leaving | light[i], arriving | eye[i], leaving | eye[i], arriving |"
+                " eye/light, leaving | eye/light, arriving |\n");
+    std::printf("|--:|--:|--:|--:|--:|--:|--:|\n");
+    for (int i = 0; i <= k; ++i)
+        std::printf("| %d | %.6e | %.6e | %.6e | %.6e | %.6g | %.6g |\n", i, leaving.light[i], arriving.light[i],
+                    leaving.eye[i], arriving.eye[i], leaving.eye[i] / leaving.light[i],
+                    arriving.eye[i] / arriving.light[i]);
+    std::printf("\n| strategy | power w, leaving (the lesson) | power w, arriving (the original) |"
+                " balance w, leaving | balance w, arriving |\n");
+    std::printf("|---|--:|--:|--:|--:|\n");
+    double sums[4] = {};
+    for (int s = 0; s <= k + 1; ++s) {
+        const double w[4] = {mis_weight(leaving, s, Heuristic::Power), mis_weight(arriving, s, Heuristic::Power),
+                             mis_weight(leaving, s, Heuristic::Balance), mis_weight(arriving, s, Heuristic::Balance)};
+        for (int j = 0; j < 4; ++j) sums[j] += w[j];
+        std::printf("| (%d, %d) | %.12f | %.12f | %.12f | %.12f |\n", s, k + 1 - s, w[0], w[1], w[2], w[3]);
+    }
+    std::printf("| all strategies | %.12f | %.12f | %.12f | %.12f |\n", sums[0], sums[1], sums[2], sums[3]);
+}
+
+// Section 9: one sample's two subpaths and what every join (s, t) gave: the
+// lesson's inspection of pixel (420, 380), pass 8 (7 eye and 5 light vertices).
+void print_sample_joins(const Scene& scene) {
+    const InspectRequest request{420, 380, 8, Heuristic::Power};
+    const SampleInspection in = inspect_sample(scene, request);
+    const int n_eye = int(in.eye.size()), n_light = int(in.light.size());
+    std::printf("\n9. One sample's strategies: pixel (%d, %d), sample %lld of scenes/cornell.toml, %d eye and %d light"
+                " vertices\n\n", request.px, request.py, static_cast<long long>(request.sample), n_eye, n_light);
+    std::printf("| vertex | position | on |\n|---|---|---|\n");
+    for (const auto* side : {&in.eye, &in.light})
+        for (std::size_t i = 0; i < side->size(); ++i) {
+            const InspectedVertex& v = (*side)[i];
+            std::printf("| %c%zu | (%.3f, %.3f, %.3f) | %s |\n", side == &in.eye ? 'x' : 'y', i, v.point.p.x,
+                        v.point.p.y, v.point.p.z, vertex_kind_name(v.kind));
+        }
+    std::printf("\n| s \\ t |");
+    for (int t = 0; t <= n_eye; ++t) std::printf(" t = %d |", t);
+    std::printf("\n|---|");
+    for (int t = 0; t <= n_eye; ++t) std::printf("---|");
+    std::printf("\n");
+    for (int s = 0; s <= n_light; ++s) {
+        std::printf("| s = %d |", s);
+        for (int t = 0; t <= n_eye; ++t) {
+            char cell[48] = "no path";  // s + t < 2, (0, 1), (1, 0)
+            if (s + t >= 2)
+                std::snprintf(cell, sizeof cell, "%s", s == 0 ? "not on a light" : "no crossing");
+            for (const InspectedConnection& c : in.connections) {
+                if (c.s != s || c.t != t) continue;
+                if (c.status == ConnectionStatus::Contributes)
+                    std::snprintf(cell, sizeof cell, "adds, w = %.3f", c.weight(Heuristic::Power));
+                else
+                    std::snprintf(cell, sizeof cell, "%s", connection_status_name(c.status));
+            }
+            std::printf(" %s |", cell);
+        }
+        std::printf("\n");
+    }
+    std::printf("\nw: the power heuristic's weight; blocked: the shadow ray hit a surface; specular: the join would touch\n"
+                "a mirror or glass vertex; not on a light: x_(t-1) does not lie on a light; no crossing: no light segment\n"
+                "from y_(s-2) crossed the lens\n");
+}
+
 }  // namespace
 
 int main() {
@@ -338,11 +424,10 @@ int main() {
     print_recurrence(r.pdfs, r.s);
     print_contribution(scene, camera, r);
 
-    std::printf("\n6. The same path's weights with Russian roulette left out of every ratio (the original code's\n");
-    std::printf("   ratios between inner vertices carry no q): other weights, which also add up to 1\n\n");
-    print_weights(without_roulette(scene, r.path, r.pdfs), r.s, r.pdfs.length());
+    print_roulette_placements(scene, r);
 
     if (!direct_light_study(scene, camera, r.path[0].sphere)) return 1;
     lens_study(scene, camera);
+    print_sample_joins(scene);
     return 0;
 }
