@@ -241,14 +241,22 @@ void print_path(const Scene& scene, const Example& example) {
                 roulette_probability(scene, scene.spheres[z[0].sphere]));
 }
 
-// Section 2: both area pdfs of every vertex.
-void print_pdfs(const PathPdfs& pdfs) {
+// Section 2: both area pdfs of every vertex, with Russian roulette played on
+// leaving a surface (the lesson, path_pdfs: q(z_i) in the pdfs of z_(i-1) and
+// z_(i+1)) and, for chapter 7's comparison, on arriving at it (the original,
+// roulette_at_arrival: q(z_i) in both of z_i's own pdfs).
+void print_pdfs(const Scene& scene, const ConnectionRecord& r) {
+    const PathPdfs& pdfs = r.pdfs;
+    const PathPdfs arriving = roulette_at_arrival(scene, r.path, r.pdfs);
     std::printf("\n2. Both area pdfs of every vertex (path_pdfs): light = made from z_(i-1), eye = made from z_(i+1);\n");
-    std::printf("   at the ends the light's position pdf and the lens pdf; Russian roulette q included\n\n");
-    std::printf("| i | light[i] | eye[i] | eye[i] / light[i] |\n");
-    std::printf("|--:|---------:|-------:|------------------:|\n");
+    std::printf("   at the ends the light's position pdf and the lens pdf; Russian roulette q included, played on\n");
+    std::printf("   leaving a surface (the lesson) or, in the last three columns, on arriving at it (the original)\n\n");
+    std::printf("| i | light[i] | eye[i] | eye[i] / light[i] | light[i], arriving | eye[i], arriving |"
+                " eye / light, arriving |\n");
+    std::printf("|--:|---------:|-------:|------------------:|--:|--:|--:|\n");
     for (int i = 0; i <= pdfs.length(); ++i)
-        std::printf("| %d | %.6e | %.6e | %.6g |\n", i, pdfs.light[i], pdfs.eye[i], pdfs.eye[i] / pdfs.light[i]);
+        std::printf("| %d | %.6e | %.6e | %.6g | %.6e | %.6e | %.6g |\n", i, pdfs.light[i], pdfs.eye[i],
+                    pdfs.eye[i] / pdfs.light[i], arriving.light[i], arriving.eye[i], arriving.eye[i] / arriving.light[i]);
 }
 
 // Section 4: the ratios r_i = p_i / p_s, step by step from strategy s outwards.
@@ -333,23 +341,16 @@ bool direct_light_study(const Scene& scene, const Camera& camera, int light_sphe
     return true;
 }
 
-// Section 6: where q lands in each vertex's pdfs when roulette is played on
-// leaving a surface (the lesson, path_pdfs) and on arriving at it (the
-// original, roulette_at_arrival), and the same path's weights under both.
+// Section 6: the same path's weights with Russian roulette played on leaving a
+// surface (the lesson, path_pdfs) and on arriving at it (the original,
+// roulette_at_arrival; both pdfs in table 2).
 void print_roulette_placements(const Scene& scene, const ConnectionRecord& r) {
     const PathPdfs& leaving = r.pdfs;
     const PathPdfs arriving = roulette_at_arrival(scene, r.path, r.pdfs);
     const int k = leaving.length();
-    std::printf("\n6. Where Russian roulette is played: on leaving a surface (the lesson, path_pdfs: q(z_i) in the pdfs\n"
-                "   of z_(i-1) and z_(i+1)) or on arriving at it (the original: q(z_i) in both of z_i's own pdfs)\n\n");
-    std::printf("| i | light[i], leaving | light[i], arriving | eye[i], leaving | eye[i], arriving |"
-                " eye/light, leaving | eye/light, arriving |\n");
-    std::printf("|--:|--:|--:|--:|--:|--:|--:|\n");
-    for (int i = 0; i <= k; ++i)
-        std::printf("| %d | %.6e | %.6e | %.6e | %.6e | %.6g | %.6g |\n", i, leaving.light[i], arriving.light[i],
-                    leaving.eye[i], arriving.eye[i], leaving.eye[i] / leaving.light[i],
-                    arriving.eye[i] / arriving.light[i]);
-    std::printf("\n| strategy | power w, leaving (the lesson) | power w, arriving (the original) |"
+    std::printf("\n6. The same path's weights with Russian roulette played on leaving a surface (the lesson) and on\n"
+                "   arriving at it (the original), from the pdfs of table 2\n\n");
+    std::printf("| strategy | power w, leaving (the lesson) | power w, arriving (the original) |"
                 " balance w, leaving | balance w, arriving |\n");
     std::printf("|---|--:|--:|--:|--:|\n");
     double sums[4] = {};
@@ -416,7 +417,7 @@ int main() {
     }
     const ConnectionRecord& r = example->r;
     print_path(scene, *example);
-    print_pdfs(r.pdfs);
+    print_pdfs(scene, r);
 
     std::printf("\n3. Every strategy's p_s = light[0] ... light[s-1] * eye[s] ... eye[k], and the weights: from the p_s,\n");
     std::printf("   and by the ratio recurrence (mis_weight)\n\n");

@@ -165,6 +165,7 @@ Vec3 end_f(const Scene& scene, const Vertex& v, const Vec3& to) {
     return diffuse_f(s, v.point.n, v.wo, wi);
 }
 
+// ANCHOR: lesson_join
 // s >= 1, t >= 1: join y = y_{s-1} and x = x_{t-1} by one segment (パスの接続).
 // Its contribution is beta_y f(y) G(y <-> x) f(x) beta_x, where f at the lens
 // x0 (t = 1) is the importance W'(x0 -> y), and the path lands on the pixel y
@@ -192,6 +193,7 @@ void strategy_connect(const BdptContext& bc, const Subpath& light, int s, const 
     if (!scene.visible(y.point.p, y.point.sphere, x.point.p, x.point.sphere)) return;
     add_path(bc, sink, s, t, join(light, s, eye, t), c, t == 1, proj ? proj->px : px, proj ? proj->py : py);
 }
+// ANCHOR_END: lesson_join
 // ANCHOR_END: lesson_connect
 
 }  // namespace

@@ -116,12 +116,12 @@ bool is_specular_point(const Scene& scene, const PathPoint& z) {
 }
 
 // ANCHOR: pdf_area
-// The lecture's calc_pdf_A(from, next, prev): the area density with which the
-// subpath at `from` (reached from `prev`) makes the vertex `to`. The direction
-// pdf at `from` is the sensor's for the lens (whole-sensor density, see the
-// chapter), the cosine for a light, the BSDF's for a surface times its Russian
-// roulette probability; then to_area_pdf moves it to `to`. No light path can
-// reach a pinhole.
+// The original's calc_pdf_A(vs, prev_from, from, next): the area density with
+// which the subpath at `from` (reached from `prev`) makes the vertex `to`. The
+// direction pdf at `from` is the sensor's for the lens (whole-sensor density, see
+// the chapter), the cosine for a light, the BSDF's for a surface times q of
+// `from`, the roulette the subpath plays on leaving it; then to_area_pdf moves
+// it to `to`. No light path can reach a pinhole.
 double pdf_area(const Scene& scene, const Camera& camera, const PathPoint& from,
                 const PathPoint* prev, const PathPoint& to) {
     if (to.role == VertexRole::Lens && camera.is_pinhole()) return 0.0;
