@@ -83,6 +83,22 @@ std::vector<std::string> row_cells(const std::string& text, const std::string& f
     return {};
 }
 
+// The weights p_s^beta / sum_i p_i^beta of every strategy s = 0 .. k + 1 of a
+// path whose vertices have the area pdfs light[i] and eye[i] (chapter 7), with
+// p_s = prod light[j < s] prod eye[j >= s], written out.
+std::vector<double> weights_from_pdfs(const std::vector<double>& light, const std::vector<double>& eye, double beta) {
+    const int k = static_cast<int>(light.size()) - 1;
+    std::vector<double> p(k + 2, 1.0);
+    double total = 0;
+    for (int s = 0; s <= k + 1; ++s) {
+        for (int j = 0; j < s; ++j) p[s] *= light[j];
+        for (int j = s; j <= k; ++j) p[s] *= eye[j];
+        total += std::pow(p[s], beta);
+    }
+    for (double& w : p) w = std::pow(w, beta) / total;
+    return p;
+}
+
 double cos_between(const Vec3& n, const Vec3& from, const Vec3& to) {
     return std::abs(glm::dot(n, glm::normalize(to - from)));
 }
@@ -182,21 +198,13 @@ TEST_CASE("the worked MIS example: a traced 5-vertex path, its p_i recomputed, w
     // products and its recurrence agree with them and with each other to 1e-12,
     // and each heuristic's weights add up to 1.
     for (Heuristic h : {Heuristic::Balance, Heuristic::Power}) {
-        const double beta = h == Heuristic::Power ? 2.0 : 1.0;
-        std::vector<double> p(k + 2, 1.0);
-        double total = 0;
-        for (int s = 0; s <= k + 1; ++s) {
-            for (int j = 0; j < s; ++j) p[s] *= light_pdf[j];
-            for (int j = s; j <= k; ++j) p[s] *= eye_pdf[j];
-            total += std::pow(p[s], beta);
-        }
+        const std::vector<double> mine = weights_from_pdfs(light_pdf, eye_pdf, h == Heuristic::Power ? 2.0 : 1.0);
         double sum_recurrence = 0, sum_explicit = 0;
         for (int s = 0; s <= k + 1; ++s) {
             CAPTURE(s);
-            const double mine = std::pow(p[s], beta) / total;
             const double recurrence = mis_weight(pdfs, s, h), explicit_weight = mis_weight_explicit(pdfs, s, h);
             CHECK(std::abs(recurrence - explicit_weight) < 1e-12);
-            CHECK(std::abs(recurrence - mine) < 1e-12);
+            CHECK(std::abs(recurrence - mine[s]) < 1e-12);
             sum_recurrence += recurrence, sum_explicit += explicit_weight;
         }
         CHECK(std::abs(sum_recurrence - 1) < 1e-12);
@@ -225,19 +233,13 @@ TEST_CASE("the worked MIS example: a traced 5-vertex path, its p_i recomputed, w
     }
     const std::string bdpt_text = read_text(kSource / "chapters/results/bdpt.txt");
     for (Heuristic h : {Heuristic::Power, Heuristic::Balance}) {
-        const double beta = h == Heuristic::Power ? 2.0 : 1.0;
         const int column = h == Heuristic::Power ? 2 : 4;  // leaving; arriving is the next
-        std::vector<double> p(k + 2, 1.0);
-        double total = 0;
-        for (int s = 0; s <= k + 1; ++s) {
-            for (int j = 0; j < s; ++j) p[s] *= light_arriving[j];
-            for (int j = s; j <= k; ++j) p[s] *= eye_arriving[j];
-            total += std::pow(p[s], beta);
-        }
+        const std::vector<double> arriving_weights =
+            weights_from_pdfs(light_arriving, eye_arriving, h == Heuristic::Power ? 2.0 : 1.0);
         double sum_arriving = 0, largest_change = 0;
         for (int s = 0; s <= k + 1; ++s) {
             CAPTURE(s);
-            const double arriving = std::pow(p[s], beta) / total, leaving = mis_weight(pdfs, s, h);
+            const double arriving = arriving_weights[s], leaving = mis_weight(pdfs, s, h);
             char strategy[16];
             std::snprintf(strategy, sizeof strategy, "(%d, %d)", s, k + 1 - s);
             const std::vector<std::string> row = row_cells(bdpt_text, strategy);
