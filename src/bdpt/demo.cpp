@@ -278,7 +278,7 @@ void print_recurrence(const PathPdfs& pdfs, int s) {
 
 // Section 5: the path's contribution as the code stores it and as the lecture
 // writes it. The eye subpath sampled x1 with its pixel's density, N times the
-// whole sensor's that eye[3] holds for the weights (chapter 7, "Why the whole sensor").
+// whole sensor's that eye[3] holds for the weights (chapter 7, "why the whole sensor").
 void print_contribution(const Scene& scene, const Camera& camera, const ConnectionRecord& r) {
     const Vec3 f = path_throughput(scene, camera, r.path);
     const double n_pixels = camera.pixel_count();
