@@ -311,7 +311,7 @@ JOIN_COLORS = {"contributes": CONNECT, "blocked": "#c9c9c9", "specular": "#9fc3e
 def joins(out, inspection_file):
     """The eye subpath and the light subpath of one traced sample (edubpt inspect
     --json) in a side view, and beside them the grid of every strategy (s, t): what
-    the join gave in this sample (the table build/chapters/bdpt prints, section 9)."""
+    the join gave in this sample (the table build/chapters/bdpt prints, section 0)."""
     data = json.loads(pathlib.Path(inspection_file).read_text())
     eye, light = data["eye_subpath"], data["light_subpath"]
     where = f"{pathlib.Path(data['scene']).name}, pixel ({data['pixel'][0]}, {data['pixel'][1]}), sample {data['sample']}"

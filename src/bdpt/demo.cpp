@@ -1,7 +1,10 @@
 // build/chapters/bdpt: the lecture's worked MIS example (MISの重み計算の例) on a
 // path the lesson's BDPT really made in scenes/cornell.toml, and the densities
 // behind chapter 8's "next to a small light, light tracing wins".
-// Its nine numbered sections of output cover:
+// Its numbered sections of output, 0 to 8, cover:
+// - One sample's two subpaths (pixel 420, 380, pass 8: 7 eye and 5 light
+//   vertices) and what every join (s, t) of them gave (section 0, first, so
+//   that the sections other chapters quote from 7 on keep their place).
 // - A path of 5 vertices made by strategy (3, 2): its vertices, both area pdfs
 //   of each (path_pdfs), every p_i, the balance and power weights from the p_i
 //   and by the ratio recurrence (mis_weight), and its contribution two ways: the
@@ -14,8 +17,6 @@
 //   the light's density of the surface point, per subpath and per pass.
 // - The lens, transparent to light subpaths here, where the original ends them:
 //   how much of the image the light subpaths' vertices behind the lens carry.
-// - One sample's two subpaths (pixel 420, 380, pass 8: 7 eye and 5 light
-//   vertices) and what every join (s, t) of them gave.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -221,7 +222,7 @@ void print_path(const Scene& scene, const Example& example) {
     const ConnectionRecord& r = example.r;
     const std::vector<PathPoint>& z = r.path;
     const int k = r.pdfs.length();
-    std::printf("1. A path of %d vertices (k = %d segments) in scenes/cornell.toml, made by strategy (s, t) = (%d, %d)\n",
+    std::printf("\n1. A path of %d vertices (k = %d segments) in scenes/cornell.toml, made by strategy (s, t) = (%d, %d)\n",
                 k + 1, k, r.s, r.t);
     std::printf("   of the lesson's BDPT: pixel (%d, %d), sample %llu of the scene's seed %llu: the first such path with\n"
                 "   every vertex diffuse, no two neighbours on one sphere, and no strategy's power weight above 0.9\n\n",
@@ -363,13 +364,13 @@ void print_roulette_placements(const Scene& scene, const ConnectionRecord& r) {
     std::printf("| all strategies | %.12f | %.12f | %.12f | %.12f |\n", sums[0], sums[1], sums[2], sums[3]);
 }
 
-// Section 9: one sample's two subpaths and what every join (s, t) gave: the
+// Section 0: one sample's two subpaths and what every join (s, t) gave: the
 // lesson's inspection of pixel (420, 380), pass 8 (7 eye and 5 light vertices).
 void print_sample_joins(const Scene& scene) {
     const InspectRequest request{420, 380, 8, Heuristic::Power};
     const SampleInspection in = inspect_sample(scene, request);
     const int n_eye = int(in.eye.size()), n_light = int(in.light.size());
-    std::printf("\n9. One sample's strategies: pixel (%d, %d), sample %lld of scenes/cornell.toml, %d eye and %d light"
+    std::printf("0. One sample's strategies: pixel (%d, %d), sample %lld of scenes/cornell.toml, %d eye and %d light"
                 " vertices\n\n", request.px, request.py, static_cast<long long>(request.sample), n_eye, n_light);
     std::printf("| vertex | position | on |\n|---|---|---|\n");
     for (const auto* side : {&in.eye, &in.light})
@@ -416,6 +417,7 @@ int main() {
         return 1;
     }
     const ConnectionRecord& r = example->r;
+    print_sample_joins(scene);
     print_path(scene, *example);
     print_pdfs(scene, r);
 
@@ -429,6 +431,5 @@ int main() {
 
     if (!direct_light_study(scene, camera, r.path[0].sphere)) return 1;
     lens_study(scene, camera);
-    print_sample_joins(scene);
     return 0;
 }
