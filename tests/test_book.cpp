@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -84,6 +85,22 @@ std::vector<std::string> row_cells(const std::string& text, const std::string& f
     }
     FAIL("no row " << first);
     return {};
+}
+
+// The weights p_s^beta / sum_i p_i^beta of every strategy s = 0 .. k + 1 of a
+// path whose vertices have the area pdfs light[i] and eye[i] (chapter 7), with
+// p_s = prod light[j < s] prod eye[j >= s], written out.
+std::vector<double> weights_from_pdfs(const std::vector<double>& light, const std::vector<double>& eye, double beta) {
+    const int k = static_cast<int>(light.size()) - 1;
+    std::vector<double> p(k + 2, 1.0);
+    double total = 0;
+    for (int s = 0; s <= k + 1; ++s) {
+        for (int j = 0; j < s; ++j) p[s] *= light[j];
+        for (int j = s; j <= k; ++j) p[s] *= eye[j];
+        total += std::pow(p[s], beta);
+    }
+    for (double& w : p) w = std::pow(w, beta) / total;
+    return p;
 }
 
 double cos_between(const Vec3& n, const Vec3& from, const Vec3& to) {
@@ -189,21 +206,13 @@ TEST_CASE("the worked MIS example: a traced 5-vertex path, its p_i recomputed, w
     // products and its recurrence agree with them and with each other to 1e-12,
     // and each heuristic's weights add up to 1.
     for (Heuristic h : {Heuristic::Balance, Heuristic::Power}) {
-        const double beta = h == Heuristic::Power ? 2.0 : 1.0;
-        std::vector<double> p(k + 2, 1.0);
-        double total = 0;
-        for (int s = 0; s <= k + 1; ++s) {
-            for (int j = 0; j < s; ++j) p[s] *= light_pdf[j];
-            for (int j = s; j <= k; ++j) p[s] *= eye_pdf[j];
-            total += std::pow(p[s], beta);
-        }
+        const std::vector<double> mine = weights_from_pdfs(light_pdf, eye_pdf, h == Heuristic::Power ? 2.0 : 1.0);
         double sum_recurrence = 0, sum_explicit = 0;
         for (int s = 0; s <= k + 1; ++s) {
             CAPTURE(s);
-            const double mine = std::pow(p[s], beta) / total;
             const double recurrence = mis_weight(pdfs, s, h), explicit_weight = mis_weight_explicit(pdfs, s, h);
             CHECK(std::abs(recurrence - explicit_weight) < 1e-12);
-            CHECK(std::abs(recurrence - mine) < 1e-12);
+            CHECK(std::abs(recurrence - mine[s]) < 1e-12);
             sum_recurrence += recurrence, sum_explicit += explicit_weight;
         }
         CHECK(std::abs(sum_recurrence - 1) < 1e-12);
@@ -211,19 +220,46 @@ TEST_CASE("the worked MIS example: a traced 5-vertex path, its p_i recomputed, w
     }
     CHECK(found->weight == doctest::Approx(mis_weight(pdfs, 3, Heuristic::Power)).epsilon(1e-12));
 
-    // The original's placement of Russian roulette: q out of the ratios. Other
-    // weights (the chapter's table 6), which also add up to 1, so also unbiased.
-    PathPdfs no_q = pdfs;
-    for (int i = 1; i <= k; ++i) no_q.light[i] /= i >= 2 ? q(i - 1) : 1.0;
-    for (int i = 0; i < k; ++i) no_q.eye[i] /= i + 1 < k ? q(i + 1) : 1.0;
-    double sum_no_q = 0, largest_change = 0;
-    for (int s = 0; s <= k + 1; ++s) {
-        const double w = mis_weight(no_q, s, Heuristic::Power);
-        sum_no_q += w;
-        largest_change = std::max(largest_change, std::abs(w - mis_weight(pdfs, s, Heuristic::Power)));
+    // Where Russian roulette is played (chapter 7, "Where the roulette is played:
+    // arrival or leaving"; build/chapters/bdpt's section 6). The lesson plays it
+    // on leaving a surface: q(z_i) is in the pdfs of z_i's neighbours, as above.
+    // The original plays it on arriving (its pathtracing.h, lighttracing.h):
+    // q(z_i) is in both of z_i's own pdfs, the emitter's q is 1, the lens's none.
+    // Both weight sets sum to 1 (both unbiased); q cancels in the arrival model's
+    // ratios at inner vertices; the weights differ. The committed table holds
+    // the arrival weights computed here, and the lesson's mis_weight.
+    std::vector<double> light_arriving(k + 1), eye_arriving(k + 1);
+    light_arriving[0] = light_pdf[0];
+    eye_arriving[k] = eye_pdf[k];
+    for (int i = 1; i <= k; ++i)
+        light_arriving[i] = light_pdf[i] / (i >= 2 ? q(i - 1) : 1.0) * (i < k ? q(i) : 1.0);
+    for (int i = 0; i < k; ++i)
+        eye_arriving[i] = eye_pdf[i] / (i + 1 < k ? q(i + 1) : 1.0) * (i > 0 ? q(i) : 1.0);
+    for (int i = 1; i < k; ++i) {
+        const double geometric_ratio = (eye_pdf[i] / (i + 1 < k ? q(i + 1) : 1.0)) / (light_pdf[i] / (i >= 2 ? q(i - 1) : 1.0));
+        CHECK(eye_arriving[i] / light_arriving[i] == doctest::Approx(geometric_ratio).epsilon(1e-12));
     }
-    CHECK(std::abs(sum_no_q - 1) < 1e-12);
-    CHECK(largest_change > 0.01);
+    const std::string bdpt_text = read_text(kSource / "chapters/results/bdpt.txt");
+    for (Heuristic h : {Heuristic::Power, Heuristic::Balance}) {
+        const int column = h == Heuristic::Power ? 2 : 4;  // leaving; arriving is the next
+        const std::vector<double> arriving_weights =
+            weights_from_pdfs(light_arriving, eye_arriving, h == Heuristic::Power ? 2.0 : 1.0);
+        double sum_arriving = 0, largest_change = 0;
+        for (int s = 0; s <= k + 1; ++s) {
+            CAPTURE(s);
+            const double arriving = arriving_weights[s], leaving = mis_weight(pdfs, s, h);
+            char strategy[16];
+            std::snprintf(strategy, sizeof strategy, "(%d, %d)", s, k + 1 - s);
+            const std::vector<std::string> row = row_cells(bdpt_text, strategy);
+            REQUIRE(row.size() >= 5);
+            CHECK(std::stod(row[column - 1]) == doctest::Approx(leaving).epsilon(1e-9));
+            CHECK(std::stod(row[column]) == doctest::Approx(arriving).epsilon(1e-9));
+            sum_arriving += arriving;
+            largest_change = std::max(largest_change, std::abs(arriving - leaving));
+        }
+        CHECK(std::abs(sum_arriving - 1) < 1e-12);
+        CHECK(largest_change > 0.01);
+    }
 
     // The contribution the code made from its stored throughputs (beta) equals the
     // lecture's Le G f G f G f G W' over the product of the sampled area pdfs, the
