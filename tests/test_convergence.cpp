@@ -422,7 +422,7 @@ TEST_CASE("converge's files: the CSVs and JSON files of a fabricated result read
     for (const auto& r : plan.runs) results[r.label] = fabricated_result(r.label == "pt" ? 0.02 : 0.04, 16);
     const ReferenceSet references = {{"", Reference{Image(8, 6), Image(8, 6), "bdpt", 128, 9, 1.5}},
                                      {"pinhole", Reference{Image(8, 6), Image(8, 6), "bdpt", 128, 10, 2.5}}};
-    const auto runs = measure_runs(plan, results);
+    const auto runs = measure_runs(plan, references, results);
     REQUIRE(runs.size() == 2 + 4);
     CHECK(runs[0].study == "algorithms");
     CHECK(runs[0].reference == "reference-pinhole.exr");
@@ -571,7 +571,7 @@ TEST_CASE("converge's flags: CLI11 validators refuse bad values in one line") {
         {"--algos pt:colour=red", "--algos: run \"pt:colour=red\": colour=red: unknown key"},
         {"--study colour", "--study: colour not in"},
         {"--reference-algo best", "--reference-algo: unknown algorithm \"best\": expected pt,"},
-        {"--reference no-such-reference.exr", "--reference: File does not exist"},
+        {"--reference no-such-reference.exr", "--reference: no-such-reference.exr: no such file"},
         {"--resolution 8x6x", "--resolution: 8x6x: expected WIDTHxHEIGHT"},
         {"--threads 1025", "--threads: must be between 0 (all cores) and 1024"},
         {"--seed -1", "--seed: expected an integer in 0..18446744073709551615"},

@@ -11,6 +11,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sys/stat.h>
 
 #include "core/image.h"
 #include "core/scene_file.h"
@@ -174,6 +176,34 @@ TEST_CASE("bad input to converge: one line, exit 2, no reference or report writt
         {"a PFM header that promises more bytes than the file has", kEdubpt, converge({"--reference", "{dir}/ref.pfm"}),
          "truncated PFM file: its header promises 8x6 pixels (576 bytes), the file has 16", {},
          [](const fs::path& d) { std::ofstream(d / "ref.pfm") << "PF\n8 6\n-1.0\n0123456789abcdef"; }},
+        // A run the BDPT cannot make crashed (SIGABRT) after the reference was written.
+        {"heuristic=maximum", kEdubpt, converge({"--reference-spp", "2", "--algos", "bdpt:heuristic=maximum"}),
+         "--algos: run \"bdpt:heuristic=maximum\": heuristic=maximum: maximum: the BDPT's ratio recurrence supports"},
+        // Values render refuses in a scene file, refused in a run too (and said with the flag).
+        {"lens=inf", kEdubpt, converge({"--algos", "pt:lens=inf"}), "--algos: run \"pt:lens=inf\": lens=inf: must be 0"},
+        {"lens=1e308", kEdubpt, converge({"--algos", "pt:lens=1e308"}), "lens=1e308: must be 0 (a pinhole) or a length"},
+        {"lens=1e-300", kEdubpt, converge({"--algos", "pt:lens=1e-300"}), "lens=1e-300: must be 0 (a pinhole) or a"},
+        {"a key given twice", kEdubpt, converge({"--algos", "pt:lens=0:lens=2"}), "--algos: run \"pt:lens=0:lens=2\": lens= given twice"},
+        {"max_path_length=abc", kEdubpt, converge({"--algos", "pt:max_path_length=abc"}),
+         "--algos: run \"pt:max_path_length=abc\": max_path_length=abc: expected a whole number, found \"abc\""},
+        {"heuristic= for pt, with the flag", kEdubpt, converge({"--algos", "pt:heuristic=balance"}),
+         "edubpt: --algos: run \"pt:heuristic=balance\": heuristic= is a bdpt setting"},
+        // References that are not regular files: a pipe blocked for ever, /dev/zero was read to 4 GB.
+        {"a FIFO as the reference", kEdubpt, converge({"--reference", "{dir}/ref.pfm"}),
+         "--reference: {dir}/ref.pfm: is not a regular file (a device or a pipe)", {},
+         [](const fs::path& d) { REQUIRE(::mkfifo((d / "ref.pfm").c_str(), 0644) == 0); }},
+        {"a link to /dev/zero as the reference", kEdubpt, converge({"--reference", "{dir}/ref.pfm"}),
+         "--reference: {dir}/ref.pfm: is not a regular file (a device or a pipe)", {},
+         [](const fs::path& d) { fs::create_symlink("/dev/zero", d / "ref.pfm"); }},
+        {"a directory as the reference", kEdubpt, converge({"--reference", "{dir}/ref.pfm"}),
+         "--reference: {dir}/ref.pfm: is a directory", {}, [](const fs::path& d) { fs::create_directory(d / "ref.pfm"); }},
+        // A bad side-car: its error alone, not a warning about the variance before it.
+        {"a reference with a bad .json beside it", kEdubpt, converge({"--reference", "{dir}/ref.pfm"}),
+         "{dir}/ref.json", {},
+         [](const fs::path& d) {
+             write_pfm(d / "ref.pfm", 8, 6, 1);
+             std::ofstream(d / "ref.json") << "{ not json";
+         }},
     };
     for (const auto& c : cases) check_bad_input(c);
 }
@@ -203,7 +233,8 @@ TEST_CASE("bad input to the headless viewer: one line, exit 2 at once, never a c
         {"--spp -1", kViewer, viewer({"--spp", "-1"}), "--spp: must be in [0, 1e+09], found -1"},
         {"--grid-share 0", kViewer, viewer({"--grid-share", "0"}), "--grid-share: must be in [0.2, 0.8], found 0"},
         {"--focus-distance 0", kViewer, viewer({"--focus-distance", "0"}), "--focus-distance: must be in [1e-06, 1e+09]"},
-        {"--lens-radius nan", kViewer, viewer({"--lens-radius", "nan"}), "--lens-radius: must be in [0, 1e+09], found nan"},
+        {"--lens-radius nan", kViewer, viewer({"--lens-radius", "nan"}),
+         "--lens-radius: must be 0 (a pinhole) or a length in [1e-06, 1e+09], found nan"},
         {"--fps 0", kViewer, viewer({"--fps", "0"}), "--fps: must be in [0.1, 1000], found 0"},
         {"--zoom -1", kViewer, viewer({"--zoom", "-1"}), "--zoom: must be in [0, 64], found -1"},
         {"--screenshot s.pfm", kViewer, {scene, "-q", "--screenshot", "{dir}/s.pfm"},
@@ -373,4 +404,65 @@ TEST_CASE("one BDPT sample at the longest path allowed: bounded memory and time"
     CHECK(refused.err.find("at most " + std::to_string(edubpt::kMaxLessonPathLengthWithoutRoulette)) !=
           std::string::npos);
     CHECK_FALSE(fs::exists(dir / "x.pfm"));
+}
+
+namespace {
+
+// The `biased` column of summary.csv for each run: biased, unbiased or cannot tell.
+std::map<std::string, std::string> verdicts_in(const fs::path& summary_csv) {
+    std::map<std::string, std::string> verdicts;
+    for (const std::string& line : edubpt::testing::lines_of(read_text(summary_csv))) {
+        if (line.rfind("algorithms,", 0) != 0) continue;
+        const std::string run = line.substr(11, line.find(',', 11) - 11);
+        for (const char* v : {",cannot tell,", ",unbiased,", ",biased,"})
+            if (line.find(v) != std::string::npos) {
+                verdicts[run] = std::string(v).substr(1, std::strlen(v) - 2);
+                break;
+            }
+    }
+    return verdicts;
+}
+
+ProcessResult converge_in(const fs::path& dir, std::vector<std::string> more) {
+    std::vector<std::string> args = {"converge", (dir / "scene.toml").string(), "-q", "--no-plot", "-o",
+                                     (dir / "report").string()};
+    args.insert(args.end(), more.begin(), more.end());
+    return run_with_deadline(kEdubpt, args, 60);
+}
+
+}  // namespace
+
+// converge's verdict said "no bias seen: relMSE 33.8 matches the image's own variance 0"
+// at 1 pass, and called an unbiased run biased when the reference's own noise, of
+// unknown variance, was what it measured.
+TEST_CASE("converge's verdict says it cannot tell when the passes are too few or the reference's noise unknown") {
+    const fs::path dir = edubpt::testing::scratch_dir("faults", "verdicts");
+    SceneText::file("scenes/cornell.toml").resolution(32, 24).write(dir / "scene.toml");
+    // A noisy reference (32 passes of the BDPT) with its variance, made by converge itself.
+    const ProcessResult made = converge_in(dir, {"--spp", "1", "--reference-spp", "32", "--algos", "pt,bdpt"});
+    CAPTURE(made.err);
+    REQUIRE(made.status == 0);
+    const auto one_pass = verdicts_in(dir / "report" / "summary.csv");
+    CHECK(one_pass.at("pt") == "cannot tell");
+    CHECK(one_pass.at("bdpt") == "cannot tell");
+    fs::create_directories(dir / "with-variance");
+    fs::create_directories(dir / "alone");
+    for (const char* name : {"reference.exr", "reference-variance.exr"})
+        fs::copy_file(dir / "report" / name, dir / "with-variance" / name);
+    fs::copy_file(dir / "report" / "reference.exr", dir / "alone" / "reference.exr");
+    fs::remove_all(dir / "report");
+    // Its noise known: taken out, and the BDPT is not biased.
+    const ProcessResult known = converge_in(
+        dir, {"--spp", "32", "--algos", "bdpt", "--reference", (dir / "with-variance" / "reference.exr").string()});
+    CAPTURE(known.err);
+    REQUIRE(known.status == 0);
+    CHECK(verdicts_in(dir / "report" / "summary.csv").at("bdpt") == "unbiased");
+    fs::remove_all(dir / "report");
+    // Unknown: what is left over may be that noise.
+    const ProcessResult unknown =
+        converge_in(dir, {"--spp", "32", "--algos", "bdpt", "--reference", (dir / "alone" / "reference.exr").string()});
+    CAPTURE(unknown.err);
+    REQUIRE(unknown.status == 0);
+    CHECK(verdicts_in(dir / "report" / "summary.csv").at("bdpt") == "cannot tell");
+    CHECK(unknown.out.find("cannot tell: bias^2") != std::string::npos);
 }

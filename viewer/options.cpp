@@ -51,7 +51,7 @@ void add_render_options(CLI::App& app, ViewerArgs& a) {
     app.add_option("--focus-distance", a.focus_distance, "lens to the plane in focus (A); default: the scene's")
         ->check(flag_rules::number_in(1e-6, 1e9));
     app.add_option("--lens-radius", a.lens_radius, "lens radius (0: pinhole); default: the scene's")
-        ->check(flag_rules::number_in(0, 1e9));
+        ->check(flag_rules::lens_radius());
     app.add_flag("--no-keep-brightness", a.no_keep_brightness,
                  "changing the lens radius changes the exposure too, as on a real camera");
     app.add_option("--seed", a.seed, "random seed (default: the scene's)")->check(flag_rules::seed());
@@ -92,7 +92,8 @@ void add_display_options(CLI::App& app, ViewerArgs& a) {
         ->check(flag_rules::one_of({tile_kind_name(TileKind::Weighted), tile_kind_name(TileKind::Unweighted),
                                     tile_kind_name(TileKind::Weight)}))
         ->capture_default_str();
-    app.add_option("--reference", a.reference, "reference image (PFM or EXR) for the error plot");
+    app.add_option("--reference", a.reference, "reference image (PFM or EXR) for the error plot")
+        ->check(flag_rules::linear_image_input());
     app.add_option("--width", a.width, "window width in pixels")
         ->check(flag_rules::whole_number_in(64, 8192))
         ->capture_default_str();

@@ -229,22 +229,29 @@ inline CLI::Validator algorithm_list() {
         "");
 }
 
-// --heuristic NAME for the BDPT: the heuristics of mis/mis.h that its ratio
-// recurrence supports (all but the maximum).
+// "" if `text` names a heuristic of mis/mis.h that the BDPT's ratio recurrence
+// supports (all but the maximum), else the message.
+inline std::string bdpt_heuristic_problem(const std::string& text) {
+    std::vector<std::string> names;
+    for (Heuristic h : kBdptHeuristics) names.push_back(heuristic_name(h));
+    try {
+        if (parse_heuristic(text) != Heuristic::Maximum) return "";
+        return text + ": the BDPT's ratio recurrence supports " + listed(names, "and");
+    } catch (const std::invalid_argument&) {
+        return "unknown heuristic \"" + text + "\": expected " + listed(names);
+    }
+}
+
+// --heuristic NAME for the BDPT.
 inline CLI::Validator bdpt_heuristic() {
     std::vector<std::string> names;
     for (Heuristic h : kBdptHeuristics) names.push_back(heuristic_name(h));
-    const std::string unknown = ": expected " + listed(names);
-    const std::string maximum = ": the BDPT's ratio recurrence supports " + listed(names, "and");
-    return CLI::Validator(
-        [unknown, maximum](std::string& text) -> std::string {
-            try {
-                return parse_heuristic(text) == Heuristic::Maximum ? text + maximum : "";
-            } catch (const std::invalid_argument&) {
-                return "unknown heuristic \"" + text + "\"" + unknown;
-            }
-        },
-        word_set(names));
+    return CLI::Validator([](std::string& text) { return bdpt_heuristic_problem(text); }, word_set(names));
+}
+
+// --lens-radius R: the rule of render_rules.h, which scene files obey too.
+inline CLI::Validator lens_radius() {
+    return number_rule<double>("0 or [1e-06, 1e+09]", [](double r) { return lens_radius_problem(r); });
 }
 
 // ---- Pairs of numbers
@@ -316,7 +323,7 @@ inline CLI::Validator linear_image_input() {
     return rule_from("EXR|PFM", [](const std::string& path) {
         const auto ext = std::filesystem::path(path).extension();
         if (ext != ".exr" && ext != ".pfm") throw InputError("", path + ": must be .exr or .pfm");
-        if (!std::filesystem::is_regular_file(path)) throw InputError("", path + ": no such file");
+        if (const std::string problem = input_file_problem(path); !problem.empty()) throw InputError("", problem);
     });
 }
 

@@ -64,7 +64,7 @@ CLI::App* add_converge_command(CLI::App& app, ConvergeArgs& a) {
     c->add_option("--reference", a.reference,
                   "reference image (.exr/.pfm; FILE-variance.exr beside it is its variance of the mean); "
                   "default: made by a long run, recorded in OUT/reference.json")
-        ->check(CLI::ExistingFile);
+        ->check(rules::linear_image_input());
     c->add_option("--reference-algo", a.reference_algo, "algorithm of the reference run [default bdpt, else pt]")
         ->check(rules::algorithm());
     c->add_option("--reference-time", a.reference_seconds, "reference run time, seconds [default 8 x --time]")
@@ -100,7 +100,7 @@ ConvergeReport run_converge(const ConvergeArgs& args) {
     start_converge(plan);
     const ReferenceSet references = make_references(plan, given);
     const RunResults results = render_runs(plan, references);
-    ConvergeReport report = write_report_files(plan, references, measure_runs(plan, results));
+    ConvergeReport report = write_report_files(plan, references, measure_runs(plan, references, results));
     report.report = plot_report(plan);
     return report;
 }

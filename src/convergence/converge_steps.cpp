@@ -96,14 +96,21 @@ std::vector<Study> plan_studies(const ConvergeArgs& a) {
     return studies;
 }
 
-// Each run once (a run several studies name renders once), each set up once to check it.
-std::vector<RunSpec> distinct_runs(const std::vector<Study>& studies, const Scene& base) {
+// Each run once (a run several studies name renders once), each set up once to check it:
+// what is wrong with a run is said with the flag that named it.
+std::vector<RunSpec> distinct_runs(const ConvergeArgs& a, const std::vector<Study>& studies, const Scene& base) {
     std::vector<RunSpec> runs;
     std::set<std::string> seen;
     for (const auto& st : studies)
         for (const auto& r : st.runs)
             if (seen.insert(r.label).second) {
-                setup_run(base, r);
+                try {
+                    setup_run(base, r);
+                } catch (const InputError&) {
+                    throw;
+                } catch (const std::invalid_argument& e) {
+                    throw InputError(st.name == "algorithms" && !a.algos.empty() ? "--algos" : "--study", e.what());
+                }
                 runs.push_back(r);
             }
     return runs;
@@ -196,12 +203,12 @@ void write_run_images(const ConvergePlan& plan, const std::string& label, const 
 }
 
 // The run's last line on stderr, and its rejected samples if any.
-void print_run_end(const ConvergePlan& plan, const RunSpec& run, const ConvergenceResult& r) {
+void print_run_end(const ConvergePlan& plan, const RunSpec& run, const ConvergenceResult& r, const Verdict& verdict) {
     if (!plan.quiet) {
         const auto& last = r.checkpoints.back();
         std::fprintf(stderr, "%s  %-28s %7.2f s %6lld spp  relMSE %.3e  RMSE %.3e  %s%s\n", isatty(2) ? "\r" : "",
                      run.label.c_str(), last.seconds, static_cast<long long>(last.spp), last.error.rel_mse,
-                     last.error.rmse, judge_run(r.checkpoints).biased ? "BIASED" : "unbiased",
+                     last.error.rmse, verdict.undecided ? "cannot tell" : verdict.biased ? "BIASED" : "unbiased",
                      biased_by_construction(plan.base, run) ? " (by its settings)" : "");
     }
     if (r.counters.rejected() > 0)
@@ -247,7 +254,7 @@ std::string summary_csv(const std::vector<ConvergeReport::Run>& runs) {
             << number(last.error.rmse) << ',' << number(last.error.reference_floor) << ',' << number(v.bias2) << ','
             << number(v.bias2_z) << ',' << number(v.slope_rmse) << ',' << opt_number(v.seconds_to_1e2) << ','
             << opt_number(v.seconds_to_1e3) << ',' << (run.biased_by_settings ? "yes" : "no") << ','
-            << (v.biased ? "biased" : "unbiased") << ",\"" << v.text << "\"," << run.image << '\n';
+            << (v.undecided ? "cannot tell" : v.biased ? "biased" : "unbiased") << ",\"" << v.text << "\"," << run.image << '\n';
     }
     return sum.str();
 }
@@ -347,7 +354,7 @@ ConvergePlan plan_converge(const ConvergeArgs& a) {
     p.width = camera.width();
     p.height = camera.height();
     p.studies = plan_studies(a);
-    p.runs = distinct_runs(p.studies, p.base);
+    p.runs = distinct_runs(a, p.studies, p.base);
     p.reference_algorithm = !a.reference_algo.empty() ? a.reference_algo : (available("bdpt") ? "bdpt" : "pt");
     setup_run(p.base, parse_run_spec(p.reference_algorithm));
     p.dir = a.out.empty() ? (fs::path("out") / "converge" / fs::path(a.scene).stem()).string() : a.out;
@@ -394,15 +401,17 @@ ReferenceSet make_references(const ConvergePlan& plan, const std::optional<Refer
 RunResults render_runs(const ConvergePlan& plan, const ReferenceSet& references) {
     RunResults results;
     for (const auto& run : plan.runs) {
-        ConvergenceResult r = render_run(plan, run, references.at(reference_key(plan.base, run)));
+        const Reference& reference = references.at(reference_key(plan.base, run));
+        ConvergenceResult r = render_run(plan, run, reference);
         write_run_images(plan, run.label, r.film.mean());
-        print_run_end(plan, run, r);
+        print_run_end(plan, run, r, judge_run(r.checkpoints, reference.variance.width > 0));
         results.emplace(run.label, std::move(r));
     }
     return results;
 }
 
-std::vector<ConvergeReport::Run> measure_runs(const ConvergePlan& plan, const RunResults& results) {
+std::vector<ConvergeReport::Run> measure_runs(const ConvergePlan& plan, const ReferenceSet& references,
+                                              const RunResults& results) {
     std::vector<ConvergeReport::Run> runs;
     for (const auto& st : plan.studies)
         for (const auto& spec : st.runs) {
@@ -414,7 +423,7 @@ std::vector<ConvergeReport::Run> measure_runs(const ConvergePlan& plan, const Ru
             run.image = run_image_path(spec.label);
             run.biased_by_settings = biased_by_construction(plan.base, spec);
             run.result = results.at(spec.label);
-            run.verdict = judge_run(run.result.checkpoints);
+            run.verdict = judge_run(run.result.checkpoints, references.at(reference_key(plan.base, spec)).variance.width > 0);
             runs.push_back(std::move(run));
         }
     return runs;

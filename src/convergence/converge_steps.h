@@ -52,7 +52,9 @@ ReferenceSet make_references(const ConvergePlan& plan, const std::optional<Refer
 // Renders each run against its reference and writes its images (images/RUN.exr, .png).
 RunResults render_runs(const ConvergePlan& plan, const ReferenceSet& references);
 // Each run of each study, in the studies' order, with its verdict.
-std::vector<ConvergeReport::Run> measure_runs(const ConvergePlan& plan, const RunResults& results);
+// A reference without its variance image (given so) leaves a bias undecided.
+std::vector<ConvergeReport::Run> measure_runs(const ConvergePlan& plan, const ReferenceSet& references,
+                                              const RunResults& results);
 // Writes the CSV and JSON files; returns the report with its paths and runs.
 ConvergeReport write_report_files(const ConvergePlan& plan, const ReferenceSet& references,
                                   std::vector<ConvergeReport::Run> runs);

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,9 +12,11 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "app/flag_rules.h"
 #include "camera/camera.h"
 #include "core/image.h"
 #include "core/input_error.h"
@@ -109,44 +112,66 @@ void write_json_file(const std::string& path, const nlohmann::ordered_json& valu
     write_text_file(path, value.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n");
 }
 
+namespace {
+
+// "12": digits only, within int; std::invalid_argument otherwise.
+int whole_number(const std::string& text) {
+    int k = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, k);
+    if (text.empty() || ec == std::errc::invalid_argument || ptr != end)
+        throw std::invalid_argument("expected a whole number, found \"" + text + "\"");
+    if (ec == std::errc::result_out_of_range) throw std::out_of_range(text);
+    return k;
+}
+
+// One KEY=VALUE of a run into `spec`, by the rules render's flags and scene files obey.
+void apply_run_option(RunSpec& spec, const std::string& key, const std::string& value) {
+    if (key == "heuristic") {
+        if (const std::string problem = flag_rules::bdpt_heuristic_problem(value); !problem.empty())
+            throw std::invalid_argument(problem);
+        spec.heuristic = value;
+    } else if (key == "max_path_length") {
+        const int k = whole_number(value);
+        if (const std::string problem = max_path_length_problem(k); !problem.empty())
+            throw std::invalid_argument(problem);
+        spec.max_path_length = k;
+    } else if (key == "rr") {
+        if (value != "on" && value != "off") throw std::invalid_argument("expected on or off");
+        spec.russian_roulette = value == "on";
+    } else if (key == "lens") {
+        if (value == "pinhole") {
+            spec.lens_radius = 0.0;
+            return;
+        }
+        std::size_t used = 0;
+        const double r = value.empty() ? 0 : std::stod(value, &used);
+        if (value.empty() || used != value.size())
+            throw std::invalid_argument("expected pinhole or a radius, found \"" + value + "\"");
+        if (const std::string problem = lens_radius_problem(r); !problem.empty()) throw std::invalid_argument(problem);
+        spec.lens_radius = r;
+    } else {
+        throw std::invalid_argument("unknown key (heuristic, max_path_length, rr, lens)");
+    }
+}
+
+}  // namespace
+
 RunSpec parse_run_spec(const std::string& text) {
     const auto parts = split(text, ':');
     if (parts.empty() || parts[0].empty()) throw std::invalid_argument("empty run \"" + text + "\"");
     RunSpec spec;
     spec.label = text;
     spec.algorithm = parts[0];
+    std::set<std::string> keys;
     for (std::size_t i = 1; i < parts.size(); ++i) {
         const auto eq = parts[i].find('=');
         if (eq == std::string::npos)
             throw std::invalid_argument("run \"" + text + "\": \"" + parts[i] + "\" is not KEY=VALUE");
         const std::string key = parts[i].substr(0, eq), value = parts[i].substr(eq + 1);
+        if (!keys.insert(key).second) throw std::invalid_argument("run \"" + text + "\": " + key + "= given twice");
         try {
-            if (key == "heuristic") {
-                if (value != "power" && value != "balance" && value != "uniform" && value != "maximum")
-                    throw std::invalid_argument("expected power, balance, uniform or maximum");
-                spec.heuristic = value;
-            } else if (key == "max_path_length") {
-                std::size_t used = 0;
-                const long long k = std::stoll(value, &used);
-                if (used != value.size()) throw std::invalid_argument("expected a whole number");
-                if (const std::string problem = max_path_length_problem(k); !problem.empty())
-                    throw std::invalid_argument(problem);
-                spec.max_path_length = static_cast<int>(k);
-            } else if (key == "rr") {
-                if (value != "on" && value != "off") throw std::invalid_argument("expected on or off");
-                spec.russian_roulette = value == "on";
-            } else if (key == "lens") {
-                if (value == "pinhole") {
-                    spec.lens_radius = 0.0;
-                } else {
-                    std::size_t used = 0;
-                    const double r = std::stod(value, &used);
-                    if (used != value.size() || !(r >= 0)) throw std::invalid_argument("expected pinhole or a radius");
-                    spec.lens_radius = r;
-                }
-            } else {
-                throw std::invalid_argument("unknown key (heuristic, max_path_length, rr, lens)");
-            }
+            apply_run_option(spec, key, value);
         } catch (const std::invalid_argument& e) {
             throw std::invalid_argument("run \"" + text + "\": " + key + "=" + value + ": " + e.what());
         } catch (const std::out_of_range&) {
@@ -336,15 +361,17 @@ Reference read_reference_beside(Image mean, const std::string& exr_path) {
     Reference ref;
     ref.mean = std::move(mean);
     const std::string vpath = reference_variance_path(exr_path);
-    if (std::filesystem::exists(vpath)) {
+    const bool has_variance = std::filesystem::exists(vpath);
+    if (has_variance) {
         ref.variance = read_image(vpath);
         if (ref.variance.width != ref.mean.width || ref.variance.height != ref.mean.height)
             throw std::runtime_error(vpath + ": not the size of " + exr_path);
-    } else {
-        std::fprintf(stderr, "edubpt: warning: no %s: the reference's noise is taken as zero\n", vpath.c_str());
     }
     if (const std::string record = reference_json_path(exr_path); std::filesystem::exists(record))
         read_reference_record(record, ref);
+    // Said once every side file was read: a bad one is the only line.
+    if (!has_variance)
+        std::fprintf(stderr, "edubpt: warning: no %s: the reference's noise is taken as zero\n", vpath.c_str());
     return ref;
 }
 
@@ -436,7 +463,7 @@ std::optional<double> time_to(const std::vector<Checkpoint>& cs, double q) {
 }  // namespace
 
 // ANCHOR: judge_run
-Verdict judge_run(const std::vector<Checkpoint>& cs) {
+Verdict judge_run(const std::vector<Checkpoint>& cs, bool reference_variance_known) {
     Verdict v;
     if (cs.empty()) {
         v.text = "no checkpoint";
@@ -457,7 +484,23 @@ Verdict judge_run(const std::vector<Checkpoint>& cs) {
     // above zero and a noticeable part of the error. An unbiased run's is 0 +- noise.
     v.biased = v.bias2_z > 5 && v.bias2 > 0.05 * last.error.rel_mse;
     char buf[256];
-    if (v.biased && v.bias2 > 0.5 * last.error.rel_mse)
+    if (last.spp < kMinPassesToJudge || !(last.error.own_rel_var > 0)) {
+        // Too few passes, or an image without variance: nothing to measure the error against.
+        v.biased = false;
+        v.undecided = true;
+        std::snprintf(buf, sizeof buf,
+                      "cannot tell: %lld passes and an own variance of %.3g; the image's own variance needs %d "
+                      "passes or more",
+                      static_cast<long long>(last.spp), last.error.own_rel_var, int(kMinPassesToJudge));
+    } else if (v.biased && !reference_variance_known) {
+        // The error left over may be the reference's own noise, which nothing here measures.
+        v.biased = false;
+        v.undecided = true;
+        std::snprintf(buf, sizeof buf,
+                      "cannot tell: bias^2 %.3g (%.0f sigma above 0) may be the reference's own noise, whose "
+                      "variance is unknown (no variance image beside it)",
+                      v.bias2, v.bias2_z);
+    } else if (v.biased && v.bias2 > 0.5 * last.error.rel_mse)
         std::snprintf(buf, sizeof buf,
                       "biased: the error levels off at relMSE %.3g, of which bias^2 %.3g (%.0f sigma above 0; "
                       "reference noise floor %.2g)",

@@ -152,13 +152,18 @@ double log_log_slope(const std::vector<double>& x, const std::vector<double>& y,
 // What a run's checkpoints say about it.
 struct Verdict {
     bool biased = false;          // the error levels off above the noise: bias^2 dominates
+    bool undecided = false;       // too few passes, or the reference's noise unknown: "cannot tell"
     double bias2 = 0;             // the relative bias^2 estimate at the end (excess)
     double bias2_z = 0;           // excess / its standard error
     double slope_rmse = 0;        // of RMSE against seconds, over the second half of the run
     std::optional<double> seconds_to_1e2, seconds_to_1e3;  // first time relMSE <= 1e-2, 1e-3
     std::string text;             // one line for the report
 };
-Verdict judge_run(const std::vector<Checkpoint>& checkpoints);
+// Fewer passes than this leave the image's own variance unmeasured: no verdict.
+constexpr std::int64_t kMinPassesToJudge = 4;
+// `reference_variance_known`: false for a reference given without its variance image,
+// whose own noise then cannot be told from a bias.
+Verdict judge_run(const std::vector<Checkpoint>& checkpoints, bool reference_variance_known = true);
 
 // Where the hard regions of a scene appear in the image (pixels, top-left origin):
 // the caustic under the glass ball, the mirror ball's reflection, the area near

@@ -271,7 +271,18 @@ void write_image(const std::string& path, const Image& image, double exposure) {
     });
 }
 
+std::string input_file_problem(const std::string& path) {
+    std::error_code ec;
+    const auto status = std::filesystem::status(path, ec);
+    if (ec || !std::filesystem::exists(status)) return path + ": no such file";
+    if (std::filesystem::is_directory(status)) return path + ": is a directory";
+    if (!std::filesystem::is_regular_file(status)) return path + ": is not a regular file (a device or a pipe)";
+    if (::access(path.c_str(), R_OK) != 0) return path + ": cannot read: " + std::strerror(errno);
+    return "";
+}
+
 Image read_image(const std::string& path) {
+    if (const std::string problem = input_file_problem(path); !problem.empty()) throw std::runtime_error(problem);
     switch (image_format_of(path)) {
     case ImageFormat::Pfm: return read_pfm(path);
     case ImageFormat::Exr: return read_exr(path);

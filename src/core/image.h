@@ -57,6 +57,11 @@ void check_creatable_directory(const std::string& flag, const std::string& dir);
 // Write atomically (temporary file, then rename). Throws std::runtime_error.
 void write_image(const std::string& path, const Image& image, double exposure = 0.0);
 
+// "" if `path` is a regular file (after symbolic links) one may read, else "PATH:
+// what is wrong": no such file, a directory, a device or a pipe (which would block
+// or never end). Every image a command reads is checked by it before it is opened.
+std::string input_file_problem(const std::string& path);
+
 // Read a linear image (PFM or EXR), e.g. a reference. Throws std::runtime_error.
 Image read_image(const std::string& path);
 

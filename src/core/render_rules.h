@@ -2,6 +2,7 @@
 // command line's flags, the viewer's controls and converge's runs all call these,
 // and each names its own field in the message (a file's key, a flag, a run).
 #pragma once
+#include <sstream>
 #include <string>
 
 #include "core/scene.h"
@@ -17,6 +18,20 @@ constexpr int kMaxPathLengthLimit = 10000;
 // time grows with the cube of the length (one sample of length 600: 8 s). Without
 // Russian roulette, paths run to the limit: then --engine lesson allows this much.
 constexpr int kMaxLessonPathLengthWithoutRoulette = 500;
+
+// Lengths and coordinates, in the scene's unit: far enough from the ends of the
+// double range that squares, cross products and inverse squares stay finite.
+constexpr double kMinLength = 1e-6, kMaxLength = 1e9;
+
+// "" if `r` is a lens radius one may ask for (0, a pinhole, or a length), else what
+// is wrong with it (NaN and the infinities are outside every range).
+inline std::string lens_radius_problem(double r) {
+    if (r == 0 || (r >= kMinLength && r <= kMaxLength)) return "";
+    if (r < 0) return "must be >= 0 (0 is a pinhole)";
+    std::ostringstream text;
+    text << "must be 0 (a pinhole) or a length in [" << kMinLength << ", " << kMaxLength << "], found " << r;
+    return text.str();
+}
 
 // "" if `k` is a maximum path length one may ask for, else what is wrong with it.
 inline std::string max_path_length_problem(long long k) {

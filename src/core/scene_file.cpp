@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include "core/image.h"
+#include "core/render_rules.h"
 #include "core/sampling.h"
 
 namespace edubpt {
@@ -105,10 +106,6 @@ public:
         return file_ + ":" + std::to_string(line) + ": " + field + ": warning: " + message;
     }
 
-    // Lengths and coordinates, in the scene's unit: far enough from the ends of the
-    // double range that squares, cross products and inverse squares stay finite.
-    static constexpr double kMinLength = 1e-6, kMaxLength = 1e9;
-
     Vec3 non_negative_rgb(const toml::node* node, const std::string& field, double max) const {
         const Vec3 v = vec3(node, field);
         for (int i = 0; i < 3; ++i)
@@ -178,8 +175,8 @@ void read_camera(const Reader& r, const toml::table& root, Scene& scene) {
                                             "camera.lens_to_object_plane");
     const toml::node* lr = r.required(*t, "lens_radius", "camera.lens_radius");
     c.lens_radius = r.number(lr, "camera.lens_radius");
-    if (c.lens_radius < 0) r.fail(lr, "camera.lens_radius", "must be >= 0 (0 is a pinhole)");
-    if (c.lens_radius > 0) c.lens_radius = r.length_value(lr, "camera.lens_radius");
+    if (const std::string problem = lens_radius_problem(c.lens_radius); !problem.empty())
+        r.fail(lr, "camera.lens_radius", problem);
     // The sensor's response to a unit radiance: within 1e-12 .. 1e12, so that a
     // scene's light (emission <= 1e12) stays far inside the 32-bit float range
     // of PFM and EXR (3.4e38).
