@@ -466,3 +466,95 @@ TEST_CASE("converge's verdict says it cannot tell when the passes are too few or
     CHECK(verdicts_in(dir / "report" / "summary.csv").at("bdpt") == "cannot tell");
     CHECK(unknown.out.find("cannot tell: bias^2") != std::string::npos);
 }
+
+namespace {
+
+// `args` of build/edubpt run with every file it writes limited to `blocks` x 512
+// bytes (ulimit -f, SIGXFSZ ignored): a write past it fails as on a full disk. Its
+// stderr reaches the test through a pipe (a file would be limited too): the result's
+// `err` and `status` are what the program wrote and its exit status.
+ProcessResult edubpt_with_file_size_limit(int blocks, const std::vector<std::string>& args) {
+    std::vector<std::string> sh = {"-c",
+                                   "trap '' XFSZ; ( (ulimit -f " + std::to_string(blocks) +
+                                       "; exec \"$@\" 2>&1); echo \"exit status $?\" ) | cat",
+                                   "sh", kEdubpt};
+    sh.insert(sh.end(), args.begin(), args.end());
+    edubpt::testing::ProcessOptions options;
+    options.timeout_seconds = 60;
+    ProcessResult r = edubpt::testing::run_process("/bin/sh", sh, options);
+    const auto at = r.out.rfind("exit status ");
+    REQUIRE(at != std::string::npos);
+    r.status = std::stoi(r.out.substr(at + 12));
+    r.err = r.out.substr(0, at);
+    return r;
+}
+
+void write_file(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+}  // namespace
+
+// PNG and EXR outputs were written as 0-byte files with exit 0 and "wrote ..." on a
+// full disk (a good file there before replaced by an empty one); a failed PFM
+// stopped the outputs after it.
+TEST_CASE("a full disk: every failed write said, exit 1, the file there before kept, the next outputs still written") {
+    const fs::path dir = edubpt::testing::scratch_dir("faults", "full-disk");
+    small_cornell().write(dir / "scene.toml");
+    const std::string scene = (dir / "scene.toml").string();
+    for (const char* name : {"a.png", "b.exr", "c.pfm"}) write_file(dir / name, std::string("old ") + name);
+    // Nothing fits.
+    const ProcessResult none = edubpt_with_file_size_limit(
+        0, {"render", scene, "-q", "--spp", "1", "-o", (dir / "a.png").string(), "-o", (dir / "b.exr").string(), "-o",
+            (dir / "c.pfm").string()});
+    CAPTURE(none.err);
+    CHECK(none.status == 1);
+    for (const char* name : {"a.png", "b.exr", "c.pfm"}) {
+        CAPTURE(name);
+        CHECK(read_text(dir / name) == std::string("old ") + name);
+        CHECK(none.err.find((dir / name).string() + ": cannot write: File too large") != std::string::npos);
+    }
+    CHECK(temporary_files(dir).empty());
+    // The PFM (8 x 6 x 12 bytes) does not fit in 512 bytes, the PNG does: it is written after it.
+    const ProcessResult some = edubpt_with_file_size_limit(
+        1, {"render", scene, "-q", "--spp", "1", "-o", (dir / "c.pfm").string(), "-o", (dir / "d.png").string()});
+    CAPTURE(some.err);
+    CHECK(some.status == 1);
+    CHECK(read_text(dir / "c.pfm") == "old c.pfm");
+    CHECK(png_complete(dir / "d.png"));
+    CHECK(some.err.find("wrote " + (dir / "d.png").string()) != std::string::npos);
+    CHECK(temporary_files(dir).empty());
+}
+
+// A valid name of 254 characters was refused: its temporary name was 8 longer.
+TEST_CASE("an output name as long as a name may be is written, through a temporary name that fits") {
+    const fs::path dir = edubpt::testing::scratch_dir("faults", "long-name");
+    small_cornell().write(dir / "scene.toml");
+    const fs::path out = dir / (std::string(250, 'a') + ".pfm");
+    const ProcessResult r = run_with_deadline(kEdubpt, {"render", (dir / "scene.toml").string(), "-q", "--spp", "1",
+                                                        "-o", out.string()}, 60);
+    CAPTURE(r.err);
+    CHECK(r.status == 0);
+    CHECK(image_complete(out, 8, 6));
+    CHECK(temporary_files(dir).empty());
+}
+
+// SIGINT before the first pass ended replaced a good image with an all-zero "0 spp" one.
+TEST_CASE("a signal before the first pass ends leaves the outputs there before as they were") {
+    const fs::path dir = edubpt::testing::scratch_dir("faults", "first-pass");
+    // One pass of 640 x 480 BDPT samples with the lesson's code on one thread: seconds.
+    SceneText::file("scenes/cornell.toml").resolution(640, 480).write(dir / "scene.toml");
+    write_file(dir / "out.png", "old out.png");
+    edubpt::testing::ProcessOptions options;
+    options.timeout_seconds = 120;
+    options.signals = {{SIGINT, 0.3}};
+    const ProcessResult r = edubpt::testing::run_process(
+        kEdubpt, {"render", (dir / "scene.toml").string(), "-q", "--algo", "bdpt", "--engine", "lesson", "--threads",
+                  "1", "--spp", "4",
+                  "-o", (dir / "out.png").string()},
+        options);
+    CAPTURE(r.err);
+    REQUIRE(r.signals_sent == 1);
+    CHECK(r.status == 130);
+    CHECK(r.err.find("interrupted before the first pass ended") != std::string::npos);
+    CHECK(read_text(dir / "out.png") == "old out.png");
+    CHECK(temporary_files(dir).empty());
+}

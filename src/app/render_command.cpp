@@ -237,30 +237,44 @@ void warn_about_image(const Rendered& r) {
 
 struct Written {
     std::vector<std::string> files, not_written;
+    std::vector<std::string> failed;  // each failed write's message: the file there before is untouched
     std::size_t strategy_files = 0;
 };
 
 // The outputs, the -o images first. A signal during the writing lets the file
 // being written finish and stops before the next one (a second signal, or one
 // after a signal that stopped the render, stops at once: see core/stop_signals.h).
+// A file that cannot be written (a full disk) is said and the next ones are tried.
+// A render stopped before its first pass is over has nothing to write: the files
+// already there are left as they are.
 Written write_outputs(const RenderArgs& a, const std::vector<std::string>& outputs, const Rendered& r) {
+    Written w;
+    if (r.passes == 0) {
+        w.not_written = outputs;
+        if (r.renderer && r.renderer->has_strategies())
+            w.not_written.push_back("the per-strategy images in " + a.strategies_dir);
+        return w;
+    }
     const bool signalled_before_writing = stop_signal() != 0;
     auto keep_writing = [&] { return signalled_before_writing || stop_signal() == 0; };
-    Written w;
     for (const auto& o : outputs) {
         if (!keep_writing()) {
             w.not_written.push_back(o);
             continue;
         }
-        write_image(o, r.image, a.exposure);
-        w.files.push_back(o);
+        try {
+            write_image(o, r.image, a.exposure);
+            w.files.push_back(o);
+        } catch (const std::runtime_error& e) {
+            w.failed.push_back(e.what());
+        }
     }
     if (!r.renderer || !r.renderer->has_strategies()) return w;
     if (!keep_writing()) {
         w.not_written.push_back("the per-strategy images in " + a.strategies_dir);
         return w;
     }
-    w.strategy_files = write_strategy_images(*r.renderer, a.strategies_dir, a.exposure, keep_writing).size();
+    w.strategy_files = write_strategy_images(*r.renderer, a.strategies_dir, a.exposure, keep_writing, &w.failed).size();
     if (!keep_writing()) w.not_written.push_back("the rest of the per-strategy images in " + a.strategies_dir);
     return w;
 }
@@ -284,8 +298,12 @@ void print_summary(const RenderArgs& a, const RenderPlan& p, const Rendered& r, 
                  static_cast<unsigned long long>(r.counters.negative),
                  wrote.empty() ? "nothing" : comma_separated(wrote).c_str());
     if (!w.not_written.empty())
-        std::fprintf(stderr, "edubpt: interrupted while writing: not written: %s\n",
+        std::fprintf(stderr, "edubpt: %s: not written: %s\n",
+                     r.passes == 0 ? "interrupted before the first pass ended, the files there are as they were"
+                                   : "interrupted while writing",
                      comma_separated(w.not_written).c_str());
+    for (const auto& failure : w.failed)
+        std::fprintf(stderr, "edubpt: error: %s; the file there before, if any, is as it was\n", failure.c_str());
     if (r.counters.rejected() > 0)
         std::fprintf(stderr, "edubpt: warning: %llu contributions were not finite or negative and were left out\n",
                      static_cast<unsigned long long>(r.counters.rejected()));
@@ -309,7 +327,8 @@ int run_render_command(const RenderArgs& a) {
     warn_about_image(rendered);
     const Written written = write_outputs(a, outputs, rendered);
     print_summary(a, plan, rendered, written);
-    return stop_signal() != 0 ? exit_status_for(stop_signal()) : 0;
+    if (stop_signal() != 0) return exit_status_for(stop_signal());
+    return written.failed.empty() ? 0 : 1;
 }
 
 }  // namespace edubpt

@@ -248,8 +248,11 @@ private:
 // strategies.png, the grid laid out like Veach's figure (row: path length,
 // column: s), labelled. Returns the files written. `keep_going`, when given, is
 // asked before each file: false stops (a signal came; the files so far are whole).
+// `failed`, when given, takes the message of each file that could not be written
+// (a full disk), and the files after it are still tried; without it the first throws.
 std::vector<std::string> write_strategy_images(const BdptRenderer& r, const std::string& dir,
                                                double exposure = 0.0,
-                                               const std::function<bool()>& keep_going = {});
+                                               const std::function<bool()>& keep_going = {},
+                                               std::vector<std::string>* failed = nullptr);
 
 }  // namespace edubpt

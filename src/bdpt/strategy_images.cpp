@@ -54,7 +54,8 @@ Image strategy_grid(const BdptRenderer& r, Image (BdptRenderer::*kind)(Strategy)
 }  // namespace
 
 std::vector<std::string> write_strategy_images(const BdptRenderer& r, const std::string& dir,
-                                               double exposure, const std::function<bool()>& keep_going) {
+                                               double exposure, const std::function<bool()>& keep_going,
+                                               std::vector<std::string>* failed) {
     if (!r.has_strategies()) throw std::runtime_error("the renderer has no per-strategy buffers");
     std::filesystem::create_directories(dir);
     const std::filesystem::path base(dir);
@@ -62,7 +63,13 @@ std::vector<std::string> write_strategy_images(const BdptRenderer& r, const std:
     auto write = [&](const std::string& name, const Image& im, double ev) {
         if (keep_going && !keep_going()) return;
         const std::string path = (base / name).string();
-        write_image(path, im, ev);
+        try {
+            write_image(path, im, ev);
+        } catch (const std::runtime_error& e) {
+            if (!failed) throw;
+            failed->push_back(e.what());
+            return;
+        }
         written.push_back(path);
     };
     for (Strategy st : r.strategies()) {

@@ -25,9 +25,15 @@ std::string lower_extension(const std::string& path) {
     return ext;
 }
 
-// A temporary file beside `path`, so that the final rename stays on one file system.
+// A temporary file beside `path`, so that the final rename stays on one file system;
+// its name cut so that it is never longer than a name may be (NAME_MAX) when `path`'s is not.
 std::string temporary_name(const std::string& path) {
-    return path + ".tmp-" + std::to_string(::getpid());
+    constexpr std::size_t kNameMax = 255;
+    const std::string suffix = ".tmp-" + std::to_string(::getpid());
+    const std::filesystem::path p(path);
+    std::string name = p.filename().string();
+    if (name.size() + suffix.size() > kNameMax) name.resize(kNameMax - suffix.size());
+    return (p.parent_path() / (name + suffix)).string();
 }
 
 void commit(const std::string& tmp, const std::string& path) {
@@ -46,31 +52,97 @@ void commit(const std::string& tmp, const std::string& path) {
     throw std::runtime_error(path + ": " + what + ": " + message);
 }
 
+// A file written to the last byte: each write checked, then flushed, synced to the
+// disk and closed, each step's failure (a full disk shows at any of them) thrown as
+// "PATH: cannot write: REASON". `file` is the name written, `path` the one named.
+class CheckedFile {
+public:
+    CheckedFile(const std::string& file, const std::string& path) : path_(path), f_(std::fopen(file.c_str(), "wb")) {
+        if (!f_) fail();
+    }
+    CheckedFile(const CheckedFile&) = delete;
+    CheckedFile& operator=(const CheckedFile&) = delete;
+    ~CheckedFile() {
+        if (f_) std::fclose(f_);
+    }
+    void write(const void* data, std::size_t bytes) {
+        if (bytes > 0 && std::fwrite(data, 1, bytes, f_) != bytes) fail();
+    }
+    void close() {
+        const bool ok = std::fflush(f_) == 0 && ::fsync(::fileno(f_)) == 0;
+        const int error = errno;
+        const bool closed = std::fclose(f_) == 0;
+        f_ = nullptr;
+        if (!ok || !closed) {
+            errno = ok ? errno : error;
+            fail();
+        }
+    }
+
+private:
+    [[noreturn]] void fail() const {
+        throw std::runtime_error(path_ + ": cannot write: " + std::strerror(errno ? errno : EIO));
+    }
+    std::string path_;
+    std::FILE* f_;
+};
+
 // The writers write `file` (the temporary name) and name `path` (the final one) in messages.
 void write_pfm(const std::string& file, const std::string& path, const Image& im) {
-    std::FILE* f = std::fopen(file.c_str(), "wb");
-    if (!f) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
-    std::fprintf(f, "PF\n%d %d\n-1.0\n", im.width, im.height);  // -1: little endian
+    CheckedFile out(file, path);
+    const std::string header = "PF\n" + std::to_string(im.width) + " " + std::to_string(im.height) + "\n-1.0\n";
+    out.write(header.data(), header.size());  // -1: little endian
     std::vector<float> row(3 * static_cast<size_t>(im.width));
-    bool ok = true;
-    for (int y = im.height - 1; y >= 0 && ok; --y) {  // PFM stores the bottom row first
+    for (int y = im.height - 1; y >= 0; --y) {  // PFM stores the bottom row first
         for (int x = 0; x < im.width; ++x)
             for (int c = 0; c < 3; ++c) row[3 * x + c] = static_cast<float>(im.at(x, y)[c]);
-        ok = std::fwrite(row.data(), sizeof(float), row.size(), f) == row.size();
+        out.write(row.data(), row.size() * sizeof(float));
     }
-    ok = (std::fclose(f) == 0) && ok;
-    if (!ok) throw std::runtime_error(path + ": write failed (disk full?)");
+    out.close();
+}
+
+// The EXR file's bytes: 32-bit float channels B, G, R (the order viewers expect),
+// uncompressed below 16x16 pixels, else ZIP (as tinyexr's SaveEXR makes them).
+std::vector<unsigned char> exr_bytes(const std::string& path, const Image& im) {
+    const std::size_t n = im.pixels.size();
+    std::vector<float> channels[3];  // B, G, R
+    for (int c = 0; c < 3; ++c) {
+        channels[c].resize(n);
+        for (std::size_t i = 0; i < n; ++i) channels[c][i] = static_cast<float>(im.pixels[i][2 - c]);
+    }
+    float* planes[3] = {channels[0].data(), channels[1].data(), channels[2].data()};
+    EXRImage image;
+    InitEXRImage(&image);
+    image.num_channels = 3;
+    image.images = reinterpret_cast<unsigned char**>(planes);
+    image.width = im.width;
+    image.height = im.height;
+    EXRHeader header;
+    InitEXRHeader(&header);
+    header.compression_type =
+        im.width < 16 && im.height < 16 ? TINYEXR_COMPRESSIONTYPE_NONE : TINYEXR_COMPRESSIONTYPE_ZIP;
+    EXRChannelInfo info[3] = {};
+    int types[3] = {TINYEXR_PIXELTYPE_FLOAT, TINYEXR_PIXELTYPE_FLOAT, TINYEXR_PIXELTYPE_FLOAT};
+    int requested[3] = {TINYEXR_PIXELTYPE_FLOAT, TINYEXR_PIXELTYPE_FLOAT, TINYEXR_PIXELTYPE_FLOAT};
+    for (int c = 0; c < 3; ++c) info[c].name[0] = "BGR"[c];
+    header.num_channels = 3;
+    header.channels = info;
+    header.pixel_types = types;
+    header.requested_pixel_types = requested;
+    unsigned char* memory = nullptr;
+    const char* err = nullptr;
+    const std::size_t size = SaveEXRImageToMemory(&image, &header, &memory, &err);
+    if (size == 0 || !memory) throw_exr_error(path, "cannot write EXR", err);
+    std::vector<unsigned char> bytes(memory, memory + size);
+    std::free(memory);
+    return bytes;
 }
 
 void write_exr(const std::string& file, const std::string& path, const Image& im) {
-    std::vector<float> rgb(3 * im.pixels.size());
-    for (size_t i = 0; i < im.pixels.size(); ++i)
-        for (int c = 0; c < 3; ++c) rgb[3 * i + c] = static_cast<float>(im.pixels[i][c]);
-    const char* err = nullptr;
-    // save_as_fp16 = 0: full 32-bit floats.
-    if (SaveEXR(rgb.data(), im.width, im.height, 3, 0, file.c_str(), &err) != TINYEXR_SUCCESS) {
-        throw_exr_error(path, "cannot write EXR", err);
-    }
+    const std::vector<unsigned char> bytes = exr_bytes(path, im);
+    CheckedFile out(file, path);
+    out.write(bytes.data(), bytes.size());
+    out.close();
 }
 
 void write_png(const std::string& file, const std::string& path, const Image& im, double exposure) {
@@ -78,8 +150,16 @@ void write_png(const std::string& file, const std::string& path, const Image& im
     const double scale = std::exp2(exposure);
     for (size_t i = 0; i < im.pixels.size(); ++i)
         for (int c = 0; c < 3; ++c) rgb[3 * i + c] = to_srgb8(im.pixels[i][c] * scale);
-    if (!stbi_write_png(file.c_str(), im.width, im.height, 3, rgb.data(), 3 * im.width))
+    std::vector<unsigned char> bytes;
+    const auto append = [](void* context, void* data, int size) {
+        auto* out = static_cast<std::vector<unsigned char>*>(context);
+        out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
+    };
+    if (!stbi_write_png_to_func(append, &bytes, im.width, im.height, 3, rgb.data(), 3 * im.width))
         throw std::runtime_error(path + ": cannot write PNG");
+    CheckedFile out(file, path);
+    out.write(bytes.data(), bytes.size());
+    out.close();
 }
 
 Image read_pfm(const std::string& path) {
@@ -292,10 +372,9 @@ Image read_image(const std::string& path) {
 
 void write_text_file(const std::string& path, const std::string& text) {
     write_through_temporary(path, [&](const std::string& tmp) {
-        std::ofstream out(tmp, std::ios::binary);
-        out << text;
+        CheckedFile out(tmp, path);
+        out.write(text.data(), text.size());
         out.close();
-        if (!out) throw std::runtime_error(path + ": cannot write");
     });
 }
 
