@@ -478,7 +478,7 @@ TEST_CASE("each flag rule accepts its edges and refuses just beyond them with it
     const std::string size = ": expected WIDTHxHEIGHT, each 64..8192, e.g. 800x600";
     const std::vector<RuleCase> cases = {
         {"samples_per_pixel", fr::samples_per_pixel(), {"1", "1000000000"},
-         {{"0", spp}, {"1000000001", spp}, {"many", "expected a number, found \"many\""}}},
+         {{"0", spp}, {"1000000001", spp}, {"many", "expected a whole number, found \"many\""}}},
         {"seconds", fr::seconds(), {"1e-300", "1e6"}, {{"0", time}, {"1000000.000001", time}, {"nan", time}, {"inf", time}}},
         {"seconds(3600)", fr::seconds(3600, "3600"), {"3600"},
          {{"3600.000001", "must be a number of seconds > 0 and <= 3600"}}},
@@ -492,7 +492,9 @@ TEST_CASE("each flag rule accepts its edges and refuses just beyond them with it
         {"whole_number_in", fr::whole_number_in(3, 7), {"3", "7"}, {{"2", "must be in 3..7"}, {"8", "must be in 3..7"}}},
         {"strategy_max_length", fr::strategy_max_length(), {"1", "10"},
          {{"0", "must be in 1..10"}, {"11", "must be in 1..10"}}},
-        {"whole_number_at_least", fr::whole_number_at_least(0), {"0", "9223372036854775807"}, {{"-1", "must be >= 0"}}},
+        {"whole_number_at_least", fr::whole_number_at_least(0), {"0", "9223372036854775807"},
+         {{"-1", "must be >= 0"},  // beyond the type: refused, not clamped to 2^63 - 1
+          {"9223372036854775808", "out of range: 9223372036854775808 is not in -9223372036854775808..9223372036854775807"}}},
         {"one_of", fr::one_of({"side", "top"}), {"side", "top"},
          {{"front", "front: expected side or top"}, {"Side", "Side: expected side or top"}}},
         {"engine", fr::engine(), {"fast", "lesson"}, {{"turbo", "turbo: expected fast or lesson"}}},

@@ -561,7 +561,7 @@ TEST_CASE("converge's flags: CLI11 validators refuse bad values in one line") {
         CHECK_MESSAGE(parse_error(ok).empty(), ok);
     const std::vector<std::pair<std::string, std::string>> refused = {
         {"--spp -1", "--spp: must be between 0 (use --time) and 1000000000"},
-        {"--spp lots", "--spp: expected a number, found \"lots\""},
+        {"--spp lots", "--spp: expected a whole number, found \"lots\""},
         {"--reference-spp 1000000001", "--reference-spp: must be between 0 (use --reference-time) and 1000000000"},
         {"--time 0", "--time: must be a number of seconds > 0 and <= 1e6"},
         {"--reference-time -5", "--reference-time: must be a number of seconds > 0 and <= 1e6"},

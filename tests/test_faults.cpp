@@ -208,6 +208,68 @@ TEST_CASE("bad input to converge: one line, exit 2, no reference or report writt
     for (const auto& c : cases) check_bad_input(c);
 }
 
+TEST_CASE("bad input to inspect: one line, exit 2, no drawing written") {
+    const std::string scene = "{dir}/scene.toml", png = "{dir}/a.png";
+    auto inspect = [&](std::vector<std::string> more) {
+        std::vector<std::string> a = {"inspect", scene, "--pixel", "1", "1"};
+        a.insert(a.end(), more.begin(), more.end());
+        return a;
+    };
+    const std::vector<BadInput> cases = {
+        // Accepted, one drawing kept, exit 0.
+        {"one file for both drawings", kEdubpt, inspect({"--png-image", png, "--png-side", png}),
+         "--png-side: {dir}/a.png: given twice"},
+        // Flags that did nothing, silently.
+        {"--view without --png-side", kEdubpt, inspect({"--png-image", png, "--view", "top"}), "--view: needs --png-side"},
+        {"--exposure without --png-image", kEdubpt, inspect({"--exposure", "2"}), "--exposure: needs --png-image"},
+        {"--background-spp with --background", kEdubpt,
+         inspect({"--png-image", png, "--background", "{dir}/bg.pfm", "--background-spp", "2"}),
+         "--background-spp: not with --background", {}, [](const fs::path& d) { write_pfm(d / "bg.pfm", 8, 6, 1); }},
+        // Silently clamped to 2^63 - 1.
+        {"--sample beyond 2^63 - 1", kEdubpt, inspect({"--sample", "99999999999999999999"}),
+         "--sample: out of range: 99999999999999999999"},
+        // 7.9 GB and exit 0.
+        {"--png-image at 16384 x 16384", kEdubpt, inspect({"--png-image", png}),
+         "--memory-limit: the drawings at 16384x16384 needs about", {{"[8, 6]", "[16384, 16384]"}}},
+        // Exit 1, "edubpt: error: ..." without the flag; a directory or a FIFO was "no such file".
+        {"a corrupt --background", kEdubpt, inspect({"--png-image", png, "--background", "{dir}/bg.exr"}),
+         "edubpt: --background: {dir}/bg.exr: not an EXR file", {},
+         [](const fs::path& d) { std::ofstream(d / "bg.exr") << "not an image"; }},
+        {"a directory as --background", kEdubpt, inspect({"--png-image", png, "--background", "{dir}/bg.pfm"}),
+         "--background: {dir}/bg.pfm: is a directory", {}, [](const fs::path& d) { fs::create_directory(d / "bg.pfm"); }},
+        {"a FIFO as --background", kEdubpt, inspect({"--png-image", png, "--background", "{dir}/bg.pfm"}),
+         "--background: {dir}/bg.pfm: is not a regular file (a device or a pipe)", {},
+         [](const fs::path& d) { REQUIRE(::mkfifo((d / "bg.pfm").c_str(), 0644) == 0); }},
+    };
+    for (const auto& c : cases) check_bad_input(c);
+}
+
+TEST_CASE("bad input to bench: one line, exit 2, before any measurement") {
+    const std::vector<BadInput> cases = {
+        // std::bad_alloc, exit 1.
+        {"a 16384 x 16384 scene", kEdubpt, {"bench", "{dir}/scene.toml", "--seconds", "0.01"},
+         "--memory-limit: bench at 16384x16384 with per-strategy buffers needs about", {{"[8, 6]", "[16384, 16384]"}}},
+        {"--memory-limit 0", kEdubpt, {"bench", "{dir}/scene.toml", "--memory-limit", "0"},
+         "--memory-limit: must be a number of GiB > 0"},
+        {"a FIFO as the scene", kEdubpt, {"bench", "{dir}/fifo.toml"}, "{dir}/fifo.toml: file: is not a regular file", {},
+         [](const fs::path& d) { REQUIRE(::mkfifo((d / "fifo.toml").c_str(), 0644) == 0); }},
+    };
+    for (const auto& c : cases) check_bad_input(c);
+}
+
+// The viewer counted the BDPT's per-strategy buffers for every algorithm: the path
+// tracer at 2048 x 1536 was refused as needing 7.6 GiB.
+TEST_CASE("the viewer's memory estimate counts the buffers its algorithm uses") {
+    if (!fs::exists(kViewer)) return;  // built without the viewer
+    const fs::path dir = edubpt::testing::scratch_dir("faults", "viewer-memory");
+    small_cornell({{"[8, 6]", "[2048, 1536]"}}).write(dir / "scene.toml");
+    const ProcessResult r =
+        run_with_deadline(kViewer, {(dir / "scene.toml").string(), "-q", "--algo", "pt", "--paused", "--frames", "1"}, 60);
+    CAPTURE(r.err);
+    CHECK(r.status == 0);
+    CHECK(r.err.find("--memory-limit") == std::string::npos);
+}
+
 TEST_CASE("bad input to the headless viewer: one line, exit 2 at once, never a crash or a timeout") {
     if (!fs::exists(kViewer)) return;  // built without the viewer
     const std::string scene = "{dir}/scene.toml";
@@ -241,6 +303,25 @@ TEST_CASE("bad input to the headless viewer: one line, exit 2 at once, never a c
          "--screenshot: {dir}/s.pfm: a screenshot is a PNG (.png)"},
         {"a directory as the scene", kViewer, {"{dir}", "-q"}, ": file: is a directory"},
         {"an unknown flag", kViewer, viewer({"--spp-max", "3"}), "edubpt-viewer-headless: The following argument"},
+        // Refused at once: each of these ran for 20 to 42 s and exited 0 or 1.
+        {"--save-strategies with pt", kViewer, viewer({"--algo", "pt", "--spp", "2", "--save-strategies", "{dir}/st"}),
+         "--save-strategies: pt has no strategies"},
+        {"--click-pixel outside the image", kViewer, viewer({"--spp", "1", "--click-pixel", "100000,100000"}),
+         "--click-pixel: 100000,100000: outside the 8x6 image"},
+        {"--select-tile outside the grid", kViewer, viewer({"--spp", "1", "--select-tile", "99,99"}),
+         "--select-tile: 99,99: no such tile"},
+        {"--click nan,nan", kViewer, viewer({"--spp", "1", "--click", "nan,nan"}),
+         "--click: nan,nan: expected two finite numbers A,B"},
+        {"--dump-inspection without --inspect", kViewer, viewer({"--spp", "1", "--dump-inspection", "{dir}/i.json"}),
+         "--dump-inspection: needs --inspect"},
+        {"--inspect-sample beyond 2^63 - 1", kViewer, viewer({"--inspect", "--inspect-sample", "9223372036854775808"}),
+         "--inspect-sample: out of range: 9223372036854775808"},
+        {"a FIFO as the reference", kViewer, viewer({"--reference", "{dir}/ref.pfm"}),
+         "--reference: {dir}/ref.pfm: is not a regular file (a device or a pipe)", {},
+         [](const fs::path& d) { REQUIRE(::mkfifo((d / "ref.pfm").c_str(), 0644) == 0); }},
+        {"--lens-radius 1e-300", kViewer, viewer({"--lens-radius", "1e-300"}), "--lens-radius: must be 0 (a pinhole)"},
+        {"the BDPT's buffers at 2048 x 1536", kViewer, viewer({"--paused"}),
+         "--memory-limit: the viewer at 2048x1536 with per-strategy buffers needs about", {{"[8, 6]", "[2048, 1536]"}}},
     };
     for (const auto& c : cases) check_bad_input(c);
 }
@@ -556,5 +637,52 @@ TEST_CASE("a signal before the first pass ends leaves the outputs there before a
     CHECK(r.status == 130);
     CHECK(r.err.find("interrupted before the first pass ended") != std::string::npos);
     CHECK(read_text(dir / "out.png") == "old out.png");
+    CHECK(temporary_files(dir).empty());
+}
+
+// The viewer and inspect installed no handler: SIGINT or SIGTERM killed them while
+// writing, leaving NAME.tmp-PID and no output.
+TEST_CASE("signals in the viewer and in inspect: exit 128 + N, every output complete or as it was, no temporary" *
+          doctest::test_suite("slow")) {
+    const fs::path dir = edubpt::testing::scratch_dir("faults", "signals-elsewhere");
+    edubpt::testing::ProcessOptions options;
+    options.timeout_seconds = 60;
+    SUBCASE("inspect, stopped while it renders the background") {
+        // The first pass of the background at 1024 x 768 takes about a second.
+        SceneText::file("scenes/cornell.toml").resolution(1024, 768).write(dir / "scene.toml");
+        write_file(dir / "a.png", "old a.png");
+        options.signals = {{SIGINT, 0.3}};
+        const ProcessResult r = edubpt::testing::run_process(
+            kEdubpt, {"inspect", (dir / "scene.toml").string(), "--pixel", "500", "400", "--png-image",
+                      (dir / "a.png").string(), "--background-spp", "100000", "--png-side", (dir / "b.png").string()},
+            options);
+        CAPTURE(r.err);
+        CHECK(r.exited);
+        CHECK(r.status == 130);
+        CHECK(read_text(dir / "a.png") == "old a.png");
+        CHECK_FALSE(fs::exists(dir / "b.png"));
+        CHECK(r.err_lines() == 1);
+    }
+    SUBCASE("the viewer, stopped while it renders: what it shows is written") {
+        if (!fs::exists(kViewer)) return;  // built without the viewer
+        SceneText::file("scenes/cornell.toml").resolution(64, 48).write(dir / "scene.toml");
+        options.signals = {{SIGTERM, 3}};
+        const ProcessResult r = edubpt::testing::run_process(
+            kViewer, {(dir / "scene.toml").string(), "-q", "--seconds", "50", "--save-image", (dir / "a.exr").string(),
+                      "--save-strategies", (dir / "strategies").string(), "--dump-layout", (dir / "layout.json").string()},
+            options);
+        CAPTURE(r.err);
+        CHECK(r.exited);
+        CHECK(r.status == 143);
+        CHECK(r.seconds < 30);
+        CHECK(image_complete(dir / "a.exr", 64, 48));
+        CHECK(fs::file_size(dir / "layout.json") > 10);
+        int strategy_images = 0;
+        for (const auto& e : fs::directory_iterator(dir / "strategies")) {
+            CHECK_MESSAGE(image_complete(e.path(), 64, 48), e.path().string());
+            ++strategy_images;
+        }
+        CHECK(strategy_images == 3 * 25);  // s + t - 1 = 1..5 (the default grid): 25 strategies, 3 images each
+    }
     CHECK(temporary_files(dir).empty());
 }

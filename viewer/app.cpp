@@ -18,6 +18,7 @@
 #include "core/memory_budget.h"
 #include "core/render_loop.h"
 #include "core/scene_file.h"
+#include "core/stop_signals.h"
 #include "viewer/gl_images.h"
 #include "viewer/inspect_panel.h"
 #include "viewer/options.h"
@@ -32,12 +33,17 @@ using clock = std::chrono::steady_clock;
 
 double ms_since(clock::time_point t0) { return std::chrono::duration<double, std::milli>(clock::now() - t0).count(); }
 
-// The largest buffers: the image's, the per-strategy buffers, and the
-// snapshots the interface is drawn from (as many again).
+// The largest buffers: the image's, the per-strategy buffers when the algorithm
+// has strategies, and the snapshots the interface is drawn from (as many again).
 void check_viewer_memory(const Scene& scene, const RenderSettings& settings, double limit_gib) {
     const int w = scene.camera.width, h = scene.camera.height;
-    check_memory(2 * (render_image_bytes(w, h) + StrategyFilm::bytes_for(w, h, strategy_slot_count(settings.grid_length))),
-                 "the viewer at " + std::to_string(w) + "x" + std::to_string(h), limit_gib);
+    const bool strategies = Session::algorithm_has_strategies(settings.algorithm);
+    const std::size_t strategy_bytes =
+        strategies ? StrategyFilm::bytes_for(w, h, strategy_slot_count(settings.grid_length)) : 0;
+    check_memory(2 * (render_image_bytes(w, h) + strategy_bytes),
+                 "the viewer at " + std::to_string(w) + "x" + std::to_string(h) +
+                     (strategies ? " with per-strategy buffers" : ""),
+                 limit_gib);
 }
 
 void announce(const ViewerArgs& a, const RenderSettings& settings, bool headless) {
@@ -54,7 +60,7 @@ void announce(const ViewerArgs& a, const RenderSettings& settings, bool headless
 // after --timeout (then `status` is 1).
 bool should_stop(const ViewerArgs& a, const ViewerUi& ui, const InputScript& script, bool headless, int frames,
                  double elapsed, int& status) {
-    if (ui.quit_requested()) return true;
+    if (ui.quit_requested() || stop_signal() != 0) return true;  // a signal stops as a quit does
     const bool rendered = a.spp == 0 || (ui.shown() && ui.shown()->done);
     const bool settled = rendered && script.finished() && ui.settled();
     if (headless) {
@@ -130,17 +136,35 @@ int run_frames(const ViewerArgs& a, Platform& platform, ViewerUi& ui, InputScrip
 }
 
 // What the flags asked to write at the end: the image, the pixel table, the
-// layout, the inspected sample, the strategies' images.
-void write_outputs(const ViewerArgs& a, const ViewerUi& ui, Session& session) {
+// layout, the inspected sample, the strategies' images, in turn (core/stop_signals.h).
+// Returns false when one could not be written.
+bool write_outputs(const ViewerArgs& a, const ViewerUi& ui, Session& session, const char* program) {
+    if (stop_signal() != 0) session.set_paused(true);  // stopped: the session still answers the tiles' requests
     const Snapshot* shown = ui.shown();
-    if (!a.save_image.empty() && shown)
-        write_image(a.save_image, shown->mean, image_format_of(a.save_image) == ImageFormat::Png ? a.exposure : 0);
-    if (!a.dump_pixel_table.empty()) write_text_file(a.dump_pixel_table, ui.pixel_table_csv());
-    if (!a.dump_layout.empty()) write_text_file(a.dump_layout, ui.layout().to_json());
+    const bool rendered = shown && shown->passes > 0;
+    std::string unrendered;  // the images of a render that has no pass yet: not written over what is there
+    for (const std::string* path : {&a.save_image, &a.save_strategies})
+        if (!path->empty() && !rendered) unrendered += (unrendered.empty() ? "" : ", ") + *path;
+    if (!unrendered.empty())
+        std::fprintf(stderr, "%s: no pass was rendered: not written: %s; the files there are as they were\n", program,
+                     unrendered.c_str());
+    std::vector<Output> outputs;
+    if (!a.save_image.empty() && rendered)
+        outputs.push_back({a.save_image, [&] {
+                               write_image(a.save_image, shown->mean,
+                                           image_format_of(a.save_image) == ImageFormat::Png ? a.exposure : 0);
+                           }});
+    if (!a.dump_pixel_table.empty())
+        outputs.push_back({a.dump_pixel_table, [&] { write_text_file(a.dump_pixel_table, ui.pixel_table_csv()); }});
+    if (!a.dump_layout.empty())
+        outputs.push_back({a.dump_layout, [&] { write_text_file(a.dump_layout, ui.layout().to_json()); }});
     const InspectPanel& inspect = ui.inspect_panel();
     if (!a.dump_inspection.empty() && inspect.inspection())
-        write_text_file(a.dump_inspection, inspection_json(*inspect.inspection()));
-    if (!a.save_strategies.empty()) save_strategy_images(session, a.save_strategies);
+        outputs.push_back(
+            {a.dump_inspection, [&] { write_text_file(a.dump_inspection, inspection_json(*inspect.inspection())); }});
+    if (!a.save_strategies.empty() && rendered)
+        outputs.push_back({a.save_strategies, [&] { save_strategy_images(session, a.save_strategies); }});
+    return report_outputs(program, write_in_turn(outputs));
 }
 
 std::string median_and_max(std::vector<double> ms) {
@@ -172,6 +196,7 @@ int run(const ViewerArgs& a, Platform& platform) {
     const RenderSettings settings = initial_settings(scene, a);
     const UiOptions ui_options = initial_ui_options(a);
     InputScript script(a);
+    check_run_flags(a, scene, settings);
     check_viewer_memory(scene, settings, a.memory_limit_gib);
     Image reference;
     if (!a.reference.empty())
@@ -180,6 +205,7 @@ int run(const ViewerArgs& a, Platform& platform) {
     Session session(std::move(scene));
     if (!a.reference.empty()) session.set_reference(std::move(reference), a.reference);
     if (a.start_paused) session.set_paused(true);
+    install_stop_handlers();  // until the end: the outputs are written under it too
     session.start(settings);
     announce(a, settings, platform.headless());
 
@@ -192,12 +218,14 @@ int run(const ViewerArgs& a, Platform& platform) {
         ViewerUi ui(session, settings, ui_options);
         FrameTimes times;
         status = run_frames(a, platform, ui, script, times);
-        write_outputs(a, ui, session);
+        if (!write_outputs(a, ui, session, platform.headless() ? "edubpt-viewer-headless" : "edubpt-viewer") &&
+            status == 0)
+            status = 1;
         print_summary(a, ui, script, times);
     }
     platform.close();
     ImGui::DestroyContext();
-    return status;
+    return stop_signal() != 0 ? exit_status_for(stop_signal()) : status;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
@@ -129,6 +130,7 @@ void add_run_options(CLI::App& app, ViewerArgs& a, bool headless) {
     app.add_flag("--inspect", a.inspect, "start in the inspect-one-sample mode: a click traces that pixel's sample");
     app.add_option("--inspect-sample", a.inspect_sample, "--inspect: the sample (pass) a click traces")
         ->check(flag_rules::whole_number_at_least(0))
+        ->each([&a](const std::string&) { a.inspect_sample_given = true; })
         ->capture_default_str();
     app.add_option("--inspect-select", a.inspect_select, "--inspect: highlight connection S,T of the sample")
         ->check(flag_rules::connection());
@@ -195,14 +197,51 @@ UiOptions initial_ui_options(const ViewerArgs& a) {
 
 // ---------------------------------------------------------------- scripted input
 namespace {
+// "A,B": two finite numbers, nothing else; InputError(option, ...) for anything else.
 std::pair<float, float> parse_pair(const std::string& text, const char* option) {
     float a = 0, b = 0;
     char extra = 0;
-    if (std::sscanf(text.c_str(), "%f,%f%c", &a, &b, &extra) != 2)
-        throw std::invalid_argument(std::string(option) + " " + text + ": expected two numbers A,B");
+    if (std::sscanf(text.c_str(), "%f,%f%c", &a, &b, &extra) != 2 || !std::isfinite(a) || !std::isfinite(b))
+        throw InputError(option, text + ": expected two finite numbers A,B");
     return {a, b};
 }
+
+// Each scripted click of `option` at (a, b) inside `inside`, said "X,Y: `where`".
+template <typename Inside>
+void check_targets(const std::vector<std::string>& texts, const char* option, const std::string& where,
+                   Inside inside) {
+    for (const auto& text : texts) {
+        const auto [a, b] = parse_pair(text, option);
+        if (!inside(a, b)) throw InputError(option, text + ": " + where);
+    }
+}
 }  // namespace
+
+void check_run_flags(const ViewerArgs& a, const Scene& scene, const RenderSettings& settings) {
+    const bool strategies = Session::algorithm_has_strategies(settings.algorithm);
+    if (!a.dump_inspection.empty() && !a.inspect) throw InputError("--dump-inspection", "needs --inspect");
+    if (!a.inspect_select.empty() && !a.inspect) throw InputError("--inspect-select", "needs --inspect");
+    if (a.inspect_sample_given && !a.inspect) throw InputError("--inspect-sample", "needs --inspect");
+    if (!a.save_strategies.empty() && !strategies)
+        throw InputError("--save-strategies", settings.algorithm + " has no strategies (bdpt has)");
+    if (!a.select_tiles.empty() && !strategies)
+        throw InputError("--select-tile", settings.algorithm + " has no strategies (bdpt has)");
+    const int w = scene.camera.width, h = scene.camera.height, k = settings.grid_length;
+    check_targets(a.clicks, "--click", "outside the " + std::to_string(a.width) + "x" + std::to_string(a.height) +
+                                           " window", [&](float x, float y) {
+        return x >= 0 && y >= 0 && x < a.width && y < a.height;
+    });
+    check_targets(a.click_pixels, "--click-pixel",
+                  "outside the " + std::to_string(w) + "x" + std::to_string(h) + " image", [&](float x, float y) {
+                      return x >= 0 && y >= 0 && x < w && y < h;
+                  });
+    check_targets(a.select_tiles, "--select-tile",
+                  "no such tile: the grid shows s + t - 1 = 1.." + std::to_string(k) + " (--grid-length)",
+                  [&](float s, float t) {
+                      return s >= 0 && t >= 0 && s == std::floor(s) && t == std::floor(t) && s + t - 1 >= 1 &&
+                             s + t - 1 <= k;
+                  });
+}
 
 InputScript::InputScript(const ViewerArgs& args) {
     // Order: pixels first (they fill the table), then tiles, then raw clicks.

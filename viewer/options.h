@@ -51,6 +51,7 @@ struct ViewerArgs {
     std::string dump_layout;         // JSON of the layout at the end
     bool inspect = false;            // start in the "inspect one sample" mode
     std::int64_t inspect_sample = 0;  // the sample a click traces
+    bool inspect_sample_given = false;
     std::string inspect_select;      // "S,T": the connection highlighted
     std::string dump_inspection;     // JSON of the inspected sample at the end
 
@@ -69,6 +70,12 @@ void add_viewer_options(CLI::App& app, ViewerArgs& args, bool headless);
 // for an unknown algorithm.
 RenderSettings initial_settings(const Scene& scene, const ViewerArgs& args);
 UiOptions initial_ui_options(const ViewerArgs& args);
+
+// Before any work: the flags that need another (--dump-inspection needs --inspect,
+// --save-strategies and --select-tile an algorithm with strategies) and the
+// scripted clicks' targets (in the window, in the image, in the grid). Throws
+// InputError naming the flag.
+void check_run_flags(const ViewerArgs& args, const Scene& scene, const RenderSettings& settings);
 
 // Scripted mouse input. apply() runs once per frame, after the platform backend
 // has written its own input and before ImGui::NewFrame: it moves the mouse and

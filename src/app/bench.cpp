@@ -9,6 +9,7 @@
 #include "app/flag_rules.h"
 #include "bdpt/bdpt.h"
 #include "convergence/convergence.h"
+#include "core/memory_budget.h"
 #include "core/progress.h"
 #include "core/scene_file.h"
 
@@ -93,9 +94,24 @@ void add_bench_options(CLI::App& app, BenchArgs& a) {
             }
         })
         ->capture_default_str();
+    app.add_option("--memory-limit", a.memory_limit_gib,
+                   "refuse to start when the image buffers would take more than this many GiB")
+        ->check(fr::memory_limit())
+        ->capture_default_str();
 }
 
 namespace {
+
+// The largest allocations, refused above --memory-limit before they are made: a
+// render's images, and the BDPT's per-strategy buffers in its second run.
+void check_bench_memory(const BenchArgs& a, const Camera& camera) {
+    const int w = camera.width(), h = camera.height();
+    std::size_t bytes = render_image_bytes(w, h);
+    const bool bdpt = ("," + a.algos + ",").find(",bdpt,") != std::string::npos;
+    if (bdpt) bytes += StrategyFilm::bytes_for(w, h, strategy_slot_count(a.strategy_max_length));
+    check_memory(bytes, "bench at " + std::to_string(w) + "x" + std::to_string(h) + (bdpt ? " with per-strategy buffers" : ""),
+                 a.memory_limit_gib);
+}
 
 // The BDPT once more, with every strategy's buffers filled as well: their cost.
 void measure_strategy_buffers(const BenchArgs& a, const Scene& scene, int threads, const std::string& unit,
@@ -152,6 +168,10 @@ void compare_with_bare_rays(const BenchArgs& a, const Scene& scene, int threads,
     const double bare = bare_ray_rate(scene, threads, a.seconds);
     const double bare4 = bare_ray_rate(scene, threads, a.seconds, true);
     const double bare_shadow = bare_shadow_ray_rate(scene, threads, a.seconds);
+    if (!(bare > 0 && bare4 > 0 && bare_shadow > 0)) {  // no ray cast in so short a time: no rate to divide by
+        std::printf("bare-ray rates not measured: --seconds %g is too short to cast a ray; no ray shares\n", a.seconds);
+        return;
+    }
     std::printf("%-10s %10s   %8.1f M rays/s   (Scene::intersect only, random rays through the scene)\n", "bare rays",
                 "", bare / 1e6);
     std::printf("%-10s %10s   %8.1f M rays/s   (Scene::intersect_rays, the same rays four at once)\n", "bare rays4",
@@ -182,6 +202,7 @@ void compare_with_bare_rays(const BenchArgs& a, const Scene& scene, int threads,
 int run_bench(const BenchArgs& a) {
     Scene scene = load_scene(a.scene);
     const Camera camera(scene.camera);
+    check_bench_memory(a, camera);
     const int threads = resolve_threads(a.threads);
     std::printf("machine: %s, %u hardware threads; using %d threads\n", cpu_model().c_str(),
                 std::thread::hardware_concurrency(), threads);

@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "core/memory_budget.h"
+
 namespace edubpt {
 
 struct BenchArgs {
@@ -12,10 +14,11 @@ struct BenchArgs {
     std::string algos = "pt,lt,lt-connect,bdpt";
     std::string engines = "fast,lesson";  // each algorithm's engine and the lesson's code
     int strategy_max_length = 5;  // for the bdpt run with per-strategy buffers
+    double memory_limit_gib = kDefaultMemoryLimitGiB;
 };
 
 void add_bench_options(CLI::App& app, BenchArgs& args);
+// Bad input (the scene, the memory its images need) throws before any measurement.
 int run_bench(const BenchArgs& args);
-
 
 }  // namespace edubpt

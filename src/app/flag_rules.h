@@ -7,6 +7,9 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <limits>
+#include <type_traits>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -38,12 +41,22 @@ constexpr int kMaxStrategyLength = 10;
 
 // A validator for a number of type T: `problem(value)` returns "" or the message.
 // Text that is not a T fails with "expected a number, found TEXT".
+// A whole number beyond T's range is refused ("out of range"), never clamped.
 template <typename T, typename Problem>
 CLI::Validator number_rule(const std::string& description, Problem problem) {
     return CLI::Validator(
         [problem](std::string& text) -> std::string {
             T value{};
-            if (!CLI::detail::lexical_cast(text, value)) return "expected a number, found \"" + text + "\"";
+            if constexpr (std::is_integral_v<T>) {
+                const char* end = text.data() + text.size();
+                const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+                if (ec == std::errc::result_out_of_range && ptr == end)
+                    return "out of range: " + text + " is not in " + std::to_string(std::numeric_limits<T>::min()) +
+                           ".." + std::to_string(std::numeric_limits<T>::max());
+                if (ec != std::errc() || ptr != end) return "expected a whole number, found \"" + text + "\"";
+            } else if (!CLI::detail::lexical_cast(text, value)) {
+                return "expected a number, found \"" + text + "\"";
+            }
             return problem(value);
         },
         description);

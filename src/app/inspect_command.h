@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/memory_budget.h"
+
 namespace edubpt {
 
 struct InspectArgs {
@@ -23,14 +25,19 @@ struct InspectArgs {
     std::int64_t background_spp = 4;  // else a render of this many passes (0: black)
     double exposure = 0;
     std::string select;               // "S,T": the connection drawn highlighted
+    double memory_limit_gib = kDefaultMemoryLimitGiB;
+    // Which of the drawings' flags were given: each needs the drawing it acts on.
+    bool view_given = false, side_size_given = false, background_spp_given = false, exposure_given = false;
 };
 
 // Adds the subcommand; `args` must outlive the parse. CLI11 checks each flag alone
 // (app/flag_rules.h).
 CLI::App* add_inspect_command(CLI::App& app, InspectArgs& args);
 // Runs it. Bad input the flags alone cannot show (a pixel outside the image, a
-// background of the wrong size) throws InputError before anything is traced or
-// written.
+// background of the wrong size, a flag without the drawing it acts on, drawings
+// above --memory-limit) throws InputError before anything is traced or written.
+// The exit status is 0, 1 when a drawing could not be written, or 128 + the signal
+// that stopped it.
 int run_inspect_command(const InspectArgs& args);
 
 }  // namespace edubpt

@@ -236,45 +236,35 @@ void warn_about_image(const Rendered& r) {
 }
 
 struct Written {
-    std::vector<std::string> files, not_written;
-    std::vector<std::string> failed;  // each failed write's message: the file there before is untouched
+    OutputsWritten images;  // the -o images
+    std::vector<std::string> not_written;  // the per-strategy images, when a signal stopped them
+    std::vector<std::string> strategy_failures;
     std::size_t strategy_files = 0;
 };
 
-// The outputs, the -o images first. A signal during the writing lets the file
-// being written finish and stops before the next one (a second signal, or one
-// after a signal that stopped the render, stops at once: see core/stop_signals.h).
-// A file that cannot be written (a full disk) is said and the next ones are tried.
-// A render stopped before its first pass is over has nothing to write: the files
-// already there are left as they are.
+// The outputs, the -o images first, written in turn (core/stop_signals.h). A render
+// stopped before its first pass is over has nothing to write: the files already
+// there are left as they are.
 Written write_outputs(const RenderArgs& a, const std::vector<std::string>& outputs, const Rendered& r) {
     Written w;
+    const bool strategies = r.renderer && r.renderer->has_strategies();
     if (r.passes == 0) {
-        w.not_written = outputs;
-        if (r.renderer && r.renderer->has_strategies())
-            w.not_written.push_back("the per-strategy images in " + a.strategies_dir);
+        w.images.not_written = outputs;
+        if (strategies) w.not_written.push_back("the per-strategy images in " + a.strategies_dir);
         return w;
     }
     const bool signalled_before_writing = stop_signal() != 0;
-    auto keep_writing = [&] { return signalled_before_writing || stop_signal() == 0; };
-    for (const auto& o : outputs) {
-        if (!keep_writing()) {
-            w.not_written.push_back(o);
-            continue;
-        }
-        try {
-            write_image(o, r.image, a.exposure);
-            w.files.push_back(o);
-        } catch (const std::runtime_error& e) {
-            w.failed.push_back(e.what());
-        }
-    }
-    if (!r.renderer || !r.renderer->has_strategies()) return w;
+    std::vector<Output> images;
+    for (const auto& o : outputs) images.push_back({o, [&a, &r, o] { write_image(o, r.image, a.exposure); }});
+    w.images = write_in_turn(images);
+    if (!strategies) return w;
+    auto keep_writing = [signalled_before_writing] { return may_write_next(signalled_before_writing); };
     if (!keep_writing()) {
         w.not_written.push_back("the per-strategy images in " + a.strategies_dir);
         return w;
     }
-    w.strategy_files = write_strategy_images(*r.renderer, a.strategies_dir, a.exposure, keep_writing, &w.failed).size();
+    w.strategy_files =
+        write_strategy_images(*r.renderer, a.strategies_dir, a.exposure, keep_writing, &w.strategy_failures).size();
     if (!keep_writing()) w.not_written.push_back("the rest of the per-strategy images in " + a.strategies_dir);
     return w;
 }
@@ -286,8 +276,9 @@ std::string comma_separated(const std::vector<std::string>& items) {
 }
 
 // The last lines: what was rendered, at what rate, what was written and what not.
-void print_summary(const RenderArgs& a, const RenderPlan& p, const Rendered& r, const Written& w) {
-    std::vector<std::string> wrote = w.files;
+// False when a file could not be written.
+bool print_summary(const RenderArgs& a, const RenderPlan& p, const Rendered& r, const Written& w) {
+    std::vector<std::string> wrote = w.images.written;
     if (w.strategy_files > 0)
         wrote.push_back(std::to_string(w.strategy_files) + " per-strategy images in " + a.strategies_dir);
     const double rate = r.seconds > 0 ? double(r.counters.samples) / r.seconds : 0;
@@ -297,16 +288,19 @@ void print_summary(const RenderArgs& a, const RenderPlan& p, const Rendered& r, 
                  static_cast<unsigned long long>(r.counters.non_finite),
                  static_cast<unsigned long long>(r.counters.negative),
                  wrote.empty() ? "nothing" : comma_separated(wrote).c_str());
-    if (!w.not_written.empty())
-        std::fprintf(stderr, "edubpt: %s: not written: %s\n",
-                     r.passes == 0 ? "interrupted before the first pass ended, the files there are as they were"
-                                   : "interrupted while writing",
-                     comma_separated(w.not_written).c_str());
-    for (const auto& failure : w.failed)
-        std::fprintf(stderr, "edubpt: error: %s; the file there before, if any, is as it was\n", failure.c_str());
+    OutputsWritten all = w.images;
+    all.not_written.insert(all.not_written.end(), w.not_written.begin(), w.not_written.end());
+    all.failed.insert(all.failed.end(), w.strategy_failures.begin(), w.strategy_failures.end());
+    if (r.passes == 0 && !all.not_written.empty()) {
+        std::fprintf(stderr, "edubpt: interrupted before the first pass ended: not written: %s; the files there are "
+                             "as they were\n", comma_separated(all.not_written).c_str());
+        all.not_written.clear();
+    }
+    report_outputs("edubpt", all);
     if (r.counters.rejected() > 0)
         std::fprintf(stderr, "edubpt: warning: %llu contributions were not finite or negative and were left out\n",
                      static_cast<unsigned long long>(r.counters.rejected()));
+    return all.failed.empty();
 }
 
 }  // namespace
@@ -326,9 +320,9 @@ int run_render_command(const RenderArgs& a) {
         a.algo == "bdpt" ? render_bdpt(a, scene, plan, bar) : render_estimator(a, scene, camera, plan, bar);
     warn_about_image(rendered);
     const Written written = write_outputs(a, outputs, rendered);
-    print_summary(a, plan, rendered, written);
+    const bool none_failed = print_summary(a, plan, rendered, written);
     if (stop_signal() != 0) return exit_status_for(stop_signal());
-    return written.failed.empty() ? 0 : 1;
+    return none_failed ? 0 : 1;
 }
 
 }  // namespace edubpt

@@ -2,7 +2,9 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
+#include <stdexcept>
 #include <unistd.h>
 
 #include "core/render_loop.h"
@@ -57,6 +59,35 @@ void set_file_being_written(const char* temporary_path) {
     std::strncpy(temporary_file, temporary_path, sizeof temporary_file - 1);
     temporary_file[sizeof temporary_file - 1] = '\0';
     writing.store(true);
+}
+
+bool may_write_next(bool signalled_before_writing) { return signalled_before_writing || stop_signal() == 0; }
+
+OutputsWritten write_in_turn(const std::vector<Output>& outputs) {
+    const bool signalled_before_writing = stop_signal() != 0;
+    OutputsWritten w;
+    for (const Output& o : outputs) {
+        if (!may_write_next(signalled_before_writing)) {
+            w.not_written.push_back(o.name);
+            continue;
+        }
+        try {
+            o.write();
+            w.written.push_back(o.name);
+        } catch (const std::runtime_error& e) {
+            w.failed.push_back(e.what());
+        }
+    }
+    return w;
+}
+
+bool report_outputs(const char* program, const OutputsWritten& w) {
+    std::string list;
+    for (const auto& name : w.not_written) list += (list.empty() ? "" : ", ") + name;
+    if (!list.empty()) std::fprintf(stderr, "%s: interrupted while writing: not written: %s\n", program, list.c_str());
+    for (const auto& failure : w.failed)
+        std::fprintf(stderr, "%s: error: %s; the file there before, if any, is as it was\n", program, failure.c_str());
+    return w.not_written.empty() && w.failed.empty();
 }
 
 }  // namespace edubpt
