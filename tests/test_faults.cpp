@@ -89,6 +89,7 @@ void check_bad_input(const BadInput& c) {
     CHECK(r.status == 2);
     CHECK(r.err_lines() == 1);
     CHECK(r.err.find(words) != std::string::npos);
+    CHECK(r.err.size() < 1000);  // a line to read, not an echo of the input
     CHECK(r.seconds < 10);  // before any work (the viewer's timeout is 300 s)
     const auto written = files_in(dir, inputs);
     CHECK_MESSAGE(written.empty(), (written.empty() ? "" : written.front()));
@@ -149,6 +150,22 @@ TEST_CASE("bad input to render: one line, exit 2, nothing written, before any wo
         // 7. the parser's own errors: one line too
         {"an unknown flag", kEdubpt, render({"--sppp", "4", "-o", out}), "edubpt: The following argument"},
         {"bench --seconds -1", kEdubpt, {"bench", scene, "--seconds", "-1"}, "--seconds: must be a number of seconds > 0"},
+        // 8. messages in the format: each of these said something else, or more than one line
+        {"an unknown command", kEdubpt, {"frobnicate", scene}, "edubpt: unknown command \"frobnicate\": expected render"},
+        {"-o given twice to converge", kEdubpt, {"converge", scene, "-o", "{dir}/a", "-o", "{dir}/b"},
+         "edubpt: --out: given more than once"},
+        {"--algos given twice", kEdubpt, {"converge", scene, "--algos", "pt", "--algos", "lt"},
+         "edubpt: --algos: given more than once"},
+        {"a key with an escape sequence", kEdubpt, {"render", "{dir}/key.toml", "-q", "-o", out},
+         "{dir}/key.toml:1: a\\x1b[31mb: unknown key", {},
+         [](const fs::path& d) { std::ofstream(d / "key.toml") << "\"a\\u001b[31mb\" = 1\n"; }},
+        {"a key with a NUL", kEdubpt, {"render", "{dir}/key.toml", "-q", "-o", out}, "{dir}/key.toml:1: a\\x00b: unknown key",
+         {}, [](const fs::path& d) { std::ofstream(d / "key.toml") << "\"a\\u0000b\" = 1\n"; }},
+        {"a key of 100 KB", kEdubpt, {"render", "{dir}/key.toml", "-q", "-o", out}, "kkkk...: unknown key", {},
+         [](const fs::path& d) { std::ofstream(d / "key.toml") << std::string(100000, 'k') << " = 1\n"; }},
+        // 9. flags that would do nothing
+        {"--exposure with no PNG output", kEdubpt, render({"--exposure", "2", "-o", out}),
+         "--exposure: acts on PNG images only"},
     };
     for (const auto& c : cases) check_bad_input(c);
 }
@@ -685,4 +702,34 @@ TEST_CASE("signals in the viewer and in inspect: exit 128 + N, every output comp
         CHECK(strategy_images == 3 * 25);  // s + t - 1 = 1..5 (the default grid): 25 strategies, 3 images each
     }
     CHECK(temporary_files(dir).empty());
+}
+
+// The black-image warning looked at the doubles: an emission of 1e-300 wrote a PFM of
+// zeros (1e-300 is 0 as a float) without it.
+TEST_CASE("the black-image warning looks at what is written") {
+    const fs::path dir = edubpt::testing::scratch_dir("faults", "black");
+    small_cornell({{"emission = [16, 16, 16]", "emission = [1e-300, 1e-300, 1e-300]"}}).write(dir / "scene.toml");
+    const ProcessResult r = run_with_deadline(
+        kEdubpt, {"render", (dir / "scene.toml").string(), "-q", "--spp", "1", "-o", (dir / "out.pfm").string()}, 60);
+    CAPTURE(r.err);
+    REQUIRE(r.status == 0);
+    const edubpt::Image im = edubpt::read_image((dir / "out.pfm").string());
+    CHECK(std::all_of(im.pixels.begin(), im.pixels.end(), [](const edubpt::Vec3& v) { return edubpt::is_black(v); }));
+    CHECK(r.err.find("warning: the image is black (every pixel written is 0) in " + (dir / "out.pfm").string()) !=
+          std::string::npos);
+}
+
+// "inf % of the bare rate": a measurement too short to cast one bare ray.
+TEST_CASE("bench prints no rate or share it did not measure: never inf or nan") {
+    const fs::path dir = edubpt::testing::scratch_dir("faults", "bench");
+    small_cornell().write(dir / "scene.toml");
+    const ProcessResult r = run_with_deadline(
+        kEdubpt, {"bench", (dir / "scene.toml").string(), "--seconds", "1e-300", "--engines", "fast", "--threads", "1"},
+        60);
+    CAPTURE(r.out);
+    CAPTURE(r.err);
+    CHECK(r.status == 0);
+    CHECK(r.out.find("pt ") != std::string::npos);  // it measured
+    for (const char* word : {"inf", "nan"}) CHECK(r.out.find(word) == std::string::npos);
+    CHECK(r.out.find("not measured") != std::string::npos);
 }

@@ -14,6 +14,13 @@ inline int report_parse_error(const CLI::App& app, const CLI::ParseError& e, con
     std::string what = e.what();
     for (char& c : what)
         if (c == '\n') c = ' ';
+    // A flag given more often than it takes values: "--out: At Most 1 required but received 2".
+    int most = 0, received = 0;
+    if (const auto at = what.find(": At Most ");
+        at != std::string::npos && std::sscanf(what.c_str() + at, ": At Most %d required but received %d", &most, &received) == 2)
+        what = what.substr(0, at) + (most == 1 ? ": given more than once (it takes one value)"
+                                               : ": takes " + std::to_string(most) + " values, given " +
+                                                     std::to_string(received));
     // The help to see is the command's being parsed: "edubpt converge --help".
     std::string help = program;
     for (const CLI::App* command = &app; !command->get_subcommands().empty();) {

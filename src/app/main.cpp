@@ -1,10 +1,12 @@
 // edubpt: the command line. `edubpt --help` lists the commands.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
 #include "app/bench.h"
 #include "app/cli_errors.h"
+#include "app/flag_rules.h"
 #include "app/inspect_command.h"
 #include "app/render_command.h"
 #include "convergence/converge_command.h"
@@ -55,6 +57,17 @@ int main(int argc, char** argv) {
     InspectArgs ia;
     CLI::App* inspect = add_inspect_command(app, ia);
 
+    // The first word names the command: one that is none is said so, not "a subcommand is required".
+    const auto commands = app.get_subcommands({});
+    if (argc > 1 && argv[1][0] != '-' && std::none_of(commands.begin(), commands.end(), [&](const CLI::App* c) {
+            return c->get_name() == argv[1];
+        })) {
+        std::vector<std::string> names;
+        for (const CLI::App* c : commands) names.push_back(c->get_name());
+        std::fprintf(stderr, "edubpt: unknown command \"%s\": expected %s (see edubpt --help)\n", argv[1],
+                     flag_rules::listed(names).c_str());
+        return kExitBadInput;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

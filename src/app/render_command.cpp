@@ -43,6 +43,7 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
                   "output image(s): .png (sRGB), .pfm or .exr (linear HDR); repeatable [default SCENE.png]");
     c->add_option("--exposure", a.exposure, "PNG only: multiply by 2^EXPOSURE before sRGB")
         ->check(fr::exposure_stops())
+        ->each([&a](const std::string&) { a.exposure_given = true; })
         ->capture_default_str();
     c->add_flag("-q,--quiet", a.quiet, "no progress bar");
     c->add_option("--heuristic", a.heuristic, "bdpt: MIS heuristic, power (beta = 2), balance or uniform")
@@ -96,6 +97,11 @@ std::vector<std::string> checked_outputs(const RenderArgs& a) {
             if (outputs[j] == outputs[i] || (!ec && std::filesystem::weakly_canonical(outputs[j], ec) == canonical))
                 throw InputError("-o", outputs[i] + ": given twice");
     }
+    // --exposure acts on the PNGs only (the -o images and the per-strategy grids).
+    const bool png = !a.strategies_dir.empty() || std::any_of(outputs.begin(), outputs.end(), [](const std::string& o) {
+                         return image_format_of(o) == ImageFormat::Png;
+                     });
+    if (a.exposure_given && !png) throw InputError("--exposure", "acts on PNG images only, and no -o is a .png");
     return outputs;
 }
 
@@ -222,17 +228,27 @@ Rendered render_estimator(const RenderArgs& a, const Scene& scene, const Camera&
     return r;
 }
 
+std::string comma_separated(const std::vector<std::string>& items) {
+    std::string list;
+    for (const auto& item : items) list += (list.empty() ? "" : ", ") + item;
+    return list;
+}
+
 // What the outputs cannot hold, and an image that shows nothing, said before they are written.
-void warn_about_image(const Rendered& r) {
+void warn_about_image(const RenderArgs& a, const std::vector<std::string>& outputs, const Rendered& r) {
     const UnwritablePixels unwritable = unwritable_pixels(r.image);
     if (unwritable.total() > 0)
         std::fprintf(stderr,
                      "edubpt: warning: %zu pixels are not finite and %zu are above the 32-bit float range (3.4e38): "
                      "PFM and EXR hold them as infinity or NaN, PNG as white or black\n",
                      unwritable.non_finite, unwritable.above_float);
-    if (r.passes > 0 && std::all_of(r.image.pixels.begin(), r.image.pixels.end(), [](const Vec3& v) { return is_black(v); }))
-        std::fprintf(stderr, "edubpt: warning: the image is black (every pixel is 0): check the camera "
-                             "(sensitivity, lens) and the lights\n");
+    // What the files hold: a pixel finite in double may be 0 in 32-bit floats, or in 8-bit sRGB.
+    std::vector<std::string> black;
+    for (const auto& o : outputs)
+        if (writes_black(r.image, image_format_of(o), a.exposure)) black.push_back(o);
+    if (r.passes > 0 && !black.empty())
+        std::fprintf(stderr, "edubpt: warning: the image is black (every pixel written is 0) in %s: check the camera "
+                             "(sensitivity, lens) and the lights\n", comma_separated(black).c_str());
 }
 
 struct Written {
@@ -267,12 +283,6 @@ Written write_outputs(const RenderArgs& a, const std::vector<std::string>& outpu
         write_strategy_images(*r.renderer, a.strategies_dir, a.exposure, keep_writing, &w.strategy_failures).size();
     if (!keep_writing()) w.not_written.push_back("the rest of the per-strategy images in " + a.strategies_dir);
     return w;
-}
-
-std::string comma_separated(const std::vector<std::string>& items) {
-    std::string list;
-    for (const auto& item : items) list += (list.empty() ? "" : ", ") + item;
-    return list;
 }
 
 // The last lines: what was rendered, at what rate, what was written and what not.
@@ -318,7 +328,7 @@ int run_render_command(const RenderArgs& a) {
     ProgressBar bar(plan.algo->unit, !a.quiet);
     const Rendered rendered =
         a.algo == "bdpt" ? render_bdpt(a, scene, plan, bar) : render_estimator(a, scene, camera, plan, bar);
-    warn_about_image(rendered);
+    warn_about_image(a, outputs, rendered);
     const Written written = write_outputs(a, outputs, rendered);
     const bool none_failed = print_summary(a, plan, rendered, written);
     if (stop_signal() != 0) return exit_status_for(stop_signal());

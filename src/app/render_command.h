@@ -20,6 +20,7 @@ struct RenderArgs {
     bool no_russian_roulette = false;
     std::vector<std::string> outputs;
     double exposure = 0;
+    bool exposure_given = false;
     bool quiet = false;
     std::string heuristic = "power";
     bool heuristic_given = false;

@@ -1,5 +1,7 @@
 #include "core/image.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -255,6 +257,16 @@ UnwritablePixels unwritable_pixels(const Image& image) {
         else if (std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}) > kFloatMax) ++u.above_float;
     }
     return u;
+}
+
+bool writes_black(const Image& image, ImageFormat format, double exposure) {
+    const double scale = std::exp2(exposure);
+    return std::all_of(image.pixels.begin(), image.pixels.end(), [&](const Vec3& v) {
+        for (int c = 0; c < 3; ++c)
+            if (format == ImageFormat::Png ? to_srgb8(v[c] * scale) != 0 : static_cast<float>(v[c]) != 0.0f)
+                return false;
+        return true;
+    });
 }
 
 void check_output_file(const std::string& flag, const std::string& path) {

@@ -45,6 +45,10 @@ struct UnwritablePixels {
 };
 UnwritablePixels unwritable_pixels(const Image& image);
 
+// Whether every pixel of `image` is 0 in the file `format` writes: as a 32-bit float
+// (PFM, EXR), or as 8-bit sRGB after 2^exposure (PNG).
+bool writes_black(const Image& image, ImageFormat format, double exposure = 0.0);
+
 // Before any work: `path` can be written as an image (a known extension, not a
 // directory, its directory exists and takes a new file). Throws InputError(flag, ...).
 void check_output_file(const std::string& flag, const std::string& path);

@@ -11,14 +11,37 @@ namespace edubpt {
 
 class SceneError : public std::runtime_error {
 public:
+    // The field and the message are made printable: a key of the file may hold
+    // anything (NUL, escape sequences, 100 KB).
     SceneError(const std::string& file, int line, const std::string& field,
                const std::string& message)
-        : std::runtime_error(format(file, line, field, message)),
-          line_(line), field_(field) {}
+        : std::runtime_error(format(file, line, printable(field, kMaxFieldChars), printable(message, kMaxMessageChars))),
+          line_(line), field_(printable(field, kMaxFieldChars)) {}
     int line() const { return line_; }
     const std::string& field() const { return field_; }
 
 private:
+    static constexpr std::size_t kMaxFieldChars = 120, kMaxMessageChars = 400;
+    // `text` with control characters as \xHH, cut to `max` characters (then "...").
+    static std::string printable(const std::string& text, std::size_t max) {
+        static const char* const hex = "0123456789abcdef";
+        std::string s;
+        for (const char ch : text) {
+            if (s.size() >= max) {
+                s += "...";
+                break;
+            }
+            const auto c = static_cast<unsigned char>(ch);
+            if (c < 0x20 || c == 0x7f) {
+                s += "\\x";
+                s += hex[c >> 4];
+                s += hex[c & 15];
+            } else {
+                s += ch;
+            }
+        }
+        return s;
+    }
     // "file:line: field: message", or "file: field: message" for line 0; appended
     // piece by piece (GCC 12 warns, -Wrestrict, on "literal" + std::string&&).
     static std::string format(const std::string& file, int line, const std::string& field, const std::string& message) {
