@@ -221,16 +221,18 @@ TEST_CASE("mutated command lines: exit 0 with an image or exit 2 and no output, 
         CHECK_FALSE(r.timed_out);
         CHECK(r.signal == 0);
         CHECK((r.status == 0 || r.status == 2));
-        if (r.status == 2) {
+        if (r.status == 2) {  // the contract of test_fuzz.cpp and of every command: one line, nothing written
             ++bad;
-            CHECK_FALSE(r.err.empty());
-            CHECK(r.err_lines() <= 2);  // CLI11 adds "Run with --help for more information."
+            CHECK(r.err_lines() == 1);
             CHECK_FALSE(fs::exists(out));
         } else if (r.status == 0) {
             ++ok;
         }
     }
     MESSAGE("120 command lines: " << ok << " ran, " << bad << " rejected with exit 2");
+    // Its reach: both ends exercised, the refusals most (seed 7: 11 ran, 109 refused when written).
+    CHECK(ok >= 5);
+    CHECK(bad >= 80);
     fs::remove_all(dir);
 }
 
@@ -259,7 +261,7 @@ TEST_CASE("numbers a command line must refuse: a clear error, exit 2, no output"
         CHECK_FALSE(r.timed_out);
         CHECK(r.signal == 0);
         CHECK(r.status == 2);
-        CHECK(r.err_lines() <= 2);
+        CHECK(r.err_lines() == 1);
         CHECK_FALSE(fs::exists(out));
     }
     fs::remove_all(dir);
