@@ -67,7 +67,8 @@ struct BadInput {
     std::function<void(const fs::path&)> prepare = {};
 };
 
-void check_bad_input(const BadInput& c) {
+// Returns whether the case was refused as it must be (the table's reach: every case).
+bool check_bad_input(const BadInput& c) {
     CAPTURE(c.name);
     const fs::path dir = edubpt::testing::scratch_dir("faults", "bad-input");
     small_cornell(c.scene_edits).write(dir / "scene.toml");
@@ -93,6 +94,14 @@ void check_bad_input(const BadInput& c) {
     CHECK(r.seconds < 10);  // before any work (the viewer's timeout is 300 s)
     const auto written = files_in(dir, inputs);
     CHECK_MESSAGE(written.empty(), (written.empty() ? "" : written.front()));
+    return r.status == 2 && r.err_lines() == 1 && r.err.find(words) != std::string::npos && written.empty();
+}
+
+// Every case of a table refused as it must be.
+void check_bad_inputs(const std::vector<BadInput>& cases) {
+    int refused = 0;
+    for (const auto& c : cases) refused += check_bad_input(c);
+    CHECK(refused == int(cases.size()));
 }
 
 }  // namespace
@@ -167,7 +176,7 @@ TEST_CASE("bad input to render: one line, exit 2, nothing written, before any wo
         {"--exposure with no PNG output", kEdubpt, render({"--exposure", "2", "-o", out}),
          "--exposure: acts on PNG images only"},
     };
-    for (const auto& c : cases) check_bad_input(c);
+    check_bad_inputs(cases);
 }
 
 TEST_CASE("bad input to converge: one line, exit 2, no reference or report written") {
@@ -222,7 +231,7 @@ TEST_CASE("bad input to converge: one line, exit 2, no reference or report writt
              std::ofstream(d / "ref.json") << "{ not json";
          }},
     };
-    for (const auto& c : cases) check_bad_input(c);
+    check_bad_inputs(cases);
 }
 
 TEST_CASE("bad input to inspect: one line, exit 2, no drawing written") {
@@ -258,7 +267,7 @@ TEST_CASE("bad input to inspect: one line, exit 2, no drawing written") {
          "--background: {dir}/bg.pfm: is not a regular file (a device or a pipe)", {},
          [](const fs::path& d) { REQUIRE(::mkfifo((d / "bg.pfm").c_str(), 0644) == 0); }},
     };
-    for (const auto& c : cases) check_bad_input(c);
+    check_bad_inputs(cases);
 }
 
 TEST_CASE("bad input to bench: one line, exit 2, before any measurement") {
@@ -271,7 +280,7 @@ TEST_CASE("bad input to bench: one line, exit 2, before any measurement") {
         {"a FIFO as the scene", kEdubpt, {"bench", "{dir}/fifo.toml"}, "{dir}/fifo.toml: file: is not a regular file", {},
          [](const fs::path& d) { REQUIRE(::mkfifo((d / "fifo.toml").c_str(), 0644) == 0); }},
     };
-    for (const auto& c : cases) check_bad_input(c);
+    check_bad_inputs(cases);
 }
 
 // The viewer counted the BDPT's per-strategy buffers for every algorithm: the path
@@ -340,7 +349,7 @@ TEST_CASE("bad input to the headless viewer: one line, exit 2 at once, never a c
         {"the BDPT's buffers at 2048 x 1536", kViewer, viewer({"--paused"}),
          "--memory-limit: the viewer at 2048x1536 with per-strategy buffers needs about", {{"[8, 6]", "[2048, 1536]"}}},
     };
-    for (const auto& c : cases) check_bad_input(c);
+    check_bad_inputs(cases);
 }
 
 namespace {
@@ -679,6 +688,21 @@ TEST_CASE("signals in the viewer and in inspect: exit 128 + N, every output comp
         CHECK(read_text(dir / "a.png") == "old a.png");
         CHECK_FALSE(fs::exists(dir / "b.png"));
         CHECK(r.err_lines() == 1);
+    }
+    SUBCASE("converge, stopped during its runs: the files written before are whole") {
+        SceneText::file("scenes/cornell.toml").resolution(32, 24).write(dir / "scene.toml");
+        options.signals = {{SIGTERM, 1.8}};
+        const ProcessResult r = edubpt::testing::run_process(
+            kEdubpt, {"converge", (dir / "scene.toml").string(), "-q", "--no-plot", "-o", (dir / "report").string(),
+                      "--time", "1", "--reference-time", "1", "--algos", "pt,lt,bdpt"},
+            options);
+        CAPTURE(r.err);
+        CHECK(r.exited);
+        CHECK(r.status == 143);
+        CHECK(r.err_lines() == 1);
+        for (const auto& e : fs::recursive_directory_iterator(dir / "report"))
+            if (e.is_regular_file() && e.path().extension() != ".json")
+                CHECK_MESSAGE(image_complete(e.path(), 32, 24), e.path().string());
     }
     SUBCASE("the viewer, stopped while it renders: what it shows is written") {
         if (!fs::exists(kViewer)) return;  // built without the viewer
