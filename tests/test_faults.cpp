@@ -172,6 +172,10 @@ TEST_CASE("bad input to render: one line, exit 2, nothing written, before any wo
          {}, [](const fs::path& d) { std::ofstream(d / "key.toml") << "\"a\\u0000b\" = 1\n"; }},
         {"a key of 100 KB", kEdubpt, {"render", "{dir}/key.toml", "-q", "-o", out}, "kkkk...: unknown key", {},
          [](const fs::path& d) { std::ofstream(d / "key.toml") << std::string(100000, 'k') << " = 1\n"; }},
+        // "libgomp: Thread creation failed", exit 1
+        {"--threads 1000 under ulimit -v", "/bin/sh",
+         {"-c", "ulimit -v 2000000; exec \"$0\" render {dir}/scene.toml -q --threads 1000 -o {dir}/out.pfm", kEdubpt},
+         "edubpt: --threads: 1000 threads with their stacks need about"},
         // 9. flags that would do nothing
         {"--exposure with no PNG output", kEdubpt, render({"--exposure", "2", "-o", out}),
          "--exposure: acts on PNG images only"},

@@ -40,6 +40,7 @@ void check_viewer_memory(const Scene& scene, const RenderSettings& settings, dou
     const bool strategies = Session::algorithm_has_strategies(settings.algorithm);
     const std::size_t strategy_bytes =
         strategies ? StrategyFilm::bytes_for(w, h, strategy_slot_count(settings.grid_length)) : 0;
+    check_thread_stacks(resolve_threads(settings.threads), 2 * (render_image_bytes(w, h) + strategy_bytes));
     check_memory(2 * (render_image_bytes(w, h) + strategy_bytes),
                  "the viewer at " + std::to_string(w) + "x" + std::to_string(h) +
                      (strategies ? " with per-strategy buffers" : ""),

@@ -204,6 +204,7 @@ int run_bench(const BenchArgs& a) {
     const Camera camera(scene.camera);
     check_bench_memory(a, camera);
     const int threads = resolve_threads(a.threads);
+    check_thread_stacks(threads, render_image_bytes(camera.width(), camera.height()));
     std::printf("machine: %s, %u hardware threads; using %d threads\n", cpu_model().c_str(),
                 std::thread::hardware_concurrency(), threads);
     std::printf("scene: %s at %dx%d\n", a.scene.c_str(), camera.width(), camera.height());

@@ -165,6 +165,7 @@ void check_render_memory(const RenderArgs& a, const Scene& scene, const Camera& 
                  "rendering " + std::to_string(w) + "x" + std::to_string(h) +
                      (p.strategy_max_length > 0 ? " with per-strategy buffers" : ""),
                  a.memory_limit_gib);
+    check_thread_stacks(p.threads, bytes);
 }
 
 void print_start(const RenderArgs& a, const Scene& scene, const Camera& camera, const RenderPlan& p) {

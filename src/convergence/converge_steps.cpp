@@ -363,6 +363,7 @@ ConvergePlan plan_converge(const ConvergeArgs& a) {
     check_memory(render_image_bytes(p.width, p.height) * 3,
                  "converge at " + std::to_string(p.width) + "x" + std::to_string(p.height), a.memory_limit_gib);
     const int threads = resolve_threads(a.threads);
+    check_thread_stacks(threads, render_image_bytes(p.width, p.height) * 3);
     p.run_options = run_options(a, threads, p.base.render.seed);
     p.reference_options = reference_options(a, threads, p.base.render.seed + kReferenceSeedOffset);
     p.given_reference = a.reference;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sys/resource.h>
 
 #include "core/input_error.h"
 #include "core/vec3.h"
@@ -20,6 +21,19 @@ std::string format_bytes(std::size_t bytes) {
     if (mib < 1024) std::snprintf(b, sizeof b, "%.1f MiB", mib);
     else std::snprintf(b, sizeof b, "%.1f GiB", mib / 1024);
     return b;
+}
+
+void check_thread_stacks(int threads, std::size_t bytes) {
+    rlimit space{}, stack{};
+    if (::getrlimit(RLIMIT_AS, &space) != 0 || space.rlim_cur == RLIM_INFINITY) return;
+    constexpr std::size_t kDefaultStack = std::size_t(8) << 20, kProgram = std::size_t(64) << 20;
+    const std::size_t per_thread =
+        ::getrlimit(RLIMIT_STACK, &stack) == 0 && stack.rlim_cur != RLIM_INFINITY ? stack.rlim_cur : kDefaultStack;
+    const std::size_t needed = std::size_t(threads) * per_thread + bytes + kProgram;
+    if (needed <= space.rlim_cur) return;
+    throw InputError("--threads", std::to_string(threads) + " threads with their stacks need about " +
+                                      format_bytes(needed) + " of address space, more than its limit of " +
+                                      format_bytes(space.rlim_cur) + " (ulimit -v): use fewer threads");
 }
 
 std::string memory_limit_problem(double gib) {

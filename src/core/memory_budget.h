@@ -19,6 +19,11 @@ std::size_t render_image_bytes(int width, int height);
 // than `limit_gib` GiB, saying both figures and how to raise the limit.
 void check_memory(std::size_t bytes, const std::string& what, double limit_gib);
 
+// Throws InputError("--threads", ...) when `threads` threads' stacks (each of the
+// size RLIMIT_STACK gives them) and `bytes` would pass the process's address-space
+// limit (ulimit -v), where the thread library would fail half-way instead.
+void check_thread_stacks(int threads, std::size_t bytes);
+
 // "" if 0 < gib <= kMaxMemoryLimitGiB (a limit one may ask for), else what is wrong.
 std::string memory_limit_problem(double gib);
 
