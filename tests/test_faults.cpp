@@ -633,6 +633,19 @@ TEST_CASE("a full disk: every failed write said, exit 1, the file there before k
     CHECK(png_complete(dir / "d.png"));
     CHECK(some.err.find("wrote " + (dir / "d.png").string()) != std::string::npos);
     CHECK(temporary_files(dir).empty());
+    // converge: the EXR images (uncompressed at 8 x 6) do not fit, its CSVs and PNGs do: written after them.
+    const ProcessResult report = edubpt_with_file_size_limit(
+        1, {"converge", scene, "-q", "--no-plot", "--spp", "1", "--reference-spp", "2", "--algos", "pt", "-o",
+            (dir / "report").string()});
+    CAPTURE(report.err);
+    CHECK(report.status == 1);
+    CHECK(report.err.find((dir / "report" / "reference.exr").string() + ": cannot write: File too large") !=
+          std::string::npos);
+    CHECK(report.err.find((dir / "report" / "images" / "pt.exr").string() + ": cannot write") != std::string::npos);
+    CHECK(fs::exists(dir / "report" / "summary.csv"));
+    CHECK(png_complete(dir / "report" / "images" / "pt.png"));
+    CHECK_FALSE(fs::exists(dir / "report" / "reference.exr"));
+    CHECK(temporary_files(dir).empty());
 }
 
 // A valid name of 254 characters was refused: its temporary name was 8 longer.

@@ -102,13 +102,15 @@ ConvergeReport run_converge(const ConvergeArgs& args) {
     const RunResults results = render_runs(plan, references);
     ConvergeReport report = write_report_files(plan, references, measure_runs(plan, references, results));
     report.report = plot_report(plan);
+    report.failed_writes = plan.failed_writes;
     return report;
 }
 
 int run_converge_command(const ConvergeArgs& args) {
     try {
-        print_report(run_converge(args));
-        return 0;
+        const ConvergeReport report = run_converge(args);
+        print_report(report);
+        return report.failed_writes.empty() ? 0 : 1;
     } catch (const SceneError& e) {  // "file:line: field: message"
         std::fprintf(stderr, "%s\n", e.what());
         return kExitBadInput;

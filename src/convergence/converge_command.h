@@ -43,6 +43,7 @@ struct ConvergeReport {
         Verdict verdict;
     };
     std::vector<Run> runs;
+    std::vector<std::string> failed_writes;  // each file that could not be written: its message
 };
 
 // Adds the subcommand; `args` must outlive the parse.

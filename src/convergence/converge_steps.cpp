@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -62,6 +63,16 @@ std::unique_ptr<RunSetup> setup_run(const Scene& base, const RunSpec& spec) {
 }
 
 bool available(const std::string& algorithm) { return find_algorithm(algorithm) != nullptr; }
+
+// Runs `write`; a file it cannot write is said and noted in the plan, and the work goes on.
+void write_or_note(const ConvergePlan& plan, const std::function<void()>& write) {
+    try {
+        write();
+    } catch (const std::runtime_error& e) {
+        std::fprintf(stderr, "edubpt converge: error: %s; the file there before, if any, is as it was\n", e.what());
+        plan.failed_writes.push_back(e.what());
+    }
+}
 
 // "256 passes" or "10 s".
 std::string budget_text(const ConvergenceOptions& o) {
@@ -175,7 +186,7 @@ Reference render_reference(const ConvergePlan& plan, const std::string& key, std
     if (r.interrupted) throw std::runtime_error("interrupted while making the reference");
     Reference ref{r.film.mean(), r.film.variance_of_mean(), plan.reference_algorithm, r.film.passes(), o.seed,
                   r.seconds};
-    write_reference((fs::path(plan.dir) / reference_file_name(key)).string(), ref, plan.scene_path);
+    write_or_note(plan, [&] { write_reference((fs::path(plan.dir) / reference_file_name(key)).string(), ref, plan.scene_path); });
     return ref;
 }
 
@@ -198,8 +209,8 @@ ConvergenceResult render_run(const ConvergePlan& plan, const RunSpec& run, const
 // images/RUN.exr (linear) and images/RUN.png (sRGB, with the exposure).
 void write_run_images(const ConvergePlan& plan, const std::string& label, const Image& image) {
     const fs::path exr = fs::path(plan.dir) / run_image_path(label);
-    write_image(exr.string(), image);
-    write_image(fs::path(exr).replace_extension(".png").string(), image, plan.exposure);
+    write_or_note(plan, [&] { write_image(exr.string(), image); });
+    write_or_note(plan, [&] { write_image(fs::path(exr).replace_extension(".png").string(), image, plan.exposure); });
 }
 
 // The run's last line on stderr, and its rejected samples if any.
@@ -394,7 +405,9 @@ ReferenceSet make_references(const ConvergePlan& plan, const std::optional<Refer
         const std::string key = reference_key(plan.base, run);
         if (references.count(key)) continue;
         references[key] = key.empty() && given ? *given : render_reference(plan, key, run.lens_radius);
-        write_image((fs::path(plan.dir) / reference_png(key)).string(), references[key].mean, plan.exposure);
+        write_or_note(plan, [&] {
+            write_image((fs::path(plan.dir) / reference_png(key)).string(), references[key].mean, plan.exposure);
+        });
     }
     return references;
 }
@@ -438,10 +451,10 @@ ConvergeReport write_report_files(const ConvergePlan& plan, const ReferenceSet& 
     report.csv = (dir / "convergence.csv").string();
     report.summary_csv = (dir / "summary.csv").string();
     report.runs = std::move(runs);
-    write_text_file(report.csv, convergence_csv(report.runs));
-    write_text_file(report.summary_csv, summary_csv(report.runs));
-    write_json_file((dir / "crops.json").string(), crops_json(crop_regions(plan.base)));
-    write_json_file((dir / "meta.json").string(), meta_json(plan, references));
+    write_or_note(plan, [&] { write_text_file(report.csv, convergence_csv(report.runs)); });
+    write_or_note(plan, [&] { write_text_file(report.summary_csv, summary_csv(report.runs)); });
+    write_or_note(plan, [&] { write_json_file((dir / "crops.json").string(), crops_json(crop_regions(plan.base))); });
+    write_or_note(plan, [&] { write_json_file((dir / "meta.json").string(), meta_json(plan, references)); });
     return report;
 }
 

@@ -32,6 +32,9 @@ struct ConvergePlan {
     ConvergenceOptions run_options, reference_options;  // budgets, seeds, threads, clock
     double exposure = 0;           // PNGs only
     bool quiet = false, plot = true;
+    // The files that could not be written (a full disk), each said when it failed;
+    // the work and the other files go on, and the command exits with status 1.
+    mutable std::vector<std::string> failed_writes;
 };
 
 // The references of the runs, by reference_key ("" for the scene's own camera).
