@@ -349,6 +349,7 @@ TEST_CASE("bad input to the headless viewer: one line, exit 2 at once, never a c
         {"a FIFO as the reference", kViewer, viewer({"--reference", "{dir}/ref.pfm"}),
          "--reference: {dir}/ref.pfm: is not a regular file (a device or a pipe)", {},
          [](const fs::path& d) { REQUIRE(::mkfifo((d / "ref.pfm").c_str(), 0644) == 0); }},
+        {"--algo x", kViewer, viewer({"--algo", "x"}), "edubpt-viewer-headless: --algo: unknown algorithm \"x\": expected"},
         {"--lens-radius 1e-300", kViewer, viewer({"--lens-radius", "1e-300"}), "--lens-radius: must be 0 (a pinhole)"},
         {"the BDPT's buffers at 2048 x 1536", kViewer, viewer({"--paused"}),
          "--memory-limit: the viewer at 2048x1536 with per-strategy buffers needs about", {{"[8, 6]", "[2048, 1536]"}}},

@@ -158,7 +158,7 @@ RenderSettings initial_settings(const Scene& scene, const ViewerArgs& a) {
     RenderSettings s = Session::defaults_for(scene);
     if (!a.algorithm.empty()) {
         if (!find_algorithm(a.algorithm) && !Session::algorithm_has_strategies(a.algorithm))
-            throw std::invalid_argument("--algo " + a.algorithm + ": unknown algorithm");
+            throw InputError("--algo", flag_rules::algorithm_problem(a.algorithm));
         s.algorithm = a.algorithm;
     }
     s.heuristic = parse_heuristic(a.heuristic);  // CLI11 checked the names (add_render_options)
