@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
@@ -51,7 +52,7 @@ void add_render_options(CLI::App& app, ViewerArgs& a) {
     app.add_option("--focus-distance", a.focus_distance, "lens to the plane in focus (A); default: the scene's")
         ->check(flag_rules::number_in(1e-6, 1e9));
     app.add_option("--lens-radius", a.lens_radius, "lens radius (0: pinhole); default: the scene's")
-        ->check(flag_rules::number_in(0, 1e9));
+        ->check(flag_rules::lens_radius());
     app.add_flag("--no-keep-brightness", a.no_keep_brightness,
                  "changing the lens radius changes the exposure too, as on a real camera");
     app.add_option("--seed", a.seed, "random seed (default: the scene's)")->check(flag_rules::seed());
@@ -92,7 +93,8 @@ void add_display_options(CLI::App& app, ViewerArgs& a) {
         ->check(flag_rules::one_of({tile_kind_name(TileKind::Weighted), tile_kind_name(TileKind::Unweighted),
                                     tile_kind_name(TileKind::Weight)}))
         ->capture_default_str();
-    app.add_option("--reference", a.reference, "reference image (PFM or EXR) for the error plot");
+    app.add_option("--reference", a.reference, "reference image (PFM or EXR) for the error plot")
+        ->check(flag_rules::linear_image_input());
     app.add_option("--width", a.width, "window width in pixels")
         ->check(flag_rules::whole_number_in(64, 8192))
         ->capture_default_str();
@@ -128,6 +130,7 @@ void add_run_options(CLI::App& app, ViewerArgs& a, bool headless) {
     app.add_flag("--inspect", a.inspect, "start in the inspect-one-sample mode: a click traces that pixel's sample");
     app.add_option("--inspect-sample", a.inspect_sample, "--inspect: the sample (pass) a click traces")
         ->check(flag_rules::whole_number_at_least(0))
+        ->each([&a](const std::string&) { a.inspect_sample_given = true; })
         ->capture_default_str();
     app.add_option("--inspect-select", a.inspect_select, "--inspect: highlight connection S,T of the sample")
         ->check(flag_rules::connection());
@@ -155,7 +158,7 @@ RenderSettings initial_settings(const Scene& scene, const ViewerArgs& a) {
     RenderSettings s = Session::defaults_for(scene);
     if (!a.algorithm.empty()) {
         if (!find_algorithm(a.algorithm) && !Session::algorithm_has_strategies(a.algorithm))
-            throw std::invalid_argument("--algo " + a.algorithm + ": unknown algorithm");
+            throw InputError("--algo", flag_rules::algorithm_problem(a.algorithm));
         s.algorithm = a.algorithm;
     }
     s.heuristic = parse_heuristic(a.heuristic);  // CLI11 checked the names (add_render_options)
@@ -194,14 +197,51 @@ UiOptions initial_ui_options(const ViewerArgs& a) {
 
 // ---------------------------------------------------------------- scripted input
 namespace {
+// "A,B": two finite numbers, nothing else; InputError(option, ...) for anything else.
 std::pair<float, float> parse_pair(const std::string& text, const char* option) {
     float a = 0, b = 0;
     char extra = 0;
-    if (std::sscanf(text.c_str(), "%f,%f%c", &a, &b, &extra) != 2)
-        throw std::invalid_argument(std::string(option) + " " + text + ": expected two numbers A,B");
+    if (std::sscanf(text.c_str(), "%f,%f%c", &a, &b, &extra) != 2 || !std::isfinite(a) || !std::isfinite(b))
+        throw InputError(option, text + ": expected two finite numbers A,B");
     return {a, b};
 }
+
+// Each scripted click of `option` at (a, b) inside `inside`, said "X,Y: `where`".
+template <typename Inside>
+void check_targets(const std::vector<std::string>& texts, const char* option, const std::string& where,
+                   Inside inside) {
+    for (const auto& text : texts) {
+        const auto [a, b] = parse_pair(text, option);
+        if (!inside(a, b)) throw InputError(option, text + ": " + where);
+    }
+}
 }  // namespace
+
+void check_run_flags(const ViewerArgs& a, const Scene& scene, const RenderSettings& settings) {
+    const bool strategies = Session::algorithm_has_strategies(settings.algorithm);
+    if (!a.dump_inspection.empty() && !a.inspect) throw InputError("--dump-inspection", "needs --inspect");
+    if (!a.inspect_select.empty() && !a.inspect) throw InputError("--inspect-select", "needs --inspect");
+    if (a.inspect_sample_given && !a.inspect) throw InputError("--inspect-sample", "needs --inspect");
+    if (!a.save_strategies.empty() && !strategies)
+        throw InputError("--save-strategies", settings.algorithm + " has no strategies (bdpt has)");
+    if (!a.select_tiles.empty() && !strategies)
+        throw InputError("--select-tile", settings.algorithm + " has no strategies (bdpt has)");
+    const int w = scene.camera.width, h = scene.camera.height, k = settings.grid_length;
+    check_targets(a.clicks, "--click", "outside the " + std::to_string(a.width) + "x" + std::to_string(a.height) +
+                                           " window", [&](float x, float y) {
+        return x >= 0 && y >= 0 && x < a.width && y < a.height;
+    });
+    check_targets(a.click_pixels, "--click-pixel",
+                  "outside the " + std::to_string(w) + "x" + std::to_string(h) + " image", [&](float x, float y) {
+                      return x >= 0 && y >= 0 && x < w && y < h;
+                  });
+    check_targets(a.select_tiles, "--select-tile",
+                  "no such tile: the grid shows s + t - 1 = 1.." + std::to_string(k) + " (--grid-length)",
+                  [&](float s, float t) {
+                      return s >= 0 && t >= 0 && s == std::floor(s) && t == std::floor(t) && s + t - 1 >= 1 &&
+                             s + t - 1 <= k;
+                  });
+}
 
 InputScript::InputScript(const ViewerArgs& args) {
     // Order: pixels first (they fill the table), then tiles, then raw clicks.

@@ -43,6 +43,7 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
                   "output image(s): .png (sRGB), .pfm or .exr (linear HDR); repeatable [default SCENE.png]");
     c->add_option("--exposure", a.exposure, "PNG only: multiply by 2^EXPOSURE before sRGB")
         ->check(fr::exposure_stops())
+        ->each([&a](const std::string&) { a.exposure_given = true; })
         ->capture_default_str();
     c->add_flag("-q,--quiet", a.quiet, "no progress bar");
     c->add_option("--heuristic", a.heuristic, "bdpt: MIS heuristic, power (beta = 2), balance or uniform")
@@ -96,6 +97,11 @@ std::vector<std::string> checked_outputs(const RenderArgs& a) {
             if (outputs[j] == outputs[i] || (!ec && std::filesystem::weakly_canonical(outputs[j], ec) == canonical))
                 throw InputError("-o", outputs[i] + ": given twice");
     }
+    // --exposure acts on the PNGs only (the -o images and the per-strategy grids).
+    const bool png = !a.strategies_dir.empty() || std::any_of(outputs.begin(), outputs.end(), [](const std::string& o) {
+                         return image_format_of(o) == ImageFormat::Png;
+                     });
+    if (a.exposure_given && !png) throw InputError("--exposure", "acts on PNG images only, and no -o is a .png");
     return outputs;
 }
 
@@ -159,6 +165,7 @@ void check_render_memory(const RenderArgs& a, const Scene& scene, const Camera& 
                  "rendering " + std::to_string(w) + "x" + std::to_string(h) +
                      (p.strategy_max_length > 0 ? " with per-strategy buffers" : ""),
                  a.memory_limit_gib);
+    check_thread_stacks(p.threads, bytes);
 }
 
 void print_start(const RenderArgs& a, const Scene& scene, const Camera& camera, const RenderPlan& p) {
@@ -222,58 +229,67 @@ Rendered render_estimator(const RenderArgs& a, const Scene& scene, const Camera&
     return r;
 }
 
-// What the outputs cannot hold, and an image that shows nothing, said before they are written.
-void warn_about_image(const Rendered& r) {
-    const UnwritablePixels unwritable = unwritable_pixels(r.image);
-    if (unwritable.total() > 0)
-        std::fprintf(stderr,
-                     "edubpt: warning: %zu pixels are not finite and %zu are above the 32-bit float range (3.4e38): "
-                     "PFM and EXR hold them as infinity or NaN, PNG as white or black\n",
-                     unwritable.non_finite, unwritable.above_float);
-    if (r.passes > 0 && std::all_of(r.image.pixels.begin(), r.image.pixels.end(), [](const Vec3& v) { return is_black(v); }))
-        std::fprintf(stderr, "edubpt: warning: the image is black (every pixel is 0): check the camera "
-                             "(sensitivity, lens) and the lights\n");
-}
-
-struct Written {
-    std::vector<std::string> files, not_written;
-    std::size_t strategy_files = 0;
-};
-
-// The outputs, the -o images first. A signal during the writing lets the file
-// being written finish and stops before the next one (a second signal, or one
-// after a signal that stopped the render, stops at once: see core/stop_signals.h).
-Written write_outputs(const RenderArgs& a, const std::vector<std::string>& outputs, const Rendered& r) {
-    const bool signalled_before_writing = stop_signal() != 0;
-    auto keep_writing = [&] { return signalled_before_writing || stop_signal() == 0; };
-    Written w;
-    for (const auto& o : outputs) {
-        if (!keep_writing()) {
-            w.not_written.push_back(o);
-            continue;
-        }
-        write_image(o, r.image, a.exposure);
-        w.files.push_back(o);
-    }
-    if (!r.renderer || !r.renderer->has_strategies()) return w;
-    if (!keep_writing()) {
-        w.not_written.push_back("the per-strategy images in " + a.strategies_dir);
-        return w;
-    }
-    w.strategy_files = write_strategy_images(*r.renderer, a.strategies_dir, a.exposure, keep_writing).size();
-    if (!keep_writing()) w.not_written.push_back("the rest of the per-strategy images in " + a.strategies_dir);
-    return w;
-}
-
 std::string comma_separated(const std::vector<std::string>& items) {
     std::string list;
     for (const auto& item : items) list += (list.empty() ? "" : ", ") + item;
     return list;
 }
 
+// What the outputs cannot hold, and an image that shows nothing, said before they are written.
+void warn_about_image(const RenderArgs& a, const std::vector<std::string>& outputs, const Rendered& r) {
+    const UnwritablePixels unwritable = unwritable_pixels(r.image);
+    if (unwritable.total() > 0)
+        std::fprintf(stderr,
+                     "edubpt: warning: %zu pixels are not finite and %zu are above the 32-bit float range (3.4e38): "
+                     "PFM and EXR hold them as infinity or NaN, PNG as white or black\n",
+                     unwritable.non_finite, unwritable.above_float);
+    // What the files hold: a pixel finite in double may be 0 in 32-bit floats, or in 8-bit sRGB.
+    std::vector<std::string> black;
+    for (const auto& o : outputs)
+        if (writes_black(r.image, image_format_of(o), a.exposure)) black.push_back(o);
+    if (r.passes > 0 && !black.empty())
+        std::fprintf(stderr, "edubpt: warning: the image is black (every pixel written is 0) in %s: check the camera "
+                             "(sensitivity, lens) and the lights\n", comma_separated(black).c_str());
+}
+
+struct Written {
+    OutputsWritten images;  // the -o images
+    std::vector<std::string> not_written;  // the per-strategy images, when a signal stopped them
+    std::vector<std::string> strategy_failures;
+    std::size_t strategy_files = 0;
+};
+
+// The outputs, the -o images first, written in turn (core/stop_signals.h). A render
+// stopped before its first pass is over has nothing to write: the files already
+// there are left as they are.
+Written write_outputs(const RenderArgs& a, const std::vector<std::string>& outputs, const Rendered& r) {
+    Written w;
+    const bool strategies = r.renderer && r.renderer->has_strategies();
+    if (r.passes == 0) {
+        w.images.not_written = outputs;
+        if (strategies) w.not_written.push_back("the per-strategy images in " + a.strategies_dir);
+        return w;
+    }
+    const bool signalled_before_writing = stop_signal() != 0;
+    std::vector<Output> images;
+    for (const auto& o : outputs) images.push_back({o, [&a, &r, o] { write_image(o, r.image, a.exposure); }});
+    w.images = write_in_turn(images);
+    if (!strategies) return w;
+    auto keep_writing = [signalled_before_writing] { return may_write_next(signalled_before_writing); };
+    if (!keep_writing()) {
+        w.not_written.push_back("the per-strategy images in " + a.strategies_dir);
+        return w;
+    }
+    w.strategy_files =
+        write_strategy_images(*r.renderer, a.strategies_dir, a.exposure, keep_writing, &w.strategy_failures).size();
+    if (!keep_writing()) w.not_written.push_back("the rest of the per-strategy images in " + a.strategies_dir);
+    return w;
+}
+
 // The last lines: what was rendered, at what rate, what was written and what not.
-void print_summary(const RenderArgs& a, const RenderPlan& p, const Rendered& r, const Written& w) {
-    std::vector<std::string> wrote = w.files;
+// False when a file could not be written.
+bool print_summary(const RenderArgs& a, const RenderPlan& p, const Rendered& r, const Written& w) {
+    std::vector<std::string> wrote = w.images.written;
     if (w.strategy_files > 0)
         wrote.push_back(std::to_string(w.strategy_files) + " per-strategy images in " + a.strategies_dir);
     const double rate = r.seconds > 0 ? double(r.counters.samples) / r.seconds : 0;
@@ -283,12 +299,19 @@ void print_summary(const RenderArgs& a, const RenderPlan& p, const Rendered& r, 
                  static_cast<unsigned long long>(r.counters.non_finite),
                  static_cast<unsigned long long>(r.counters.negative),
                  wrote.empty() ? "nothing" : comma_separated(wrote).c_str());
-    if (!w.not_written.empty())
-        std::fprintf(stderr, "edubpt: interrupted while writing: not written: %s\n",
-                     comma_separated(w.not_written).c_str());
+    OutputsWritten all = w.images;
+    all.not_written.insert(all.not_written.end(), w.not_written.begin(), w.not_written.end());
+    all.failed.insert(all.failed.end(), w.strategy_failures.begin(), w.strategy_failures.end());
+    if (r.passes == 0 && !all.not_written.empty()) {
+        std::fprintf(stderr, "edubpt: interrupted before the first pass ended: not written: %s; the files there are "
+                             "as they were\n", comma_separated(all.not_written).c_str());
+        all.not_written.clear();
+    }
+    report_outputs("edubpt", all);
     if (r.counters.rejected() > 0)
         std::fprintf(stderr, "edubpt: warning: %llu contributions were not finite or negative and were left out\n",
                      static_cast<unsigned long long>(r.counters.rejected()));
+    return all.failed.empty();
 }
 
 }  // namespace
@@ -306,10 +329,11 @@ int run_render_command(const RenderArgs& a) {
     ProgressBar bar(plan.algo->unit, !a.quiet);
     const Rendered rendered =
         a.algo == "bdpt" ? render_bdpt(a, scene, plan, bar) : render_estimator(a, scene, camera, plan, bar);
-    warn_about_image(rendered);
+    warn_about_image(a, outputs, rendered);
     const Written written = write_outputs(a, outputs, rendered);
-    print_summary(a, plan, rendered, written);
-    return stop_signal() != 0 ? exit_status_for(stop_signal()) : 0;
+    const bool none_failed = print_summary(a, plan, rendered, written);
+    if (stop_signal() != 0) return exit_status_for(stop_signal());
+    return none_failed ? 0 : 1;
 }
 
 }  // namespace edubpt

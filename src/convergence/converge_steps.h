@@ -32,6 +32,9 @@ struct ConvergePlan {
     ConvergenceOptions run_options, reference_options;  // budgets, seeds, threads, clock
     double exposure = 0;           // PNGs only
     bool quiet = false, plot = true;
+    // The files that could not be written (a full disk), each said when it failed;
+    // the work and the other files go on, and the command exits with status 1.
+    mutable std::vector<std::string> failed_writes;
 };
 
 // The references of the runs, by reference_key ("" for the scene's own camera).
@@ -52,7 +55,9 @@ ReferenceSet make_references(const ConvergePlan& plan, const std::optional<Refer
 // Renders each run against its reference and writes its images (images/RUN.exr, .png).
 RunResults render_runs(const ConvergePlan& plan, const ReferenceSet& references);
 // Each run of each study, in the studies' order, with its verdict.
-std::vector<ConvergeReport::Run> measure_runs(const ConvergePlan& plan, const RunResults& results);
+// A reference without its variance image (given so) leaves a bias undecided.
+std::vector<ConvergeReport::Run> measure_runs(const ConvergePlan& plan, const ReferenceSet& references,
+                                              const RunResults& results);
 // Writes the CSV and JSON files; returns the report with its paths and runs.
 ConvergeReport write_report_files(const ConvergePlan& plan, const ReferenceSet& references,
                                   std::vector<ConvergeReport::Run> runs);
