@@ -7,6 +7,9 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <limits>
+#include <type_traits>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -38,12 +41,22 @@ constexpr int kMaxStrategyLength = 10;
 
 // A validator for a number of type T: `problem(value)` returns "" or the message.
 // Text that is not a T fails with "expected a number, found TEXT".
+// A whole number beyond T's range is refused ("out of range"), never clamped.
 template <typename T, typename Problem>
 CLI::Validator number_rule(const std::string& description, Problem problem) {
     return CLI::Validator(
         [problem](std::string& text) -> std::string {
             T value{};
-            if (!CLI::detail::lexical_cast(text, value)) return "expected a number, found \"" + text + "\"";
+            if constexpr (std::is_integral_v<T>) {
+                const char* end = text.data() + text.size();
+                const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+                if (ec == std::errc::result_out_of_range && ptr == end)
+                    return "out of range: " + text + " is not in " + std::to_string(std::numeric_limits<T>::min()) +
+                           ".." + std::to_string(std::numeric_limits<T>::max());
+                if (ec != std::errc() || ptr != end) return "expected a whole number, found \"" + text + "\"";
+            } else if (!CLI::detail::lexical_cast(text, value)) {
+                return "expected a number, found \"" + text + "\"";
+            }
             return problem(value);
         },
         description);
@@ -229,22 +242,29 @@ inline CLI::Validator algorithm_list() {
         "");
 }
 
-// --heuristic NAME for the BDPT: the heuristics of mis/mis.h that its ratio
-// recurrence supports (all but the maximum).
+// "" if `text` names a heuristic of mis/mis.h that the BDPT's ratio recurrence
+// supports (all but the maximum), else the message.
+inline std::string bdpt_heuristic_problem(const std::string& text) {
+    std::vector<std::string> names;
+    for (Heuristic h : kBdptHeuristics) names.push_back(heuristic_name(h));
+    try {
+        if (parse_heuristic(text) != Heuristic::Maximum) return "";
+        return text + ": the BDPT's ratio recurrence supports " + listed(names, "and");
+    } catch (const std::invalid_argument&) {
+        return "unknown heuristic \"" + text + "\": expected " + listed(names);
+    }
+}
+
+// --heuristic NAME for the BDPT.
 inline CLI::Validator bdpt_heuristic() {
     std::vector<std::string> names;
     for (Heuristic h : kBdptHeuristics) names.push_back(heuristic_name(h));
-    const std::string unknown = ": expected " + listed(names);
-    const std::string maximum = ": the BDPT's ratio recurrence supports " + listed(names, "and");
-    return CLI::Validator(
-        [unknown, maximum](std::string& text) -> std::string {
-            try {
-                return parse_heuristic(text) == Heuristic::Maximum ? text + maximum : "";
-            } catch (const std::invalid_argument&) {
-                return "unknown heuristic \"" + text + "\"" + unknown;
-            }
-        },
-        word_set(names));
+    return CLI::Validator([](std::string& text) { return bdpt_heuristic_problem(text); }, word_set(names));
+}
+
+// --lens-radius R: the rule of render_rules.h, which scene files obey too.
+inline CLI::Validator lens_radius() {
+    return number_rule<double>("0 or [1e-06, 1e+09]", [](double r) { return lens_radius_problem(r); });
 }
 
 // ---- Pairs of numbers
@@ -316,7 +336,7 @@ inline CLI::Validator linear_image_input() {
     return rule_from("EXR|PFM", [](const std::string& path) {
         const auto ext = std::filesystem::path(path).extension();
         if (ext != ".exr" && ext != ".pfm") throw InputError("", path + ": must be .exr or .pfm");
-        if (!std::filesystem::is_regular_file(path)) throw InputError("", path + ": no such file");
+        if (const std::string problem = input_file_problem(path); !problem.empty()) throw InputError("", problem);
     });
 }
 
