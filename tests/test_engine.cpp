@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <map>
 
+#include "app/bdpt_renderer.h"
 #include "bdpt/bdpt.h"
 #include "engine/bdpt_engine.h"
 #include "support/test_scenes.h"
@@ -106,23 +107,23 @@ struct SampleTrace {
 
 class TracedLayer {
 public:
-    TracedLayer(const Scene& scene, const Camera& camera, Heuristic h, Engine engine) : engine_(engine) {
+    TracedLayer(const Scene& scene, const Camera& camera, Heuristic h, CodePath engine) : engine_(engine) {
         BdptSettings settings;
         settings.heuristic = h;
-        settings.engine = engine;
         settings.inspect = [this](const ConnectionRecord& r) {
             const bool fresh = trace_.connections.emplace(std::make_pair(r.s, r.t), connection_of(r)).second;
             if (!fresh) ++duplicates;  // (s, t) is one connection per sample
         };
         context_ = std::make_unique<BdptContext>(scene, camera, settings);
+        engine_context_ = std::make_unique<BdptEngineContext>(*context_);
     }
     SampleTrace sample(int px, int py, std::int64_t pass, std::uint64_t seed) {
         trace_ = {};
         SplatBuffer splats;
         const int width = context_->camera.width();
         SampleContext ctx{Rng(seed, pixel_stream(pass, std::uint64_t(py) * width + px)), trace_.counters, splats, 0};
-        trace_.value = engine_ == Engine::Lesson ? bdpt_lesson_pixel(*context_, px, py, ctx)
-                                                 : bdpt_pixel(*context_, px, py, ctx);
+        trace_.value = engine_ == CodePath::Lesson ? bdpt_lesson_pixel(*context_, px, py, ctx)
+                                                 : bdpt_pixel(*engine_context_, px, py, ctx);
         trace_.splats = splats.entries();
         trace_.rng_after = ctx.rng.state();
         return trace_;
@@ -130,8 +131,9 @@ public:
     int duplicates = 0;
 
 private:
-    Engine engine_;
+    CodePath engine_;
     std::unique_ptr<BdptContext> context_;
+    std::unique_ptr<BdptEngineContext> engine_context_;
     SampleTrace trace_;
 };
 
@@ -179,7 +181,7 @@ void compare(const SampleTrace& fast, const SampleTrace& lesson, ContractFigures
 
 ContractFigures run_contract(const Scene& scene, Heuristic h, int passes, std::uint64_t seed) {
     const Camera camera(scene.camera);
-    TracedLayer fast(scene, camera, h, Engine::Fast), lesson(scene, camera, h, Engine::Lesson);
+    TracedLayer fast(scene, camera, h, CodePath::Engine), lesson(scene, camera, h, CodePath::Lesson);
     ContractFigures f;
     for (int pass = 0; pass < passes; ++pass)
         for (int py = 0; py < camera.height(); ++py)
@@ -190,21 +192,40 @@ ContractFigures run_contract(const Scene& scene, Heuristic h, int passes, std::u
     return f;
 }
 
+// The contract on one case's figures: every sample traced, the same draws and
+// connections, each within the tolerance; its connections counted by kind.
+void check_contract(const ContractFigures& f, long samples, long totals[4]) {
+    CHECK(f.samples == samples);
+    CHECK(f.mismatched_samples == 0);
+    CHECK(f.connections > 0);
+    CHECK(f.position <= kTolerance);
+    CHECK(f.contribution <= kTolerance);
+    CHECK(f.weight <= kTolerance);
+    CHECK(f.value <= kTolerance);
+    CHECK(f.splat <= kTolerance);
+    for (int k = 0; k < 4; ++k) totals[k] += f.by_kind[k];
+}
+
 }  // namespace
+
+TEST_CASE("the engine's BDPT equals the lesson's, connection by connection: two scenes, one pass") {
+    // The contract below in short, for the quick label: the wide lens makes t = 0
+    // connections, the glass specular vertices; every kind of strategy takes part.
+    long totals[4] = {};
+    const std::pair<ContractScene, Heuristic> cases[] = {{{"scenes/cornell.toml", 16, 12, 25.0}, Heuristic::Power},
+                                                         {{"scenes/small-light-glass.toml", 12, 9}, Heuristic::Balance}};
+    for (const auto& [cs, h] : cases) {
+        CAPTURE(cs.file);
+        check_contract(run_contract(contract_scene(cs), h, 1, 3), cs.width * cs.height, totals);
+    }
+    for (long n : totals) CHECK(n > 0);
+}
 
 TEST_CASE("the engine's BDPT equals the lesson's, connection by connection" * doctest::test_suite("slow")) {
     long totals[4] = {};
     for_each_case([&](const ContractScene& cs, const Scene& scene, Heuristic h, const std::string& name) {
         const ContractFigures f = run_contract(scene, h, 4, 7);
-        CHECK(f.samples == 4 * cs.width * cs.height);
-        CHECK(f.mismatched_samples == 0);
-        CHECK(f.connections > 0);
-        CHECK(f.position <= kTolerance);
-        CHECK(f.contribution <= kTolerance);
-        CHECK(f.weight <= kTolerance);
-        CHECK(f.value <= kTolerance);
-        CHECK(f.splat <= kTolerance);
-        for (int k = 0; k < 4; ++k) totals[k] += f.by_kind[k];
+        check_contract(f, 4 * cs.width * cs.height, totals);
         MESSAGE(name << ": " << f.connections << " connections, " << f.splats << " splats; worst relative "
                      << "differences: contribution " << f.contribution << ", weight " << f.weight
                      << ", position " << f.position << ", own value " << f.value << ", splat " << f.splat);
@@ -220,9 +241,7 @@ TEST_CASE("the engine's and the lesson's BDPT images agree pixel by pixel" * doc
         BdptSettings settings;
         settings.heuristic = h;
         settings.strategy_max_length = 3;
-        BdptRenderer fast(scene, settings);
-        settings.engine = Engine::Lesson;
-        BdptRenderer lesson(scene, settings);
+        BdptRenderer fast(scene, settings, CodePath::Engine), lesson(scene, settings, CodePath::Lesson);
         fast.render(4, 2);  // the engine's row form, four samples in flight
         lesson.render(4, 2);
         const Image a = fast.image(), b = lesson.image();

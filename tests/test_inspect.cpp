@@ -16,8 +16,10 @@
 #include <nlohmann/json.hpp>
 #include <stb/stb_image.h>
 
+#include "app/bdpt_renderer.h"
 #include "bdpt/inspect.h"
 #include "bdpt/inspect_drawing.h"
+#include "support/needs.h"
 #include "support/process.h"
 #include "support/test_scenes.h"
 
@@ -62,9 +64,8 @@ TEST_CASE("the inspected sample is the renderer's: every pixel's listed addition
             const std::int64_t pass = 3;
             // The lesson renders passes 0 .. 3; passes 0 .. 2 alone: their difference is pass 3.
             BdptSettings settings;
-            settings.engine = Engine::Lesson;
             settings.heuristic = h;
-            BdptRenderer four(scene, settings), three(scene, settings);
+            BdptRenderer four(scene, settings, CodePath::Lesson), three(scene, settings, CodePath::Lesson);
             four.render(pass + 1, 1);
             three.render(pass, 1);
             Image expected(scene.camera.width, scene.camera.height);
@@ -120,7 +121,6 @@ TEST_CASE("the inspection's subpaths are the ones the lesson connected") {
         const Scene scene = small_scene(file, 16, 12);
         int compared = 0;
         BdptSettings settings;
-        settings.engine = Engine::Lesson;
         for (int pass = 0; pass < 2; ++pass)
             for (const SampleInspection& in : inspect_pass(scene, pass)) {
                 // The lesson's own records, from a second run of the same sample.
@@ -415,7 +415,7 @@ TEST_CASE("edubpt inspect prints the sample as JSON and refuses bad input before
 TEST_CASE("the viewer's inspect mode: a scripted click traces the sample and draws x1 on the clicked pixel" *
           doctest::test_suite("slow")) {
     if (!fs::exists(kViewerHeadless)) {
-        MESSAGE("skipped: " << kViewerHeadless << " was not built (EDUBPT_VIEWER=OFF?)");
+        skip_test(kViewerHeadless + " was not built (EDUBPT_VIEWER=OFF?)");
         return;
     }
     const fs::path dir = fs::path(EDUBPT_BINARY_DIR) / "test-inspect";

@@ -1,9 +1,9 @@
 // The BDPT as the viewer sees it: the image and one image per strategy (s, t),
-// from a BdptRenderer (src/bdpt/bdpt.h) driven one pass at a time with the
+// from a BdptRenderer (src/app/bdpt_renderer.h) driven one pass at a time with the
 // session's cancel flag, so that a restart never waits for a pass to finish.
 #include <algorithm>
 
-#include "bdpt/bdpt.h"
+#include "app/bdpt_renderer.h"
 #include "viewer/backend.h"
 
 namespace edubpt::viewer {
@@ -15,7 +15,6 @@ namespace {
 BdptSettings bdpt_settings(const Scene& scene, const RenderSettings& st) {
     BdptSettings bs;
     bs.heuristic = st.heuristic;
-    bs.engine = st.engine;
     // Paths longer than the scene allows would only give empty rows.
     bs.strategy_max_length = std::clamp(st.grid_length, 1, 8);
     if (scene.render.max_path_length > 0)
@@ -41,11 +40,7 @@ public:
 
     bool has_strategies() const override { return true; }
     int max_length_shown() const override { return renderer_.strategy_max_length(); }
-    std::vector<std::pair<int, int>> strategies() const override {
-        std::vector<std::pair<int, int>> list;
-        for (Strategy st : renderer_.strategies()) list.push_back({st.s, st.t});
-        return list;
-    }
+    std::vector<Strategy> strategies() const override { return renderer_.strategies(); }
     Image strategy_image(int index, TileKind kind) const override {
         const Strategy st = renderer_.strategies()[index];
         switch (kind) {
@@ -79,10 +74,7 @@ public:
         return tiles;
     }
     std::vector<StrategyPixel> pixel_strategies(int x, int y) const override {
-        std::vector<StrategyPixel> out;
-        for (const auto& p : renderer_.pixel_strategies(x, y))
-            out.push_back({p.strategy.s, p.strategy.t, p.weighted, p.unweighted, p.mean_weight});
-        return out;
+        return renderer_.pixel_strategies(x, y);
     }
     Vec3 longer_paths_at(int x, int y) const override { return renderer_.longer_paths_at(x, y); }
 

@@ -162,7 +162,7 @@ RenderSettings initial_settings(const Scene& scene, const ViewerArgs& a) {
         s.algorithm = a.algorithm;
     }
     s.heuristic = parse_heuristic(a.heuristic);  // CLI11 checked the names (add_render_options)
-    s.engine = *parse_engine(a.engine);
+    s.code = *parse_code_path(a.engine);
     if (a.max_path_length >= 0) s.max_path_length = a.max_path_length;  // and the ranges
     if (a.focus_distance > 0) s.focus_distance = a.focus_distance;
     if (a.lens_radius >= 0) s.lens_radius = a.lens_radius;
@@ -322,7 +322,7 @@ void save_strategy_images(Session& session, const std::string& dir) {
         }
         if (!snap->has_strategies) throw std::runtime_error("--save-strategies: this algorithm has no strategies");
         for (const StrategyTile& t : snap->tiles)
-            write_image((std::filesystem::path(dir) / ("s" + std::to_string(t.s) + "_t" + std::to_string(t.t) + "_" +
+            write_image((std::filesystem::path(dir) / ("s" + std::to_string(t.strategy.s) + "_t" + std::to_string(t.strategy.t) + "_" +
                                                        tile_kind_name(kind) + ".pfm"))
                             .string(),
                         t.image);

@@ -13,6 +13,8 @@
 #include <thread>
 #include <vector>
 
+#include "app/algorithms.h"
+#include "bdpt/strategies.h"
 #include "core/film.h"
 #include "core/image.h"
 #include "core/render_loop.h"
@@ -25,7 +27,7 @@ namespace edubpt::viewer {
 struct RenderSettings {
     std::string algorithm = "bdpt";
     Heuristic heuristic = Heuristic::Power;
-    Engine engine = Engine::Fast;  // the lesson's code or the engine's: the same image to 1e-9
+    CodePath code = CodePath::Engine;  // the lesson's code or the engine's: the same image to 1e-9
     int max_path_length = 0;       // 0: no limit (Russian roulette only)
     double focus_distance = 140;   // A, lens to the plane in focus
     double lens_radius = 5;        // 0: pinhole
@@ -42,16 +44,8 @@ struct RenderSettings {
 enum class TileKind { Weighted, Unweighted, Weight };
 const char* tile_kind_name(TileKind k);
 
-// One strategy (s light vertices, t eye vertices) at one pixel.
-struct StrategyPixel {
-    int s = 0, t = 0;
-    Vec3 weighted;     // mean of w * f / p: what the strategy adds to the pixel
-    Vec3 unweighted;   // mean of f / p: the strategy on its own
-    double weight = 0; // mean MIS weight of its samples
-};
-
 struct StrategyTile {
-    int s = 0, t = 0;
+    Strategy strategy;
     Image image;  // downsampled, of the requested TileKind
 };
 

@@ -6,6 +6,7 @@
 
 #include "bdpt/bdpt.h"
 #include "light_tracing/light_tracer.h"
+#include "engine/bdpt_engine.h"
 #include "engine/four_paths.h"
 #include "path_tracing/path_tracer.h"
 
@@ -33,9 +34,10 @@ PixelEstimator make_estimator(const std::string& name, const Scene& scene, const
         PixelEstimator::One one = [&scene, &camera](int px, int py, SampleContext& ctx) {
             return path_trace_pixel(scene, camera, px, py, ctx);
         };
-        if (options.engine == Engine::Lesson) return PixelEstimator(one, {});  // one path at a time
-        return PixelEstimator(one, [&scene, &camera](RowContext& row, Vec3* out) {
-            path_trace_row(scene, camera, row, out);  // the engine: four paths in flight
+        if (options.code == CodePath::Lesson) return PixelEstimator(one, {});  // one path at a time
+        auto lanes = std::make_shared<const SceneLanes>(scene);
+        return PixelEstimator(one, [lanes, &camera](RowContext& row, Vec3* out) {
+            path_trace_row(*lanes, camera, row, out);  // the engine: four paths in flight
         });
     }
     if (name == "lt" || name == "lt-connect") {
@@ -51,9 +53,8 @@ PixelEstimator make_estimator(const std::string& name, const Scene& scene, const
     if (name == "bdpt") {
         BdptSettings settings;
         settings.heuristic = options.heuristic;
-        settings.engine = options.engine;
         auto bc = std::make_shared<BdptContext>(scene, camera, settings);
-        PixelEstimator estimator = bdpt_estimator(*bc);
+        PixelEstimator estimator = bdpt_estimator(*bc, options.code);
         // The estimator holds bc by reference: keep it alive with the estimator.
         return PixelEstimator([bc, estimator](int px, int py, SampleContext& ctx) { return estimator(px, py, ctx); },
                               estimator.row() ? PixelEstimator::Row([bc, estimator](RowContext& row, Vec3* out) {
@@ -62,6 +63,12 @@ PixelEstimator make_estimator(const std::string& name, const Scene& scene, const
                                               : PixelEstimator::Row());
     }
     throw std::invalid_argument("unknown algorithm \"" + name + "\"");
+}
+
+PixelEstimator bdpt_estimator(const BdptContext& bc, CodePath code) {
+    if (code == CodePath::Lesson)
+        return [&bc](int px, int py, SampleContext& ctx) { return bdpt_lesson_pixel(bc, px, py, ctx); };
+    return bdpt_engine_estimator(bc);
 }
 
 std::vector<std::string> describe_effects(const Scene& scene) {

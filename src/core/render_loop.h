@@ -39,7 +39,6 @@ public:
     struct Entry { int px, py; Vec3 value; };
     struct StrategyEntry { int px, py, slot; double weight; Vec3 weighted, unweighted; };
     const std::vector<Entry>& entries() const { return entries_; }
-    const std::vector<StrategyEntry>& strategy_entries() const { return strategy_entries_; }
 
     // The entries reordered by the band of rows they land in (band py / rows_per_band
     // of `bands`), each band's in the order they were added, so that the thread that
@@ -148,18 +147,6 @@ struct RowContext {
         return Rng(seed, pixel_stream(pass, static_cast<std::uint64_t>(py) * width + px));
     }
 };
-
-// Which layer renders: the lesson (plain scalar code, one sample at a time, the
-// code the chapters quote) or the engine (the same algorithm made fast: lanes,
-// rows, caches; chapter "Making it fast"). Both give the same image to 1e-9.
-enum class Engine { Fast, Lesson };
-inline const char* engine_name(Engine e) { return e == Engine::Lesson ? "lesson" : "fast"; }
-// The engine named "fast" or "lesson"; nothing for any other name.
-inline std::optional<Engine> parse_engine(const std::string& name) {
-    if (name == "fast") return Engine::Fast;
-    if (name == "lesson") return Engine::Lesson;
-    return std::nullopt;
-}
 
 // One pixel sample: returns the value for pixel (px, py) and may splat.
 // Optionally also a row form, for speed: all of a row's samples at once, each

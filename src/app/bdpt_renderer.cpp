@@ -1,26 +1,9 @@
-// The progressive BDPT (src/bdpt/bdpt.h): passes added one call after another,
-// the per-strategy buffers kept beside the image.
-#include "bdpt/bdpt.h"
-#include "engine/bdpt_engine.h"
+#include "app/bdpt_renderer.h"
 
 namespace edubpt {
 
-PixelEstimator bdpt_estimator(const BdptContext& bc) {
-    if (bc.settings.engine == Engine::Lesson)
-        return [&bc](int px, int py, SampleContext& ctx) { return bdpt_lesson_pixel(bc, px, py, ctx); };
-    return PixelEstimator([&bc](int px, int py, SampleContext& ctx) { return bdpt_pixel(bc, px, py, ctx); },
-                          [&bc](RowContext& row, Vec3* out) { bdpt_pixels_of_row(bc, row, out); });
-}
-
-BdptContext::BdptContext(const Scene& s, const Camera& c, BdptSettings st)
-    : scene(s), camera(c), lights(s), settings(std::move(st)),
-      lens_enclosing(s.enclosing_ball(c.lens_center(), c.lens_radius(), -1)),
-      light_enclosing(s.spheres.size()) {
-    for (int i : s.emitters) light_enclosing[i] = s.enclosing_ball(s.spheres[i].center, s.spheres[i].radius, i);
-}
-
-BdptRenderer::BdptRenderer(const Scene& scene, BdptSettings settings)
-    : scene_(scene), camera_((scene_.prepare(), scene_.camera)),
+BdptRenderer::BdptRenderer(const Scene& scene, BdptSettings settings, CodePath code)
+    : scene_(scene), camera_((scene_.prepare(), scene_.camera)), code_(code),
       film_(camera_.width(), camera_.height()) {
     context_ = std::make_unique<BdptContext>(scene_, camera_, std::move(settings));
     make_strategy_film();
@@ -39,7 +22,7 @@ RenderResult BdptRenderer::run(const RenderOptions& o, const std::function<void(
     options.first_pass = film_.passes();
     options.strategies = strategy_film_.get();
     RenderResult r =
-        render_passes(camera_.width(), camera_.height(), options, bdpt_estimator(*context_), progress);
+        render_passes(camera_.width(), camera_.height(), options, bdpt_estimator(*context_, code_), progress);
     film_.merge(r.film);
     counters_ += r.counters;
     seconds_ += r.seconds;
@@ -102,8 +85,8 @@ Vec3 BdptRenderer::longer_paths_at(int px, int py) const {
     return strategy_film_ ? strategy_film_->weighted_at(longer_paths_slot(strategy_max_length()), px, py) : Vec3();
 }
 
-std::vector<BdptRenderer::PixelStrategy> BdptRenderer::pixel_strategies(int px, int py) const {
-    std::vector<PixelStrategy> out;
+std::vector<StrategyPixel> BdptRenderer::pixel_strategies(int px, int py) const {
+    std::vector<StrategyPixel> out;
     if (!strategy_film_) return out;
     for (Strategy st : strategies()) {
         const int slot = strategy_slot(st.s, st.t);

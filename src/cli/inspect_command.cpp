@@ -1,11 +1,12 @@
-// `edubpt inspect` (src/app/inspect_command.h).
-#include "app/inspect_command.h"
+// `edubpt inspect` (src/cli/inspect_command.h).
+#include "cli/inspect_command.h"
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
+#include "app/bdpt_renderer.h"
 #include "app/flag_rules.h"
 #include "bdpt/inspect.h"
 #include "bdpt/inspect_drawing.h"

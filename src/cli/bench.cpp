@@ -1,4 +1,4 @@
-#include "app/bench.h"
+#include "cli/bench.h"
 
 #include <algorithm>
 #include <fstream>
@@ -7,6 +7,7 @@
 
 #include "app/algorithms.h"
 #include "app/flag_rules.h"
+#include "app/bdpt_renderer.h"
 #include "bdpt/bdpt.h"
 #include "convergence/convergence.h"
 #include "core/memory_budget.h"
@@ -20,12 +21,12 @@ namespace {
 constexpr double kMaxBenchSeconds = 3600;
 
 // The engines of --engines, fast first whatever the order given.
-std::vector<Engine> parse_engines(const std::string& list) {
-    std::vector<Engine> engines;
+std::vector<CodePath> parse_engines(const std::string& list) {
+    std::vector<CodePath> engines;
     std::stringstream in(list);
     std::string name;
     while (std::getline(in, name, ','))
-        if (const auto engine = parse_engine(name)) engines.push_back(*engine);
+        if (const auto engine = parse_code_path(name)) engines.push_back(*engine);
         else throw std::invalid_argument("unknown engine \"" + name + "\" (fast or lesson)");
     if (engines.empty()) throw std::invalid_argument("no engine (fast, lesson or fast,lesson)");
     std::sort(engines.begin(), engines.end());
@@ -40,13 +41,13 @@ struct Measurement {
     double per_second() const { return double(counters.samples) / seconds; }
 };
 
-Measurement measure(const std::string& name, const Scene& scene, const Camera& camera, Engine engine,
+Measurement measure(const std::string& name, const Scene& scene, const Camera& camera, CodePath engine,
                     double seconds, int threads) {
     RenderOptions options;
     options.seconds = seconds;
     options.threads = threads;
     AlgorithmOptions ao;
-    ao.engine = engine;
+    ao.code = engine;
     const double cpu_start = process_cpu_seconds();
     const RenderResult r =
         render_passes(camera.width(), camera.height(), options, make_estimator(name, scene, camera, ao));
@@ -138,9 +139,9 @@ void measure_algorithm(const BenchArgs& a, const std::string& name, const Scene&
                        int threads, AlgorithmRates& rates) {
     const AlgorithmInfo& info = *find_algorithm(name);  // CLI11 checked the names
     double fast_rate = 0;
-    for (Engine engine : parse_engines(a.engines)) {
+    for (CodePath engine : parse_engines(a.engines)) {
         const Measurement m = measure(name, scene, camera, engine, a.seconds, threads);
-        if (engine == Engine::Lesson) {
+        if (engine == CodePath::Lesson) {
             char ratio[64] = "";
             if (fast_rate > 0) std::snprintf(ratio, sizeof ratio, "   fast / lesson = %.2f", fast_rate / m.per_second());
             print_rate(name + " lesson", info.unit, m, ratio);
@@ -172,11 +173,11 @@ void compare_with_bare_rays(const BenchArgs& a, const Scene& scene, int threads,
         std::printf("bare-ray rates not measured: --seconds %g is too short to cast a ray; no ray shares\n", a.seconds);
         return;
     }
-    std::printf("%-10s %10s   %8.1f M rays/s   (Scene::intersect only, random rays through the scene)\n", "bare rays",
+    std::printf("%-10s %10s   %8.1f M rays/s   (SceneLanes::intersect only, random rays through the scene)\n", "bare rays",
                 "", bare / 1e6);
-    std::printf("%-10s %10s   %8.1f M rays/s   (Scene::intersect_rays, the same rays four at once)\n", "bare rays4",
+    std::printf("%-10s %10s   %8.1f M rays/s   (SceneLanes::intersect_rays, the same rays four at once)\n", "bare rays4",
                 "", bare4 / 1e6);
-    std::printf("%-10s %10s   %8.1f M rays/s   (Scene::visible_segments, random segments in the room, four at once)\n",
+    std::printf("%-10s %10s   %8.1f M rays/s   (SceneLanes::visible_segments, random segments in the room, four at once)\n",
                 "bare shadow", "", bare_shadow / 1e6);
     for (const auto& [algo, rate] : rates.ray_rates) {
         const bool four = algo == "pt";  // the path tracer casts four rays at once
