@@ -356,22 +356,46 @@ TEST_CASE("bench prints each algorithm's rate, the lesson's beside it, the per-s
     CHECK(bad.err.find("slow") != std::string::npos);
 }
 
-TEST_CASE("bench-original times the original code and edubpt in turns and prints their ratio" * doctest::test_suite("slow")) {
+TEST_CASE("bench-original times the original code and edubpt in turns and prints every ratio" * doctest::test_suite("slow")) {
     // A stand-in for the original (tests/support/original_stub): the real one is not
     // part of the project. Run from the source directory (tests/CMakeLists.txt).
-    int rounds = 0, medians = 0;
     require_tools({"python3", "g++", "original"});
     ProcessOptions this_build;
     this_build.env = {{"EDUBPT_BUILD", EDUBPT_BINARY_DIR}};
-    for (const std::string& line :
-         output_lines("tools/bench-original", words("tests/support/original_stub --rounds 1 --seconds 0.2 --spp 2"),
-                      this_build)) {
-        // "round 1: bdpt  original 2.612 M samples/s  edubpt 1.213 M samples/s  ratio 0.46"
-        rounds += check_round_line(line, "original", "edubpt", "ratio", 0.006);  // printed with 2 decimals
-        if (line.find("edubpt / original: median") != std::string::npos) ++medians;
+    // "round 1: bdpt-lesson original 2.612 M samples/s  edubpt 1.213 M samples/s  ratio 0.46"
+    const std::regex round_line(R"(^round 1: (\S+)\s+(original|lesson)\s+([\d.]+) M [a-z ]+/s\s+edubpt ([\d.]+) M [a-z ]+/s\s+ratio ([\d.]+)$)");
+    // "error: bdpt equal time  original relMSE 0.178 (8 spp in 10.2 s)  edubpt relMSE 0.021 (37 spp)  ratio 0.118"
+    const std::regex error_line(R"(^error: bdpt equal (samples|time)\s+original relMSE (\S+) \(\d+ spp.*\)\s+edubpt relMSE (\S+) \((\d+) spp\)\s+ratio (\S+)$)");
+    std::set<std::string> rounds, medians, errors;
+    for (const std::string& line : output_lines(
+             "tools/bench-original",
+             words("tests/support/original_stub --rounds 1 --seconds 0.2 --spp 2 --resolution 32x24 --reference-spp 4"),
+             this_build)) {
+        CAPTURE(line);
+        std::smatch m;
+        if (std::regex_match(line, m, round_line)) {
+            rounds.insert(m[1]);
+            CHECK((m[2] == "lesson") == (m[1] == "lt-connect"));  // the only one the original lacks
+            const double theirs = std::stod(m[3]), ours = std::stod(m[4]);
+            CHECK(theirs > 0);
+            CHECK(ours > 0);
+            CHECK(std::abs(std::stod(m[5]) - ours / theirs) <= 0.006);  // printed with 2 decimals
+        } else if (std::regex_match(line, m, error_line)) {
+            errors.insert(m[1]);
+            const double theirs = std::stod(m[2]), ours = std::stod(m[3]);
+            CHECK(std::isfinite(theirs));
+            CHECK(std::isfinite(ours));
+            CHECK(std::stoi(m[4]) >= 1);
+            CHECK(std::abs(std::stod(m[5]) - ours / theirs) <= 1e-3 * std::abs(ours / theirs) + 6e-4);
+        } else if (line.find(" / original: median") != std::string::npos ||
+                   line.find(" / lesson: median") != std::string::npos) {
+            medians.insert(line.substr(0, line.find(' ')));
+        }
     }
-    CHECK(rounds == 2);  // bdpt and pt
-    CHECK(medians == 2);
+    const std::set<std::string> lines{"bdpt", "bdpt-lesson", "pt", "pt-lesson", "lt", "lt-lesson", "lt-connect"};
+    CHECK(rounds == lines);
+    CHECK(medians == lines);
+    CHECK(errors == std::set<std::string>{"samples", "time"});
     // Not a checkout of the original: exit status 2, and the file it looked for.
     const Run bad = run_process("tools/bench-original", {"/nonexistent"});
     CHECK(bad.status == 2);
