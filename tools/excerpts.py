@@ -15,6 +15,7 @@ import json
 import math
 import os
 import re
+import statistics
 import string
 
 try:
@@ -137,6 +138,117 @@ def original_table(path):
     for algo in ("bdpt", "pt"):
         mid, low, high = medians[algo]
         cog.outl(f"| median | {names[algo]} | | | **{mid}** ({low}–{high}) |")
+
+
+def original_rates(path):
+    """Every line of tools/bench-original's output: {name: Figures(base, base_name, unit,
+    ours, median, low, high)} per rate line (bdpt, bdpt-lesson, pt, ..., lt-connect: the
+    medians of each rate over the rounds), the equal-samples and equal-time errors
+    {kind: Figures(original, ours, ratio, original_spp, ours_spp, seconds)}, the machine,
+    the settings and the reference's line."""
+    round_line = re.compile(r"^round (\d+): (\S+)\s+(original|lesson)\s+([\d.]+) M (.+?)/s\s+edubpt ([\d.]+) M "
+                            r".+?/s\s+ratio ([\d.]+)")
+    median = re.compile(r"^(\S+)\s+edubpt / (original|lesson): median ([\d.]+) \(range ([\d.]+)-([\d.]+)")
+    error = re.compile(r"^error: bdpt equal (samples|time)\s+original relMSE (\S+) \((\d+) spp(?: in ([\d.]+) s)?\)"
+                       r"\s+edubpt relMSE (\S+) \((\d+) spp\)\s+ratio (\S+)")
+    found = matching_lines(path, machine=re.compile(r"^machine: (.*)$"), settings=re.compile(r"^settings: (.*)$"),
+                           load=re.compile(r"^load: (.*)$"), reference=re.compile(r"^reference: (.*)$"),
+                           round=round_line, median=median, error=error)
+    if not found["machine"] or not found["settings"] or not found["round"] or not found["median"]:
+        cog.error(f"{path}: not the output of tools/bench-original")
+    per_name = {}
+    for m in found["round"]:
+        per_name.setdefault(m[2], []).append(m)
+    rates = {}
+    for m in found["median"]:
+        rounds = per_name.get(m[1], [])
+        if not rounds:
+            cog.error(f"{path}: a median of {m[1]} without its rounds")
+        rates[m[1]] = Figures(base_name=m[2], unit=rounds[0][5], base=statistics.median(float(r[4]) for r in rounds),
+                              ours=statistics.median(float(r[6]) for r in rounds), median=float(m[3]),
+                              low=float(m[4]), high=float(m[5]))
+    errors = {m[1]: Figures(original=float(m[2]), original_spp=int(m[3]), seconds=float(m[4]) if m[4] else None,
+                            ours=float(m[5]), ours_spp=int(m[6]), ratio=float(m[7])) for m in found["error"]}
+    return Figures(rates=rates, errors=errors, machine=found["machine"][-1][1],
+                   settings=found["settings"][-1][1], load=found["load"][-1][1] if found["load"] else None,
+                   reference=found["reference"][-1][1] if found["reference"] else None)
+
+
+def original_summary(path):
+    """Chapter 11's table of every ratio to the lecture's original code: each algorithm
+    with the engine and with the lesson against the original (lt-connect, which the
+    original lacks, the engine against the lesson), then the BDPT's relMSE at equal
+    samples and at equal time, from tools/bench-original's output."""
+    names = {"bdpt": "BDPT", "pt": "path tracer", "lt": "light tracer (`lt`)",
+             "lt-connect": "light tracer with connections"}
+    f = original_rates(path)
+    cog.outl(f"Measured on: {f.machine}; {f.settings}" + (f"; load {f.load}." if f.load else "."))
+    cog.outl("")
+    cog.outl("| | code | against | its rate | edubpt's rate | edubpt / it (range) |")
+    cog.outl("|---|---|---|---|---|---|")
+    for name, r in f.rates.items():
+        algo = name.removesuffix("-lesson")
+        code = "the lesson" if name.endswith("-lesson") else "the engine"
+        against = "the original" if r.base_name == "original" else "the lesson"
+        cog.outl(f"| {names.get(algo, algo)} | {code} | {against} | {r.base:.3g} M {r.unit}/s "
+                 f"| {r.ours:.3g} M {r.unit}/s | **{r.median:.2f}** ({r.low:.2f}–{r.high:.2f}) |")
+    if not f.errors:
+        return
+    cog.outl("")
+    cog.outl(f"The reference: {f.reference}.")
+    cog.outl("")
+    cog.outl("| BDPT, relMSE of luminance | the original | edubpt's engine | edubpt / original |")
+    cog.outl("|---|---|---|---|")
+    for kind, e in f.errors.items():
+        when = f"equal time ({e.seconds:.3g} s)" if kind == "time" else "equal samples"
+        cog.outl(f"| {when} | {e.original:.3g} ({e.original_spp} spp) | {e.ours:.3g} ({e.ours_spp} spp) "
+                 f"| **{e.ratio:.3f}** |")
+
+
+def original_text(path, template):
+    """`template` formatted with tools/bench-original's figures (original_rates):
+    "{rates[bdpt].median:.2f}", "{errors[time].ratio:.3f}"."""
+    for line in template.format_map(original_rates(path).__dict__).split("\n"):
+        cog.outl(line)
+
+
+def bdpt_profile(path):
+    """tools/profile-bdpt's lines: Figures(settings, total, functions [(name, percent,
+    per_sample)], parts {name: Figures(percent, per_sample)})."""
+    found = matching_lines(path, settings=re.compile(r"^profile: (.*)$"),
+                           total=re.compile(r"^total: (\d+) instructions per sample$"),
+                           function=re.compile(r"^function: (.+?) \| ([\d.]+) % \| (-?\d+) per sample$"),
+                           part=re.compile(r"^part: (.+?) \| ([-\d.]+) % \| (-?\d+) per sample$"))
+    if not found["settings"] or not found["total"] or not found["function"] or not found["part"]:
+        cog.error(f"{path}: not the output of tools/profile-bdpt")
+    return Figures(settings=found["settings"][-1][1], total=int(found["total"][-1][1]),
+                   functions=[(m[1], float(m[2]), int(m[3])) for m in found["function"]],
+                   parts={m[1]: Figures(percent=float(m[2]), per_sample=int(m[3])) for m in found["part"]})
+
+
+def profile_table(path, what="parts"):
+    """Chapter 11's breakdown of the engine's BDPT sample (tools/profile-bdpt): its
+    parts (what="parts") or its functions (what="functions"), share and instructions."""
+    f = bdpt_profile(path)
+    if what == "parts":
+        cog.outl(f"Counted: {f.settings}; {f.total} instructions per sample in all.")
+        cog.outl("")
+        cog.outl("| part of the sample | share of its instructions | instructions per sample |")
+        cog.outl("|---|---|---|")
+        for name, part in f.parts.items():
+            cog.outl(f"| {name} | **{part.percent:.1f} %** | {part.per_sample} |")
+        return
+    cog.outl("| function (what LTO left of it) | share | instructions per sample |")
+    cog.outl("|---|---|---|")
+    for name, percent, per_sample in f.functions:
+        cog.outl(f"| `{name}` | {percent:.1f} % | {per_sample} |")
+
+
+def profile_text(path, template):
+    """`template` formatted with tools/profile-bdpt's figures: "{total}",
+    "{parts[shadow rays].percent:.0f}"."""
+    for line in template.format_map(bdpt_profile(path).__dict__).split("\n"):
+        cog.outl(line)
 
 
 def bench_table(path):

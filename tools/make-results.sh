@@ -19,8 +19,10 @@
 # Time is CPU time / threads (--clock cpu), so a busy machine gives the same numbers,
 # only later. With the defaults: 12 + 10 runs of 3 s and 3 references of 24 s, about
 # 2.5 min on 2 free cores. The benchmark (build/edubpt bench) measures wall time.
-# EDUBPT_ORIGINAL=DIR, a checkout of https://github.com/githole/edubpt, also times the
-# lecture's original code against this one (tools/bench-original, 5 rounds, about 3 min).
+# tools/profile-bdpt counts the engine's BDPT's instructions by function with callgrind
+# (chapters/results/profile-bdpt.txt). EDUBPT_ORIGINAL=DIR, a checkout of
+# https://github.com/githole/edubpt, also times the lecture's original code against this
+# one and compares their errors at equal time (tools/bench-original, 3 rounds, about 4 min).
 set -eu
 cd "$(dirname "$0")/.."
 SPEED_ONLY= CONVERGENCE_ONLY=
@@ -73,9 +75,12 @@ cat chapters/results/bench.txt
 # Each technique of the engine against the code it replaces, one thread, 5 rounds.
 "$ENGINE" --rounds 5 --seconds 0.2 > chapters/results/engine-kernels.txt
 cat chapters/results/engine-kernels.txt
+# Where the engine's BDPT spends its instructions (callgrind, on its own build: about 2 min).
+tools/profile-bdpt > chapters/results/profile-bdpt.txt
+cat chapters/results/profile-bdpt.txt
 # With a checkout of the lecture's original code (EDUBPT_ORIGINAL=DIR), both timed in turns.
 if [ -n "${EDUBPT_ORIGINAL:-}" ]; then
-  tools/bench-original "$EDUBPT_ORIGINAL" --rounds 5 > chapters/results/bench-original.txt
+  tools/bench-original "$EDUBPT_ORIGINAL" --rounds 3 > chapters/results/bench-original.txt
   cat chapters/results/bench-original.txt
 fi
 tools/excerpts sync >/dev/null  # the speed tables of chapters 10 and 11 are made from these files
