@@ -400,6 +400,13 @@ TEST_CASE("bench-original times the original code and edubpt in turns and prints
     const Run bad = run_process("tools/bench-original", {"/nonexistent"});
     CHECK(bad.status == 2);
     CHECK(bad.err.find("/nonexistent/render.h") != std::string::npos);
+    // Bad options: one line, exit status 2.
+    for (const char* option : {"--resolution 0x24", "--resolution 32", "--reference-spp 3", "--rounds 0"}) {
+        CAPTURE(option);
+        const Run wrong = run_process("tools/bench-original", words(std::string("tests/support/original_stub ") + option));
+        CHECK(wrong.status == 2);
+        CHECK(wrong.err_lines() == 1);
+    }
 }
 
 TEST_CASE("bench-compare times two builds in turns and prints new / old per algorithm" * doctest::test_suite("slow")) {
