@@ -27,6 +27,7 @@ KERNELS = {
     ("src/engine/bdpt_engine.cpp", "connect_subpaths"): "the four-lane connections of one sample",
     ("src/engine/bdpt_engine.cpp", "bdpt_row"): "one row of BDPT samples, four pixels at a time",
     ("src/engine/four_paths.cpp", "path_trace_row"): "one row of paths, four in flight",
+    ("src/engine/light_tracing_engine.cpp", "light_trace_row"): "one row of light subpaths, four in flight",
 }
 
 DIRECTORIES = ("src", "viewer")

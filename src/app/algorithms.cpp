@@ -8,6 +8,7 @@
 #include "light_tracing/light_tracer.h"
 #include "engine/bdpt_engine.h"
 #include "engine/four_paths.h"
+#include "engine/light_tracing_engine.h"
 #include "path_tracing/path_tracer.h"
 
 namespace edubpt {
@@ -41,14 +42,18 @@ PixelEstimator make_estimator(const std::string& name, const Scene& scene, const
         });
     }
     if (name == "lt" || name == "lt-connect") {
-        auto lights = std::make_shared<LightSampler>(scene);
-        if (name == "lt")
-            return [&scene, &camera, lights](int, int, SampleContext& ctx) {
-                return light_trace_lens_hits(scene, camera, *lights, ctx);
-            };
-        return [&scene, &camera, lights](int, int, SampleContext& ctx) {
-            return light_trace_connect(scene, camera, *lights, ctx);
+        auto lt = std::make_shared<const LightTracerEngineContext>(scene, camera);
+        const bool connect = name == "lt-connect";
+        PixelEstimator::One one = [lt, connect](int, int, SampleContext& ctx) {
+            return connect ? light_trace_connect(lt->scene, lt->camera, lt->lights, ctx)
+                           : light_trace_lens_hits(lt->scene, lt->camera, lt->lights, ctx);
         };
+        if (options.engine == Engine::Lesson) return PixelEstimator(one, {});  // one light subpath at a time
+        return PixelEstimator(one, [lt, connect](RowContext& row, Vec3* out) {
+            // the engine: four light subpaths in flight
+            if (connect) light_trace_connect_row(*lt, row, out);
+            else light_trace_lens_hits_row(*lt, row, out);
+        });
     }
     if (name == "bdpt") {
         BdptSettings settings;

@@ -20,7 +20,8 @@ LaneVec3 CameraLanes::focus_point(const Camera& c, const LaneVec3& x_sensor) {
     return c.lens_center_ + (c.lens_center_ - x_sensor) * c.A_over_B_;
 }
 
-CameraLanes::Projection CameraLanes::project(const Camera& c, const Vec3& x0, const LaneVec3& x1) {
+template <class X0>
+CameraLanes::Projection CameraLanes::project_lanes(const Camera& c, const X0& x0, const LaneVec3& x1) {
     const LaneVec3 d = x1 - x0;
     const Lanes axial = dot(d, c.axis_);
     const LaneVec3 x_focus = x0 + d * (c.A_ / axial);
@@ -36,6 +37,14 @@ CameraLanes::Projection CameraLanes::project(const Camera& c, const Vec3& x0, co
     const LaneMask last_x = LaneMask{} + (c.width_ - 1), last_y = LaneMask{} + (c.height_ - 1);
     return {on_sensor, px < last_x ? px : last_x, py < last_y ? py : last_y, axial, dot(d, d),
             length_squared(x0 - x_sensor)};
+}
+
+CameraLanes::Projection CameraLanes::project(const Camera& c, const Vec3& x0, const LaneVec3& x1) {
+    return project_lanes(c, x0, x1);
+}
+
+CameraLanes::Projection CameraLanes::project(const Camera& c, const LaneVec3& x0, const LaneVec3& x1) {
+    return project_lanes(c, x0, x1);
 }
 
 Lanes CameraLanes::importance(const Camera& c, const Projection& p) {

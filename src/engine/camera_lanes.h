@@ -23,6 +23,8 @@ struct CameraLanes {
         Lanes axial, dist2, sensor_dist2;
     };
     static Projection project(const Camera& c, const Vec3& x0, const LaneVec3& x1);
+    // The same from four lens points, lane k from lane k of x0 (the light tracer's t = 1).
+    static Projection project(const Camera& c, const LaneVec3& x0, const LaneVec3& x1);
     static Lanes importance(const Camera& c, const Projection& p);
     // direction_pdf_w() moved to the area at x1 (to_area_pdf), given cos_x1_dist =
     // |x1 - x0| cos at x1: pdf_sensor_a B^2 cos_x1_dist / axial^3, without a square
@@ -31,6 +33,11 @@ struct CameraLanes {
     static Lanes area_pdf(const Camera& c, const Projection& p, double pdf_sensor_a, Lanes cos_x1_dist);
     // The lanes where intersect_lens() finds a lens point.
     static LaneMask crosses_lens(const Camera& c, const LaneVec3& origin, const LaneVec3& dir, Lanes t_max);
+
+private:
+    // project() in each lane, from one lens point or from four (X0: Vec3 or LaneVec3).
+    template <class X0>
+    static Projection project_lanes(const Camera& c, const X0& x0, const LaneVec3& x1);
 };
 
 }  // namespace edubpt
