@@ -111,6 +111,44 @@ TEST_CASE("MIS weights of the renderer's paths: sum to 1, recurrence = explicit 
     }
 }
 
+TEST_CASE("the lesson's pdfs, stored on the subpaths' vertices and completed per connection, are path_pdfs' bits") {
+    // strategy_path_pdfs (src/bdpt/lesson.cpp) takes each vertex's pdf in its own
+    // subpath's direction from the vertex and computes only the others; path_pdfs
+    // computes all of them from the path's geometry. The same calls of pdf_area
+    // with the same points: the same bits, for every kind of strategy.
+    long by_kind[4] = {};  // s = 0, t = 0, t = 1, s and t >= 1, over all scenes
+    for (const char* file : {"scenes/cornell.toml", "scenes/cornell-pinhole.toml", "scenes/small-light-glass.toml"}) {
+        CAPTURE(std::string(file));
+        Scene scene = small_scene(file, 16, 12);
+        if (scene.camera.lens_radius > 0) scene.camera.lens_radius = 25;  // wide: t = 0 crossings
+        scene.prepare();
+        const Camera camera(scene.camera);
+        const LightSampler lights(scene);
+        BdptSettings settings;
+        long records = 0, differing = 0;
+        settings.inspect = [&](const ConnectionRecord& r) {
+            ++records;
+            ++by_kind[r.s == 0 ? 0 : r.t == 0 ? 1 : r.t == 1 ? 2 : 3];
+            const PathPdfs scratch = path_pdfs(scene, camera, lights, r.path);
+            differing += scratch.light != r.pdfs.light || scratch.eye != r.pdfs.eye ||
+                         scratch.specular != r.pdfs.specular;
+        };
+        const BdptContext bc(scene, camera, settings);
+        SampleCounters counters;
+        SplatBuffer splats;
+        for (int pass = 0; pass < 2; ++pass)
+            for (int py = 0; py < camera.height(); ++py)
+                for (int px = 0; px < camera.width(); ++px) {
+                    SampleContext ctx{Rng(3, pixel_stream(pass, std::uint64_t(py) * camera.width() + px)), counters,
+                                      splats, 0};
+                    bdpt_lesson_pixel(bc, px, py, ctx);
+                }
+        CHECK(records > 500);
+        CHECK(differing == 0);
+    }
+    for (long n : by_kind) CHECK(n > 0);
+}
+
 TEST_CASE("MIS weights of random paths: sum to 1 and the recurrence equals the explicit pdfs") {
     // Paths that no renderer made: random points on random spheres of the box.
     const Scene scene = small_scene("scenes/cornell.toml", 16, 12);

@@ -1,7 +1,7 @@
 // The contract between the two layers (chapter "Making it fast"): with the same
 // random numbers, the engine's BDPT (lanes, rows, cached MIS sums) and the
-// lesson's (src/bdpt/lesson.cpp, plain code that recomputes every pdf of every
-// path) build the same subpaths and give every connection (s, t) of every
+// lesson's (src/bdpt/lesson.cpp, plain code that computes every path's pdfs
+// and weight by the lecture's formulas) build the same subpaths and give every connection (s, t) of every
 // sample the same contribution and the same MIS weight, to a relative 1e-9;
 // their images agree pixel by pixel to the same 1e-9.
 #include <doctest/doctest.h>

@@ -57,10 +57,20 @@ double mis_weight(const PathPdfs& pdfs, int s, Heuristic h);
 double mis_weight_explicit(const PathPdfs& pdfs, int s, Heuristic h);
 // ANCHOR_END: mis_weight_decl
 
+// The lecture's calc_pdf_A: the area pdf with which the subpath at `from`
+// (reached from `prev`, null at a subpath's first vertex) makes the vertex `to`,
+// Russian roulette included; and whether z is a mirror or glass vertex.
+double pdf_area(const Scene& scene, const Camera& camera, const PathPoint& from, const PathPoint* prev,
+                const PathPoint& to);
+bool is_specular_point(const Scene& scene, const PathPoint& z);
+
 // The pdfs of a complete path, computed from its geometry alone (z[0] must be on
 // an emitter, z[k] on the lens). Independent of how the renderer keeps them.
 PathPdfs path_pdfs(const Scene& scene, const Camera& camera, const LightSampler& lights,
                    const std::vector<PathPoint>& z);
+// The same into `out`, reusing its memory (the lesson's BDPT, once per connection).
+void path_pdfs(const Scene& scene, const Camera& camera, const LightSampler& lights,
+               const std::vector<PathPoint>& z, PathPdfs& out);
 
 // What the renderer did for one connection, for tests (BdptSettings::inspect).
 struct ConnectionRecord {

@@ -24,13 +24,16 @@ namespace {
 // ANCHOR: lesson_vertex
 // A vertex of a subpath (lecture Part 5): the point (position, normal, sphere,
 // and whether it is the lens, a light or a surface), the direction back along
-// its subpath, and the throughput the subpath carries on arrival: the product of
-// f cos / p over the vertices before it, divided by the first vertex's p_A.
+// its subpath, the throughput the subpath carries on arrival (the product of
+// f cos / p over the vertices before it, divided by the first vertex's p_A), and
+// the area pdf with which its subpath made it: the lecture's total_pdf_A is the
+// product of these over the subpath.
 struct Vertex {
     PathPoint point;
     Vec3 wo;          // unit vector to the previous vertex of its subpath
     Vec3 throughput;  // beta; its own f (BSDF, Le or W') comes at connection
     bool specular = false;
+    double pdf_a = 0;  // p_A as its subpath made it (calc_pdf_A from the vertex before)
 };
 using Subpath = std::vector<Vertex>;
 
@@ -61,8 +64,9 @@ void trace_subpath(const BdptContext& bc, SubpathKind kind, Vec3 dir, Vec3 throu
         }
         if (!hit || path.size() >= max_vertices) return;
         const Sphere& s = scene.spheres[hit->sphere];
-        path.push_back({{hit->position, hit->normal, hit->sphere, VertexRole::Surface}, -dir, throughput,
-                        s.is_specular()});
+        const PathPoint x{hit->position, hit->normal, hit->sphere, VertexRole::Surface};
+        const PathPoint* before_last = path.size() >= 2 ? &path[path.size() - 2].point : nullptr;
+        path.push_back({x, -dir, throughput, s.is_specular(), pdf_area(scene, camera, last, before_last, x)});
         if (kind == SubpathKind::Eye && path.size() >= max_vertices) return;
 
         if (!roulette_step(roulette_probability(scene, s), ctx.rng, throughput)) return;
@@ -83,7 +87,8 @@ void eye_subpath(const BdptContext& bc, int px, int py, SampleContext& ctx, Subp
     const Camera& camera = bc.camera;
     const CameraRay ray = sample_camera_ray(camera, double(px), double(py), ctx.rng);
     if (!camera.is_pinhole()) ++ctx.counters.lens_samples;
-    eye.push_back({{ray.origin, camera.axis(), -1, VertexRole::Lens}, Vec3(0), Vec3(1.0 / camera.lens_pdf_a())});
+    eye.push_back({{ray.origin, camera.axis(), -1, VertexRole::Lens}, Vec3(0), Vec3(1.0 / camera.lens_pdf_a()), false,
+                   camera.lens_pdf_a()});
     trace_subpath(bc, SubpathKind::Eye, ray.dir, Vec3(ray.weight), max_eye_vertices(bc.scene), ctx, eye, nullptr);
 }
 
@@ -92,7 +97,7 @@ void eye_subpath(const BdptContext& bc, int px, int py, SampleContext& ctx, Subp
 void light_subpath(const BdptContext& bc, SampleContext& ctx, Subpath& light, std::vector<LensCrossing>& crossings) {
     const LightSubpathStart start = start_light_subpath(bc.scene, bc.lights, ctx.rng);
     const LightPoint& y0 = start.y0;
-    light.push_back({{y0.p, y0.n, y0.sphere, VertexRole::Light}, Vec3(0), Vec3(1.0 / y0.pdf_a)});
+    light.push_back({{y0.p, y0.n, y0.sphere, VertexRole::Light}, Vec3(0), Vec3(1.0 / y0.pdf_a), false, y0.pdf_a});
     trace_subpath(bc, SubpathKind::Light, start.dir, start.throughput, max_light_vertices(bc.scene), ctx, light,
                   &crossings);
 }
@@ -101,37 +106,73 @@ void light_subpath(const BdptContext& bc, SampleContext& ctx, Subpath& light, st
 // ANCHOR: lesson_path_weight
 // The complete path of strategy (s, t), z_0 = y_0 ... z_{s-1} = y_{s-1},
 // z_s = x_{t-1} ... z_k = x_0, and its MIS weight: every vertex's two area pdfs
-// (path_pdfs, the lecture's calc_pdf_A) and the ratio recurrence over them
-// (mis_weight). The path's first vertex is where light leaves: for s = 0 the eye
-// subpath's last vertex, on a light.
-std::vector<PathPoint> join(const Subpath& light, int s, const Subpath& eye, int t) {
+// (strategy_path_pdfs) and the ratio recurrence over them (mis_weight). The
+// path's first vertex is where light leaves: for s = 0 the eye subpath's last
+// vertex, on a light. The path and its pdfs are written into the sample's
+// buffers (PathBuffers), which every connection of the sample reuses.
+struct PathBuffers {
     std::vector<PathPoint> z;
+    PathPdfs pdfs;
+};
+
+void join(const Subpath& light, int s, const Subpath& eye, int t, std::vector<PathPoint>& z) {
+    z.clear();
     for (int i = 0; i < s; ++i) z.push_back(light[i].point);
     for (int j = t - 1; j >= 0; --j) z.push_back(eye[j].point);
     z[0].role = VertexRole::Light;
-    return z;
 }
 
-// Weight the contribution c of strategy (s, t) for path z and hand it on: to
-// the pixel's own value, or splatted onto (px, py) when t <= 1.
-void add_path(const BdptContext& bc, ContributionSink& sink, int s, int t, const std::vector<PathPoint>& z,
-              const Vec3& c, bool splat, int px, int py) {
-    const PathPdfs pdfs = path_pdfs(bc.scene, bc.camera, bc.lights, z);
-    const double w = mis_weight(pdfs, s, bc.settings.heuristic);
-    if (bc.settings.inspect) bc.settings.inspect({s, t, z, pdfs, c, w});
+// Both area pdfs of every vertex of the path in path.z (lecture Part 6), for the
+// n_light light and n_eye eye subpath vertices it holds (a t = 0 path ends on the
+// lens point it crossed). Each subpath vertex's pdf in its own subpath's
+// direction was stored as the subpath was built (Vertex::pdf_a); every other
+// pdf depends on the connection and is computed here by calc_pdf_A (pdf_area),
+// as path_pdfs computes all of them from the geometry alone (test_bdpt.cpp holds
+// the two to each other, bit for bit).
+void strategy_path_pdfs(const BdptContext& bc, const Subpath& light, int n_light, const Subpath& eye, int n_eye,
+                        PathBuffers& path) {
+    const std::vector<PathPoint>& z = path.z;
+    const int k = static_cast<int>(z.size()) - 1;
+    PathPdfs& out = path.pdfs;
+    out.light.resize(k + 1);
+    out.eye.resize(k + 1);
+    out.specular.resize(k + 1);
+    for (int i = 0; i <= k; ++i) {  // light[i]: as z_{i-1} makes z_i
+        if (i < n_light) out.light[i] = light[i].pdf_a;
+        else if (i == 0) out.light[i] = bc.lights.position_pdf_a(z[0].sphere);  // s = 0: x_{t-1} as y0
+        else out.light[i] = pdf_area(bc.scene, bc.camera, z[i - 1], i >= 2 ? &z[i - 2] : nullptr, z[i]);
+    }
+    for (int i = k; i >= 0; --i) {  // eye[i]: as z_{i+1} makes z_i
+        if (k - i < n_eye) out.eye[i] = eye[k - i].pdf_a;
+        else if (i == k) out.eye[i] = bc.camera.lens_pdf_a();  // t = 0: the lens point
+        else out.eye[i] = pdf_area(bc.scene, bc.camera, z[i + 1], i + 2 <= k ? &z[i + 2] : nullptr, z[i]);
+    }
+    for (int i = 0; i <= k; ++i) out.specular[i] = is_specular_point(bc.scene, z[i]);
+}
+
+// Weight the contribution c of strategy (s, t) for the path in path.z, whose
+// pdfs are in path.pdfs, and hand it on: to the pixel's own value, or splatted
+// onto (px, py) when t <= 1.
+void add_path(const BdptContext& bc, ContributionSink& sink, int s, int t, PathBuffers& path, const Vec3& c,
+              bool splat, int px, int py) {
+    const double w = mis_weight(path.pdfs, s, bc.settings.heuristic);
+    if (bc.settings.inspect) bc.settings.inspect({s, t, path.z, path.pdfs, c, w});
     sink.add(s, t, c, w, splat, px, py);
 }
 // ANCHOR_END: lesson_path_weight
 
 // ANCHOR: lesson_s0
 // s = 0: the eye subpath itself reached a light at x_{t-1}; it sees Le there.
-void strategy_s0(const BdptContext& bc, const Subpath& eye, int t, ContributionSink& sink, int px, int py) {
+void strategy_s0(const BdptContext& bc, const Subpath& eye, int t, PathBuffers& path, ContributionSink& sink, int px,
+                 int py) {
     const Vertex& x = eye[t - 1];
     const Sphere& e = bc.scene.spheres[x.point.sphere];
     if (!e.is_emitter()) return;
     const Vec3 c = x.throughput * emitted_radiance(e, x.point.n, x.wo);
     if (is_black(c)) return;
-    add_path(bc, sink, 0, t, join({}, 0, eye, t), c, false, px, py);
+    join({}, 0, eye, t, path.z);
+    strategy_path_pdfs(bc, {}, 0, eye, t, path);
+    add_path(bc, sink, 0, t, path, c, false, px, py);
 }
 // ANCHOR_END: lesson_s0
 
@@ -139,7 +180,8 @@ void strategy_s0(const BdptContext& bc, const Subpath& eye, int t, ContributionS
 // t = 0: a light subpath segment crossed the lens at x0 (the lecture's light
 // tracer): the throughput already holds G / p_A(x0), only W' is left. It lands
 // on the pixel x0 and y_{s-2} image.
-void strategy_t0(const BdptContext& bc, const Subpath& light, const LensCrossing& crossing, ContributionSink& sink) {
+void strategy_t0(const BdptContext& bc, const Subpath& light, const LensCrossing& crossing, PathBuffers& path,
+                 ContributionSink& sink) {
     const int s = crossing.from + 2;
     if (longer_than_allowed(bc.scene, s, 0)) return;
     const Vertex& y = light[crossing.from];
@@ -147,9 +189,10 @@ void strategy_t0(const BdptContext& bc, const Subpath& light, const LensCrossing
     if (!proj) return;
     const Vec3 c = crossing.throughput * bc.camera.importance(*proj);
     if (is_black(c)) return;
-    std::vector<PathPoint> z = join(light, s - 1, {}, 0);
-    z.push_back({crossing.x0, bc.camera.axis(), -1, VertexRole::Lens});
-    add_path(bc, sink, s, 0, z, c, true, proj->px, proj->py);
+    join(light, s - 1, {}, 0, path.z);
+    path.z.push_back({crossing.x0, bc.camera.axis(), -1, VertexRole::Lens});
+    strategy_path_pdfs(bc, light, s - 1, {}, 0, path);
+    add_path(bc, sink, s, 0, path, c, true, proj->px, proj->py);
 }
 // ANCHOR_END: lesson_t0
 
@@ -170,7 +213,7 @@ Vec3 end_f(const Scene& scene, const Vertex& v, const Vec3& to) {
 // x0 (t = 1) is the importance W'(x0 -> y), and the path lands on the pixel y
 // images; zero when the segment is blocked (V in G, lecture 1.4).
 void strategy_connect(const BdptContext& bc, const Subpath& light, int s, const Subpath& eye, int t,
-                      ContributionSink& sink, int px, int py) {
+                      PathBuffers& path, ContributionSink& sink, int px, int py) {
     const Scene& scene = bc.scene;
     const Camera& camera = bc.camera;
     const Vertex& y = light[s - 1];
@@ -190,7 +233,9 @@ void strategy_connect(const BdptContext& bc, const Subpath& light, int s, const 
     ++sink.ctx.counters.rays;
     ++sink.ctx.counters.shadow_rays;
     if (!scene.visible(y.point.p, y.point.sphere, x.point.p, x.point.sphere)) return;
-    add_path(bc, sink, s, t, join(light, s, eye, t), c, t == 1, proj ? proj->px : px, proj ? proj->py : py);
+    join(light, s, eye, t, path.z);
+    strategy_path_pdfs(bc, light, s, eye, t, path);
+    add_path(bc, sink, s, t, path, c, t == 1, proj ? proj->px : px, proj ? proj->py : py);
 }
 // ANCHOR_END: lesson_connect
 
@@ -209,12 +254,13 @@ Vec3 bdpt_lesson_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx
 
     const Camera& camera = bc.camera;
     ContributionSink sink{bc, ctx, std::size_t(py) * camera.width() + px, {}, 1.0 / camera.pixel_count()};
+    PathBuffers path;  // for every connection of this sample
     const int n_eye = static_cast<int>(eye.size()), n_light = static_cast<int>(light.size());
-    for (int t = 2; t <= n_eye; ++t) strategy_s0(bc, eye, t, sink, px, py);
-    for (const LensCrossing& crossing : crossings) strategy_t0(bc, light, crossing, sink);
+    for (int t = 2; t <= n_eye; ++t) strategy_s0(bc, eye, t, path, sink, px, py);
+    for (const LensCrossing& crossing : crossings) strategy_t0(bc, light, crossing, path, sink);
     for (int t = 1; t <= n_eye; ++t)
         for (int s = 1; s <= n_light && !longer_than_allowed(bc.scene, s, t); ++s)
-            strategy_connect(bc, light, s, eye, t, sink, px, py);
+            strategy_connect(bc, light, s, eye, t, path, sink, px, py);
     return sink.own_value;
 }
 // ANCHOR_END: lesson_sample

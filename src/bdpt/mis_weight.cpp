@@ -111,6 +111,8 @@ double surface_pdf_w(const Sphere& s, const Vec3& n, const Vec3& wo, const Vec3&
     return 0.0;
 }
 
+}  // namespace
+
 bool is_specular_point(const Scene& scene, const PathPoint& z) {
     return z.role == VertexRole::Surface && scene.spheres[z.sphere].is_specular();
 }
@@ -149,16 +151,13 @@ double pdf_area(const Scene& scene, const Camera& camera, const PathPoint& from,
 }
 // ANCHOR_END: pdf_area
 
-}  // namespace
-
 // ANCHOR: path_pdfs
 // Both area pdfs of every vertex of z (lecture Part 6): light[i] as z_{i-1}
 // makes z_i, eye[i] as z_{i+1} makes it; at the ends the light's position pdf
-// and the lens pdf.
-PathPdfs path_pdfs(const Scene& scene, const Camera& camera, const LightSampler& lights,
-                   const std::vector<PathPoint>& z) {
+// and the lens pdf. Written into `out`, whose arrays keep their memory.
+void path_pdfs(const Scene& scene, const Camera& camera, const LightSampler& lights,
+               const std::vector<PathPoint>& z, PathPdfs& out) {
     const int k = static_cast<int>(z.size()) - 1;
-    PathPdfs out;
     out.light.resize(k + 1);
     out.eye.resize(k + 1);
     out.specular.resize(k + 1);
@@ -169,8 +168,14 @@ PathPdfs path_pdfs(const Scene& scene, const Camera& camera, const LightSampler&
     for (int i = k - 1; i >= 0; --i)
         out.eye[i] = pdf_area(scene, camera, z[i + 1], i + 2 <= k ? &z[i + 2] : nullptr, z[i]);
     for (int i = 0; i <= k; ++i) out.specular[i] = is_specular_point(scene, z[i]);
-    return out;
 }
 // ANCHOR_END: path_pdfs
+
+PathPdfs path_pdfs(const Scene& scene, const Camera& camera, const LightSampler& lights,
+                   const std::vector<PathPoint>& z) {
+    PathPdfs out;
+    path_pdfs(scene, camera, lights, z, out);
+    return out;
+}
 
 }  // namespace edubpt
