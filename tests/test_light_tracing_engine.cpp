@@ -125,7 +125,7 @@ int check_images(const Case& c, int passes) {
         options.passes = passes;
         options.threads = 2;
         AlgorithmOptions fast, lesson;
-        lesson.engine = Engine::Lesson;
+        lesson.code = CodePath::Lesson;
         const PixelEstimator a = make_estimator(algorithm, scene, camera, fast);
         const PixelEstimator b = make_estimator(algorithm, scene, camera, lesson);
         REQUIRE(a.row());
