@@ -12,6 +12,7 @@
 #include "app/bdpt_renderer.h"
 #include "bdpt/bdpt.h"
 #include "engine/bdpt_engine.h"
+#include "support/relative_difference.h"
 #include "support/test_scenes.h"
 
 using namespace edubpt;
@@ -66,14 +67,6 @@ void for_each_case(F&& f) {
 }
 constexpr double kTolerance = 1e-9;
 
-// |a - b| relative to the larger of the two (0 when both are 0).
-double relative(double a, double b) {
-    const double m = std::max(std::abs(a), std::abs(b));
-    return m > 0 ? std::abs(a - b) / m : 0.0;
-}
-double relative(const Vec3& a, const Vec3& b) {
-    return std::max({relative(a.x, b.x), relative(a.y, b.y), relative(a.z, b.z)});
-}
 // Positions: relative to their size, and at least to 1 (a point near the origin).
 double position_difference(const Vec3& a, const Vec3& b) {
     const auto largest = [](const Vec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); };

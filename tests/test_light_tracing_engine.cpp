@@ -12,6 +12,7 @@
 
 #include "app/algorithms.h"
 #include "engine/light_tracing_engine.h"
+#include "support/relative_difference.h"
 #include "support/test_scenes.h"
 
 using namespace edubpt;
@@ -20,14 +21,6 @@ using namespace edubpt::testing;
 namespace {
 
 constexpr double kTolerance = 1e-9;
-
-double relative(double a, double b) {
-    const double m = std::max(std::abs(a), std::abs(b));
-    return m > 0 ? std::abs(a - b) / m : 0.0;
-}
-double relative(const Vec3& a, const Vec3& b) {
-    return std::max({relative(a.x, b.x), relative(a.y, b.y), relative(a.z, b.z)});
-}
 
 struct Case {
     const char* file;
