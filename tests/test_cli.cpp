@@ -364,14 +364,14 @@ TEST_CASE("bench-original times the original code and edubpt in turns and prints
     ProcessOptions this_build;
     this_build.env = {{"EDUBPT_BUILD", EDUBPT_BINARY_DIR}};
     for (const std::string& line :
-         output_lines("tools/bench-original", words("tests/support/original_stub --rounds 1 --seconds 0.2 --spp 2"),
-                      this_build)) {
+         output_lines("tools/bench-original",
+                      words("tests/support/original_stub --rounds 1 --seconds 0.2 --spp 2 --lesson"), this_build)) {
         // "round 1: bdpt  original 2.612 M samples/s  edubpt 1.213 M samples/s  ratio 0.46"
         rounds += check_round_line(line, "original", "edubpt", "ratio", 0.006);  // printed with 2 decimals
         if (line.find("edubpt / original: median") != std::string::npos) ++medians;
     }
-    CHECK(rounds == 2);  // bdpt and pt
-    CHECK(medians == 2);
+    CHECK(rounds == 3);  // bdpt, pt and (--lesson) bdpt-lesson
+    CHECK(medians == 3);
     // Not a checkout of the original: exit status 2, and the file it looked for.
     const Run bad = run_process("tools/bench-original", {"/nonexistent"});
     CHECK(bad.status == 2);

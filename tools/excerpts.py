@@ -177,6 +177,28 @@ def bench_table(path):
              f"fast everything else became, the rays alone would allow at most {most} M samples a second.")
 
 
+def lesson_original_table(path):
+    """Chapter 11's figure of the lesson's BDPT against the lecture's original code:
+    the `bdpt-lesson` rounds and median that `tools/bench-original --lesson` printed."""
+    machine = re.compile(r"^machine: (.*)$")
+    round_line = re.compile(r"^round (\d+): bdpt-lesson\s+original ([\d.]+) M samples/s\s+edubpt ([\d.]+) M "
+                            r"samples/s\s+ratio ([\d.]+)")
+    median = re.compile(r"^bdpt-lesson\s+edubpt / original: median ([\d.]+) \(range ([\d.]+)-([\d.]+)")
+    found = matching_lines(path, machine=machine, round=round_line, median=median)
+    if not found["machine"] or not found["round"] or not found["median"]:
+        cog.error(f"{path}: no `bdpt-lesson` lines of `tools/bench-original --lesson`")
+    cog.outl(f"Measured on: {found['machine'][-1][1]}, {len(found['round'])} rounds, the BDPT at 8 samples per "
+             f"pixel (the original) against `edubpt bench --engines lesson`, in turns.")
+    cog.outl("")
+    cog.outl("| round | the original's BDPT | the lesson's BDPT | lesson / original |")
+    cog.outl("|---|---|---|---|")
+    for m in found["round"]:
+        number, original, ours, ratio = m.groups()
+        cog.outl(f"| {number} | {float(original):.3g} M samples/s | {float(ours):.3g} M samples/s | {ratio} |")
+    mid, low, high = found["median"][-1].groups()
+    cog.outl(f"| median | | | **{mid}** ({low}–{high}) |")
+
+
 # ---------------------------------------------------------------------------
 # Chapter 11's speed figures: `edubpt bench --engines fast,lesson` (bench.txt) and
 # build/chapters/engine (engine-kernels.txt), both written by tools/make-results.sh.

@@ -20,7 +20,8 @@
 # only later. With the defaults: 12 + 10 runs of 3 s and 3 references of 24 s, about
 # 2.5 min on 2 free cores. The benchmark (build/edubpt bench) measures wall time.
 # EDUBPT_ORIGINAL=DIR, a checkout of https://github.com/githole/edubpt, also times the
-# lecture's original code against this one (tools/bench-original, 5 rounds, about 3 min).
+# lecture's original code against this one, the engine and the lesson's BDPT (tools/bench-original
+# --lesson, 5 rounds, about 5 min).
 set -eu
 cd "$(dirname "$0")/.."
 SPEED_ONLY= CONVERGENCE_ONLY=
@@ -75,7 +76,7 @@ cat chapters/results/bench.txt
 cat chapters/results/engine-kernels.txt
 # With a checkout of the lecture's original code (EDUBPT_ORIGINAL=DIR), both timed in turns.
 if [ -n "${EDUBPT_ORIGINAL:-}" ]; then
-  tools/bench-original "$EDUBPT_ORIGINAL" --rounds 5 > chapters/results/bench-original.txt
+  tools/bench-original "$EDUBPT_ORIGINAL" --rounds 5 --lesson > chapters/results/bench-original.txt
   cat chapters/results/bench-original.txt
 fi
 tools/excerpts sync >/dev/null  # the speed tables of chapters 10 and 11 are made from these files
