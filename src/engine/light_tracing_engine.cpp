@@ -105,6 +105,12 @@ void light_trace_row(const LightTracerEngineContext& lt, RowContext& row, Vec3* 
             lt.lens_enclosing ? lt.scene_lanes.enclosing_spheres(y0.p, y0.sphere) : 0;
         keep(subpath, proj->px, proj->py, c, y0.p, y0.sphere, x0, enclosing);
     };
+    // t = 1: the lens points of four subpaths at once (CameraLanes::sample_lens, each
+    // lane from its subpath's stream, with Camera::sample_lens' bits), handed out one
+    // by one with the stream as it stands after them.
+    LaneRng lens_rng{};
+    LaneVec3 lens_points{};
+    int lens_first = -4;  // the subpath of lane 0 of lens_points
     auto start = [&](int k) {  // the next light subpath in lane k
         while (next_subpath < row.width) {
             const int i = next_subpath++;
@@ -112,7 +118,13 @@ void light_trace_row(const LightTracerEngineContext& lt, RowContext& row, Vec3* 
             Rng stream = row.pixel_rng(i);
             Vec3 x0;
             if constexpr (kConnect) {
-                x0 = camera.sample_lens(stream);
+                if (i >= lens_first + 4) {
+                    lens_first = i;
+                    for (int j = 0; j < 4; ++j) lens_rng.state[j] = row.pixel_rng(i + j).state();
+                    lens_points = CameraLanes::sample_lens(camera, lens_rng);
+                }
+                x0 = lane(lens_points, i - lens_first);
+                stream = lane_rng_stream(lens_rng, i - lens_first);
                 set_lane(lens_point, k, x0);
                 if (!camera.is_pinhole()) ++row.counters.lens_samples;
             }
