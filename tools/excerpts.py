@@ -142,8 +142,8 @@ def original_table(path):
 
 def original_rates(path):
     """Every line of tools/bench-original's output: {name: Figures(base, base_name, unit,
-    ours, median, low, high)} per rate line (bdpt, bdpt-lesson, pt, ..., lt-connect: the
-    medians of each rate over the rounds), the equal-samples and equal-time errors
+    ours, median, low, high, rounds)} per rate line (bdpt, bdpt-lesson, pt, ..., lt-connect: the
+    medians of each rate over the rounds, and each round's Figures(number, base, ours, ratio)), the equal-samples and equal-time errors
     {kind: Figures(original, ours, ratio, original_spp, ours_spp, seconds)}, the machine,
     the settings and the reference's line."""
     round_line = re.compile(r"^round (\d+): (\S+)\s+(original|lesson)\s+([\d.]+) M (.+?)/s\s+edubpt ([\d.]+) M "
@@ -166,7 +166,9 @@ def original_rates(path):
             cog.error(f"{path}: a median of {m[1]} without its rounds")
         rates[m[1]] = Figures(base_name=m[2], unit=rounds[0][5], base=statistics.median(float(r[4]) for r in rounds),
                               ours=statistics.median(float(r[6]) for r in rounds), median=float(m[3]),
-                              low=float(m[4]), high=float(m[5]))
+                              low=float(m[4]), high=float(m[5]),
+                              rounds=[Figures(number=int(r[1]), base=float(r[4]), ours=float(r[6]), ratio=float(r[7]))
+                                      for r in rounds])
     errors = {m[1]: Figures(original=float(m[2]), original_spp=int(m[3]), seconds=float(m[4]) if m[4] else None,
                             ours=float(m[5]), ours_spp=int(m[6]), ratio=float(m[7])) for m in found["error"]}
     return Figures(rates=rates, errors=errors, machine=found["machine"][-1][1],
@@ -287,6 +289,22 @@ def bench_table(path):
     cog.outl(f"A BDPT sample casts {own} rays of its own and {shadow} shadow rays. At the bare rates (its own "
              f"four at once, its shadow rays as `visible_segments`) they take {percent} % of its time: however "
              f"fast everything else became, the rays alone would allow at most {most} M samples a second.")
+
+
+def lesson_original_table(path):
+    """Chapter 11's figure of the lesson's BDPT against the lecture's original code:
+    the `bdpt-lesson` rounds and median of tools/bench-original's output (original_rates)."""
+    f = original_rates(path)
+    lesson = f.rates.get("bdpt-lesson")
+    if not lesson or lesson.base_name != "original":
+        cog.error(f"{path}: no `bdpt-lesson` lines of tools/bench-original")
+    cog.outl(f"Measured on: {f.machine}; {f.settings}" + (f"; load {f.load}." if f.load else "."))
+    cog.outl("")
+    cog.outl("| round | the original's BDPT | the lesson's BDPT | lesson / original |")
+    cog.outl("|---|---|---|---|")
+    for r in lesson.rounds:
+        cog.outl(f"| {r.number} | {r.base:.3g} M samples/s | {r.ours:.3g} M samples/s | {r.ratio:.2f} |")
+    cog.outl(f"| median | | | **{lesson.median:.2f}** ({lesson.low:.2f}–{lesson.high:.2f}) |")
 
 
 # ---------------------------------------------------------------------------

@@ -22,7 +22,8 @@
 # tools/profile-bdpt counts the engine's BDPT's instructions by function with callgrind
 # (chapters/results/profile-bdpt.txt). EDUBPT_ORIGINAL=DIR, a checkout of
 # https://github.com/githole/edubpt, also times the lecture's original code against this
-# one and compares their errors at equal time (tools/bench-original, 3 rounds, about 4 min).
+# one, the engine and the lesson's code, and compares their errors at equal time
+# (tools/bench-original, 3 rounds at 320x240, about 4 min).
 set -eu
 cd "$(dirname "$0")/.."
 SPEED_ONLY= CONVERGENCE_ONLY=
@@ -80,7 +81,7 @@ tools/profile-bdpt > chapters/results/profile-bdpt.txt
 cat chapters/results/profile-bdpt.txt
 # With a checkout of the lecture's original code (EDUBPT_ORIGINAL=DIR), both timed in turns.
 if [ -n "${EDUBPT_ORIGINAL:-}" ]; then
-  tools/bench-original "$EDUBPT_ORIGINAL" --rounds 3 > chapters/results/bench-original.txt
+  tools/bench-original "$EDUBPT_ORIGINAL" --rounds 3 --resolution 320x240 > chapters/results/bench-original.txt
   cat chapters/results/bench-original.txt
 fi
 tools/excerpts sync >/dev/null  # the speed tables of chapters 10 and 11 are made from these files
