@@ -194,7 +194,7 @@ TEST_CASE("bad flags: a clear message, exit 2, no output") {
     const fs::path dir = edubpt::testing::scratch_dir("cli", "bad-flags");
     const std::string out = (dir / "out.png").string();
     for (const char* flags : {"--spp -3", "--algo nope", "--threads -1", "--time -1", "--spp many",
-                                     "--no-russian-roulette", "--frobnicate", "--engine turbo"}) {
+                                     "--no-russian-roulette", "--frobnicate", "--engine turbo", "--sampler halton"}) {
         CAPTURE(flags);
         const Run r = run("render scenes/cornell.toml -q -o " + out + " " + flags);
         CHECK(r.status == 2);

@@ -101,7 +101,7 @@ struct SampleTrace {
     std::map<std::pair<int, int>, Connection> connections;
     Vec3 value;
     std::vector<SplatBuffer::Entry> splats;
-    std::uint64_t rng_after = 0;  // where its random stream stands: the same draws
+    Rng::State rng_after{};  // where its random stream stands: the same draws
     SampleCounters counters;
 };
 
@@ -117,11 +117,12 @@ public:
         context_ = std::make_unique<BdptContext>(scene, camera, settings);
         engine_context_ = std::make_unique<BdptEngineContext>(*context_);
     }
-    SampleTrace sample(int px, int py, std::int64_t pass, std::uint64_t seed) {
+    SampleTrace sample(int px, int py, std::int64_t pass, std::uint64_t seed, Sampler sampler) {
         trace_ = {};
         SplatBuffer splats;
         const int width = context_->camera.width();
-        SampleContext ctx{Rng(seed, pixel_stream(pass, std::uint64_t(py) * width + px)), trace_.counters, splats, 0};
+        SampleContext ctx{Rng::for_pixel(sampler, seed, pass, std::uint64_t(py) * width + px), trace_.counters,
+                          splats, 0};
         trace_.value = engine_ == Engine::Lesson ? bdpt_lesson_pixel(*context_, px, py, ctx)
                                                  : bdpt_pixel(*engine_context_, px, py, ctx);
         trace_.splats = splats.entries();
@@ -146,7 +147,10 @@ struct ContractFigures {
 
 void compare(const SampleTrace& fast, const SampleTrace& lesson, ContractFigures& f) {
     ++f.samples;
-    if (fast.rng_after != lesson.rng_after || fast.connections.size() != lesson.connections.size() ||
+    const auto same_stream = [](const Rng::State& a, const Rng::State& b) {
+        return a.counter == b.counter && a.key == b.key && a.pass == b.pass && a.sampler == b.sampler;
+    };
+    if (!same_stream(fast.rng_after, lesson.rng_after) || fast.connections.size() != lesson.connections.size() ||
         fast.splats.size() != lesson.splats.size()) {
         ++f.mismatched_samples;
         return;
@@ -179,25 +183,27 @@ void compare(const SampleTrace& fast, const SampleTrace& lesson, ContractFigures
     }
 }
 
-ContractFigures run_contract(const Scene& scene, Heuristic h, int passes, std::uint64_t seed) {
+ContractFigures run_contract(const Scene& scene, Heuristic h, int passes, std::uint64_t seed,
+                             Sampler sampler = Sampler::Independent) {
     const Camera camera(scene.camera);
     TracedLayer fast(scene, camera, h, Engine::Fast), lesson(scene, camera, h, Engine::Lesson);
     ContractFigures f;
     for (int pass = 0; pass < passes; ++pass)
         for (int py = 0; py < camera.height(); ++py)
             for (int px = 0; px < camera.width(); ++px)
-                compare(fast.sample(px, py, pass, seed), lesson.sample(px, py, pass, seed), f);
+                compare(fast.sample(px, py, pass, seed, sampler), lesson.sample(px, py, pass, seed, sampler), f);
     CHECK(fast.duplicates == 0);
     CHECK(lesson.duplicates == 0);
     return f;
 }
 
-}  // namespace
-
-TEST_CASE("the engine's BDPT equals the lesson's, connection by connection" * doctest::test_suite("slow")) {
+// The contract's figures for every case of for_each_case with heuristic in `heuristics`,
+// each pixel's numbers made by `sampler`.
+void check_connections(Sampler sampler, std::initializer_list<Heuristic> heuristics) {
     long totals[4] = {};
     for_each_case([&](const ContractScene& cs, const Scene& scene, Heuristic h, const std::string& name) {
-        const ContractFigures f = run_contract(scene, h, 4, 7);
+        if (std::find(heuristics.begin(), heuristics.end(), h) == heuristics.end()) return;
+        const ContractFigures f = run_contract(scene, h, 4, 7, sampler);
         CHECK(f.samples == 4 * cs.width * cs.height);
         CHECK(f.mismatched_samples == 0);
         CHECK(f.connections > 0);
@@ -217,8 +223,13 @@ TEST_CASE("the engine's BDPT equals the lesson's, connection by connection" * do
     for (long n : totals) CHECK(n > 20);
 }
 
-TEST_CASE("the engine's and the lesson's BDPT images agree pixel by pixel" * doctest::test_suite("slow")) {
-    for_each_case([](const ContractScene&, const Scene& scene, Heuristic h, const std::string&) {
+// The engine's row form (four samples in flight) against the lesson, image and
+// per-strategy images, for the cases with heuristic in `heuristics`.
+void check_images(Sampler sampler, std::initializer_list<Heuristic> heuristics) {
+    for_each_case([&](const ContractScene&, const Scene& contract, Heuristic h, const std::string&) {
+        if (std::find(heuristics.begin(), heuristics.end(), h) == heuristics.end()) return;
+        Scene scene = contract;
+        scene.render.sampler = sampler;
         BdptSettings settings;
         settings.heuristic = h;
         settings.strategy_max_length = 3;
@@ -245,4 +256,26 @@ TEST_CASE("the engine's and the lesson's BDPT images agree pixel by pixel" * doc
         CHECK(fast.counters().rejected() == 0);
         CHECK(lesson.counters().rejected() == 0);
     });
+}
+
+}  // namespace
+
+TEST_CASE("the engine's BDPT equals the lesson's, connection by connection" * doctest::test_suite("slow")) {
+    check_connections(Sampler::Independent, {Heuristic::Power, Heuristic::Balance, Heuristic::Uniform});
+}
+
+// The sobol sampler's numbers (core/rng.h) are keyed by pixel, pass and the order of
+// the draws, so the two layers, drawing in the same order, get the same ones.
+TEST_CASE("with the sobol sampler, the engine's BDPT equals the lesson's, connection by connection" *
+          doctest::test_suite("slow")) {
+    check_connections(Sampler::Sobol, {Heuristic::Power});
+}
+
+TEST_CASE("the engine's and the lesson's BDPT images agree pixel by pixel" * doctest::test_suite("slow")) {
+    check_images(Sampler::Independent, {Heuristic::Power, Heuristic::Balance, Heuristic::Uniform});
+}
+
+TEST_CASE("with the sobol sampler, the engine's and the lesson's BDPT images agree pixel by pixel" *
+          doctest::test_suite("slow")) {
+    check_images(Sampler::Sobol, {Heuristic::Power});
 }

@@ -155,8 +155,10 @@ TEST_CASE("four paths in flight give bit for bit the image of one path at a time
     // path_trace_row() against path_trace_pixel(): the same streams, the same
     // arithmetic, so the same image and the same number of rays, also where the
     // row's width is not a multiple of the four lanes and with glass and a mirror.
+    // With either sampler (core/rng.h): the lanes draw each pixel's numbers in its order.
     for (const char* file : {"scenes/cornell.toml", "scenes/small-light-glass.toml"}) {
-        for (const int width : {61, 3}) {
+        for (const auto& [width, sampler] : {std::pair{61, Sampler::Independent}, std::pair{3, Sampler::Independent},
+                                             std::pair{61, Sampler::Sobol}}) {
             Scene scene = load_scene(file);
             scene.camera.width = width;
             scene.camera.height = 23;
@@ -164,6 +166,7 @@ TEST_CASE("four paths in flight give bit for bit the image of one path at a time
             RenderOptions options;
             options.passes = 4;
             options.threads = 2;
+            options.sampler = sampler;
             const PixelEstimator both = make_estimator("pt", scene, camera);
             REQUIRE(both.row());
             const PixelEstimator one_at_a_time = [&](int px, int py, SampleContext& ctx) {
@@ -173,6 +176,7 @@ TEST_CASE("four paths in flight give bit for bit the image of one path at a time
             const RenderResult pixels = render_passes(width, 23, options, one_at_a_time);
             CAPTURE(file);
             CAPTURE(width);
+            CAPTURE(sampler_name(sampler));
             CHECK(rows.film.mean().pixels == pixels.film.mean().pixels);
             CHECK(rows.counters.rays == pixels.counters.rays);
             CHECK(rows.counters.samples == pixels.counters.samples);

@@ -108,6 +108,15 @@ TEST_CASE("the valid test scene parses") {
     const Scene s = parse_scene(kValid, "ok.toml");
     CHECK(s.spheres.size() == 2);
     CHECK(s.render.seed == 3);
+    CHECK(s.render.sampler == Sampler::Independent);
+    CHECK(parse_scene(valid_with("seed = 3", "seed = 3\nsampler = \"sobol\""), "ok.toml").render.sampler ==
+          Sampler::Sobol);
+}
+
+TEST_CASE("render.sampler: independent or sobol, one line naming the file, line and field") {
+    expect_error(valid_with("seed = 3", "seed = 3\nsampler = \"halton\""), 15, "render.sampler",
+                 "expected \"independent\" or \"sobol\"");
+    expect_error(valid_with("seed = 3", "seed = 3\nsampler = 1"), 15, "render.sampler", "expected a string");
 }
 
 TEST_CASE("unreadable file") {

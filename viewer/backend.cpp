@@ -20,6 +20,7 @@ Scene apply_settings(const Scene& base, const RenderSettings& st) {
     c.lens_radius = st.lens_radius;
     c.lens_to_object_plane = st.focus_distance;
     scene.render.seed = st.seed;
+    scene.render.sampler = st.sampler;
     scene.render.max_path_length = st.max_path_length;
     if (const std::string problem = settings_problem(base, st); !problem.empty())
         throw std::invalid_argument(problem);
@@ -85,6 +86,7 @@ public:
     bool render_pass(std::int64_t pass, std::atomic<bool>& cancel) override {
         RenderOptions o;
         o.seed = settings_.seed;
+        o.sampler = settings_.sampler;
         o.threads = settings_.threads;
         return render_one_pass(camera_, o, pass, cancel, estimator_, film_, counters_);
     }

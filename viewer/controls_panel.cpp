@@ -47,6 +47,10 @@ void ViewerUi::rendering_controls() {
         apply_settings_change();
     ImGui::EndDisabled();
     if (ImGui::Combo("engine", &engine_index_, "fast\0lesson\0")) apply_settings_change();
+    if (ImGui::Combo("sampler", &sampler_index_, "independent\0sobol\0")) apply_settings_change();
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("independent: the lecture's random numbers; sobol: stratified over\n"
+                          "each pixel's passes (chapter 10, \"Stratified samples\").");
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("fast: the engine (lanes, rows, caches); lesson: the plain code\n"
                           "the chapters quote, one sample at a time. The same image to 1e-9.");

@@ -55,6 +55,7 @@ void add_render_options(CLI::App& app, ViewerArgs& a) {
     app.add_flag("--no-keep-brightness", a.no_keep_brightness,
                  "changing the lens radius changes the exposure too, as on a real camera");
     app.add_option("--seed", a.seed, "random seed (default: the scene's)")->check(flag_rules::seed());
+    app.add_option("--sampler", a.sampler, flag_rules::kSamplerHelp)->check(flag_rules::sampler());
     app.add_option("--threads", a.threads, "render threads (0: all cores)")
         ->check(flag_rules::threads())
         ->capture_default_str();
@@ -164,6 +165,7 @@ RenderSettings initial_settings(const Scene& scene, const ViewerArgs& a) {
     if (a.focus_distance > 0) s.focus_distance = a.focus_distance;
     if (a.lens_radius >= 0) s.lens_radius = a.lens_radius;
     if (!a.seed.empty()) s.seed = parse_seed("--seed", a.seed);
+    if (!a.sampler.empty()) s.sampler = *parse_sampler(a.sampler);
     s.threads = a.threads;
     s.target_passes = a.spp;
     s.keep_brightness = !a.no_keep_brightness;

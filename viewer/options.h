@@ -22,6 +22,7 @@ struct ViewerArgs {
     int max_path_length = -1;  // -1: the scene's
     double focus_distance = -1, lens_radius = -1;
     std::string seed;  // empty: the scene's
+    std::string sampler;  // empty: the scene's
     int threads = 0;
     std::int64_t spp = 0;  // stop rendering at this many samples per pixel (0: never)
     bool no_keep_brightness = false;

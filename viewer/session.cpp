@@ -53,6 +53,7 @@ RenderSettings Session::defaults_for(const Scene& scene) {
     s.focus_distance = scene.camera.lens_to_object_plane;
     s.lens_radius = scene.camera.lens_radius;
     s.seed = scene.render.seed;
+    s.sampler = scene.render.sampler;
     return s;
 }
 

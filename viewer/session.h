@@ -31,6 +31,7 @@ struct RenderSettings {
     double lens_radius = 5;        // 0: pinhole
     bool keep_brightness = true;   // scale the sensitivity with the aperture area
     std::uint64_t seed = 1;
+    Sampler sampler = Sampler::Independent;
     int threads = 0;               // 0: all cores
     std::int64_t target_passes = 0;  // stop after this many passes (0: run until paused)
     int grid_length = 5;           // per-strategy images for path lengths 1 .. grid_length

@@ -63,6 +63,7 @@ void ViewerUi::show_settings_in_controls() {
     const auto h = std::find(std::begin(kBdptHeuristics), std::end(kBdptHeuristics), settings_.heuristic);
     heuristic_index_ = h == std::end(kBdptHeuristics) ? 0 : int(h - std::begin(kBdptHeuristics));
     engine_index_ = settings_.engine == Engine::Lesson ? 1 : 0;
+    sampler_index_ = settings_.sampler == Sampler::Sobol ? 1 : 0;
 }
 
 // A control changed the settings: restart with them if they obey the rules
@@ -71,6 +72,7 @@ void ViewerUi::apply_settings_change() {
     settings_.algorithm = algos_[algo_index_];
     settings_.heuristic = kBdptHeuristics[heuristic_index_];
     settings_.engine = engine_index_ == 1 ? Engine::Lesson : Engine::Fast;
+    settings_.sampler = sampler_index_ == 1 ? Sampler::Sobol : Sampler::Independent;
     if (const std::string problem = settings_problem(session_.scene(), settings_); !problem.empty()) {
         status_ = problem;
         settings_ = valid_settings_;

@@ -120,7 +120,7 @@ private:
     double frame_ms_ = 0, pick_ms_ = 0;
     double last_exposure_ = 1e9;
     bool last_srgb_ = true;
-    int algo_index_ = 0, heuristic_index_ = 0, engine_index_ = 0;
+    int algo_index_ = 0, heuristic_index_ = 0, engine_index_ = 0, sampler_index_ = 0;
     std::vector<std::string> algos_;
     std::unique_ptr<InspectPanel> inspect_;
 };

@@ -19,6 +19,7 @@ RenderResult BdptRenderer::run(const RenderOptions& o, const std::function<void(
     make_strategy_film();
     RenderOptions options = o;
     options.seed = scene_.render.seed;
+    options.sampler = scene_.render.sampler;
     options.first_pass = film_.passes();
     options.strategies = strategy_film_.get();
     RenderResult r =

@@ -198,6 +198,15 @@ inline CLI::Validator one_of(const std::vector<std::string>& words) {
 // --engine: the engine's code or the lesson's (core/render_loop.h).
 inline CLI::Validator engine() { return one_of({engine_name(Engine::Fast), engine_name(Engine::Lesson)}); }
 
+// --sampler: independent numbers or the stratified sobol sampler (core/rng.h).
+inline CLI::Validator sampler() {
+    return one_of({sampler_name(Sampler::Independent), sampler_name(Sampler::Sobol)});
+}
+// The flags' help text for --sampler.
+inline const char* kSamplerHelp =
+    "random numbers: independent (the lecture's) or sobol (stratified over each pixel's passes: "
+    "a scrambled (0,2)-sequence per pair of dimensions) [default: the scene's render.sampler, else independent]";
+
 // The names of the registry's algorithms (app/algorithms.h).
 inline std::vector<std::string> algorithm_names() {
     std::vector<std::string> names;

@@ -28,6 +28,7 @@ CLI::App* add_inspect_command(CLI::App& app, InspectArgs& a) {
         ->check(fr::whole_number_at_least(0))
         ->capture_default_str();
     c->add_option("--seed", a.seed, "random seed (default: the scene's render.seed)")->check(fr::seed());
+    c->add_option("--sampler", a.sampler, fr::kSamplerHelp)->check(fr::sampler());
     c->add_option("--heuristic", a.heuristic, "the MIS heuristic of what the sample adds: power, balance or uniform")
         ->check(fr::bdpt_heuristic())
         ->capture_default_str();
@@ -62,6 +63,7 @@ std::string size_text(int width, int height) { return std::to_string(width) + "x
 Scene load_inspect_scene(const InspectArgs& a) {
     Scene scene = load_scene(a.scene);
     if (!a.seed.empty()) scene.render.seed = parse_seed("--seed", a.seed);
+    if (!a.sampler.empty()) scene.render.sampler = *parse_sampler(a.sampler);
     scene.prepare();
     const int px = a.pixel[0], py = a.pixel[1], w = scene.camera.width, h = scene.camera.height;
     if (px < 0 || py < 0 || px >= w || py >= h)

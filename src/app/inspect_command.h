@@ -14,6 +14,7 @@ struct InspectArgs {
     std::vector<int> pixel;   // X Y
     std::int64_t sample = 0;  // the pass
     std::string seed;         // "": the scene's
+    std::string sampler;      // "": the scene's
     std::string heuristic = "power";
     bool json = false;
     std::string png_image, png_side;

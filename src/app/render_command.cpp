@@ -35,6 +35,7 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& a) {
         ->check(fr::threads())
         ->capture_default_str();
     c->add_option("--seed", a.seed, "random seed (default: the scene's render.seed)")->check(fr::seed());
+    c->add_option("--sampler", a.sampler, fr::kSamplerHelp)->check(fr::sampler());
     c->add_option("--max-path-length", a.max_path_length,
                   "at most this many segments per path (0: no limit); overrides the scene")
         ->check(fr::max_path_length());
@@ -104,6 +105,7 @@ std::vector<std::string> checked_outputs(const RenderArgs& a) {
 Scene load_render_scene(const RenderArgs& a) {
     Scene scene = load_scene(a.scene);
     if (!a.seed.empty()) scene.render.seed = parse_seed("--seed", a.seed);
+    if (!a.sampler.empty()) scene.render.sampler = *parse_sampler(a.sampler);  // CLI11 checked the name
     if (a.max_path_length >= 0) scene.render.max_path_length = a.max_path_length;
     if (a.no_russian_roulette) scene.render.russian_roulette = false;
     if (!paths_end(scene.render))
@@ -137,6 +139,7 @@ RenderPlan plan_render(const RenderArgs& a, const Scene& scene) {
             p.strategy_max_length = std::min(p.strategy_max_length, scene.render.max_path_length);
     }
     p.options.seed = scene.render.seed;
+    p.options.sampler = scene.render.sampler;
     p.options.threads = a.threads;
     p.options.seconds = a.seconds;
     p.options.passes = a.seconds > 0 ? 0 : (a.spp > 0 ? a.spp : kDefaultSpp);

@@ -16,6 +16,7 @@ struct RenderArgs {
     double seconds = 0;         // 0: not given
     int threads = 0;
     std::string seed;           // "": the scene's; text: all of the unsigned 64-bit range
+    std::string sampler;        // "": the scene's
     int max_path_length = -1;   // -1: the scene's
     bool no_russian_roulette = false;
     std::vector<std::string> outputs;

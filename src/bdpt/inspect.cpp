@@ -138,7 +138,7 @@ struct Replay {
 // to bdpt_lesson_pixel for what the sample adds.
 Replay replay(const BdptContext& bc, const InspectRequest& request) {
     const std::uint64_t pixel = std::uint64_t(request.py) * bc.camera.width() + request.px;
-    const Rng rng(bc.scene.render.seed, pixel_stream(std::uint64_t(request.sample), pixel));
+    const Rng rng = Rng::for_pixel(bc.scene.render.sampler, bc.scene.render.seed, std::uint64_t(request.sample), pixel);
     SampleCounters counters;
     Replay out;
     {

@@ -51,11 +51,11 @@ CLI::App* add_converge_command(CLI::App& app, ConvergeArgs& a) {
     c->add_option("scene", a.scene, "scene file (TOML)")->required();
     c->add_option("--algos", a.algos,
                   "comma-separated runs: ALGO[:KEY=VALUE...], keys heuristic=power|balance|uniform (bdpt), "
-                  "max_path_length=K, rr=on|off, lens=pinhole|RADIUS [default pt,lt,bdpt]")
+                  "max_path_length=K, rr=on|off, lens=pinhole|RADIUS, sampler=independent|sobol [default pt,lt,bdpt]")
         // Each run parses: its keys, values and max_path_length's range. What depends on
         // the scene (rr=off without a maximum length) is the plan's to refuse.
         ->check(rules::rule_from("RUNS", parse_run_list));
-    c->add_option("--study", a.studies, "preset runs: algorithms, heuristics, path-length, lens, or all; repeatable")
+    c->add_option("--study", a.studies, "preset runs: algorithms, heuristics, path-length, lens, sampler, or all; repeatable")
         ->delimiter(',')
         ->check(CLI::IsMember(study_choices()));
     c->add_option("--time", a.seconds, "render time per run, seconds")->check(rules::seconds())->capture_default_str();

@@ -182,8 +182,9 @@ ConvergenceResult render_run(const ConvergePlan& plan, const RunSpec& run, const
             std::fprintf(stderr, "\r  %-28s %7.2f s %6lld spp  relMSE %.3e   ", run.label.c_str(), c.seconds,
                          static_cast<long long>(c.spp), c.error.rel_mse);
     };
-    ConvergenceResult r =
-        run_convergence(plan.width, plan.height, setup->estimator, reference, plan.run_options, progress);
+    ConvergenceOptions options = plan.run_options;
+    options.sampler = setup->scene.render.sampler;
+    ConvergenceResult r = run_convergence(plan.width, plan.height, setup->estimator, reference, options, progress);
     if (r.interrupted) throw std::runtime_error("interrupted during run " + run.label);
     return r;
 }

@@ -145,8 +145,12 @@ RunSpec parse_run_spec(const std::string& text) {
                     if (used != value.size() || !(r >= 0)) throw std::invalid_argument("expected pinhole or a radius");
                     spec.lens_radius = r;
                 }
+            } else if (key == "sampler") {
+                const auto sampler = parse_sampler(value);
+                if (!sampler) throw std::invalid_argument("expected independent or sobol");
+                spec.sampler = *sampler;
             } else {
-                throw std::invalid_argument("unknown key (heuristic, max_path_length, rr, lens)");
+                throw std::invalid_argument("unknown key (heuristic, max_path_length, rr, lens, sampler)");
             }
         } catch (const std::invalid_argument& e) {
             throw std::invalid_argument("run \"" + text + "\": " + key + "=" + value + ": " + e.what());
@@ -170,6 +174,7 @@ Scene apply_run_spec(const Scene& base, const RunSpec& spec) {
     if (spec.max_path_length) s.render.max_path_length = *spec.max_path_length;
     if (spec.russian_roulette) s.render.russian_roulette = *spec.russian_roulette;
     if (spec.lens_radius) s.camera.lens_radius = *spec.lens_radius;
+    if (spec.sampler) s.render.sampler = *spec.sampler;
     if (!paths_end(s.render))
         throw std::invalid_argument("run \"" + spec.label + "\": rr=off needs max_path_length=K (K > 0)");
     s.prepare();
@@ -185,7 +190,7 @@ bool biased_by_construction(const Scene& base, const RunSpec& spec) {
     return apply_run_spec(base, spec).render.max_path_length > 0;
 }
 
-std::vector<std::string> study_names() { return {"algorithms", "heuristics", "path-length", "lens"}; }
+std::vector<std::string> study_names() { return {"algorithms", "heuristics", "path-length", "lens", "sampler"}; }
 
 Study make_study(const std::string& name, const std::function<bool(const std::string&)>& available) {
     Study st;
@@ -210,8 +215,15 @@ Study make_study(const std::string& name, const std::function<bool(const std::st
             labels.push_back(best + ":lens=pinhole");
             labels.push_back(best);
         }
+    } else if (name == "sampler") {
+        st.question = "What do stratified samples (the sobol sampler) buy each algorithm at equal time?";
+        for (const char* a : {"pt", "lt", "lt-connect", "bdpt"})
+            if (available(a)) {
+                labels.push_back(a);
+                labels.push_back(std::string(a) + ":sampler=sobol");
+            }
     } else {
-        throw std::invalid_argument("unknown study \"" + name + "\" (algorithms, heuristics, path-length, lens)");
+        throw std::invalid_argument("unknown study \"" + name + "\" (algorithms, heuristics, path-length, lens, sampler)");
     }
     for (const auto& l : labels) st.runs.push_back(parse_run_spec(l));
     return st;
@@ -378,6 +390,7 @@ ConvergenceResult run_convergence(int width, int height, const PixelEstimator& e
         ro.passes = 1;
         ro.first_pass = pass;  // the same streams as one long run
         ro.seed = options.seed;
+        ro.sampler = options.sampler;
         ro.threads = options.threads;
         ro.cancel = options.cancel;
         const double cpu_start = process_cpu_seconds();

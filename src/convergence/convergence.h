@@ -52,7 +52,7 @@ Image relative_error_map(const Image& image, const Image& reference);
 
 // One run of the report: an algorithm of the registry and the choices it makes,
 // written "bdpt:heuristic=balance", "pt:max_path_length=2", "pt:rr=off:max_path_length=8",
-// "pt:lens=pinhole" (or lens=RADIUS).
+// "pt:lens=pinhole" (or lens=RADIUS), "bdpt:sampler=sobol".
 struct RunSpec {
     std::string label;      // as written
     std::string algorithm;  // registry name: pt, lt, lt-connect, bdpt
@@ -60,6 +60,7 @@ struct RunSpec {
     std::optional<int> max_path_length;
     std::optional<bool> russian_roulette;
     std::optional<double> lens_radius;
+    std::optional<Sampler> sampler;  // sampler=independent|sobol
 };
 // Throws std::invalid_argument naming what is wrong; max_path_length=K obeys
 // max_path_length_problem (core/render_rules.h).
@@ -75,7 +76,7 @@ bool biased_by_construction(const Scene& base, const RunSpec& spec);
 
 // The studies of the report: which runs answer which question.
 struct Study {
-    std::string name;      // algorithms, heuristics, path-length, lens
+    std::string name;      // algorithms, heuristics, path-length, lens, sampler
     std::string question;  // one line for the report
     std::vector<RunSpec> runs;
 };
@@ -119,6 +120,9 @@ struct ConvergenceOptions {
     std::int64_t max_spp = 0;    // ... or after this many passes (the first limit reached)
     int threads = 0;
     std::uint64_t seed = 1;
+    // The runs' sampler; a reference keeps the independent one, whose passes are
+    // independent, so that its variance of the mean is what the film estimates.
+    Sampler sampler = Sampler::Independent;
     double first_checkpoint = 0.05;  // seconds (time schedule)
     int checkpoints_per_decade = 8;
     // Checkpoints by passes (1, 2, 3, 4, 6, ...: log-spaced) instead of by time:

@@ -91,7 +91,8 @@ private:
 
     // Row py of pass p by the estimator's row form.
     void render_row(int py, std::int64_t p, int t, SplatBuffer& chunk_splats, SampleCounters& counters) {
-        RowContext row{py, width, options.seed, options.first_pass + p, counters, chunk_splats, t, options.strategies};
+        RowContext row{py,           width, options.seed, options.first_pass + p, counters, chunk_splats, t,
+                       options.strategies, options.sampler};
         Vec3* out = &pass[static_cast<size_t>(py) * width];
         estimator.row()(row, out);
         for (int px = 0; px < width; ++px) {
@@ -104,7 +105,7 @@ private:
     void render_pixels(int py, std::int64_t p, int t, SplatBuffer& chunk_splats, SampleCounters& counters) {
         for (int px = 0; px < width; ++px) {
             const std::uint64_t pixel = static_cast<std::uint64_t>(py) * width + px;
-            SampleContext ctx{Rng(options.seed, pixel_stream(options.first_pass + p, pixel)), counters, chunk_splats,
+            SampleContext ctx{Rng::for_pixel(options.sampler, options.seed, options.first_pass + p, pixel), counters, chunk_splats,
                               t, options.strategies};
             const Vec3 v = estimator(px, py, ctx);
             ++counters.samples;

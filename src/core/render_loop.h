@@ -94,6 +94,7 @@ struct RenderOptions {
     double seconds = 0;         // run until this much time has passed (whole passes)
     int threads = 0;            // 0: all cores
     std::uint64_t seed = 1;
+    Sampler sampler = Sampler::Independent;  // what makes each pixel's numbers (core/rng.h)
     // Index of the first pass: a progressive caller that renders pass after pass
     // continues the same random streams, so its image equals one long run's.
     std::int64_t first_pass = 0;
@@ -143,9 +144,10 @@ struct RowContext {
     SplatBuffer& splats;
     int thread;
     StrategyFilm* strategies = nullptr;
+    Sampler sampler = Sampler::Independent;
     // The random stream of pixel (px, py) in this pass, as SampleContext::rng has it.
     Rng pixel_rng(int px) const {
-        return Rng(seed, pixel_stream(pass, static_cast<std::uint64_t>(py) * width + px));
+        return Rng::for_pixel(sampler, seed, pass, static_cast<std::uint64_t>(py) * width + px);
     }
 };
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/rng.h"
 #include "core/vec3.h"
 
 namespace edubpt {
@@ -48,6 +49,7 @@ struct RenderSettings {
     // Largest number of segments a path may have (0: no limit). A path with k
     // segments has k+1 vertices, the lens vertex and the light vertex included.
     int max_path_length = 0;
+    Sampler sampler = Sampler::Independent;  // what makes each pixel's numbers (core/rng.h)
 };
 
 // A ray: origin + t dir for t > 0, dir unit length; `from_sphere` is the sphere the

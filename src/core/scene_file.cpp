@@ -202,12 +202,17 @@ void read_render(const Reader& r, const toml::table& root, Scene& scene) {
     if (!node) return;
     const toml::table* t = node->as_table();
     if (!t) r.fail(node, "render", "expected a table [render]");
-    r.only_keys(*t, "render.", {"seed", "russian_roulette", "max_path_length"});
+    r.only_keys(*t, "render.", {"seed", "sampler", "russian_roulette", "max_path_length"});
     RenderSettings& s = scene.render;
     if (auto n = t->get("seed")) {
         const auto v = r.integer(n, "render.seed");
         if (v < 0) r.fail(n, "render.seed", "must be >= 0");
         s.seed = static_cast<std::uint64_t>(v);
+    }
+    if (auto n = t->get("sampler")) {
+        const auto sampler = parse_sampler(r.string(n, "render.sampler"));
+        if (!sampler) r.fail(n, "render.sampler", "expected \"independent\" or \"sobol\"");
+        s.sampler = *sampler;
     }
     if (auto n = t->get("russian_roulette")) s.russian_roulette = r.boolean(n, "render.russian_roulette");
     if (auto n = t->get("max_path_length")) {

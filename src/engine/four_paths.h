@@ -45,7 +45,7 @@ public:
     Start next(int px) {
         if (px % 4 == 0) {
             first_ = px;
-            for (int j = 0; j < 4; ++j) rng_.state[j] = row_.pixel_rng(px + j).state();
+            for (int j = 0; j < 4; ++j) set_lane_stream(rng_, j, row_.pixel_rng(px + j));
             rays_ = sample_camera_rays(camera_, splat(px) + Lanes{0, 1, 2, 3}, splat(row_.py), rng_);
         }
         const int j = px - first_;  // this pixel's lane

@@ -142,11 +142,20 @@ inline void transpose(const double* const rows[4], Lanes out[4]) {
     out[3] = __builtin_shuffle(t1, t3, Index{2, 3, 6, 7});
 }
 
-// Rng::uniform() of four streams at once (SplitMix64, core/rng.h): lane k draws
-// what an Rng with counter state[k] would draw.
+// Rng::uniform() of four streams at once: lane k draws what an Rng with state
+// {state[k], key[k], pass[k], sampler} would draw. The independent sampler's
+// SplitMix64 (core/rng.h) runs in the lanes; the sobol sampler's points, one lane
+// after the other.
 struct LaneRng {
     LaneBits state;
+    LaneBits key{}, pass{};
+    Sampler sampler = Sampler::Independent;
     Lanes uniform() {
+        if (sampler == Sampler::Sobol) {
+            Lanes u;
+            for (int k = 0; k < 4; ++k) u[k] = Rng::sobol_uniform(key[k], pass[k], state[k]++);
+            return u;
+        }
         state += Rng::kIncrement;
         LaneBits z = state;
         z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;

@@ -54,6 +54,7 @@ LightPoint sample_light_point(const Scene& scene, const LightSampler& lights, Rn
 // ANCHOR: start_light_subpath
 LightSubpathStart start_light_subpath(const Scene& scene, const LightSampler& lights, Rng& rng) {
     LightSubpathStart start;
+    rng.begin_light_subpath();  // a stratified sampler's own dimensions (chapter 10)
     start.y0 = sample_light_point(scene, lights, rng);
     const Vec3 local = sample_cosine_hemisphere(rng.uniform(), rng.uniform());
     start.dir = Frame(start.y0.n_emit).to_world(local);

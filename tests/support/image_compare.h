@@ -41,12 +41,14 @@ struct Batches {
 // Render `batches` batches of `passes` passes, batch b with seed seed + b.
 // rejected (if given) accumulates the run's non-finite and negative counts.
 inline Batches render_batches(int width, int height, const PixelEstimator& estimator, int batches,
-                              std::int64_t passes, std::uint64_t seed, std::uint64_t* rejected = nullptr) {
+                              std::int64_t passes, std::uint64_t seed, std::uint64_t* rejected = nullptr,
+                              Sampler sampler = Sampler::Independent) {
     Batches out;
     for (int b = 0; b < batches; ++b) {
         RenderOptions options;
         options.passes = passes;
         options.seed = seed + static_cast<std::uint64_t>(b);
+        options.sampler = sampler;
         const RenderResult r = render_passes(width, height, options, estimator);
         if (rejected) *rejected += r.counters.rejected();
         out.images.push_back(r.film.mean());
