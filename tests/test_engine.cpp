@@ -148,7 +148,7 @@ struct ContractFigures {
 void compare(const SampleTrace& fast, const SampleTrace& lesson, ContractFigures& f) {
     ++f.samples;
     const auto same_stream = [](const Rng::State& a, const Rng::State& b) {
-        return a.counter == b.counter && a.key == b.key && a.pass == b.pass && a.sampler == b.sampler;
+        return a.counter == b.counter && a.key == b.key && a.mirrored_pass == b.mirrored_pass && a.sampler == b.sampler;
     };
     if (!same_stream(fast.rng_after, lesson.rng_after) || fast.connections.size() != lesson.connections.size() ||
         fast.splats.size() != lesson.splats.size()) {

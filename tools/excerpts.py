@@ -358,6 +358,52 @@ def scene_results(scene):
     return figures
 
 
+def sampler_results(scene):
+    """The sampler study of one scene (tools/make-results.sh sampler): {run: Figures} from
+    SCENE-sampler-summary.csv, each run with .equal_spp: the relMSE of the other sampler's
+    run at this run's final samples per pixel, interpolated log-log along its
+    checkpoints (SCENE-sampler-convergence.csv), and .meta (SCENE-sampler-meta.json)."""
+    runs = summary_runs(f"chapters/results/{scene}-sampler-summary.csv").get("sampler", {})
+    with open(os.path.join(ROOT, f"chapters/results/{scene}-sampler-convergence.csv"), encoding="utf-8",
+              newline="") as f:
+        rows = list(csv.DictReader(f))
+
+    def rel_mse_at(run, spp):
+        points = [(float(r["spp"]), float(r["rel_mse"])) for r in rows if r["algorithm"] == run]
+        for (s0, e0), (s1, e1) in zip(points, points[1:]):
+            if s0 <= spp <= s1 and e0 > 0 and e1 > 0:
+                f = 0 if s1 == s0 else (math.log(spp) - math.log(s0)) / (math.log(s1) - math.log(s0))
+                return math.exp(math.log(e0) + f * (math.log(e1) - math.log(e0)))
+        return None
+
+    for name, run in runs.items():
+        other = name.split(":")[0] if ":sampler=sobol" in name else name + ":sampler=sobol"
+        run.equal_spp = rel_mse_at(other, run.spp) if other in runs else None
+    with open(os.path.join(ROOT, f"chapters/results/{scene}-sampler-meta.json"), encoding="utf-8") as f:
+        meta = Figures(**json.load(f))
+    return Figures(runs=runs, meta=meta,
+                   gain=lambda algo: runs[algo].rel_mse / runs[algo + ":sampler=sobol"].rel_mse,
+                   gain_spp=lambda algo: (runs[algo + ":sampler=sobol"].equal_spp or math.nan)
+                   / runs[algo + ":sampler=sobol"].rel_mse)
+
+
+def sampler_table(scene):
+    """Chapter 10's "Stratified samples" table of one scene: each algorithm with the
+    independent and the sobol sampler at equal time, and the two at equal samples."""
+    R = sampler_results(scene)
+    seconds = R.meta.seconds
+    cog.outl(f"| algorithm | independent: spp in {seconds:g} s, relMSE | sobol: spp, relMSE "
+             "| independent / sobol relMSE, equal time | the same at sobol's spp |")
+    cog.outl("|---|---|---|---|---|")
+    for algo in ("pt", "lt", "lt-connect", "bdpt"):
+        if algo not in R.runs:
+            continue
+        a, b = R.runs[algo], R.runs[algo + ":sampler=sobol"]
+        at_spp = f"{R.gain_spp(algo):.2f}" if b.equal_spp else "–"
+        cog.outl(f"| `{algo}` | {a.spp:.0f}, {a.rel_mse:.3g} | {b.spp:.0f}, {b.rel_mse:.3g} "
+                 f"| {R.gain(algo):.2f} | {at_spp} |")
+
+
 def largest_rise(path, run):
     """The largest rise of a run's relMSE from one checkpoint to the next in
     SCENE-convergence.csv: Figures(before, after, seconds_before, seconds_after)."""
@@ -392,6 +438,8 @@ def results_text(template):
     results, S the small-light scene's (scene_results); also `sig2` (two significant
     digits)."""
     names = {"C": scene_results("cornell"), "S": scene_results("small-light-glass"), "sig2": sig2}
+    if os.path.exists(os.path.join(ROOT, "chapters/results/cornell-sampler-summary.csv")):
+        names.update(CS=sampler_results("cornell"), SS=sampler_results("small-light-glass"))
     for line in _Expressions(names).format(template).split("\n"):
         cog.outl(line)
 

@@ -4,6 +4,9 @@
 #   tools/make-results.sh [SECONDS_PER_RUN] [RESOLUTION]    (default 3 s, 320x240)
 #   tools/make-results.sh speed    (the speed figures only: about 1.5 min)
 #   tools/make-results.sh convergence [SECONDS_PER_RUN] [RESOLUTION]    (no speed figures)
+#   tools/make-results.sh sampler [SECONDS_PER_RUN] [RESOLUTION]    (default 2 s, 160x120: the
+#     sampler study of chapter 10's "Stratified samples" only, each algorithm with the
+#     independent and the sobol sampler on both scenes: 16 runs and 2 references, about 1.5 min)
 # Runs `edubpt converge` with every study on scenes/cornell.toml and
 # scenes/small-light-glass.toml (reports in out/results/SCENE/report.md, with every
 # plot and equal-time comparison), then copies the chapter's figures to
@@ -23,8 +26,9 @@
 # lecture's original code against this one (tools/bench-original, 5 rounds, about 3 min).
 set -eu
 cd "$(dirname "$0")/.."
-SPEED_ONLY= CONVERGENCE_ONLY=
+SPEED_ONLY= CONVERGENCE_ONLY= SAMPLER_ONLY=
 if [ "${1:-}" = speed ]; then SPEED_ONLY=1; shift; fi
+if [ "${1:-}" = sampler ]; then SAMPLER_ONLY=1; shift; fi
 if [ "${1:-}" = convergence ]; then CONVERGENCE_ONLY=1; shift; fi
 SECONDS_PER_RUN=${1:-3}
 RESOLUTION=${2:-320x240}
@@ -36,10 +40,33 @@ PYTHON=.venv/bin/python
 [ -x "$PYTHON" ] || { echo "tools/make-results.sh: no .venv (run tools/setup)" >&2; exit 2; }
 
 mkdir -p out/results chapters/images chapters/results
+# The sampler study (chapter 10, "Stratified samples"): every algorithm with either
+# sampler, small and short, to out/results/SCENE-sampler and chapters/results/SCENE-sampler-*.
+sampler_study() {
+  seconds=${1:-2} resolution=${2:-160x120}
+  for scene in cornell small-light-glass; do
+    r=out/results/$scene-sampler
+    "$EDUBPT" converge "scenes/$scene.toml" --study sampler --time "$seconds" --resolution "$resolution" \
+      --clock cpu --exposure "$( [ $scene = small-light-glass ] && echo 1 || echo 0 )" -o "$r" --no-plot -q \
+      > "$r.txt"
+    cat "$r.txt"
+    "$PYTHON" tools/plot_convergence.py "$r" --max-width 440 >/dev/null
+    cp "$r/error-sampler.png" "chapters/images/results-$scene-sampler.png"
+    cp "$r/summary.csv" "chapters/results/$scene-sampler-summary.csv"
+    cp "$r/convergence.csv" "chapters/results/$scene-sampler-convergence.csv"
+    cp "$r/meta.json" "chapters/results/$scene-sampler-meta.json"
+  done
+}
+if [ -n "$SAMPLER_ONLY" ]; then
+  sampler_study "$@"
+  tools/excerpts sync >/dev/null
+  echo "tools/make-results.sh: the sampler study in out/results/*-sampler, chapters/results/*-sampler-*"
+  exit 0
+fi
 for scene in cornell small-light-glass; do
   [ -z "$SPEED_ONLY" ] || break
   case $scene in
-    cornell) studies=all ;;
+    cornell) studies=algorithms,heuristics,path-length,lens ;;
     # No mirror ball; the lens study is the same question as on the Cornell box.
     small-light-glass) studies=algorithms,heuristics,path-length ;;
   esac
@@ -61,6 +88,7 @@ for scene in cornell small-light-glass; do
   cp "$r/meta.json" "chapters/results/$scene-meta.json"  # the machine, the date, the references
   for record in "$r"/reference*.json; do cp "$record" "chapters/results/$scene-$(basename "$record")"; done
 done
+[ -n "$SPEED_ONLY" ] || sampler_study
 if [ -n "$CONVERGENCE_ONLY" ]; then
   tools/excerpts sync >/dev/null  # chapter 10's tables are made from these files
   du -ch chapters/images/results-* | tail -1

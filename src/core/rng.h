@@ -28,37 +28,51 @@ inline std::optional<Sampler> parse_sampler(const std::string& name) {
 namespace sobol {
 
 inline std::uint32_t reverse_bits(std::uint32_t x) {
-    x = (x << 16) | (x >> 16);
-    x = ((x & 0x00ff00ffu) << 8) | ((x & 0xff00ff00u) >> 8);
+    x = __builtin_bswap32(x);
     x = ((x & 0x0f0f0f0fu) << 4) | ((x & 0xf0f0f0f0u) >> 4);
     x = ((x & 0x33333333u) << 2) | ((x & 0xccccccccu) >> 2);
     return ((x & 0x55555555u) << 1) | ((x & 0xaaaaaaaau) >> 1);
 }
 
-// Sobol's dimension 0 (van der Corput: the index's bits mirrored) and dimension 1
-// (the generator matrix is Pascal's triangle mod 2), as 32-bit fractions.
-inline std::uint32_t dimension0(std::uint32_t i) { return reverse_bits(i); }
-inline std::uint32_t dimension1(std::uint32_t i) {
-    std::uint32_t x = 0;
-    for (std::uint32_t column = 1u << 31; i != 0; i >>= 1, column ^= column >> 1)
-        if (i & 1) x ^= column;
-    return x;
+// Sobol's dimension 1, whose generator matrix is Pascal's triangle mod 2: column j
+// (index bit j) is c_j, c_0 = 2^31, c_(j+1) = c_j xor (c_j >> 1); dimension 0 is van
+// der Corput's, column j = 2^(31 - j): the index's bits mirrored. Both are kept
+// mirrored here (bit 31 - k of the fraction at bit k), the form the scramble works
+// on: dimension 0 is then the index itself, dimension 1 the sum of the mirrored
+// columns of the index's bits, a byte at a time from tables of every byte's sum.
+struct ByteColumns {
+    std::uint32_t sum[4][256];
+};
+constexpr ByteColumns mirrored_dimension1_tables() {
+    ByteColumns t{};
+    std::uint32_t column = 1u << 31, mirrored[32] = {};
+    for (int j = 0; j < 32; ++j, column ^= column >> 1)
+        for (int k = 0; k < 32; ++k)
+            if (column & (1u << k)) mirrored[j] |= 1u << (31 - k);
+    for (int b = 0; b < 4; ++b)
+        for (int byte = 0; byte < 256; ++byte)
+            for (int k = 0; k < 8; ++k)
+                if (byte & (1 << k)) t.sum[b][byte] ^= mirrored[8 * b + k];
+    return t;
+}
+inline constexpr ByteColumns kMirroredDimension1 = mirrored_dimension1_tables();
+inline std::uint32_t mirrored_dimension1(std::uint32_t i) {
+    const auto& t = kMirroredDimension1.sum;
+    return t[0][i & 255] ^ t[1][(i >> 8) & 255] ^ t[2][(i >> 16) & 255] ^ t[3][i >> 24];
 }
 
-// A nested uniform scramble of the 32-bit fraction x: each bit is flipped or not
-// by a hash of the bits above it. On the mirrored bits that is a map in which
-// every bit depends only on the bits below it: adding, multiplying by an odd
-// number and xoring with a multiple by an even number are such maps.
-inline std::uint32_t owen_scramble(std::uint32_t x, std::uint64_t seed) {
-    x = reverse_bits(x);
-    x += static_cast<std::uint32_t>(seed);
-    x *= static_cast<std::uint32_t>(seed >> 32) | 1u;
+// A nested uniform scramble (Owen's), on mirrored bits: each bit of the fraction is
+// flipped or not by a hash of the bits above it, so on the mirrored bits every bit
+// depends only on the bits below it. Adding, multiplying by an odd number and
+// xoring with a multiple by an even number are such maps.
+inline std::uint32_t mirrored_owen_scramble(std::uint32_t x, std::uint32_t seed) {
+    x += seed;
+    x *= (seed >> 1) | 1u;
     x ^= x * 0x9e3779b8u;
+    x += seed * 0x94d049bbu;
     x ^= x * 0xbf58476cu;
-    x += static_cast<std::uint32_t>(seed >> 16);
-    x ^= x * 0x94d049bau;
     x ^= x * 0x7f4a7c14u;
-    return reverse_bits(x);
+    return x;
 }
 
 }  // namespace sobol
@@ -78,13 +92,14 @@ public:
     // that pixel and pass draw from it, whichever thread runs them.
     static Rng for_pixel(Sampler sampler, std::uint64_t seed, std::uint64_t pass, std::uint64_t pixel) {
         if (sampler == Sampler::Independent) return Rng(seed, pixel_stream(pass, pixel));
-        return with_state({0, mix(seed ^ mix(pixel + 0x5851f42d4c957f2dULL)), pass, Sampler::Sobol});
+        return with_state({0, mix(seed ^ mix(pixel + 0x5851f42d4c957f2dULL)),
+                           sobol::reverse_bits(static_cast<std::uint32_t>(pass)), Sampler::Sobol});
     }
 
     std::uint64_t next_u64() { return mix(state_ += kIncrement); }
     // Uniform in [0, 1): the top 53 bits make every double exactly representable.
     double uniform() {
-        if (sampler_ == Sampler::Sobol) return sobol_uniform(key_, index_, state_++);
+        if (sampler_ == Sampler::Sobol) return sobol_uniform(key_, mirrored_pass_, state_++);
         return static_cast<double>(next_u64() >> 11) * 0x1.0p-53;
     }
 
@@ -95,27 +110,34 @@ public:
         if (sampler_ == Sampler::Sobol) key_ = mix(key_ ^ 0x2545f4914f6cdd1dULL), state_ = 0;
     }
 
-    // Dimension `dimension` of pass `pass`'s point for the pixel of key `key`: the
-    // pair of dimensions (2j, 2j + 1) is a shuffled, scrambled (0,2)-sequence point.
-    static double sobol_uniform(std::uint64_t key, std::uint64_t pass, std::uint64_t dimension) {
-        const std::uint64_t pair_key = mix(key ^ mix((dimension >> 1) + 0x632be59bd9b4e019ULL));
-        const std::uint32_t index = sobol::owen_scramble(static_cast<std::uint32_t>(pass), pair_key);
+    // Dimension `dimension` of a pass's point for the pixel of key `key`, the pass's
+    // bits mirrored in `mirrored_pass`: the pair of dimensions (2j, 2j + 1) is a
+    // shuffled, scrambled (0,2)-sequence point.
+    static double sobol_uniform(std::uint64_t key, std::uint64_t mirrored_pass, std::uint64_t dimension) {
+        // The pair's hash: its low half shuffles the index (an Owen scramble of its
+        // mirrored bits: passes 0 .. 2^m - 1 stay a block of 2^m consecutive points),
+        // its high half, and that of an odd multiple, seed the two coordinates' scrambles.
+        const std::uint64_t pair = mix(key + (dimension >> 1) * kIncrement);
+        const std::uint64_t other = pair * 0xd6e8feb86659fd93ULL;
+        const std::uint32_t index = sobol::reverse_bits(sobol::mirrored_owen_scramble(
+            static_cast<std::uint32_t>(mirrored_pass), static_cast<std::uint32_t>(pair)));
         const bool second = dimension & 1;
-        const std::uint32_t x = second ? sobol::dimension1(index) : sobol::dimension0(index);
-        const std::uint64_t coordinate_key = mix(pair_key + 1 + (second ? 1 : 0));
-        const std::uint32_t scrambled = sobol::owen_scramble(x, coordinate_key);
+        const std::uint32_t x = second ? sobol::mirrored_dimension1(index) : index;  // mirrored
+        const std::uint32_t scrambled = sobol::reverse_bits(
+            sobol::mirrored_owen_scramble(x, static_cast<std::uint32_t>((second ? other : pair) >> 32)));
         // The 21 bits below the sequence's 32: random, as a full scramble makes them.
-        return static_cast<double>((std::uint64_t(scrambled) << 21) | (coordinate_key >> 43)) * 0x1.0p-53;
+        return static_cast<double>((std::uint64_t(scrambled) << 21) | ((other >> (second ? 0 : 21)) & 0x1fffff)) *
+               0x1.0p-53;
     }
 
     // The whole state, for four streams in one register (LaneRng, engine/lanes.h), and
     // a stream that continues from a state. The independent sampler's counter, or the
-    // sobol sampler's next dimension, its key and its pass.
+    // sobol sampler's next dimension, its key and its pass (the bits mirrored).
     struct State {
-        std::uint64_t counter, key, pass;
+        std::uint64_t counter, key, mirrored_pass;
         Sampler sampler;
     };
-    State state() const { return {state_, key_, index_, sampler_}; }
+    State state() const { return {state_, key_, mirrored_pass_, sampler_}; }
     static Rng with_state(const State& s) { return Rng(s); }
     static constexpr std::uint64_t kIncrement = 0x9e3779b97f4a7c15ULL;
 
@@ -126,9 +148,9 @@ public:
     }
 
 private:
-    explicit Rng(const State& s) : state_(s.counter), key_(s.key), index_(s.pass), sampler_(s.sampler) {}
+    explicit Rng(const State& s) : state_(s.counter), key_(s.key), mirrored_pass_(s.mirrored_pass), sampler_(s.sampler) {}
     std::uint64_t state_;
-    std::uint64_t key_ = 0, index_ = 0;
+    std::uint64_t key_ = 0, mirrored_pass_ = 0;
     Sampler sampler_ = Sampler::Independent;
 };
 

@@ -143,17 +143,17 @@ inline void transpose(const double* const rows[4], Lanes out[4]) {
 }
 
 // Rng::uniform() of four streams at once: lane k draws what an Rng with state
-// {state[k], key[k], pass[k], sampler} would draw. The independent sampler's
+// {state[k], key[k], mirrored_pass[k], sampler} would draw. The independent sampler's
 // SplitMix64 (core/rng.h) runs in the lanes; the sobol sampler's points, one lane
 // after the other.
 struct LaneRng {
     LaneBits state;
-    LaneBits key{}, pass{};
+    LaneBits key{}, mirrored_pass{};
     Sampler sampler = Sampler::Independent;
     Lanes uniform() {
         if (sampler == Sampler::Sobol) {
             Lanes u;
-            for (int k = 0; k < 4; ++k) u[k] = Rng::sobol_uniform(key[k], pass[k], state[k]++);
+            for (int k = 0; k < 4; ++k) u[k] = Rng::sobol_uniform(key[k], mirrored_pass[k], state[k]++);
             return u;
         }
         state += Rng::kIncrement;

@@ -75,11 +75,11 @@ inline LaneSurfacePoint lane_make_hit(const LaneVec3& origin, const LaneVec3& di
 // The states of four Rng streams (Rng::state()) in one LaneRng, and back. All four
 // lanes draw by one sampler: a render has one.
 inline Rng lane_rng_stream(const LaneRng& rng, int k) {
-    return Rng::with_state({rng.state[k], rng.key[k], rng.pass[k], rng.sampler});
+    return Rng::with_state({rng.state[k], rng.key[k], rng.mirrored_pass[k], rng.sampler});
 }
 inline void set_lane_stream(LaneRng& rng, int k, const Rng& stream) {
     const Rng::State s = stream.state();
-    rng.state[k] = s.counter, rng.key[k] = s.key, rng.pass[k] = s.pass;
+    rng.state[k] = s.counter, rng.key[k] = s.key, rng.mirrored_pass[k] = s.mirrored_pass;
     rng.sampler = s.sampler;
 }
 // LaneRng::uniform() for the lanes in `draw`; the others' streams stay where they are.
