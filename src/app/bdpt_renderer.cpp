@@ -2,8 +2,8 @@
 
 namespace edubpt {
 
-BdptRenderer::BdptRenderer(const Scene& scene, BdptSettings settings, Engine engine)
-    : scene_(scene), camera_((scene_.prepare(), scene_.camera)), engine_(engine),
+BdptRenderer::BdptRenderer(const Scene& scene, BdptSettings settings, CodePath code)
+    : scene_(scene), camera_((scene_.prepare(), scene_.camera)), code_(code),
       film_(camera_.width(), camera_.height()) {
     context_ = std::make_unique<BdptContext>(scene_, camera_, std::move(settings));
     make_strategy_film();
@@ -23,7 +23,7 @@ RenderResult BdptRenderer::run(const RenderOptions& o, const std::function<void(
     options.first_pass = film_.passes();
     options.strategies = strategy_film_.get();
     RenderResult r =
-        render_passes(camera_.width(), camera_.height(), options, bdpt_estimator(*context_, engine_), progress);
+        render_passes(camera_.width(), camera_.height(), options, bdpt_estimator(*context_, code_), progress);
     film_.merge(r.film);
     counters_ += r.counters;
     seconds_ += r.seconds;
@@ -86,8 +86,8 @@ Vec3 BdptRenderer::longer_paths_at(int px, int py) const {
     return strategy_film_ ? strategy_film_->weighted_at(longer_paths_slot(strategy_max_length()), px, py) : Vec3();
 }
 
-std::vector<BdptRenderer::PixelStrategy> BdptRenderer::pixel_strategies(int px, int py) const {
-    std::vector<PixelStrategy> out;
+std::vector<StrategyPixel> BdptRenderer::pixel_strategies(int px, int py) const {
+    std::vector<StrategyPixel> out;
     if (!strategy_film_) return out;
     for (Strategy st : strategies()) {
         const int slot = strategy_slot(st.s, st.t);
