@@ -223,32 +223,6 @@ TEST_CASE("BDPT agrees with path tracing, for the power and the balance heuristi
 
 namespace {
 
-// The camera inside a closed diffuse sphere that emits 0.5 and reflects 0.5, and
-// optionally inside a glass ball as well, through which it sees eta^2 = 2.25 times the
-// radiance Le / (1 - rho) = 1.
-Scene furnace_scene(double lens_radius, bool glass) {
-    Scene s = load_scene("scenes/cornell.toml");
-    s.camera.width = 16;
-    s.camera.height = 12;
-    s.camera.lens_radius = lens_radius;
-    Sphere room;
-    room.radius = 80;
-    room.center = s.camera.sensor_center + Vec3{3, -2, -40};
-    room.emission = Vec3(0.5);
-    room.reflectance = Vec3(0.5);
-    s.spheres = {room};
-    if (glass) {
-        Sphere g;
-        g.radius = 60;
-        g.center = s.camera.sensor_center + Vec3{0, 0, -30};
-        g.material = Material::Glass;
-        g.reflectance = Vec3(1.0);
-        s.spheres.push_back(g);
-    }
-    s.prepare();
-    return s;
-}
-
 // The image's mean against the camera's response to that radiance; `sharpness` is the
 // largest standard error allowed, as a fraction of the expected value (the test can tell
 // a bias of 4 times that).

@@ -120,19 +120,10 @@ TEST_CASE("the light subpath's numbers are not the eye subpath's") {
 
 namespace {
 
-// The furnace of tests/test_light_tracing.cpp, small: `algo` with the sobol sampler,
+// The furnace of furnace_scene (support/test_scenes.h): `algo` with the sobol sampler,
 // 16 independent renders (seeds) of `passes` passes giving the image mean's variance.
 void check_furnace(const char* algo, int passes, double sharpness = 0.05) {
-    Scene s = load_scene("scenes/cornell.toml");
-    s.camera.width = 16;
-    s.camera.height = 12;
-    Sphere room;
-    room.radius = 80;
-    room.center = s.camera.sensor_center + Vec3{3, -2, -40};
-    room.emission = Vec3(0.5);
-    room.reflectance = Vec3(0.5);
-    s.spheres = {room};
-    s.prepare();
+    const Scene s = furnace_scene(5.0, false);
     const Camera camera(s.camera);
     double expected = 0;
     for (int y = 0; y < camera.height(); ++y)

@@ -48,6 +48,29 @@ Scene small_scene(const std::string& file, int width, int height) {
     return SceneText::file(file).resolution(width, height).scene();
 }
 
+Scene furnace_scene(double lens_radius, bool glass) {
+    Scene s = load_scene("scenes/cornell.toml");
+    s.camera.width = 16;
+    s.camera.height = 12;
+    s.camera.lens_radius = lens_radius;
+    Sphere room;
+    room.radius = 80;
+    room.center = s.camera.sensor_center + Vec3{3, -2, -40};
+    room.emission = Vec3(0.5);
+    room.reflectance = Vec3(0.5);
+    s.spheres = {room};
+    if (glass) {
+        Sphere g;
+        g.radius = 60;
+        g.center = s.camera.sensor_center + Vec3{0, 0, -30};
+        g.material = Material::Glass;
+        g.reflectance = Vec3(1.0);
+        s.spheres.push_back(g);
+    }
+    s.prepare();
+    return s;
+}
+
 Scene diffuse_cornell(int width, int height) {
     Scene s = small_scene("scenes/cornell.toml", width, height);
     for (Sphere& sp : s.spheres)

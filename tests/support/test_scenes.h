@@ -34,6 +34,11 @@ private:
 // A scene file at a smaller resolution (same sensor, fewer pixels): fast tests.
 Scene small_scene(const std::string& file, int width, int height);
 
+// The camera inside a closed diffuse sphere that emits 0.5 and reflects 0.5, and
+// optionally inside a glass ball as well, through which it sees eta^2 = 2.25 times the
+// radiance Le / (1 - rho) = 1.
+Scene furnace_scene(double lens_radius, bool glass);
+
 // The Cornell box with its mirror and glass balls made diffuse: every path then
 // has a diffuse vertex before the lens, so t = 1 can make it too.
 Scene diffuse_cornell(int width, int height);
