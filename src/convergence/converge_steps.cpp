@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -63,6 +64,16 @@ std::unique_ptr<RunSetup> setup_run(const Scene& base, const RunSpec& spec) {
 
 bool available(const std::string& algorithm) { return find_algorithm(algorithm) != nullptr; }
 
+// Runs `write`; a file it cannot write is said and noted in the plan, and the work goes on.
+void write_or_note(const ConvergePlan& plan, const std::function<void()>& write) {
+    try {
+        write();
+    } catch (const std::runtime_error& e) {
+        std::fprintf(stderr, "edubpt converge: error: %s; the file there before, if any, is as it was\n", e.what());
+        plan.failed_writes.push_back(e.what());
+    }
+}
+
 // "256 passes" or "10 s".
 std::string budget_text(const ConvergenceOptions& o) {
     return o.max_spp > 0 ? std::to_string(o.max_spp) + " passes" : number(o.seconds) + " s";
@@ -96,14 +107,21 @@ std::vector<Study> plan_studies(const ConvergeArgs& a) {
     return studies;
 }
 
-// Each run once (a run several studies name renders once), each set up once to check it.
-std::vector<RunSpec> distinct_runs(const std::vector<Study>& studies, const Scene& base) {
+// Each run once (a run several studies name renders once), each set up once to check it:
+// what is wrong with a run is said with the flag that named it.
+std::vector<RunSpec> distinct_runs(const ConvergeArgs& a, const std::vector<Study>& studies, const Scene& base) {
     std::vector<RunSpec> runs;
     std::set<std::string> seen;
     for (const auto& st : studies)
         for (const auto& r : st.runs)
             if (seen.insert(r.label).second) {
-                setup_run(base, r);
+                try {
+                    setup_run(base, r);
+                } catch (const InputError&) {
+                    throw;
+                } catch (const std::invalid_argument& e) {
+                    throw InputError(st.name == "algorithms" && !a.algos.empty() ? "--algos" : "--study", e.what());
+                }
                 runs.push_back(r);
             }
     return runs;
@@ -168,7 +186,7 @@ Reference render_reference(const ConvergePlan& plan, const std::string& key, std
     if (r.interrupted) throw std::runtime_error("interrupted while making the reference");
     Reference ref{r.film.mean(), r.film.variance_of_mean(), plan.reference_algorithm, r.film.passes(), o.seed,
                   r.seconds};
-    write_reference((fs::path(plan.dir) / reference_file_name(key)).string(), ref, plan.scene_path);
+    write_or_note(plan, [&] { write_reference((fs::path(plan.dir) / reference_file_name(key)).string(), ref, plan.scene_path); });
     return ref;
 }
 
@@ -192,17 +210,17 @@ ConvergenceResult render_run(const ConvergePlan& plan, const RunSpec& run, const
 // images/RUN.exr (linear) and images/RUN.png (sRGB, with the exposure).
 void write_run_images(const ConvergePlan& plan, const std::string& label, const Image& image) {
     const fs::path exr = fs::path(plan.dir) / run_image_path(label);
-    write_image(exr.string(), image);
-    write_image(fs::path(exr).replace_extension(".png").string(), image, plan.exposure);
+    write_or_note(plan, [&] { write_image(exr.string(), image); });
+    write_or_note(plan, [&] { write_image(fs::path(exr).replace_extension(".png").string(), image, plan.exposure); });
 }
 
 // The run's last line on stderr, and its rejected samples if any.
-void print_run_end(const ConvergePlan& plan, const RunSpec& run, const ConvergenceResult& r) {
+void print_run_end(const ConvergePlan& plan, const RunSpec& run, const ConvergenceResult& r, const Verdict& verdict) {
     if (!plan.quiet) {
         const auto& last = r.checkpoints.back();
         std::fprintf(stderr, "%s  %-28s %7.2f s %6lld spp  relMSE %.3e  RMSE %.3e  %s%s\n", isatty(2) ? "\r" : "",
                      run.label.c_str(), last.seconds, static_cast<long long>(last.spp), last.error.rel_mse,
-                     last.error.rmse, judge_run(r.checkpoints).biased ? "BIASED" : "unbiased",
+                     last.error.rmse, verdict.undecided ? "cannot tell" : verdict.biased ? "BIASED" : "unbiased",
                      biased_by_construction(plan.base, run) ? " (by its settings)" : "");
     }
     if (r.counters.rejected() > 0)
@@ -248,7 +266,7 @@ std::string summary_csv(const std::vector<ConvergeReport::Run>& runs) {
             << number(last.error.rmse) << ',' << number(last.error.reference_floor) << ',' << number(v.bias2) << ','
             << number(v.bias2_z) << ',' << number(v.slope_rmse) << ',' << opt_number(v.seconds_to_1e2) << ','
             << opt_number(v.seconds_to_1e3) << ',' << (run.biased_by_settings ? "yes" : "no") << ','
-            << (v.biased ? "biased" : "unbiased") << ",\"" << v.text << "\"," << run.image << '\n';
+            << (v.undecided ? "cannot tell" : v.biased ? "biased" : "unbiased") << ",\"" << v.text << "\"," << run.image << '\n';
     }
     return sum.str();
 }
@@ -348,7 +366,7 @@ ConvergePlan plan_converge(const ConvergeArgs& a) {
     p.width = camera.width();
     p.height = camera.height();
     p.studies = plan_studies(a);
-    p.runs = distinct_runs(p.studies, p.base);
+    p.runs = distinct_runs(a, p.studies, p.base);
     p.reference_algorithm = !a.reference_algo.empty() ? a.reference_algo : (available("bdpt") ? "bdpt" : "pt");
     setup_run(p.base, parse_run_spec(p.reference_algorithm));
     p.dir = a.out.empty() ? (fs::path("out") / "converge" / fs::path(a.scene).stem()).string() : a.out;
@@ -357,6 +375,7 @@ ConvergePlan plan_converge(const ConvergeArgs& a) {
     check_memory(render_image_bytes(p.width, p.height) * 3,
                  "converge at " + std::to_string(p.width) + "x" + std::to_string(p.height), a.memory_limit_gib);
     const int threads = resolve_threads(a.threads);
+    check_thread_stacks(threads, render_image_bytes(p.width, p.height) * 3);
     p.run_options = run_options(a, threads, p.base.render.seed);
     p.reference_options = reference_options(a, threads, p.base.render.seed + kReferenceSeedOffset);
     p.given_reference = a.reference;
@@ -387,7 +406,9 @@ ReferenceSet make_references(const ConvergePlan& plan, const std::optional<Refer
         const std::string key = reference_key(plan.base, run);
         if (references.count(key)) continue;
         references[key] = key.empty() && given ? *given : render_reference(plan, key, run.lens_radius);
-        write_image((fs::path(plan.dir) / reference_png(key)).string(), references[key].mean, plan.exposure);
+        write_or_note(plan, [&] {
+            write_image((fs::path(plan.dir) / reference_png(key)).string(), references[key].mean, plan.exposure);
+        });
     }
     return references;
 }
@@ -395,15 +416,17 @@ ReferenceSet make_references(const ConvergePlan& plan, const std::optional<Refer
 RunResults render_runs(const ConvergePlan& plan, const ReferenceSet& references) {
     RunResults results;
     for (const auto& run : plan.runs) {
-        ConvergenceResult r = render_run(plan, run, references.at(reference_key(plan.base, run)));
+        const Reference& reference = references.at(reference_key(plan.base, run));
+        ConvergenceResult r = render_run(plan, run, reference);
         write_run_images(plan, run.label, r.film.mean());
-        print_run_end(plan, run, r);
+        print_run_end(plan, run, r, judge_run(r.checkpoints, reference.variance.width > 0));
         results.emplace(run.label, std::move(r));
     }
     return results;
 }
 
-std::vector<ConvergeReport::Run> measure_runs(const ConvergePlan& plan, const RunResults& results) {
+std::vector<ConvergeReport::Run> measure_runs(const ConvergePlan& plan, const ReferenceSet& references,
+                                              const RunResults& results) {
     std::vector<ConvergeReport::Run> runs;
     for (const auto& st : plan.studies)
         for (const auto& spec : st.runs) {
@@ -415,7 +438,7 @@ std::vector<ConvergeReport::Run> measure_runs(const ConvergePlan& plan, const Ru
             run.image = run_image_path(spec.label);
             run.biased_by_settings = biased_by_construction(plan.base, spec);
             run.result = results.at(spec.label);
-            run.verdict = judge_run(run.result.checkpoints);
+            run.verdict = judge_run(run.result.checkpoints, references.at(reference_key(plan.base, spec)).variance.width > 0);
             runs.push_back(std::move(run));
         }
     return runs;
@@ -429,10 +452,10 @@ ConvergeReport write_report_files(const ConvergePlan& plan, const ReferenceSet& 
     report.csv = (dir / "convergence.csv").string();
     report.summary_csv = (dir / "summary.csv").string();
     report.runs = std::move(runs);
-    write_text_file(report.csv, convergence_csv(report.runs));
-    write_text_file(report.summary_csv, summary_csv(report.runs));
-    write_json_file((dir / "crops.json").string(), crops_json(crop_regions(plan.base)));
-    write_json_file((dir / "meta.json").string(), meta_json(plan, references));
+    write_or_note(plan, [&] { write_text_file(report.csv, convergence_csv(report.runs)); });
+    write_or_note(plan, [&] { write_text_file(report.summary_csv, summary_csv(report.runs)); });
+    write_or_note(plan, [&] { write_json_file((dir / "crops.json").string(), crops_json(crop_regions(plan.base))); });
+    write_or_note(plan, [&] { write_json_file((dir / "meta.json").string(), meta_json(plan, references)); });
     return report;
 }
 
