@@ -151,8 +151,12 @@ void apply_run_option(RunSpec& spec, const std::string& key, const std::string& 
             throw std::invalid_argument("expected pinhole or a radius, found \"" + value + "\"");
         if (const std::string problem = lens_radius_problem(r); !problem.empty()) throw std::invalid_argument(problem);
         spec.lens_radius = r;
+    } else if (key == "sampler") {
+        const auto sampler = parse_sampler(value);
+        if (!sampler) throw std::invalid_argument("expected independent or sobol");
+        spec.sampler = *sampler;
     } else {
-        throw std::invalid_argument("unknown key (heuristic, max_path_length, rr, lens)");
+        throw std::invalid_argument("unknown key (heuristic, max_path_length, rr, lens, sampler)");
     }
 }
 
@@ -195,6 +199,7 @@ Scene apply_run_spec(const Scene& base, const RunSpec& spec) {
     if (spec.max_path_length) s.render.max_path_length = *spec.max_path_length;
     if (spec.russian_roulette) s.render.russian_roulette = *spec.russian_roulette;
     if (spec.lens_radius) s.camera.lens_radius = *spec.lens_radius;
+    if (spec.sampler) s.render.sampler = *spec.sampler;
     if (!paths_end(s.render))
         throw std::invalid_argument("run \"" + spec.label + "\": rr=off needs max_path_length=K (K > 0)");
     s.prepare();
@@ -210,7 +215,7 @@ bool biased_by_construction(const Scene& base, const RunSpec& spec) {
     return apply_run_spec(base, spec).render.max_path_length > 0;
 }
 
-std::vector<std::string> study_names() { return {"algorithms", "heuristics", "path-length", "lens"}; }
+std::vector<std::string> study_names() { return {"algorithms", "heuristics", "path-length", "lens", "sampler"}; }
 
 Study make_study(const std::string& name, const std::function<bool(const std::string&)>& available) {
     Study st;
@@ -235,8 +240,15 @@ Study make_study(const std::string& name, const std::function<bool(const std::st
             labels.push_back(best + ":lens=pinhole");
             labels.push_back(best);
         }
+    } else if (name == "sampler") {
+        st.question = "What do stratified samples (the sobol sampler) buy each algorithm at equal time?";
+        for (const char* a : {"pt", "lt", "lt-connect", "bdpt"})
+            if (available(a)) {
+                labels.push_back(a);
+                labels.push_back(std::string(a) + ":sampler=sobol");
+            }
     } else {
-        throw std::invalid_argument("unknown study \"" + name + "\" (algorithms, heuristics, path-length, lens)");
+        throw std::invalid_argument("unknown study \"" + name + "\" (algorithms, heuristics, path-length, lens, sampler)");
     }
     for (const auto& l : labels) st.runs.push_back(parse_run_spec(l));
     return st;
@@ -405,6 +417,7 @@ ConvergenceResult run_convergence(int width, int height, const PixelEstimator& e
         ro.passes = 1;
         ro.first_pass = pass;  // the same streams as one long run
         ro.seed = options.seed;
+        ro.sampler = options.sampler;
         ro.threads = options.threads;
         ro.cancel = options.cancel;
         const double cpu_start = process_cpu_seconds();
