@@ -28,12 +28,14 @@ struct Case {
     double lens_radius = -1;  // >= 0: instead of the file's (a wide lens: many t = 0 crossings)
     int max_path_length = 0;
     bool russian_roulette = true;
+    Sampler sampler = Sampler::Independent;
 };
 Scene case_scene(const Case& c) {
     Scene scene = small_scene(c.file, c.width, c.height);
     if (c.lens_radius >= 0) scene.camera.lens_radius = c.lens_radius;
     scene.render.max_path_length = c.max_path_length;
     scene.render.russian_roulette = c.russian_roulette;
+    scene.render.sampler = c.sampler;
     scene.prepare();
     return scene;
 }
@@ -52,7 +54,7 @@ void compare_rows(const Scene& scene, bool connect, int passes, Figures& f) {
         for (int py = 0; py < camera.height(); ++py) {
             SampleCounters lesson_counters, engine_counters;
             SplatBuffer lesson_splats, engine_splats;
-            RowContext row{py, width, 11, pass, engine_counters, engine_splats, 0};
+            RowContext row{py, width, 11, pass, engine_counters, engine_splats, 0, nullptr, scene.render.sampler};
             for (int px = 0; px < width; ++px) {
                 SampleContext ctx{row.pixel_rng(px), lesson_counters, lesson_splats, 0};
                 const Vec3 v = connect ? light_trace_connect(scene, camera, lt.lights, ctx)
@@ -117,6 +119,7 @@ int check_images(const Case& c, int passes) {
         RenderOptions options;
         options.passes = passes;
         options.threads = 2;
+        options.sampler = scene.render.sampler;
         AlgorithmOptions fast, lesson;
         lesson.code = CodePath::Lesson;
         const PixelEstimator a = make_estimator(algorithm, scene, camera, fast);
@@ -142,9 +145,15 @@ int check_images(const Case& c, int passes) {
 
 TEST_CASE("the engine's light tracers splat what the lesson's splat, on the Cornell box") {
     // A row of 13: the last lanes of a row run idle. The wide lens: t = 0 crossings.
-    const Case cases[] = {{"scenes/cornell.toml", 13, 6}, {"scenes/cornell.toml", 17, 12, 25.0}};
+    // Both samplers: the stratified one's numbers follow the pixel, the pass and the
+    // order of draws, which the engine keeps.
+    const Case cases[] = {{"scenes/cornell.toml", 13, 6},
+                          {"scenes/cornell.toml", 17, 12, 25.0},
+                          {"scenes/cornell.toml", 13, 6, -1, 0, true, Sampler::Sobol},
+                          {"scenes/cornell.toml", 17, 12, 25.0, 0, true, Sampler::Sobol}};
     check_contract(cases, std::size(cases), 4);
     CHECK(check_images(cases[1], 4) > 20);
+    CHECK(check_images(cases[3], 4) > 20);
 }
 
 TEST_CASE("the engine's light tracers splat what the lesson's splat, on every kind of scene" *

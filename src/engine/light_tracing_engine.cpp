@@ -120,7 +120,7 @@ void light_trace_row(const LightTracerEngineContext& lt, RowContext& row, Vec3* 
             if constexpr (kConnect) {
                 if (i >= lens_first + 4) {
                     lens_first = i;
-                    for (int j = 0; j < 4; ++j) lens_rng.state[j] = row.pixel_rng(i + j).state();
+                    for (int j = 0; j < 4; ++j) set_lane_stream(lens_rng, j, row.pixel_rng(i + j));
                     lens_points = CameraLanes::sample_lens(camera, lens_rng);
                 }
                 x0 = lane(lens_points, i - lens_first);
