@@ -47,7 +47,7 @@ BDPT_CHAPTER = "07-bdpt.md"
 BDPT_CHAPTER_LINES = 600
 LESSON_CHAPTER = re.compile(r"0[1-7]-.*\.md$")
 ENGINE_CHAPTER = "11-making-it-fast.md"
-# lane, lanes, Lanes, four-lane, camera_lanes.h, set_lanes (not "planes"); four things
+# lane, lanes, Lanes, four-lane, camera_lanes.h, lanes_in (not "planes"); four things
 # at a time, at once or in flight, per register; AVX, SIMD, _mm256, [[likely]].
 LANE_WORDS = re.compile(r"(?<![A-Za-z])[Ll]anes?(?![a-z])|Lanes|\bfour (?:[\w-]+ ){0,3}(?:at a time|at once|in flight)"
                         r"|per register|\bAVX|\bSIMD\b|_mm256|\[\[likely\]\]", re.IGNORECASE)

@@ -269,22 +269,6 @@ double side_sum(const std::vector<Vertex>& v, int i, double rev_last, double rev
 }
 // ANCHOR_END: mis_partial_sums
 
-// The lanes set in m, lowest first: for (int k : set_lanes(m)). A loop over the
-// lanes that need something, instead of a branch per lane that the processor
-// would mispredict (whether a lane has ended is a coin toss).
-struct set_lanes {
-    std::uint64_t bits;
-    explicit set_lanes(LaneMask m) : bits(lane_bits(m)) {}
-    struct iterator {
-        std::uint64_t bits;
-        int operator*() const { return std::countr_zero(bits); }
-        iterator& operator++() { bits &= bits - 1; return *this; }
-        bool operator!=(const iterator& o) const { return bits != o.bits; }
-    };
-    iterator begin() const { return {bits}; }
-    iterator end() const { return {0}; }
-};
-
 // heuristic_term() in each lane.
 template <Heuristic h>
 Lanes lane_heuristic_term(Lanes r) {
@@ -547,7 +531,7 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
     auto keep = [&](LaneMask adds, int g, int t, const LaneVec3& c, Lanes w, const Vertex& x,
                     const CameraLanes::Projection* proj) {
         if (n_connections > kConnectionBatch - 4) [[unlikely]] flush();
-        for (int k : set_lanes(adds)) {
+        for (int k : lanes_in(adds)) {
             const int s = 4 * g + k + 1;
             const Vertex& y = light[s - 1];
             connections[n_connections].set(s, t, lane(c, k), w[k], proj != nullptr, proj ? int(proj->px[k]) : px,
@@ -717,12 +701,12 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
         LaneMask ended = (sphere < 0) | ~active;
         if (!camera.is_pinhole()) {  // t = 0: light subpath segments that cross the lens
             const Lanes t_max = select(sphere < 0, splat(INFINITY), t);
-            for (int k : set_lanes(active & light_phase & CameraLanes::crosses_lens(camera, origin, dir, t_max)))
+            for (int k : lanes_in(active & light_phase & CameraLanes::crosses_lens(camera, origin, dir, t_max)))
                 record_lens_crossing(camera, samples[k].light, samples[k].lens_hits, lane(dir, k), t_max[k],
                                      lane(beta, k), pdf_w[k]);
         }
         if (limited)
-            for (int k : set_lanes(active))
+            for (int k : lanes_in(active))
                 if (path[k]->size() >= (light_phase[k] ? light_max : eye_max)) ended |= lane_mask(k);
         sphere = select(sphere < 0, splat(0.0), sphere);  // a row to read, unused
         int sphere_of[4];
@@ -749,7 +733,7 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
         const LaneVec3 n_side = select3(cos_x > 0, n, negate(n));
         const LaneVec3 beta_f{beta.x * rho[0] * kInvPi, beta.y * rho[1] * kInvPi, beta.z * rho[2] * kInvPi};
         const LaneMask connectible = ~specular & ~is_black(beta_f);
-        for (int k : set_lanes(~ended)) {
+        for (int k : lanes_in(~ended)) {
             Vertex& x = path[k]->emplace_back();
             x.p = lane(position, k);
             x.n = lane(n, k);
@@ -769,7 +753,7 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
             }
         }
         if (limited)
-            for (int k : set_lanes(~ended & ~light_phase))
+            for (int k : lanes_in(~ended & ~light_phase))
                 if (samples[k].eye.size() >= eye_max) ended |= lane_mask(k);
 
         // Russian roulette, then the next direction: diffuse in every lane, mirror
@@ -781,12 +765,12 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
         LaneVec3 wi = to_world_around(n_side, local);
         Lanes bs_pdf = select(local.z > 0, local.z / kPi, splat(0.0));
         LaneVec3 weight{rho[0], rho[1], rho[2]};
-        for (int k : set_lanes(going & specular)) {
+        for (int k : lanes_in(going & specular)) {
             const BsdfSample bs = sample_bsdf(scene.spheres[sphere_of[k]], lane(n, k), lane(wo, k), u1[k], u2[k], u3[k],
                                               light_phase[k] ? SubpathKind::Light : SubpathKind::Eye);
             set_lane(wi, k, bs.wi), set_lane(weight, k, bs.weight), set_lane(bs_pdf, k, bs.pdf_w);
         }
-        for (int k : set_lanes(going & (bs_pdf > 0))) {
+        for (int k : lanes_in(going & (bs_pdf > 0))) {
             std::vector<Vertex>& v = *path[k];
             Vertex& prev = v[v.size() - 2];
             prev.pdf_rev = specular[k] ? reverse_area_pdf(camera, v.back(), prev, bs_pdf[k] * q[k]) : prev_rev[k];
@@ -798,7 +782,7 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
         origin = position, last_n = n, from = sphere, dir = wi, pdf_w = bs_pdf * q;
         last_reachable = ~LaneMask{};
 
-        for (int k : set_lanes(ended & active)) subpath_ended(k);
+        for (int k : lanes_in(ended & active)) subpath_ended(k);
     }
     for (int px = 0; px < row.width; ++px) row.splats.append(pixel_splats[px]);
 }

@@ -10,6 +10,7 @@
 // rounding (-ffp-contract=off, CMakeLists.txt), which the compiler would otherwise
 // do in different places for double and for Lanes.
 #pragma once
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -41,6 +42,22 @@ inline std::uint64_t lane_bits(LaneMask m) {
     return (m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8);
 #endif
 }
+
+// The lanes set in m, lowest first: for (int k : lanes_in(m)). A loop over the
+// lanes that need something, instead of a branch per lane that the processor
+// would mispredict (whether a lane has ended is a coin toss).
+struct lanes_in {
+    std::uint64_t bits;
+    explicit lanes_in(LaneMask m) : bits(lane_bits(m)) {}
+    struct iterator {
+        std::uint64_t bits;
+        int operator*() const { return std::countr_zero(bits); }
+        iterator& operator++() { bits &= bits - 1; return *this; }
+        bool operator!=(const iterator& o) const { return bits != o.bits; }
+    };
+    iterator begin() const { return {bits}; }
+    iterator end() const { return {0}; }
+};
 
 // a where m, else b.
 inline Lanes select(LaneMask m, Lanes a, Lanes b) { return m ? a : b; }

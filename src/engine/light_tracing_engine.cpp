@@ -19,12 +19,6 @@ LightTracerEngineContext::LightTracerEngineContext(const Scene& s, const Camera&
 
 namespace {
 
-// f(k) for every lane k set in m, lowest first.
-template <class F>
-void for_lanes(LaneMask m, F&& f) {
-    for (std::uint64_t bits = lane_bits(m); bits; bits &= bits - 1) f(std::countr_zero(bits));
-}
-
 // A connection to the lens (t = 1) whose shadow ray is still to be cast: what it
 // splats where, and for which light subpath (the pixel whose buffer takes it).
 struct PendingSplat {
@@ -156,15 +150,15 @@ void light_trace_row(const LightTracerEngineContext& lt, RowContext& row, Vec3* 
             // t = 0: a segment that crosses the lens from the front scores; the
             // lens is transparent, the path goes on.
             const Lanes t_max = select(sphere < 0, splat(INFINITY), t);
-            for_lanes(active & CameraLanes::crosses_lens(camera, origin, dir, t_max), [&](int k) {
+            for (int k : lanes_in(active & CameraLanes::crosses_lens(camera, origin, dir, t_max))) {
                 const Vec3 o = lane(origin, k);
                 const auto x0 = camera.intersect_lens(o, lane(dir, k), t_max[k]);
-                if (!x0) return;
+                if (!x0) continue;
                 if (const auto proj = camera.project(*x0, o)) {
                     const Vec3 c = lane(beta, k) * (camera.importance(*proj) / n_subpaths);
                     if (accept_contribution(c, row.counters)) sc.splats_of[subpath_of[k]].add(proj->px, proj->py, c);
                 }
-            });
+            }
             if (max_length > 0) ended |= segments >= double(max_length);
         }
         sphere = select(sphere < 0, splat(0.0), sphere);  // a row to read, unused
@@ -193,10 +187,9 @@ void light_trace_row(const LightTracerEngineContext& lt, RowContext& row, Vec3* 
             if (any(adds)) {
                 const LaneBits enclosing = lt.lens_enclosing ? lt.scene_lanes.enclosing_spheres(position, sphere)
                                                              : LaneBits{};
-                for_lanes(adds, [&](int k) {
+                for (int k : lanes_in(adds))
                     keep(subpath_of[k], int(proj.px[k]), int(proj.py[k]), lane(c, k), lane(position, k),
                          sphere_of[k], lane(lens_point, k), enclosing[k]);
-                });
             }
             if (max_length > 0) ended |= segments + 1.0 >= double(max_length);
         }
@@ -210,20 +203,20 @@ void light_trace_row(const LightTracerEngineContext& lt, RowContext& row, Vec3* 
         const LaneVec3 n_side = select3(dot(wo, n) > 0, n, negate(n));
         LaneVec3 wi = to_world_around(n_side, sample_cosine_hemisphere(u1, u2));
         LaneVec3 weight{rho[0], rho[1], rho[2]};
-        for_lanes(going & specular, [&](int k) {
+        for (int k : lanes_in(going & specular)) {
             const BsdfSample bs = sample_bsdf(scene.spheres[sphere_of[k]], lane(n, k), lane(wo, k), u1[k], u2[k],
                                               u3[k], SubpathKind::Light);
             set_lane(wi, k, bs.wi), set_lane(weight, k, bs.weight);
-        });
+        }
         const Lanes inv_q = 1.0 / q;  // roulette_step()'s division, then the BSDF's weight
         beta = {beta.x * inv_q * weight.x, beta.y * inv_q * weight.y, beta.z * inv_q * weight.z};
         ended |= is_black(beta);
         origin = position, dir = wi, from = sphere;
 
-        for_lanes(ended & active, [&](int k) {
+        for (int k : lanes_in(ended & active)) {
             --in_flight;
             start(k);
-        });
+        }
     }
     if constexpr (kConnect) flush();  // the last shadow rays
     for (int px = 0; px < row.width; ++px) row.splats.append(sc.splats_of[px]);
