@@ -66,6 +66,7 @@ TEST_CASE("MIS weights of the renderer's paths: sum to 1, recurrence = explicit 
             std::string worst_case;
             const bool pinhole = scene.camera.lens_radius == 0;
             settings.inspect = [&](const ConnectionRecord& r) {
+                if (r.status != ConnectionStatus::Contributes) return;
                 ++records;
                 const int k = r.pdfs.length();
                 long_paths += k >= 5;
@@ -93,9 +94,9 @@ TEST_CASE("MIS weights of the renderer's paths: sum to 1, recurrence = explicit 
                     }
                 }
                 worst_sum = std::max(worst_sum, std::abs(sum - 1.0));
-                worst_renderer = std::max(worst_renderer, std::abs(r.weight - mis_weight(r.pdfs, r.s, h)) / r.weight);
+                worst_renderer = std::max(worst_renderer, std::abs(r.weight - mis_weight(r.pdfs, r.strategy.s, h)) / r.weight);
                 // A pinhole cannot be hit: t = 0 gets weight 0 and never happens.
-                if (pinhole && (r.t == 0 || mis_weight_explicit(r.pdfs, k + 1, h) != 0)) ++failures;
+                if (pinhole && (r.strategy.t == 0 || mis_weight_explicit(r.pdfs, k + 1, h) != 0)) ++failures;
             };
             BdptRenderer renderer(scene, settings);
             renderer.render(2, 1);  // one thread: the callback above is not thread-safe
@@ -127,8 +128,10 @@ TEST_CASE("the lesson's pdfs, stored on the subpaths' vertices and completed per
         BdptSettings settings;
         long records = 0, differing = 0;
         settings.inspect = [&](const ConnectionRecord& r) {
+            if (r.status != ConnectionStatus::Contributes) return;
             ++records;
-            ++by_kind[r.s == 0 ? 0 : r.t == 0 ? 1 : r.t == 1 ? 2 : 3];
+            const auto [s, t] = r.strategy;
+            ++by_kind[s == 0 ? 0 : t == 0 ? 1 : t == 1 ? 2 : 3];
             const PathPdfs scratch = path_pdfs(scene, camera, lights, r.path);
             differing += scratch.light != r.pdfs.light || scratch.eye != r.pdfs.eye ||
                          scratch.specular != r.pdfs.specular;
@@ -343,7 +346,9 @@ TEST_CASE("a cancelled pass leaves nothing of itself: the passes before it stay,
         bool arm = false;
         BdptSettings settings;
         settings.strategy_max_length = K;
-        settings.inspect = [&](const ConnectionRecord&) { if (arm) cancel = true; };
+        settings.inspect = [&](const ConnectionRecord& r) {
+            if (arm && r.status == ConnectionStatus::Contributes) cancel = true;
+        };
         BdptRenderer r(scene, settings), fresh(scene, settings);
         r.render(2, 1);
         const Image before = r.image();
@@ -384,7 +389,7 @@ TEST_CASE("the per-strategy buffers at 640x480 fit in 512 MiB") {
     int slot = 0;
     for (int k = 1; k <= 6; ++k)
         for (int s = 0; s <= k + 1; ++s, ++slot) {
-            CHECK(strategy_slot(s, k + 1 - s) == slot);
+            CHECK(strategy_slot({s, k + 1 - s}) == slot);
             CHECK(strategy_of_slot(slot).s == s);
             CHECK(strategy_of_slot(slot).t == k + 1 - s);
         }

@@ -153,7 +153,7 @@ TEST_CASE("the worked MIS example: a traced 5-vertex path, its p_i recomputed, w
     BdptSettings settings;
     std::optional<ConnectionRecord> found;
     settings.inspect = [&](const ConnectionRecord& r) {
-        if (found || r.s != 3 || r.t != 2) return;
+        if (found || r.status != ConnectionStatus::Contributes || r.strategy.s != 3 || r.strategy.t != 2) return;
         for (unsigned char specular : r.pdfs.specular)
             if (specular) return;
         for (std::size_t i = 1; i + 1 < r.path.size(); ++i)

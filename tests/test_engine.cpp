@@ -85,7 +85,7 @@ struct Connection {
 };
 Connection connection_of(const ConnectionRecord& r) {
     const int k = static_cast<int>(r.path.size()) - 1;
-    const int i = std::clamp(r.s - 1, 0, k - 1);  // s = 0: z_0 z_1; t = 0: z_{k-1} z_k
+    const int i = std::clamp(r.strategy.s - 1, 0, k - 1);  // s = 0: z_0 z_1; t = 0: z_{k-1} z_k
     return {r.path[i].p, r.path[i + 1].p, r.contribution, r.weight, r.path.size()};
 }
 
@@ -104,7 +104,9 @@ public:
         BdptSettings settings;
         settings.heuristic = h;
         settings.inspect = [this](const ConnectionRecord& r) {
-            const bool fresh = trace_.connections.emplace(std::make_pair(r.s, r.t), connection_of(r)).second;
+            if (r.status != ConnectionStatus::Contributes) return;  // the engine reports only these
+            const auto [s, t] = r.strategy;
+            const bool fresh = trace_.connections.emplace(std::make_pair(s, t), connection_of(r)).second;
             if (!fresh) ++duplicates;  // (s, t) is one connection per sample
         };
         context_ = std::make_unique<BdptContext>(scene, camera, settings);

@@ -83,13 +83,13 @@ TEST_CASE("the inspected sample is the renderer's: every pixel's listed addition
                         continue;
                     }
                     ++contributing;
-                    CHECK(c.weight_used == doctest::Approx(c.weight(h)).epsilon(1e-12));
-                    const Vec3 expect = c.contribution * c.weight_used * (c.splat ? 1.0 / (in.width * in.height) : 1.0);
+                    CHECK(c.weight == doctest::Approx(c.weight_under(h)).epsilon(1e-12));
+                    const Vec3 expect = c.contribution * c.weight * (c.splat() ? 1.0 / (in.width * in.height) : 1.0);
                     CHECK(rel_diff(c.added, expect) < 1e-15);
-                    listed.at(c.pixel_x, c.pixel_y) += c.added;
-                    if (c.splat) {
+                    listed.at(c.px, c.py) += c.added;
+                    if (c.splat()) {
                         ++splatted;
-                        splats[{c.pixel_x, c.pixel_y}] += c.added;
+                        splats[{c.px, c.py}] += c.added;
                     } else {
                         own += c.added;
                     }
@@ -134,14 +134,18 @@ TEST_CASE("the inspection's subpaths are the ones the lesson connected") {
                                       pixel_stream(pass, std::uint64_t(in.request.py) * in.width + in.request.px)),
                                   counters, splats, 0};
                 bdpt_lesson_pixel(bc, in.request.px, in.request.py, ctx);
-                for (const ConnectionRecord& r : records) {
-                    const InspectedConnection* c = nullptr;
-                    for (const InspectedConnection& x : in.connections)
-                        if (x.s == r.s && x.t == r.t) c = &x;
-                    REQUIRE(c != nullptr);
-                    CHECK(c->status == ConnectionStatus::Contributes);
-                    REQUIRE(c->path.size() == r.path.size());
-                    for (std::size_t i = 0; i < r.path.size(); ++i) CHECK(in.vertex(c->path[i]).point.p == r.path[i].p);
+                // Each of its strategies, in its order, with its status; the path the
+                // inspection lays out from the subpaths is the one the lesson joined.
+                REQUIRE(records.size() == in.connections.size());
+                for (std::size_t j = 0; j < records.size(); ++j) {
+                    const ConnectionRecord& r = records[j];
+                    const InspectedConnection& c = in.connections[j];
+                    CHECK(c.strategy == r.strategy);
+                    CHECK(c.status == r.status);
+                    REQUIRE(c.vertices.size() == std::size_t(r.strategy.length() + 1));
+                    if (r.status != ConnectionStatus::Contributes) continue;
+                    REQUIRE(c.vertices.size() == r.path.size());
+                    for (std::size_t i = 0; i < r.path.size(); ++i) CHECK(in.point(c.vertices[i]).p == r.path[i].p);
                     ++compared;
                 }
             }
@@ -159,9 +163,8 @@ TEST_CASE("drawn vertices sit on the pixels the camera maps them to, those out o
             const Vec3 x0 = in.eye[0].point.p;
             const Drawing d = image_view(in, -1);
             for (const DrawMark& m : d.marks) {
-                const InspectedVertex& v = in.vertex(m.vertex);
-                REQUIRE(v.kind != VertexKind::Lens);
-                const auto proj = camera.project(x0, v.point.p);
+                REQUIRE(in.kind(m.vertex) != VertexKind::Lens);
+                const auto proj = camera.project(x0, in.point(m.vertex).p);
                 if (m.off_image) {
                     ++outside;
                     CHECK(!proj);
@@ -182,10 +185,10 @@ TEST_CASE("drawn vertices sit on the pixels the camera maps them to, those out o
             // t <= 1: a ring on the pixel the connection added to.
             for (const DrawCircle& c : d.circles) {
                 const InspectedConnection& conn = in.connections.at(c.connection);
-                if (conn.pixel_x < 0) continue;
+                if (conn.px < 0) continue;
                 ++rings;
-                CHECK(int(std::floor(c.centre.x)) == conn.pixel_x);
-                CHECK(int(std::floor(c.centre.y)) == conn.pixel_y);
+                CHECK(int(std::floor(c.centre.x)) == conn.px);
+                CHECK(int(std::floor(c.centre.y)) == conn.py);
             }
         }
         CHECK(inside > 1000);
@@ -228,8 +231,8 @@ TEST_CASE("the listed weights of each path sum to 1 under power, balance and uni
                         CHECK(c.weights[1][i] == doctest::Approx(c.p[i] / total).epsilon(1e-9));
                 if (c.status == ConnectionStatus::Specular) {
                     ++impossible;
-                    CHECK(!c.possible[c.s]);
-                    CHECK(c.weight(Heuristic::Power) == 0);
+                    CHECK(!c.possible[c.strategy.s]);
+                    CHECK(c.weight_under(Heuristic::Power) == 0);
                     CHECK(is_black(c.added));
                 }
             }
@@ -245,7 +248,7 @@ TEST_CASE("every strategy of the sample is listed: blocked ones add nothing and 
     for (const SampleInspection& in : inspect_pass(scene, 0)) {
         // Every (s, t) with s, t >= 1 and one segment, specular or not.
         int joined = 0;
-        for (const InspectedConnection& c : in.connections) joined += c.s >= 1 && c.t >= 1;
+        for (const InspectedConnection& c : in.connections) joined += c.strategy.s >= 1 && c.strategy.t >= 1;
         CHECK(joined == int(in.eye.size() * in.light.size()));
         const Drawing image = image_view(in, -1), side = side_view(in, SideView::Side, 400, 300, -1);
         for (int i = 0; i < int(in.connections.size()); ++i) {
@@ -255,8 +258,8 @@ TEST_CASE("every strategy of the sample is listed: blocked ones add nothing and 
                 ++blocked;
                 CHECK(is_black(c.added));
                 CHECK(is_black(c.contribution));
-                const InspectedVertex &a = in.vertex(*c.from), &b = in.vertex(*c.to);
-                CHECK(!scene.visible(a.point.p, a.point.sphere, b.point.p, b.point.sphere));
+                const PathPoint a = in.point(*c.from), b = in.point(*c.to);
+                CHECK(!scene.visible(a.p, a.sphere, b.p, b.sphere));
             }
             for (const Drawing* d : {&image, &side}) {
                 for (const DrawLine& l : d->lines)
@@ -286,7 +289,7 @@ TEST_CASE("selecting a connection highlights its path's vertices and its segment
                 const Drawing d = view(which, i), plain = view(which, -1);
                 for (const DrawMark& m : d.marks) {
                     bool on_path = false;
-                    for (const auto& r : c.path) on_path |= r.side == m.vertex.side && r.index == m.vertex.index;
+                    for (const auto& r : c.vertices) on_path |= r.side == m.vertex.side && r.index == m.vertex.index;
                     CHECK(m.highlighted == on_path);
                 }
                 for (const DrawLine& l : d.lines)
@@ -328,24 +331,25 @@ TEST_CASE("t = 0: a light subpath that crosses the lens is listed with the pixel
         for (int pass = 0; pass < 4; ++pass)
             for (const SampleInspection& in : inspect_pass(scene, pass))
                 for (const InspectedConnection& c : in.connections) {
-                    if (c.t != 0) continue;
+                    if (c.strategy.t != 0) continue;
                     ++crossings;
-                    const InspectedVertex& lens = in.crossings.at(c.crossing).vertex;
-                    const InspectedVertex& y = in.light.at(in.crossings[c.crossing].from);
-                    CHECK(c.s == in.crossings[c.crossing].from + 2);
-                    CHECK(lens.kind == VertexKind::Lens);
+                    const InspectedConnection::Ref lens_ref{InspectedConnection::Side::Crossing, c.crossing};
+                    const PathPoint lens = in.point(lens_ref);
+                    const Vertex& y = in.light.at(in.crossings.at(c.crossing).from);
+                    CHECK(c.strategy.s == in.crossings[c.crossing].from + 2);
+                    CHECK(in.kind(lens_ref) == VertexKind::Lens);
                     // On the lens disc.
-                    CHECK(std::abs(glm::dot(lens.point.p - camera.lens_center(), camera.axis())) < 1e-9);
-                    CHECK(glm::length(lens.point.p - camera.lens_center()) <= camera.lens_radius() + 1e-9);
-                    const auto proj = camera.project(lens.point.p, y.point.p);
+                    CHECK(std::abs(glm::dot(lens.p - camera.lens_center(), camera.axis())) < 1e-9);
+                    CHECK(glm::length(lens.p - camera.lens_center()) <= camera.lens_radius() + 1e-9);
+                    const auto proj = camera.project(lens.p, y.point.p);
                     if (c.status == ConnectionStatus::Contributes) {
                         ++landed;
                         REQUIRE(proj);
-                        CHECK(c.splat);
-                        CHECK(c.pixel_x == proj->px);
-                        CHECK(c.pixel_y == proj->py);
-                        CHECK(c.possible[c.s]);
-                        CHECK(c.weight(Heuristic::Power) > 0);
+                        CHECK(c.splat());
+                        CHECK(c.px == proj->px);
+                        CHECK(c.py == proj->py);
+                        CHECK(c.possible[c.strategy.s]);
+                        CHECK(c.weight_under(Heuristic::Power) > 0);
                     } else {
                         CHECK(is_black(c.added));
                     }
@@ -377,9 +381,9 @@ TEST_CASE("edubpt inspect prints the sample as JSON and refuses bad input before
     CHECK(j["spheres"].size() == scene.spheres.size());
     for (std::size_t i = 0; i < in.connections.size(); ++i) {
         const auto& c = j["connections"][i];
-        CHECK(c["s"] == in.connections[i].s);
+        CHECK(c["s"] == in.connections[i].strategy.s);
         CHECK(c["status"] == connection_status_name(in.connections[i].status));
-        CHECK(c["weight"]["balance"].get<double>() == in.connections[i].weight(Heuristic::Balance));
+        CHECK(c["weight"]["balance"].get<double>() == in.connections[i].weight_under(Heuristic::Balance));
         CHECK(c["p"].size() == in.connections[i].p.size());
     }
     CHECK(fs::file_size(image) > 1000);
@@ -448,14 +452,14 @@ TEST_CASE("the viewer's inspect mode: a scripted click traces the sample and dra
         for (int c = 0; c < 3; ++c) CHECK(j["eye_subpath"][i]["position"][c].get<double>() == expected.eye[i].point.p[c]);
     REQUIRE(j["connections"].size() == expected.connections.size());
     for (std::size_t i = 0; i < expected.connections.size(); ++i)
-        CHECK(j["connections"][i]["weight"]["power"].get<double>() == expected.connections[i].weight(Heuristic::Power));
+        CHECK(j["connections"][i]["weight"]["power"].get<double>() == expected.connections[i].weight_under(Heuristic::Power));
 
     // On screen: x1's mark, in the eye subpath's colour, at the centre of the clicked pixel.
     std::ifstream layout_in(layout);
     const auto l = nlohmann::json::parse(layout_in);
     const double left = l["main_image"][0], top = l["main_image"][1], scale = l["image_scale"];
     REQUIRE(expected.eye.size() >= 2);
-    const ImagePoint x1 = expected.eye[1].image;
+    const ImagePoint x1 = expected.image({InspectedConnection::Side::Eye, 1});
     REQUIRE(x1.in_image);
     int w = 0, h = 0, n = 0;
     unsigned char* rgb = stbi_load(shot.string().c_str(), &w, &h, &n, 3);

@@ -140,7 +140,7 @@ int values_apart(const Image& a, const Image& b, double relative) {
 
 #ifdef EDUBPT_VIEWER_SESSION
 // The viewer's render session, in-process: its running image after `passes` passes.
-Image session_image(const Scene& scene, viewer::RenderSettings settings, std::int64_t passes) {
+Image session_image(const Scene& scene, viewer::ViewerSettings settings, std::int64_t passes) {
     viewer::Session session(scene);
     settings.target_passes = passes;
     session.start(settings);
@@ -336,7 +336,7 @@ TEST_CASE("the lesson engine renders in the viewer: the engine's image, to a rel
     const Scene loaded = load_scene(scene.string());
     for (const auto& a : algorithms()) {
         CAPTURE(a.name);
-        viewer::RenderSettings settings = viewer::Session::defaults_for(loaded);
+        viewer::ViewerSettings settings = viewer::Session::defaults_for(loaded);
         settings.algorithm = a.name;
         settings.seed = 5;
         const Image fast = session_image(loaded, settings, 3);
@@ -355,7 +355,7 @@ TEST_CASE("the lesson engine renders in the viewer: the engine's image, to a rel
 TEST_CASE("against a reference, the viewer's relMSE is the convergence report's") {
 #ifdef EDUBPT_VIEWER_SESSION
     const Scene scene = load_scene(small_scene().string());
-    viewer::RenderSettings settings = viewer::Session::defaults_for(scene);
+    viewer::ViewerSettings settings = viewer::Session::defaults_for(scene);
     settings.algorithm = "pt";
     settings.seed = 3;
     const Image reference = session_image(scene, settings, 4);  // another seed: a noisy "reference"
@@ -401,7 +401,7 @@ TEST_CASE("without Russian roulette the viewer never lets paths run without end"
     REQUIRE_FALSE(loaded.render.russian_roulette);
     CHECK(viewer::lowest_max_path_length(loaded) == 1);  // the slider's minimum
     CHECK(viewer::lowest_max_path_length(load_scene(small_scene().string())) == 0);
-    viewer::RenderSettings settings = viewer::Session::defaults_for(loaded);
+    viewer::ViewerSettings settings = viewer::Session::defaults_for(loaded);
     CHECK(settings.max_path_length == 4);
     CHECK(viewer::settings_problem(loaded, settings).empty());
     CHECK_FALSE(viewer::apply_settings(loaded, settings).render.russian_roulette);
@@ -431,7 +431,7 @@ TEST_CASE("without Russian roulette the viewer never lets paths run without end"
 #ifdef EDUBPT_VIEWER_SESSION
 TEST_CASE("after a restart, the snapshots keep the last images until the first pass") {
     const Scene scene = load_scene(small_scene().string());
-    viewer::RenderSettings settings = viewer::Session::defaults_for(scene);
+    viewer::ViewerSettings settings = viewer::Session::defaults_for(scene);
     settings.algorithm = algo();
     settings.seed = 3;
     settings.target_passes = 2;

@@ -419,12 +419,11 @@ def cmd_selftest(exercises, ids):
 # The chapters' "Exercises" sections, made from tools/exercises.toml
 
 BOOK_INTRO = (
-    "Write a lesson function yourself, and let the chapter's tests grade it: "
-    "`tools/exercise start ID` replaces its body with a stub (refused while the file has "
-    "uncommitted changes), `tools/exercise check` rebuilds the development build and says "
-    "claim by claim what holds, and `tools/exercise reset` puts the original back and keeps "
-    "your attempt in `.exercise/`. How long each step takes: [Working through the "
-    "chapters](../README.md#working-through-the-chapters).")
+    "Write a lesson function yourself and let the chapter's tests grade it: "
+    "`tools/exercise start ID` replaces its body with a stub (not while the file has "
+    "uncommitted changes), `tools/exercise check` says claim by claim what holds, and "
+    "`tools/exercise reset` puts the original back, your attempt kept in `.exercise/` "
+    "([how long each step takes](../README.md#working-through-the-chapters)).")
 
 
 def book_section(chapter_exercises):

@@ -35,7 +35,7 @@ double ms_since(clock::time_point t0) { return std::chrono::duration<double, std
 
 // The largest buffers: the image's, the per-strategy buffers when the algorithm
 // has strategies, and the snapshots the interface is drawn from (as many again).
-void check_viewer_memory(const Scene& scene, const RenderSettings& settings, double limit_gib) {
+void check_viewer_memory(const Scene& scene, const ViewerSettings& settings, double limit_gib) {
     const int w = scene.camera.width, h = scene.camera.height;
     const bool strategies = Session::algorithm_has_strategies(settings.algorithm);
     const std::size_t strategy_bytes =
@@ -47,7 +47,7 @@ void check_viewer_memory(const Scene& scene, const RenderSettings& settings, dou
                  limit_gib);
 }
 
-void announce(const ViewerArgs& a, const RenderSettings& settings, bool headless) {
+void announce(const ViewerArgs& a, const ViewerSettings& settings, bool headless) {
     if (a.quiet) return;
     std::fprintf(stderr, "edubpt-viewer%s: %s, %s (%s code), %d threads%s\n", headless ? "-headless" : "",
                  a.scene.c_str(), settings.algorithm.c_str(), code_path_name(settings.code),
@@ -194,7 +194,7 @@ void print_summary(const ViewerArgs& a, const ViewerUi& ui, const InputScript& s
 
 int run(const ViewerArgs& a, Platform& platform) {
     Scene scene = load_scene(a.scene);
-    const RenderSettings settings = initial_settings(scene, a);
+    const ViewerSettings settings = initial_settings(scene, a);
     const UiOptions ui_options = initial_ui_options(a);
     InputScript script(a);
     check_run_flags(a, scene, settings);

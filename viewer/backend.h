@@ -18,8 +18,9 @@ namespace edubpt::viewer {
 class Backend {
 public:
     virtual ~Backend() = default;
-    // Render pass number `pass` (0, 1, ...). False if cancelled: nothing was added.
-    virtual bool render_pass(std::int64_t pass, std::atomic<bool>& cancel) = 0;
+    // Render the next pass, number passes() (with the streams of that pass of the
+    // command line's render). False if cancelled: nothing was added.
+    virtual bool render_pass(std::atomic<bool>& cancel) = 0;
     virtual std::int64_t passes() const = 0;
     virtual Image mean() const = 0;
     virtual SampleCounters counters() const = 0;
@@ -39,28 +40,21 @@ public:
     virtual Vec3 longer_paths_at(int /*x*/, int /*y*/) const { return {}; }
 };
 
-// One pass, number `pass`, of `estimator` added to film and counters, with the
-// caller's seed and threads in `options`; it stops as soon as `cancel` is set.
-// False if cancelled: then nothing was added to film and counters. (The BDPT's
-// backend has BdptRenderer::render_pass, which minds its per-strategy buffers too.)
-bool render_one_pass(const Camera& camera, RenderOptions options, std::int64_t pass, std::atomic<bool>& cancel,
-                     const PixelEstimator& estimator, Film& film, SampleCounters& counters);
-
 // The scene with the settings applied (focus, lens, path length, seed). Throws
 // std::invalid_argument when the settings break a rule (settings_problem).
-Scene apply_settings(const Scene& base, const RenderSettings& settings);
+Scene apply_settings(const Scene& base, const ViewerSettings& settings);
 
 // The rules of core/render_rules.h for the viewer's settings on the scene `base`,
 // whose Russian roulette they keep: "" or what is wrong. Paths must end (without
 // roulette at a maximum length), and the lesson's BDPT must finish in time.
-std::string endless_paths_problem(const Scene& base, const RenderSettings& settings);
-std::string lesson_length_problem(const Scene& base, const RenderSettings& settings);
-std::string settings_problem(const Scene& base, const RenderSettings& settings);  // either
+std::string endless_paths_problem(const Scene& base, const ViewerSettings& settings);
+std::string lesson_length_problem(const Scene& base, const ViewerSettings& settings);
+std::string settings_problem(const Scene& base, const ViewerSettings& settings);  // either
 // The smallest maximum path length the controls offer: 0 (no limit) when the
 // scene's paths end by Russian roulette, else 1.
 int lowest_max_path_length(const Scene& base);
 
 // Throws std::invalid_argument for an unknown algorithm.
-std::unique_ptr<Backend> make_backend(const Scene& scene, const RenderSettings& settings);
+std::unique_ptr<Backend> make_backend(const Scene& scene, const ViewerSettings& settings);
 
 }  // namespace edubpt::viewer

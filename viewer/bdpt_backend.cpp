@@ -12,11 +12,11 @@ bool Session::algorithm_has_strategies(const std::string& name) { return name ==
 
 namespace {
 
-BdptSettings bdpt_settings(const Scene& scene, const RenderSettings& st) {
+BdptSettings bdpt_settings(const Scene& scene, const ViewerSettings& settings) {
     BdptSettings bs;
-    bs.heuristic = st.heuristic;
+    bs.heuristic = settings.heuristic;
     // Paths longer than the scene allows would only give empty rows.
-    bs.strategy_max_length = std::clamp(st.grid_length, 1, 8);
+    bs.strategy_max_length = std::clamp(settings.grid_length, 1, 8);
     if (scene.render.max_path_length > 0)
         bs.strategy_max_length = std::min(bs.strategy_max_length, scene.render.max_path_length);
     return bs;
@@ -24,13 +24,13 @@ BdptSettings bdpt_settings(const Scene& scene, const RenderSettings& st) {
 
 class BdptBackend : public Backend {
 public:
-    BdptBackend(const Scene& scene, const RenderSettings& st)
-        : renderer_(scene, bdpt_settings(scene, st)), threads_(st.threads) {}
+    BdptBackend(const Scene& scene, const ViewerSettings& settings)
+        : renderer_(scene, bdpt_settings(scene, settings)), threads_(settings.threads) {}
 
     // ANCHOR: bdpt_pass
-    // The renderer's next pass (the session asks for pass passes()). A cancelled
-    // pass leaves nothing behind, in the per-strategy buffers neither.
-    bool render_pass(std::int64_t /*pass*/, std::atomic<bool>& cancel) override {
+    // The renderer's next pass. A cancelled pass leaves nothing behind, in the
+    // per-strategy buffers neither.
+    bool render_pass(std::atomic<bool>& cancel) override {
         return renderer_.render_pass(&cancel, threads_);
     }
     // ANCHOR_END: bdpt_pass
@@ -85,9 +85,9 @@ private:
 
 }  // namespace
 
-std::unique_ptr<Backend> make_bdpt_backend(const Scene& scene, const RenderSettings& st) {
-    if (st.algorithm != "bdpt") return nullptr;
-    return std::make_unique<BdptBackend>(scene, st);
+std::unique_ptr<Backend> make_bdpt_backend(const Scene& scene, const ViewerSettings& settings) {
+    if (settings.algorithm != "bdpt") return nullptr;
+    return std::make_unique<BdptBackend>(scene, settings);
 }
 
 }  // namespace edubpt::viewer

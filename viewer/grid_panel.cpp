@@ -15,11 +15,11 @@ namespace edubpt::viewer {
 
 namespace {
 
-// The snapshot's tile of strategy (s, t), or -1.
-int tile_index(const Snapshot& snap, int s, int t) {
+// The snapshot's tile of strategy st, or -1.
+int tile_index(const Snapshot& snap, Strategy st) {
     int index = -1;
     for (size_t i = 0; i < snap.tiles.size(); ++i)
-        if (snap.tiles[i].strategy.s == s && snap.tiles[i].strategy.t == t) index = int(i);
+        if (snap.tiles[i].strategy == st) index = int(i);
     return index;
 }
 
@@ -51,31 +51,31 @@ void ViewerUi::grid_window() {
         ImGui::TextWrapped(Session::algorithm_has_strategies("bdpt")
                                ? "Per-strategy images come from the BDPT: choose algorithm bdpt."
                                : "Per-strategy images need the BDPT, which this build does not have yet.");
-        if (changed) session_.request_tiles(opt_.tile_kind, enlarged_s_, enlarged_t_, 128);
+        if (changed) session_.request_tiles(opt_.tile_kind, enlarged_, 128);
         ImGui::End();
         return;
     }
     const float aspect = float(snap_->mean.height) / float(snap_->mean.width);
-    if (enlarged_s_ >= 0) enlarged_tile_view(aspect);
+    if (enlarged_) enlarged_tile_view(aspect);
     else tile_grid(aspect);
-    session_.request_tiles(opt_.tile_kind, enlarged_s_, enlarged_t_,
+    session_.request_tiles(opt_.tile_kind, enlarged_,
                            int(layout_.tiles.empty() ? 128 : layout_.tiles.front().rect.w));
     ImGui::End();
 }
 
 // One strategy's image at full resolution; a click (or the button) goes back to the grid.
 void ViewerUi::enlarged_tile_view(float aspect) {
-    if (ImGui::Button("Back to the grid")) enlarged_s_ = enlarged_t_ = -1;
+    const Strategy shown = *enlarged_;
+    if (ImGui::Button("Back to the grid")) enlarged_.reset();
     ImGui::SameLine();
-    ImGui::Text("s = %d, t = %d: path length %d", enlarged_s_, enlarged_t_, enlarged_s_ + enlarged_t_ - 1);
+    ImGui::Text("s = %d, t = %d: path length %d", shown.s, shown.t, shown.length());
     const ImVec2 origin = ImGui::GetCursorScreenPos();
     const ImVec2 avail = ImGui::GetContentRegionAvail();
     const float w = std::min(avail.x, avail.y / aspect), h = w * aspect;
     const ImVec2 p{std::round(origin.x + (avail.x - w) / 2), origin.y};
     ImGui::SetCursorScreenPos(p);
-    if (ImGui::InvisibleButton("##enlarged", {std::max(w, 1.0f), std::max(h, 1.0f)})) enlarged_s_ = enlarged_t_ = -1;
-    if (snap_->enlarged >= 0 && snap_->tiles[snap_->enlarged].strategy.s == enlarged_s_ &&
-        snap_->tiles[snap_->enlarged].strategy.t == enlarged_t_)
+    if (ImGui::InvisibleButton("##enlarged", {std::max(w, 1.0f), std::max(h, 1.0f)})) enlarged_.reset();
+    if (snap_->enlarged >= 0 && snap_->tiles[snap_->enlarged].strategy == shown)
         ImGui::GetWindowDrawList()->AddImage(enlarged_tex_->handle(), p, {p.x + w, p.y + h});
     layout_.enlarged_tile = {p.x, p.y, w, h};
 }
@@ -99,22 +99,20 @@ void ViewerUi::tile_grid(float aspect) {
         const float y = std::round(origin.y + head_h + (k - 1) * cell_h);
         std::snprintf(b, sizeof b, "k=%d", k);
         dl->AddText({origin.x, y + th / 2 - 6}, IM_COL32(200, 200, 200, 255), b);
-        for (int s = 0; s <= k + 1; ++s) tile_cell(s, k + 1 - s, std::round(origin.x + label_w + s * cell_w), y, tw, th);
+        for (int s = 0; s <= k + 1; ++s) tile_cell({s, k + 1 - s}, std::round(origin.x + label_w + s * cell_w), y, tw, th);
     }
 }
 
-// The tile of strategy (s, t) at screen (x, y): its image (or grey while it has
+// The tile of strategy st at screen (x, y): its image (or grey while it has
 // none), its label, a tooltip; a click enlarges it.
-void ViewerUi::tile_cell(int s, int t, float x, float y, float tw, float th) {
+void ViewerUi::tile_cell(Strategy st, float x, float y, float tw, float th) {
     ImDrawList* dl = ImGui::GetWindowDrawList();
-    const int k = s + t - 1, index = tile_index(*snap_, s, t);
+    const auto [s, t] = st;
+    const int k = st.length(), index = tile_index(*snap_, st);
     const ImVec2 p{x, y};
     ImGui::SetCursorScreenPos(p);
     ImGui::PushID(k * 100 + s);
-    if (ImGui::InvisibleButton("##tile", {std::max(tw, 1.0f), std::max(th, 1.0f)})) {
-        enlarged_s_ = s;
-        enlarged_t_ = t;
-    }
+    if (ImGui::InvisibleButton("##tile", {std::max(tw, 1.0f), std::max(th, 1.0f)})) enlarged_ = st;
     ImGui::PopID();
     if (index >= 0 && snap_->tiles[index].image.width > 0)
         dl->AddImage(tile_tex_[index]->handle(), p, {p.x + tw, p.y + th});
@@ -127,7 +125,7 @@ void ViewerUi::tile_cell(int s, int t, float x, float y, float tw, float th) {
     dl->AddText({p.x + 2, p.y + 1}, IM_COL32(255, 255, 255, 255), b);
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("s = %d light vertices, t = %d eye vertices\npath length %d\nclick to enlarge", s, t, k);
-    layout_.tiles.push_back({s, t, {p.x, p.y, tw, th}});
+    layout_.tiles.push_back({st, {p.x, p.y, tw, th}});
 }
 
 }  // namespace edubpt::viewer

@@ -98,7 +98,7 @@ void ViewerUi::select_pixel(int px, int py) {
     session_.request_probe(px, py);
     if (inspect_->active) {
         inspect_->inspect(px, py, opt_.inspect_sample, settings_);
-        inspect_->select(opt_.inspect_s, opt_.inspect_t);
+        if (opt_.inspect_select) inspect_->select(*opt_.inspect_select);
     }
 }
 

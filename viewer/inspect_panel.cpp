@@ -111,7 +111,7 @@ std::string pdfs_text(const InspectedConnection& c) {
     std::string ps;
     for (std::size_t j = 0; j < c.p.size(); ++j) {
         char b[32];
-        std::snprintf(b, sizeof b, "%s%s%.3g", j ? " " : "", int(j) == c.s ? "*" : "", c.p[j]);
+        std::snprintf(b, sizeof b, "%s%s%.3g", j ? " " : "", int(j) == c.strategy.s ? "*" : "", c.p[j]);
         ps += b;
     }
     return ps;
@@ -126,7 +126,7 @@ std::string weight_text(double w) {
 
 }  // namespace
 
-void InspectPanel::inspect(int px, int py, std::int64_t sample, const RenderSettings& settings) {
+void InspectPanel::inspect(int px, int py, std::int64_t sample, const ViewerSettings& settings) {
     pending_ = frame_start_;
     px_ = px;
     py_ = py;
@@ -135,7 +135,7 @@ void InspectPanel::inspect(int px, int py, std::int64_t sample, const RenderSett
     retrace();
 }
 
-void InspectPanel::settings_changed(const RenderSettings& settings) {
+void InspectPanel::settings_changed(const ViewerSettings& settings) {
     if (px_ < 0 || settings == settings_) return;
     settings_ = settings;
     retrace();
@@ -143,11 +143,8 @@ void InspectPanel::settings_changed(const RenderSettings& settings) {
 
 void InspectPanel::retrace() {
     const auto t0 = clock::now();
-    int keep_s = -1, keep_t = -1;
-    if (inspection_ && selected_ >= 0) {
-        keep_s = inspection_->connections[selected_].s;
-        keep_t = inspection_->connections[selected_].t;
-    }
+    std::optional<Strategy> keep;
+    if (inspection_ && selected_ >= 0) keep = inspection_->connections[selected_].strategy;
     try {
         const Scene scene = apply_settings(base_, settings_);
         InspectRequest request;
@@ -162,16 +159,16 @@ void InspectPanel::retrace() {
         error_ = e.what();
     }
     selected_ = -1;
-    select(keep_s, keep_t);
+    if (keep) select(*keep);
     trace_ms_ = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
     traces_.push_back(trace_ms_);
 }
 
-void InspectPanel::select(int s, int t) {
+void InspectPanel::select(Strategy st) {
     selected_ = -1;
     if (!inspection_) return;
     for (int i = 0; i < int(inspection_->connections.size()); ++i)
-        if (inspection_->connections[i].s == s && inspection_->connections[i].t == t) selected_ = i;
+        if (inspection_->connections[i].strategy == st) selected_ = i;
 }
 
 void InspectPanel::frame_drawn() {
@@ -269,7 +266,7 @@ void InspectPanel::connection_row(int i) {
     ImGui::TableNextRow();
     ImGui::TableNextColumn();
     char label[32];
-    std::snprintf(label, sizeof label, "%d, %d##%d", c.s, c.t, i);
+    std::snprintf(label, sizeof label, "%d, %d##%d", c.strategy.s, c.strategy.t, i);
     if (ImGui::Selectable(label, selected_ == i, ImGuiSelectableFlags_SpanAllColumns))
         selected_ = selected_ == i ? -1 : i;
     ImGui::TableNextColumn();
@@ -277,7 +274,7 @@ void InspectPanel::connection_row(int i) {
                        connection_status_name(c.status));
     for (int h = 0; h < kInspectHeuristics; ++h) {
         ImGui::TableNextColumn();
-        const std::string w = weight_text(c.weights[h][c.s]);
+        const std::string w = weight_text(c.weights[h][c.strategy.s]);
         if (kBdptHeuristics[h] == inspection_->request.heuristic) ImGui::Text("[%s]", w.c_str());
         else ImGui::TextUnformatted(w.c_str());
     }
@@ -286,7 +283,7 @@ void InspectPanel::connection_row(int i) {
     ImGui::TableNextColumn();
     ImGui::TextUnformatted(rgb_text(c.added).c_str());
     ImGui::TableNextColumn();
-    if (c.pixel_x >= 0) ImGui::Text("%d, %d%s", c.pixel_x, c.pixel_y, c.splat ? " (splat)" : "");
+    if (c.px >= 0) ImGui::Text("%d, %d%s", c.px, c.py, c.splat() ? " (splat)" : "");
     else ImGui::TextUnformatted("-");
     ImGui::TableNextColumn();
     ImGui::TextUnformatted(pdfs_text(c).c_str());

@@ -26,10 +26,10 @@ public:
 
     bool active = false;
     // Trace the sample of pixel (px, py), pass `sample`, with the render settings in use.
-    void inspect(int px, int py, std::int64_t sample, const RenderSettings& settings);
+    void inspect(int px, int py, std::int64_t sample, const ViewerSettings& settings);
     // Re-trace the current pixel when the settings changed (focus, lens, seed, ...).
-    void settings_changed(const RenderSettings& settings);
-    void select(int s, int t);  // highlight connection (s, t), if the sample has it
+    void settings_changed(const ViewerSettings& settings);
+    void select(Strategy st);  // highlight the connection of strategy st, if the sample has it
 
     // Over the image: its top left corner on screen and screen pixels per image pixel.
     void draw_overlay(ImDrawList* dl, float left, float top, float scale) const;
@@ -52,7 +52,7 @@ private:
     void connection_columns();
     void connection_row(int i);
     Scene base_;
-    RenderSettings settings_;
+    ViewerSettings settings_;
     int px_ = -1, py_ = -1;
     std::int64_t sample_ = 0;
     std::optional<SampleInspection> inspection_;

@@ -22,7 +22,7 @@ std::string Layout::to_json() const {
     j["enlarged_tile"] = rect_json(enlarged_tile);
     j["image_scale"] = image_scale;
     j["tiles"] = nlohmann::ordered_json::array();
-    for (const Tile& t : tiles) j["tiles"].push_back({{"s", t.s}, {"t", t.t}, {"rect", rect_json(t.rect)}});
+    for (const Tile& t : tiles) j["tiles"].push_back({{"s", t.strategy.s}, {"t", t.strategy.t}, {"rect", rect_json(t.rect)}});
     return j.dump(2) + "\n";
 }
 

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "bdpt/strategies.h"
+
 namespace edubpt::viewer {
 
 struct Rect {
@@ -15,7 +17,7 @@ struct Rect {
 // Where things are on the screen, as of the last frame.
 struct Layout {
     Rect controls, main_view, main_image, grid_view, inspector, error_view;
-    struct Tile { int s, t; Rect rect; };
+    struct Tile { Strategy strategy; Rect rect; };
     std::vector<Tile> tiles;
     Rect enlarged_tile;
     float image_scale = 1;  // screen pixels per image pixel

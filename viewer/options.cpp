@@ -155,8 +155,8 @@ void add_viewer_options(CLI::App& app, ViewerArgs& a, bool headless) {
     add_run_options(app, a, headless);
 }
 
-RenderSettings initial_settings(const Scene& scene, const ViewerArgs& a) {
-    RenderSettings s = Session::defaults_for(scene);
+ViewerSettings initial_settings(const Scene& scene, const ViewerArgs& a) {
+    ViewerSettings s = Session::defaults_for(scene);
     if (!a.algorithm.empty()) {
         if (!find_algorithm(a.algorithm) && !Session::algorithm_has_strategies(a.algorithm))
             throw InputError("--algo", flag_rules::algorithm_problem(a.algorithm));
@@ -193,7 +193,10 @@ UiOptions initial_ui_options(const ViewerArgs& a) {
         if (a.tile_kind == tile_kind_name(kind)) o.tile_kind = kind;  // CLI11 checked the name
     o.inspect = a.inspect;
     o.inspect_sample = a.inspect_sample;  // CLI11 checked it and --inspect-select
-    if (!a.inspect_select.empty()) std::tie(o.inspect_s, o.inspect_t) = *flag_rules::parse_whole_pair(a.inspect_select, ',');
+    if (!a.inspect_select.empty()) {
+        const auto [s, t] = *flag_rules::parse_whole_pair(a.inspect_select, ',');
+        o.inspect_select = Strategy{s, t};
+    }
     return o;
 }
 
@@ -219,7 +222,7 @@ void check_targets(const std::vector<std::string>& texts, const char* option, co
 }
 }  // namespace
 
-void check_run_flags(const ViewerArgs& a, const Scene& scene, const RenderSettings& settings) {
+void check_run_flags(const ViewerArgs& a, const Scene& scene, const ViewerSettings& settings) {
     const bool strategies = Session::algorithm_has_strategies(settings.algorithm);
     if (!a.dump_inspection.empty() && !a.inspect) throw InputError("--dump-inspection", "needs --inspect");
     if (!a.inspect_select.empty() && !a.inspect) throw InputError("--inspect-select", "needs --inspect");
@@ -270,23 +273,23 @@ void InputScript::apply(ImGuiIO& io, const Layout& layout, bool ready) {
         return;
     }
     if (!ready) return;
-    Step& st = steps_[step_];
-    if (st.phase == 0) {
-        float x = st.a, y = st.b;
+    Step& step = steps_[step_];
+    if (step.phase == 0) {
+        float x = step.a, y = step.b;
         bool ok = true;
-        if (st.kind == Step::Pixel) {
-            ok = layout.pixel_to_screen(int(st.a), int(st.b), x, y);
-        } else if (st.kind == Step::Tile) {
+        if (step.kind == Step::Pixel) {
+            ok = layout.pixel_to_screen(int(step.a), int(step.b), x, y);
+        } else if (step.kind == Step::Tile) {
             ok = false;
             for (const auto& t : layout.tiles)
-                if (t.s == int(st.a) && t.t == int(st.b)) {
+                if (t.strategy == Strategy{int(step.a), int(step.b)}) {
                     x = t.rect.x + t.rect.w / 2;
                     y = t.rect.y + t.rect.h / 2;
                     ok = true;
                 }
         }
         if (!ok) {
-            if (++st.retries > 200) {  // about two seconds of frames: give up on this step
+            if (++step.retries > 200) {  // about two seconds of frames: give up on this step
                 log_.push_back("could not find the target of a scripted click");
                 ++step_;
             }
@@ -302,19 +305,19 @@ void InputScript::apply(ImGuiIO& io, const Layout& layout, bool ready) {
     // ANCHOR: scripted_mouse
     // The fields a platform backend writes for a real mouse (ImGui 1.86 has no
     // AddMousePosEvent yet): frame 0 moves, frame 1 presses, frame 2 releases.
-    down_ = st.phase == 1;
+    down_ = step.phase == 1;
     if (holding_) {
         io.MousePos = {x_, y_};
         io.MouseDown[0] = down_;
     }
-    if (++st.phase > 4) ++step_;  // move, press, release, two idle frames
+    if (++step.phase > 4) ++step_;  // move, press, release, two idle frames
     // ANCHOR_END: scripted_mouse
 }
 
 void save_strategy_images(Session& session, const std::string& dir) {
     std::filesystem::create_directories(dir);
     for (TileKind kind : {TileKind::Weighted, TileKind::Unweighted, TileKind::Weight}) {
-        session.request_tiles(kind, -1, -1, 1 << 30);  // full resolution
+        session.request_tiles(kind, std::nullopt, 1 << 30);  // full resolution
         std::shared_ptr<const Snapshot> snap;
         for (int i = 0; i < 20000; ++i) {
             snap = session.snapshot();

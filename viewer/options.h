@@ -69,14 +69,14 @@ void add_viewer_options(CLI::App& app, ViewerArgs& args, bool headless);
 // Scene + options -> the settings the render starts with. Throws InputError when
 // they break a rule of core/render_rules.h (paths must end), std::invalid_argument
 // for an unknown algorithm.
-RenderSettings initial_settings(const Scene& scene, const ViewerArgs& args);
+ViewerSettings initial_settings(const Scene& scene, const ViewerArgs& args);
 UiOptions initial_ui_options(const ViewerArgs& args);
 
 // Before any work: the flags that need another (--dump-inspection needs --inspect,
 // --save-strategies and --select-tile an algorithm with strategies) and the
 // scripted clicks' targets (in the window, in the image, in the grid). Throws
 // InputError naming the flag.
-void check_run_flags(const ViewerArgs& args, const Scene& scene, const RenderSettings& settings);
+void check_run_flags(const ViewerArgs& args, const Scene& scene, const ViewerSettings& settings);
 
 // Scripted mouse input. apply() runs once per frame, after the platform backend
 // has written its own input and before ImGui::NewFrame: it moves the mouse and

@@ -46,8 +46,8 @@ Session::~Session() {
     if (thread_.joinable()) thread_.join();
 }
 
-RenderSettings Session::defaults_for(const Scene& scene) {
-    RenderSettings s;
+ViewerSettings Session::defaults_for(const Scene& scene) {
+    ViewerSettings s;
     s.algorithm = "bdpt";
     s.max_path_length = scene.render.max_path_length;
     s.focus_distance = scene.camera.lens_to_object_plane;
@@ -64,7 +64,7 @@ std::vector<std::string> Session::available_algorithms() {
     return names;
 }
 
-void Session::start(const RenderSettings& settings) {
+void Session::start(const ViewerSettings& settings) {
     {
         std::lock_guard lock(mutex_);
         requests_.settings = settings;
@@ -75,7 +75,7 @@ void Session::start(const RenderSettings& settings) {
     wake_.notify_all();
 }
 
-void Session::restart(const RenderSettings& settings) {
+void Session::restart(const ViewerSettings& settings) {
     {
         std::lock_guard lock(mutex_);
         requests_.settings = settings;
@@ -87,7 +87,7 @@ void Session::restart(const RenderSettings& settings) {
 }
 
 void Session::reset() {
-    RenderSettings s;
+    ViewerSettings s;
     {
         std::lock_guard lock(mutex_);
         s = requests_.settings;
@@ -115,15 +115,12 @@ void Session::request_probe(int x, int y) {
     wake_.notify_all();
 }
 
-void Session::request_tiles(TileKind kind, int es, int et, int tile_width) {
+void Session::request_tiles(TileKind kind, std::optional<Strategy> enlarged, int tile_width) {
     {
         std::lock_guard lock(mutex_);
-        if (requests_.kind == kind && requests_.enlarged_s == es && requests_.enlarged_t == et &&
-            requests_.tile_width == tile_width)
-            return;
+        if (requests_.kind == kind && requests_.enlarged == enlarged && requests_.tile_width == tile_width) return;
         requests_.kind = kind;
-        requests_.enlarged_s = es;
-        requests_.enlarged_t = et;
+        requests_.enlarged = enlarged;
         requests_.tile_width = std::max(8, tile_width);
         ++requests_.version;
     }
@@ -184,7 +181,7 @@ Session::Requests Session::next_requests() {
     return req;
 }
 
-bool Session::target_reached(const RenderSettings& settings) const {
+bool Session::target_reached(const ViewerSettings& settings) const {
     return backend_ && settings.target_passes > 0 && backend_->passes() >= settings.target_passes;
 }
 
@@ -210,7 +207,7 @@ void Session::restart_backend(const Requests& req) {
 void Session::render_step(const Requests& req) {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
-    const bool ok = backend_->render_pass(backend_->passes(), cancel_);
+    const bool ok = backend_->render_pass(cancel_);
     seconds_ += std::chrono::duration<double>(clock::now() - t0).count();
     if (!ok) return;  // cancelled: a restart is waiting
     const bool done = target_reached(req.settings);
@@ -261,14 +258,14 @@ void Session::publish(const Requests& req, bool done) {
 // The tiles of the kind asked for, the enlarged tile and the probed pixel's strategies.
 void Session::add_strategies(Snapshot& s, const Requests& req) const {
     s.max_length_shown = backend_->max_length_shown();
-    const auto st = backend_->strategies();
+    const auto strategies = backend_->strategies();
     std::vector<Image> tiles = backend_->strategy_tiles(req.kind, req.tile_width);
-    for (int i = 0; i < int(st.size()) && i < int(tiles.size()); ++i) {
-        if (st[i].s == req.enlarged_s && st[i].t == req.enlarged_t) {
+    for (int i = 0; i < int(strategies.size()) && i < int(tiles.size()); ++i) {
+        if (strategies[i] == req.enlarged) {
             s.enlarged = i;
             s.enlarged_image = backend_->strategy_image(i, req.kind);
         }
-        s.tiles.push_back({st[i], std::move(tiles[i])});
+        s.tiles.push_back({strategies[i], std::move(tiles[i])});
     }
     if (req.probe_x >= 0 && req.probe_y >= 0 && req.probe_x < s.mean.width && req.probe_y < s.mean.height) {
         s.probe = backend_->pixel_strategies(req.probe_x, req.probe_y);

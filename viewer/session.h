@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -24,7 +25,7 @@
 namespace edubpt::viewer {
 
 // What restarts the accumulation when it changes.
-struct RenderSettings {
+struct ViewerSettings {
     std::string algorithm = "bdpt";
     Heuristic heuristic = Heuristic::Power;
     CodePath code = CodePath::Engine;  // the lesson's code or the engine's: the same image to 1e-9
@@ -38,7 +39,7 @@ struct RenderSettings {
     std::int64_t target_passes = 0;  // stop after this many passes (0: run until paused)
     int grid_length = 5;           // per-strategy images for path lengths 1 .. grid_length
 
-    bool operator==(const RenderSettings&) const = default;
+    bool operator==(const ViewerSettings&) const = default;
 };
 
 // Which image of a strategy the grid shows.
@@ -65,7 +66,7 @@ struct ErrorPoint {
 struct Snapshot {
     std::uint64_t generation = 0;  // increases at every restart
     std::uint64_t serial = 0;      // increases at every snapshot
-    RenderSettings settings;
+    ViewerSettings settings;
     std::string algorithm_unit = "samples";  // what one pixel sample is: AlgorithmInfo::unit
     std::int64_t passes = 0;
     double seconds = 0;            // rendering time, pauses excluded
@@ -103,16 +104,16 @@ public:
     Session(const Session&) = delete;
     Session& operator=(const Session&) = delete;
 
-    static RenderSettings defaults_for(const Scene& scene);
+    static ViewerSettings defaults_for(const Scene& scene);
     static std::vector<std::string> available_algorithms();
     static bool algorithm_has_strategies(const std::string& name);
 
-    void start(const RenderSettings& settings);
-    void restart(const RenderSettings& settings);  // no-op if unchanged, unless forced
+    void start(const ViewerSettings& settings);
+    void restart(const ViewerSettings& settings);  // no-op if unchanged, unless forced
     void reset();                                  // restart with the same settings
     void set_paused(bool paused);
     void request_probe(int x, int y);
-    void request_tiles(TileKind kind, int enlarged_s, int enlarged_t, int tile_width);
+    void request_tiles(TileKind kind, std::optional<Strategy> enlarged, int tile_width);
     // Load a reference image (PFM or EXR); throws std::runtime_error.
     void set_reference(const std::string& path);
     void set_reference(Image image, const std::string& name);
@@ -126,13 +127,13 @@ public:
 
 private:
     struct Requests {
-        RenderSettings settings;
+        ViewerSettings settings;
         bool restart = false;
         bool paused = false;
         bool quit = false;
         int probe_x = -1, probe_y = -1;
         TileKind kind = TileKind::Weighted;
-        int enlarged_s = -1, enlarged_t = -1;
+        std::optional<Strategy> enlarged;
         int tile_width = 128;
         std::shared_ptr<const Image> reference;
         std::string reference_path;
@@ -142,7 +143,7 @@ private:
     // renders one pass, or publishes a snapshot that answers the requests.
     void run();
     Requests next_requests();
-    bool target_reached(const RenderSettings& settings) const;
+    bool target_reached(const ViewerSettings& settings) const;
     bool rendering(const Requests& req) const;
     void restart_backend(const Requests& req);
     void render_step(const Requests& req);

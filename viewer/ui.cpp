@@ -31,7 +31,7 @@ void setup_imgui(float font_size) {
         io.Fonts->AddFontDefault();
 }
 
-ViewerUi::ViewerUi(Session& session, const RenderSettings& settings, const UiOptions& options)
+ViewerUi::ViewerUi(Session& session, const ViewerSettings& settings, const UiOptions& options)
     : session_(session), settings_(settings), valid_settings_(settings), opt_(options) {
     algos_ = Session::available_algorithms();
     show_settings_in_controls();
@@ -41,7 +41,7 @@ ViewerUi::ViewerUi(Session& session, const RenderSettings& settings, const UiOpt
     enlarged_tex_ = std::make_unique<Texture>();
     error_tex_ = std::make_unique<Texture>();
     error_tex_->filter(false);
-    session_.request_tiles(opt_.tile_kind, -1, -1, 128);
+    session_.request_tiles(opt_.tile_kind, std::nullopt, 128);
     inspect_ = std::make_unique<InspectPanel>(session_.scene());
     inspect_->active = opt_.inspect;
 }
@@ -119,8 +119,7 @@ bool ViewerUi::settled() const {
     if (!snap_->has_strategies) return true;
     if (snap_->tile_kind != opt_.tile_kind) return false;
     if (sel_x_ >= 0 && (snap_->probe_x != sel_x_ || snap_->probe_y != sel_y_)) return false;
-    if (enlarged_s_ >= 0 && (snap_->enlarged < 0 || snap_->tiles[snap_->enlarged].strategy.s != enlarged_s_ ||
-                             snap_->tiles[snap_->enlarged].strategy.t != enlarged_t_))
+    if (enlarged_ && (snap_->enlarged < 0 || snap_->tiles[snap_->enlarged].strategy != *enlarged_))
         return false;
     return true;
 }

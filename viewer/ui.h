@@ -11,9 +11,11 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "bdpt/strategies.h"
 #include "viewer/layout.h"
 #include "viewer/session.h"
 
@@ -33,7 +35,7 @@ struct UiOptions {
     // a click traces, and the connection "S,T" highlighted after it.
     bool inspect = false;
     std::int64_t inspect_sample = 0;
-    int inspect_s = -1, inspect_t = -1;
+    std::optional<Strategy> inspect_select;
 };
 
 // Fonts and style; call after ImGui::CreateContext, before the first frame.
@@ -44,7 +46,7 @@ class Texture;
 
 class ViewerUi {
 public:
-    ViewerUi(Session& session, const RenderSettings& settings, const UiOptions& options);
+    ViewerUi(Session& session, const ViewerSettings& settings, const UiOptions& options);
     ~ViewerUi();
 
     // Build this frame's windows (between ImGui::NewFrame and ImGui::Render).
@@ -90,7 +92,7 @@ private:
     void grid_window();
     void enlarged_tile_view(float aspect);
     void tile_grid(float aspect);
-    void tile_cell(int s, int t, float x, float y, float width, float height);
+    void tile_cell(Strategy st, float x, float y, float width, float height);
     // pixel_panel.cpp
     void inspector_window();
     // error_panel.cpp
@@ -98,8 +100,8 @@ private:
     void reference_field();
 
     Session& session_;
-    RenderSettings settings_;
-    RenderSettings valid_settings_;  // the last settings that obey render_rules.h
+    ViewerSettings settings_;
+    ViewerSettings valid_settings_;  // the last settings that obey render_rules.h
     UiOptions opt_;
     std::shared_ptr<const Snapshot> snap_;
     std::uint64_t shown_serial_ = 0;
@@ -107,7 +109,7 @@ private:
     std::vector<std::unique_ptr<Texture>> tile_tex_;
     Layout layout_;
     int sel_x_ = -1, sel_y_ = -1;
-    int enlarged_s_ = -1, enlarged_t_ = -1;
+    std::optional<Strategy> enlarged_;  // the strategy shown alone, instead of the grid
     double pan_x_ = 0, pan_y_ = 0;
     bool paused_ = false;
     bool hide_zero_rows_ = true;

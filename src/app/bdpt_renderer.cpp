@@ -3,9 +3,10 @@
 namespace edubpt {
 
 BdptRenderer::BdptRenderer(const Scene& scene, BdptSettings settings, CodePath code)
-    : scene_(scene), camera_((scene_.prepare(), scene_.camera)), code_(code),
-      film_(camera_.width(), camera_.height()) {
-    context_ = std::make_unique<BdptContext>(scene_, camera_, std::move(settings));
+    : scene_(scene), camera_(scene_.camera), code_(code),
+      context_(std::make_unique<BdptContext>(scene_, camera_, std::move(settings))),
+      progressive_(camera_.width(), camera_.height(), bdpt_estimator(*context_, code_), scene_.render.seed,
+                   scene_.render.sampler) {
     make_strategy_film();
 }
 
@@ -15,19 +16,10 @@ void BdptRenderer::make_strategy_film() {
                                                         strategy_slot_count(strategy_max_length()));
 }
 
-RenderResult BdptRenderer::run(const RenderOptions& o, const std::function<void(const ProgressInfo&)>& progress) {
+RenderResult BdptRenderer::run(RenderOptions options, const std::function<void(const ProgressInfo&)>& progress) {
     make_strategy_film();
-    RenderOptions options = o;
-    options.seed = scene_.render.seed;
-    options.sampler = scene_.render.sampler;
-    options.first_pass = film_.passes();
     options.strategies = strategy_film_.get();
-    RenderResult r =
-        render_passes(camera_.width(), camera_.height(), options, bdpt_estimator(*context_, code_), progress);
-    film_.merge(r.film);
-    counters_ += r.counters;
-    seconds_ += r.seconds;
-    return r;
+    return progressive_.run(options, progress);
 }
 
 bool BdptRenderer::render(std::int64_t passes, int threads,
@@ -48,15 +40,8 @@ bool BdptRenderer::render_for(double seconds, int threads,
 }
 
 bool BdptRenderer::render_pass(std::atomic<bool>* cancel, int threads) {
-    RenderOptions options;
-    options.passes = 1;
-    options.threads = threads;
-    options.cancel = cancel;
-    const SampleCounters counters = counters_;
-    const double seconds = seconds_;
-    if (!run(options, {}).interrupted) return true;
-    counters_ = counters;  // the film took nothing of the stopped pass (render_passes)
-    seconds_ = seconds;
+    make_strategy_film();
+    if (progressive_.render_pass(cancel, threads, strategy_film_.get())) return true;
     // Stopped by `cancel`, the buffers hold part of the pass (Ctrl-C stops only
     // between passes while they are on: then nothing of it went in).
     if (strategy_film_ && cancel && cancel->load()) reset();
@@ -71,13 +56,13 @@ std::vector<Strategy> BdptRenderer::strategies() const {
 }
 
 Image BdptRenderer::weighted(Strategy st) const {
-    return strategy_film_ ? strategy_film_->weighted(strategy_slot(st.s, st.t)) : Image();
+    return strategy_film_ ? strategy_film_->weighted(strategy_slot(st)) : Image();
 }
 Image BdptRenderer::unweighted(Strategy st) const {
-    return strategy_film_ ? strategy_film_->unweighted(strategy_slot(st.s, st.t)) : Image();
+    return strategy_film_ ? strategy_film_->unweighted(strategy_slot(st)) : Image();
 }
 Image BdptRenderer::mean_weight(Strategy st) const {
-    return strategy_film_ ? strategy_film_->mean_weight(strategy_slot(st.s, st.t)) : Image();
+    return strategy_film_ ? strategy_film_->mean_weight(strategy_slot(st)) : Image();
 }
 Image BdptRenderer::longer_paths() const {
     return strategy_film_ ? strategy_film_->weighted(longer_paths_slot(strategy_max_length())) : Image();
@@ -90,7 +75,7 @@ std::vector<StrategyPixel> BdptRenderer::pixel_strategies(int px, int py) const 
     std::vector<StrategyPixel> out;
     if (!strategy_film_) return out;
     for (Strategy st : strategies()) {
-        const int slot = strategy_slot(st.s, st.t);
+        const int slot = strategy_slot(st);
         out.push_back({st, strategy_film_->weighted_at(slot, px, py), strategy_film_->unweighted_at(slot, px, py),
                        strategy_film_->mean_weight_at(slot, px, py), strategy_film_->count_at(slot, px, py)});
     }
@@ -98,10 +83,8 @@ std::vector<StrategyPixel> BdptRenderer::pixel_strategies(int px, int py) const 
 }
 
 void BdptRenderer::reset() {
-    film_ = Film(camera_.width(), camera_.height());
+    progressive_.reset();
     strategy_film_.reset();  // made again by the next pass (make_strategy_film)
-    counters_ = {};
-    seconds_ = 0;
 }
 
 }  // namespace edubpt

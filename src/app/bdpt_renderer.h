@@ -30,11 +30,10 @@
 // render() blocks; run it on a worker thread and call it again for more passes.
 // The accessors must not be called while render() runs on another thread.
 //
-// Underneath, one pass is render_passes() with bdpt_estimator() (src/app/algorithms.h)
-// on a BdptContext
-// (its row form: four samples in flight), RenderOptions::first_pass = passes so
-// far (the random streams continue) and RenderOptions::strategies = a StrategyFilm
-// of strategy_slot_count(K) slots (src/bdpt/strategies.h names them).
+// Underneath, a ProgressiveRender (core/render_loop.h) of bdpt_estimator()
+// (src/app/algorithms.h) on a BdptContext (its row form: four samples in flight),
+// with RenderOptions::strategies = a StrategyFilm of strategy_slot_count(K) slots
+// (src/bdpt/strategies.h names them).
 // ---------------------------------------------------------------------------
 #pragma once
 #include <atomic>
@@ -75,11 +74,11 @@ public:
     // forgets every pass (reset()), as the viewer's restart does anyway.
     bool render_pass(std::atomic<bool>* cancel, int threads = 0);
 
-    std::int64_t passes() const { return film_.passes(); }
-    const Film& film() const { return film_; }
-    Image image() const { return film_.mean(); }
-    const SampleCounters& counters() const { return counters_; }
-    double seconds() const { return seconds_; }
+    std::int64_t passes() const { return progressive_.passes(); }
+    const Film& film() const { return progressive_.film(); }
+    Image image() const { return progressive_.film().mean(); }
+    const SampleCounters& counters() const { return progressive_.counters(); }
+    double seconds() const { return progressive_.seconds(); }
 
     bool has_strategies() const { return strategy_max_length() > 0; }
     int strategy_max_length() const { return context_->settings.strategy_max_length; }
@@ -102,17 +101,15 @@ public:
     void reset();
 
 private:
-    RenderResult run(const RenderOptions& options, const std::function<void(const ProgressInfo&)>& progress);
+    RenderResult run(RenderOptions options, const std::function<void(const ProgressInfo&)>& progress);
     void make_strategy_film();  // when they are on and not made yet
 
     Scene scene_;
     Camera camera_;
     CodePath code_;
     std::unique_ptr<BdptContext> context_;
-    Film film_;
+    ProgressiveRender progressive_;  // of bdpt_estimator() on context_
     std::unique_ptr<StrategyFilm> strategy_film_;
-    SampleCounters counters_;
-    double seconds_ = 0;
 };
 
 // Write the per-strategy images of `r` into directory `dir`: for each (s, t)

@@ -73,7 +73,7 @@ std::vector<std::string> write_strategy_images(const BdptRenderer& r, const std:
         written.push_back(path);
     };
     for (Strategy st : r.strategies()) {
-        const std::string stem = strategy_name(st.s, st.t);
+        const std::string stem = strategy_name(st);
         write("weighted_" + stem + ".exr", r.weighted(st), 0);
         write("unweighted_" + stem + ".exr", r.unweighted(st), 0);
         write("weight_" + stem + ".exr", r.mean_weight(st), 0);

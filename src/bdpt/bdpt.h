@@ -72,30 +72,51 @@ PathPdfs path_pdfs(const Scene& scene, const Camera& camera, const LightSampler&
 void path_pdfs(const Scene& scene, const Camera& camera, const LightSampler& lights,
                const std::vector<PathPoint>& z, PathPdfs& out);
 
-// What the renderer did for one connection, for tests (BdptSettings::inspect).
+// ANCHOR: lesson_vertex
+// A vertex of a subpath (lecture Part 5): the point (position, normal, sphere,
+// and whether it is the lens, a light or a surface), the direction back along
+// its subpath, the throughput the subpath carries on arrival (the product of
+// f cos / p over the vertices before it, divided by the first vertex's p_A), and
+// the area pdf with which its subpath made it: the lecture's total_pdf_A is the
+// product of these over the subpath.
+struct Vertex {
+    PathPoint point;
+    Vec3 wo;          // unit vector to the previous vertex of its subpath
+    Vec3 throughput;  // beta; its own f (BSDF, Le or W') comes at connection
+    bool specular = false;
+    double pdf_a = 0;  // p_A as its subpath made it (calc_pdf_A from the vertex before)
+};
+using Subpath = std::vector<Vertex>;
+
+// A light subpath segment that crossed the lens (strategy t = 0).
+struct LensCrossing {
+    Vec3 x0;          // where it crossed
+    Vec3 throughput;  // what the light subpath carried on that segment
+    int from = 0;     // the index of the light vertex it left
+};
+// ANCHOR_END: lesson_vertex
+
+// Why strategy (s, t) of a sample added something or not, as the lesson decided.
+enum class ConnectionStatus : std::uint8_t {
+    Contributes,  // unoccluded, non-zero: added c w
+    Blocked,      // the connecting segment hits another surface (V = 0)
+    Specular,     // it would connect at a mirror or glass vertex: impossible (p_s = 0)
+    NotOnSensor,  // t <= 1 and the light vertex is not imaged on the sensor
+    Zero,         // f or G is zero (e.g. a light's back, grazing)
+};
+const char* connection_status_name(ConnectionStatus s);
+
+// What the renderer did with one strategy of a sample (BdptSettings::inspect).
+// `path` ... `added` are set only when it contributes.
 struct ConnectionRecord {
-    int s = 0, t = 0;
+    Strategy strategy;
+    ConnectionStatus status = ConnectionStatus::Zero;
+    int px = -1, py = -1;         // the pixel it lands on, -1 when not known (the lesson's records only)
     std::vector<PathPoint> path;  // z_0 = y0 ... z_k = x0
     PathPdfs pdfs;                // as the renderer assembled them from its subpaths
     Vec3 contribution;            // unweighted
     double weight = 0;            // the MIS weight it used
-};
-
-// The subpaths bdpt_lesson_pixel traces for pixel (px, py) with the random
-// numbers of ctx.rng: the same vertices, as the lesson keeps them. For the
-// inspection of one sample (src/bdpt/inspect.h).
-struct LessonVertex {
-    PathPoint point;
-    Vec3 throughput;  // beta on arrival
-    bool specular = false;
-};
-struct LessonLensCrossing {
-    Vec3 x0;       // where a light subpath segment crossed the lens
-    int from = 0;  // the index of the light vertex that segment left
-};
-struct LessonSubpaths {
-    std::vector<LessonVertex> eye, light;
-    std::vector<LessonLensCrossing> crossings;
+    Vec3 added;                   // what ContributionSink::add kept (the lesson's records only)
 };
 
 // Subpath lengths a path of at most max_path_length = L segments can use (no
@@ -118,10 +139,15 @@ struct BdptSettings {
     Heuristic heuristic = Heuristic::Power;
     // Per-strategy buffers for path lengths 1 .. strategy_max_length; 0: off.
     int strategy_max_length = 0;
-    // Called for every non-zero connection (tests only; slows rendering down),
-    // from the rendering threads at the same time: render with one thread, or
-    // make it thread-safe.
+    // For tests and the inspector (they slow rendering down), called from the
+    // rendering threads at the same time: render with one thread, or make them
+    // thread-safe. `inspect` sees every strategy (s, t) of every sample, in the
+    // order the lesson takes them, and what it decided (the engine reports only
+    // those that contribute); `inspect_subpaths` sees the lesson's two subpaths
+    // of every sample and its lens crossings, before their connections.
     std::function<void(const ConnectionRecord&)> inspect;
+    std::function<void(const Subpath& eye, const Subpath& light, const std::vector<LensCrossing>& crossings)>
+        inspect_subpaths;
 };
 
 // Everything bdpt_pixel needs that does not change from sample to sample.
@@ -130,8 +156,8 @@ struct BdptContext {
     const Camera& camera;
     LightSampler lights;
     BdptSettings settings;
-    BdptContext(const Scene& s, const Camera& c, BdptSettings st)
-        : scene(s), camera(c), lights(s), settings(std::move(st)) {}
+    BdptContext(const Scene& s, const Camera& c, BdptSettings chosen)
+        : scene(s), camera(c), lights(s), settings(std::move(chosen)) {}
 };
 
 // One BDPT sample for pixel (px, py), the lesson's (src/bdpt/lesson.cpp): its

@@ -13,7 +13,8 @@ namespace edubpt {
 // ANCHOR: contribution_sink
 // A finished contribution of strategy (s, t): to the pixel's own value, or
 // splatted (t <= 1, divided by the light subpaths per pass), and to the
-// per-strategy buffers when they are on.
+// per-strategy buffers when they are on. Returns what it added (0 when
+// accept_contribution refuses it).
 struct ContributionSink {
     const BdptContext& bc;
     SampleContext& ctx;
@@ -22,11 +23,11 @@ struct ContributionSink {
     double inv_subpaths;
 
     // Forced inline: the engine's connection loops call it (chapter 11).
-    [[gnu::always_inline]] void add(int s, int t, const Vec3& c, double w, bool splat, int px, int py) {
+    [[gnu::always_inline]] Vec3 add(int s, int t, const Vec3& c, double w, bool splat, int px, int py) {
         Vec3 unweighted = c;
         Vec3 weighted = c * w;
         // c non-finite makes c w non-finite too (inf 0 is NaN): one check covers both.
-        if (!accept_contribution(weighted, ctx.counters)) return;
+        if (!accept_contribution(weighted, ctx.counters)) return Vec3(0);
         if (splat) {
             weighted *= inv_subpaths;
             unweighted *= inv_subpaths;
@@ -34,13 +35,14 @@ struct ContributionSink {
         } else {
             own_value += weighted;
         }
-        if (!ctx.strategies) return;
+        if (!ctx.strategies) return weighted;
         const int K = bc.settings.strategy_max_length;
-        const int slot = s + t - 1 <= K ? strategy_slot(s, t) : longer_paths_slot(K);
+        const int slot = s + t - 1 <= K ? strategy_slot({s, t}) : longer_paths_slot(K);
         if (splat)
             ctx.splats.add_strategy(px, py, slot, weighted, unweighted, w);
         else
             ctx.strategies->add(own_pixel, slot, weighted, unweighted, w);
+        return weighted;
     }
 };
 // ANCHOR_END: contribution_sink

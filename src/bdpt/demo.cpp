@@ -99,7 +99,7 @@ Vec3 path_throughput(const Scene& scene, const Camera& camera, const std::vector
 // two neighbours on one sphere (two points of one wall see each other at a
 // grazing angle), and its power weight shared: no strategy above 0.9.
 bool instructive(const ConnectionRecord& r, int s, int t) {
-    if (r.s != s || r.t != t) return false;
+    if (r.status != ConnectionStatus::Contributes || r.strategy.s != s || r.strategy.t != t) return false;
     for (unsigned char specular : r.pdfs.specular)
         if (specular) return false;
     for (std::size_t i = 1; i + 1 < r.path.size(); ++i)
@@ -142,11 +142,13 @@ void lens_crossings(const Scene& scene, const Camera& camera, const char* name, 
     long crossings = 0, subpaths_behind = 0;
     bool counted = false;
     settings.inspect = [&](const ConnectionRecord& r) {
+        if (r.status != ConnectionStatus::Contributes) return;
+        const auto [s, t] = r.strategy;
         const double value = (r.contribution.x + r.contribution.y + r.contribution.z) / 3 * r.weight /
-                             (r.t <= 1 ? n_paths : 1.0);
+                             (t <= 1 ? n_paths : 1.0);
         total += value;
-        if (r.t == 0 && first_crossing < 0) first_crossing = r.s - 2, ++crossings;
-        const int last_light_vertex = r.t == 0 ? r.s - 2 : r.s - 1;  // for t = 0: the vertex the crossing left
+        if (t == 0 && first_crossing < 0) first_crossing = s - 2, ++crossings;
+        const int last_light_vertex = t == 0 ? s - 2 : s - 1;  // for t = 0: the vertex the crossing left
         if (first_crossing >= 0 && last_light_vertex > first_crossing) {
             behind += value;
             if (!counted) ++subpaths_behind, counted = true;
@@ -223,7 +225,7 @@ void print_path(const Scene& scene, const Example& example) {
     const std::vector<PathPoint>& z = r.path;
     const int k = r.pdfs.length();
     std::printf("\n1. A path of %d vertices (k = %d segments) in scenes/cornell.toml, made by strategy (s, t) = (%d, %d)\n",
-                k + 1, k, r.s, r.t);
+                k + 1, k, r.strategy.s, r.strategy.t);
     std::printf("   of the lesson's BDPT: pixel (%d, %d), sample %llu of the scene's seed %llu: the first such path with\n"
                 "   every vertex diffuse, no two neighbours on one sphere, and no strategy's power weight above 0.9\n\n",
                 example.px, example.py, static_cast<unsigned long long>(example.sample),
@@ -234,7 +236,7 @@ void print_path(const Scene& scene, const Example& example) {
         char q[16] = "-";  // the ends play no roulette
         if (z[i].role == VertexRole::Surface)
             std::snprintf(q, sizeof q, "%.2f", roulette_probability(scene, scene.spheres[z[i].sphere]));
-        std::printf("| %s | (%.3f, %.3f, %.3f) | %s | %s |\n", vertex_name(z, i, r.s), z[i].p.x, z[i].p.y, z[i].p.z,
+        std::printf("| %s | (%.3f, %.3f, %.3f) | %s | %s |\n", vertex_name(z, i, r.strategy.s), z[i].p.x, z[i].p.y, z[i].p.z,
                     what(scene, z[i]), q);
     }
     std::printf("\nThe light's own q, had an eye subpath reached it (roulette_probability): %.2f, its reflectance;\n"
@@ -373,11 +375,12 @@ void print_sample_joins(const Scene& scene) {
     std::printf("0. One sample's strategies: pixel (%d, %d), sample %lld of scenes/cornell.toml, %d eye and %d light"
                 " vertices\n\n", request.px, request.py, static_cast<long long>(request.sample), n_eye, n_light);
     std::printf("| vertex | position | on |\n|---|---|---|\n");
-    for (const auto* side : {&in.eye, &in.light})
-        for (std::size_t i = 0; i < side->size(); ++i) {
-            const InspectedVertex& v = (*side)[i];
-            std::printf("| %c%zu | (%.3f, %.3f, %.3f) | %s |\n", side == &in.eye ? 'x' : 'y', i, v.point.p.x,
-                        v.point.p.y, v.point.p.z, vertex_kind_name(v.kind));
+    using Side = InspectedConnection::Side;
+    for (const Side side : {Side::Eye, Side::Light})
+        for (int i = 0; i < (side == Side::Eye ? n_eye : n_light); ++i) {
+            const Vec3 p = in.point({side, i}).p;
+            std::printf("| %c%d | (%.3f, %.3f, %.3f) | %s |\n", side == Side::Eye ? 'x' : 'y', i, p.x, p.y, p.z,
+                        vertex_kind_name(in.kind({side, i})));
         }
     std::printf("\n| s \\ t |");
     for (int t = 0; t <= n_eye; ++t) std::printf(" t = %d |", t);
@@ -391,9 +394,9 @@ void print_sample_joins(const Scene& scene) {
             if (s + t >= 2)
                 std::snprintf(cell, sizeof cell, "%s", s == 0 ? "not on a light" : "no crossing");
             for (const InspectedConnection& c : in.connections) {
-                if (c.s != s || c.t != t) continue;
+                if (c.strategy.s != s || c.strategy.t != t) continue;
                 if (c.status == ConnectionStatus::Contributes)
-                    std::snprintf(cell, sizeof cell, "adds, w = %.3f", c.weight(Heuristic::Power));
+                    std::snprintf(cell, sizeof cell, "adds, w = %.3f", c.weight_under(Heuristic::Power));
                 else
                     std::snprintf(cell, sizeof cell, "%s", connection_status_name(c.status));
             }
@@ -423,8 +426,8 @@ int main() {
 
     std::printf("\n3. Every strategy's p_s = light[0] ... light[s-1] * eye[s] ... eye[k], and the weights: from the p_s,\n");
     std::printf("   and by the ratio recurrence (mis_weight)\n\n");
-    print_weights(r.pdfs, r.s, r.pdfs.length());
-    print_recurrence(r.pdfs, r.s);
+    print_weights(r.pdfs, r.strategy.s, r.pdfs.length());
+    print_recurrence(r.pdfs, r.strategy.s);
     print_contribution(scene, camera, r);
 
     print_roulette_placements(scene, r);

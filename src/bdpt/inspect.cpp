@@ -1,7 +1,7 @@
-// One BDPT sample taken apart (src/bdpt/inspect.h): the lesson traces it, with
-// BdptSettings::inspect recording every connection that added something; the
-// connections it skipped (blocked, impossible, zero) are listed beside them
-// with their path's pdfs, so that every strategy of the sample is shown.
+// One BDPT sample taken apart (src/bdpt/inspect.h): the lesson traces it, and
+// its two hooks (BdptSettings::inspect_subpaths and ::inspect) hand over its
+// subpaths and what it decided for every strategy; this adds each path's pdfs
+// and every weight of its strategies.
 #include "bdpt/inspect.h"
 
 #include <cmath>
@@ -25,30 +25,44 @@ const char* vertex_kind_name(VertexKind k) {
     return "?";
 }
 
-const char* connection_status_name(ConnectionStatus s) {
-    switch (s) {
-    case ConnectionStatus::Contributes: return "contributes";
-    case ConnectionStatus::Blocked: return "blocked";
-    case ConnectionStatus::Specular: return "specular";
-    case ConnectionStatus::NotOnSensor: return "not_on_sensor";
-    case ConnectionStatus::Zero: return "zero";
-    }
-    return "?";
-}
-
-double InspectedConnection::weight(Heuristic h) const {
+double InspectedConnection::weight_under(Heuristic h) const {
     for (int i = 0; i < kInspectHeuristics; ++i)
-        if (kBdptHeuristics[i] == h) return weights[i][s];
+        if (kBdptHeuristics[i] == h) return weights[i][strategy.s];
     throw std::invalid_argument("inspection: weights are listed for power, balance and uniform only");
 }
 
-const InspectedVertex& SampleInspection::vertex(const InspectedConnection::Ref& r) const {
-    switch (r.side) {
-    case InspectedConnection::Side::Light: return light.at(r.index);
-    case InspectedConnection::Side::Eye: return eye.at(r.index);
-    case InspectedConnection::Side::Crossing: break;
+namespace {
+using Side = InspectedConnection::Side;
+using Ref = InspectedConnection::Ref;
+
+const Vertex& subpath_vertex(const SampleInspection& in, const Ref& r) {
+    return r.side == Side::Light ? in.light.at(r.index) : in.eye.at(r.index);
+}
+}  // namespace
+
+PathPoint SampleInspection::point(const Ref& r) const {
+    if (r.side != Side::Crossing) return subpath_vertex(*this, r).point;
+    return {crossings.at(r.index).x0, Camera(camera).axis(), -1, VertexRole::Lens};
+}
+
+VertexKind SampleInspection::kind(const Ref& r) const {
+    if (r.side == Side::Crossing) return VertexKind::Lens;
+    const Vertex& v = subpath_vertex(*this, r);
+    switch (v.point.role) {
+    case VertexRole::Lens: return VertexKind::Lens;
+    case VertexRole::Light: return VertexKind::Light;
+    case VertexRole::Surface: break;
     }
-    return crossings.at(r.index).vertex;
+    return v.specular ? VertexKind::Specular : VertexKind::Surface;
+}
+
+Vec3 SampleInspection::throughput(const Ref& r) const {
+    return r.side == Side::Crossing ? crossings.at(r.index).throughput : subpath_vertex(*this, r).throughput;
+}
+
+ImagePoint SampleInspection::image(const Ref& r) const {
+    if (kind(r) == VertexKind::Lens) return {};
+    return image_point(Camera(camera), eye.front().point.p, point(r).p);
 }
 
 // The thin lens as Camera::project has it, without the sensor's bounds: through
@@ -73,21 +87,6 @@ ImagePoint image_point(const Camera& camera, const Vec3& x0, const Vec3& q) {
 
 namespace {
 
-using Side = InspectedConnection::Side;
-using Ref = InspectedConnection::Ref;
-
-InspectedVertex inspected(const Scene& scene, const Camera& camera, const Vec3& x0, const LessonVertex& v) {
-    InspectedVertex out;
-    out.point = v.point;
-    out.throughput = v.throughput;
-    out.kind = v.point.role == VertexRole::Lens    ? VertexKind::Lens
-               : v.point.role == VertexRole::Light ? VertexKind::Light
-               : scene.spheres[v.point.sphere].is_specular() ? VertexKind::Specular
-                                                              : VertexKind::Surface;
-    if (out.kind != VertexKind::Lens) out.image = image_point(camera, x0, v.point.p);
-    return out;
-}
-
 // p_i of every strategy i of the path (lecture Part 6: prod light[j < i] prod
 // eye[j >= i]), and the MIS weights of each under the three heuristics.
 void fill_strategies(InspectedConnection& c) {
@@ -107,13 +106,6 @@ void fill_strategies(InspectedConnection& c) {
     }
 }
 
-std::vector<PathPoint> points(const SampleInspection& in, const std::vector<Ref>& path) {
-    std::vector<PathPoint> z;
-    for (const Ref& r : path) z.push_back(in.vertex(r).point);
-    z[0].role = VertexRole::Light;  // where light leaves, also for s = 0
-    return z;
-}
-
 void check_request(const Camera& camera, const InspectRequest& request) {
     if (request.px < 0 || request.px >= camera.width() || request.py < 0 || request.py >= camera.height())
         throw std::invalid_argument("pixel (" + std::to_string(request.px) + ", " + std::to_string(request.py) +
@@ -125,37 +117,41 @@ void check_request(const Camera& camera, const InspectRequest& request) {
 }
 
 // ANCHOR: inspect_replay
-// What the lesson's BDPT did with the sample: its two subpaths, what it returned
-// for its own pixel and what it splatted.
+// The sample again, traced by the lesson's BDPT from the render loop's stream
+// for this pixel and pass (render_passes); its hooks hand over the subpaths and
+// every strategy's record, in the order the lesson takes them.
 struct Replay {
-    LessonSubpaths subpaths;
+    Subpath eye, light;
+    std::vector<LensCrossing> crossings;
+    std::vector<ConnectionRecord> records;
     Vec3 own;
     SplatBuffer splats;
 };
 
-// The sample again: the render loop's stream for this pixel and pass
-// (render_passes), given once to lesson_subpaths for the two subpaths and once
-// to bdpt_lesson_pixel for what the sample adds.
-Replay replay(const BdptContext& bc, const InspectRequest& request) {
-    const std::uint64_t pixel = std::uint64_t(request.py) * bc.camera.width() + request.px;
-    const Rng rng = Rng::for_pixel(bc.scene.render.sampler, bc.scene.render.seed, std::uint64_t(request.sample), pixel);
-    SampleCounters counters;
+Replay replay(const Scene& scene, const Camera& camera, const InspectRequest& request) {
     Replay out;
-    {
-        SplatBuffer unused;
-        SampleContext ctx{rng, counters, unused, 0};
-        out.subpaths = lesson_subpaths(bc, request.px, request.py, ctx);
-    }
+    BdptSettings settings;
+    settings.heuristic = request.heuristic;
+    settings.inspect_subpaths = [&out](const Subpath& eye, const Subpath& light,
+                                       const std::vector<LensCrossing>& crossings) {
+        out.eye = eye;
+        out.light = light;
+        out.crossings = crossings;
+    };
+    settings.inspect = [&out](const ConnectionRecord& r) { out.records.push_back(r); };
+    const BdptContext bc(scene, camera, settings);
+    const std::uint64_t pixel = std::uint64_t(request.py) * camera.width() + request.px;
+    Rng rng = Rng::for_pixel(scene.render.sampler, scene.render.seed, std::uint64_t(request.sample), pixel);
+    SampleCounters counters;
     SampleContext ctx{rng, counters, out.splats, 0};
     out.own = bdpt_lesson_pixel(bc, request.px, request.py, ctx);
     return out;
 }
 // ANCHOR_END: inspect_replay
 
-// The sample's scene, camera, subpaths (every vertex seen through the lens point
-// x0 of the eye subpath) and what it added; no connections yet.
+// The sample's scene, camera, subpaths and what it added; no connections yet.
 SampleInspection inspection_of(const Scene& scene, const Camera& camera, const InspectRequest& request,
-                               const Replay& replayed) {
+                               Replay& replayed) {
     SampleInspection in;
     in.scene_source = scene.source;
     in.request = request;
@@ -167,133 +163,51 @@ SampleInspection inspection_of(const Scene& scene, const Camera& camera, const I
     in.pinhole = camera.is_pinhole();
     in.own_value = replayed.own;
     for (const auto& e : replayed.splats.entries()) in.splats.push_back({e.px, e.py, e.value});
-    const LessonSubpaths& subpaths = replayed.subpaths;
-    const Vec3 x0 = subpaths.eye.front().point.p;
-    for (const LessonVertex& v : subpaths.eye) in.eye.push_back(inspected(scene, camera, x0, v));
-    for (const LessonVertex& v : subpaths.light) in.light.push_back(inspected(scene, camera, x0, v));
-    for (const LessonLensCrossing& c : subpaths.crossings) {
-        const LessonVertex lens{{c.x0, camera.axis(), -1, VertexRole::Lens}, Vec3(0), false};
-        in.crossings.push_back({inspected(scene, camera, x0, lens), c.from});
-    }
+    in.eye = std::move(replayed.eye);
+    in.light = std::move(replayed.light);
+    in.crossings = std::move(replayed.crossings);
     return in;
 }
 
-// Every strategy (s, t) the sample's two subpaths allow, added to in.connections:
-// those the lesson recorded (they contributed) with what they added, the others
-// with why they did not and their path's pdfs.
-class ConnectionList {
-public:
-    ConnectionList(const BdptContext& bc, const std::vector<ConnectionRecord>& records, SampleInspection& in)
-        : bc_(bc), records_(records), in_(in) {}
-
-    // s = 0: the eye subpath reached a light by itself.
-    void add_eye_paths_to_lights() {
-        for (int t = 2; t <= int(in_.eye.size()); ++t) {
-            if (!bc_.scene.spheres[in_.eye[t - 1].point.sphere].is_emitter()) continue;
-            InspectedConnection c;
-            c.t = t;
-            for (int j = t - 1; j >= 0; --j) c.path.push_back({Side::Eye, j});
-            add(std::move(c), std::nullopt);
-        }
+// One of the lesson's records as the inspection shows it: its path as indices
+// (z_0 = y_0 ... y_{s-1}, then x_{t-1} ... x_0, or the lens crossing for t = 0),
+// its connecting segment, its pdfs (the lesson's, or from the path's geometry
+// when it stopped before them) and every strategy of the path.
+InspectedConnection inspected(const BdptContext& bc, const SampleInspection& in, const ConnectionRecord& r) {
+    InspectedConnection c;
+    static_cast<ConnectionRecord&>(c) = r;
+    const auto [s, t] = r.strategy;
+    const int light_vertices = t == 0 ? s - 1 : s;
+    for (int j = 0; j < light_vertices; ++j) c.vertices.push_back({Side::Light, j});
+    if (t == 0) {
+        for (int i = 0; i < int(in.crossings.size()); ++i)
+            if (in.crossings[i].from == s - 2) c.crossing = i;  // a segment crosses the lens once at most
+        c.vertices.push_back({Side::Crossing, c.crossing});
     }
-
-    // t = 0: a light subpath segment crossed the lens.
-    void add_lens_crossings() {
-        for (int i = 0; i < int(in_.crossings.size()); ++i) {
-            const int from = in_.crossings[i].from, s = from + 2;
-            if (longer_than_allowed(bc_.scene, s, 0)) continue;
-            InspectedConnection c;
-            c.s = s;
-            c.crossing = i;
-            for (int j = 0; j <= from; ++j) c.path.push_back({Side::Light, j});
-            c.path.push_back({Side::Crossing, i});
-            c.from = Ref{Side::Light, from};
-            c.to = Ref{Side::Crossing, i};
-            const auto lands = bc_.camera.project(in_.crossings[i].vertex.point.p, in_.light[from].point.p);
-            if (!lands) c.status = ConnectionStatus::NotOnSensor;
-            add(std::move(c), lands);
-        }
+    for (int j = t - 1; j >= 0; --j) c.vertices.push_back({Side::Eye, j});
+    if (s >= 1) {
+        c.from = t == 0 ? Ref{Side::Light, s - 2} : Ref{Side::Light, s - 1};
+        c.to = t == 0 ? Ref{Side::Crossing, c.crossing} : Ref{Side::Eye, t - 1};
     }
-
-    // s, t >= 1: one connecting segment.
-    void add_connecting_segments() {
-        for (int t = 1; t <= int(in_.eye.size()); ++t)
-            for (int s = 1; s <= int(in_.light.size()) && !longer_than_allowed(bc_.scene, s, t); ++s)
-                add_segment(s, t);
+    if (c.path.empty()) {
+        for (const Ref& v : c.vertices) c.path.push_back(in.point(v));
+        c.path[0].role = VertexRole::Light;  // where light leaves, also for s = 0
+        c.pdfs = path_pdfs(bc.scene, bc.camera, bc.lights, c.path);
     }
-
-private:
-    void add_segment(int s, int t) {
-        InspectedConnection c;
-        c.s = s;
-        c.t = t;
-        for (int j = 0; j < s; ++j) c.path.push_back({Side::Light, j});
-        for (int j = t - 1; j >= 0; --j) c.path.push_back({Side::Eye, j});
-        c.from = Ref{Side::Light, s - 1};
-        c.to = Ref{Side::Eye, t - 1};
-        const InspectedVertex &y = in_.light[s - 1], &x = in_.eye[t - 1];
-        std::optional<Camera::Projection> lands;
-        if (t == 1) lands = bc_.camera.project(x.point.p, y.point.p);
-        if (y.kind == VertexKind::Specular || x.kind == VertexKind::Specular)
-            c.status = ConnectionStatus::Specular;
-        else if (t == 1 && !lands)
-            c.status = ConnectionStatus::NotOnSensor;
-        else if (!bc_.scene.visible(y.point.p, y.point.sphere, x.point.p, x.point.sphere))
-            c.status = ConnectionStatus::Blocked;
-        add(std::move(c), lands);
-    }
-
-    const ConnectionRecord* record_of(int s, int t) const {
-        for (const ConnectionRecord& r : records_)
-            if (r.s == s && r.t == t) return &r;
-        return nullptr;
-    }
-
-    // The connection's pdfs and weights, the pixel it lands on (`lands`, for
-    // t <= 1) and, when the lesson recorded it, what it added.
-    void add(InspectedConnection c, std::optional<Camera::Projection> lands) {
-        const ConnectionRecord* r = record_of(c.s, c.t);
-        c.pdfs = r ? r->pdfs : path_pdfs(bc_.scene, bc_.camera, bc_.lights, points(in_, c.path));
-        fill_strategies(c);
-        c.splat = c.t <= 1;
-        if (!c.splat) {
-            c.pixel_x = in_.request.px;
-            c.pixel_y = in_.request.py;
-        } else if (lands) {
-            c.pixel_x = lands->px;
-            c.pixel_y = lands->py;
-        }
-        if (r) {
-            c.status = ConnectionStatus::Contributes;
-            c.contribution = r->contribution;
-            c.weight_used = r->weight;
-            const Vec3 added = r->contribution * r->weight * (c.splat ? 1.0 / bc_.camera.pixel_count() : 1.0);
-            // What ContributionSink::add keeps: nothing non-finite or negative.
-            if (is_finite(added) && added.x >= 0 && added.y >= 0 && added.z >= 0) c.added = added;
-        }
-        in_.connections.push_back(std::move(c));
-    }
-
-    const BdptContext& bc_;
-    const std::vector<ConnectionRecord>& records_;
-    SampleInspection& in_;
-};
+    fill_strategies(c);
+    return c;
+}
 
 }  // namespace
 
 SampleInspection inspect_sample(const Scene& scene, const InspectRequest& request) {
     const Camera camera(scene.camera);
     check_request(camera, request);
-    BdptSettings settings;
-    settings.heuristic = request.heuristic;
-    std::vector<ConnectionRecord> records;
-    settings.inspect = [&records](const ConnectionRecord& r) { records.push_back(r); };
-    const BdptContext bc(scene, camera, settings);
-    SampleInspection in = inspection_of(scene, camera, request, replay(bc, request));
-    ConnectionList connections(bc, records, in);
-    connections.add_eye_paths_to_lights();
-    connections.add_lens_crossings();
-    connections.add_connecting_segments();
+    Replay replayed = replay(scene, camera, request);
+    const std::vector<ConnectionRecord> records = std::move(replayed.records);
+    SampleInspection in = inspection_of(scene, camera, request, replayed);
+    const BdptContext bc(scene, camera, BdptSettings{});
+    for (const ConnectionRecord& r : records) in.connections.push_back(inspected(bc, in, r));
     return in;
 }
 
@@ -306,15 +220,19 @@ using Json = nlohmann::ordered_json;
 
 Json vec(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
 
-Json vertex_json(const InspectedVertex& v) {
+Json vertex_json(const SampleInspection& in, const Ref& r) {
+    const PathPoint p = in.point(r);
+    const VertexKind kind = in.kind(r);
     Json j;
-    j["kind"] = vertex_kind_name(v.kind);
-    j["position"] = vec(v.point.p);
-    j["normal"] = vec(v.point.n);
-    j["sphere"] = v.point.sphere;
-    j["throughput"] = vec(v.throughput);
-    if (v.kind != VertexKind::Lens)
-        j["image"] = {{"x", v.image.fx}, {"y", v.image.fy}, {"in_image", v.image.in_image}, {"behind", v.image.behind}};
+    j["kind"] = vertex_kind_name(kind);
+    j["position"] = vec(p.p);
+    j["normal"] = vec(p.n);
+    j["sphere"] = p.sphere;
+    j["throughput"] = vec(in.throughput(r));
+    if (kind != VertexKind::Lens) {
+        const ImagePoint image = in.image(r);
+        j["image"] = {{"x", image.fx}, {"y", image.fy}, {"in_image", image.in_image}, {"behind", image.behind}};
+    }
     return j;
 }
 
@@ -353,31 +271,27 @@ Json spheres_json(const std::vector<Sphere>& spheres) {
     return out;
 }
 
-Json vertices_json(const std::vector<InspectedVertex>& vertices) {
+Json vertices_json(const SampleInspection& in, Side side) {
+    const std::size_t n = side == Side::Eye ? in.eye.size() : side == Side::Light ? in.light.size() : in.crossings.size();
     Json out = Json::array();
-    for (const auto& v : vertices) out.push_back(vertex_json(v));
-    return out;
-}
-
-Json crossings_json(const std::vector<SampleInspection::Crossing>& crossings) {
-    Json out = Json::array();
-    for (const auto& c : crossings) {
-        Json x = vertex_json(c.vertex);
-        x["from"] = c.from;
-        out.push_back(x);
+    for (std::size_t i = 0; i < n; ++i) {
+        Json v = vertex_json(in, {side, int(i)});
+        if (side == Side::Crossing) v["from"] = in.crossings[i].from;
+        out.push_back(v);
     }
     return out;
 }
 
 Json connection_json(const InspectedConnection& c) {
     Json x;
-    x["s"] = c.s;
-    x["t"] = c.t;
-    x["length"] = c.s + c.t - 1;
+    const auto [s, t] = c.strategy;
+    x["s"] = s;
+    x["t"] = t;
+    x["length"] = c.strategy.length();
     x["status"] = connection_status_name(c.status);
     x["blocked"] = c.status == ConnectionStatus::Blocked;
     Json path = Json::array();
-    for (const Ref& r : c.path) path.push_back(ref_json(r));
+    for (const Ref& r : c.vertices) path.push_back(ref_json(r));
     x["path"] = path;
     x["segment"] = c.from ? Json::array({ref_json(*c.from), ref_json(*c.to)}) : Json(nullptr);
     x["contribution"] = vec(c.contribution);
@@ -390,14 +304,14 @@ Json connection_json(const InspectedConnection& c) {
     x["possible"] = c.possible;
     Json weights, all;
     for (int h = 0; h < kInspectHeuristics; ++h) {
-        weights[heuristic_name(kBdptHeuristics[h])] = c.weights[h][c.s];
+        weights[heuristic_name(kBdptHeuristics[h])] = c.weights[h][s];
         all[heuristic_name(kBdptHeuristics[h])] = c.weights[h];
     }
     x["weight"] = weights;
     x["weights_of_path"] = all;
-    x["weight_used"] = c.weight_used;
-    x["splat"] = c.splat;
-    x["added_to"] = c.pixel_x >= 0 ? Json::array({c.pixel_x, c.pixel_y}) : Json(nullptr);
+    x["weight_used"] = c.weight;
+    x["splat"] = c.splat();
+    x["added_to"] = c.px >= 0 ? Json::array({c.px, c.py}) : Json(nullptr);
     x["added"] = vec(c.added);
     return x;
 }
@@ -420,9 +334,9 @@ std::string inspection_json(const SampleInspection& in) {
     j["image_size"] = {in.width, in.height};
     j["camera"] = camera_json(in);
     j["spheres"] = spheres_json(in.spheres);
-    j["eye_subpath"] = vertices_json(in.eye);
-    j["light_subpath"] = vertices_json(in.light);
-    j["lens_crossings"] = crossings_json(in.crossings);
+    j["eye_subpath"] = vertices_json(in, Side::Eye);
+    j["light_subpath"] = vertices_json(in, Side::Light);
+    j["lens_crossings"] = vertices_json(in, Side::Crossing);
     Json connections = Json::array();
     for (const InspectedConnection& c : in.connections) connections.push_back(connection_json(c));
     j["connections"] = connections;
@@ -438,47 +352,49 @@ std::string inspection_table(const SampleInspection& in) {
                   in.request.px, in.request.py, static_cast<long long>(in.request.sample),
                   static_cast<unsigned long long>(in.seed), heuristic_name(in.request.heuristic));
     o << b;
-    auto list = [&](const char* name, char letter, const std::vector<InspectedVertex>& vs) {
+    auto list = [&](const char* name, char letter, Side side, std::size_t n) {
         o << name << " subpath:\n";
-        for (std::size_t i = 0; i < vs.size(); ++i) {
-            const InspectedVertex& v = vs[i];
+        for (std::size_t i = 0; i < n; ++i) {
+            const Ref r{side, int(i)};
+            const PathPoint p = in.point(r);
             std::snprintf(b, sizeof b, "  %c%zu %-8s sphere %2d  at (%8.3f, %8.3f, %8.3f)", letter, i,
-                          vertex_kind_name(v.kind), v.point.sphere, v.point.p.x, v.point.p.y, v.point.p.z);
+                          vertex_kind_name(in.kind(r)), p.sphere, p.p.x, p.p.y, p.p.z);
             o << b;
-            if (v.kind != VertexKind::Lens) {
-                std::snprintf(b, sizeof b, "  image (%.1f, %.1f)%s", v.image.fx, v.image.fy,
-                              v.image.in_image ? "" : v.image.behind ? " behind the lens" : " outside");
+            if (in.kind(r) != VertexKind::Lens) {
+                const ImagePoint image = in.image(r);
+                std::snprintf(b, sizeof b, "  image (%.1f, %.1f)%s", image.fx, image.fy,
+                              image.in_image ? "" : image.behind ? " behind the lens" : " outside");
                 o << b;
             }
             o << "\n";
         }
     };
-    list("eye", 'x', in.eye);
-    list("light", 'y', in.light);
+    list("eye", 'x', Side::Eye, in.eye.size());
+    list("light", 'y', Side::Light, in.light.size());
     for (std::size_t i = 0; i < in.crossings.size(); ++i) {
-        const auto& c = in.crossings[i];
-        std::snprintf(b, sizeof b, "lens crossing %zu: segment from y%d at (%.3f, %.3f, %.3f)\n", i, c.from,
-                      c.vertex.point.p.x, c.vertex.point.p.y, c.vertex.point.p.z);
+        const LensCrossing& c = in.crossings[i];
+        std::snprintf(b, sizeof b, "lens crossing %zu: segment from y%d at (%.3f, %.3f, %.3f)\n", i, c.from, c.x0.x,
+                      c.x0.y, c.x0.z);
         o << b;
     }
     o << "connections:\n   s  t  k  status          w_power w_balance w_uniform  contribution (unweighted RGB)    "
          "added to    added (RGB)\n";
     for (const InspectedConnection& c : in.connections) {
-        const double wp = c.weight(Heuristic::Power), wb = c.weight(Heuristic::Balance),
-                     wu = c.weight(Heuristic::Uniform);
-        std::snprintf(b, sizeof b, "  %2d %2d %2d  %-13s  %8.4g  %8.4g  %8.4g  %9.4g %9.4g %9.4g  ", c.s, c.t,
-                      c.s + c.t - 1, connection_status_name(c.status), wp, wb, wu, c.contribution.x, c.contribution.y,
-                      c.contribution.z);
+        const double wp = c.weight_under(Heuristic::Power), wb = c.weight_under(Heuristic::Balance),
+                     wu = c.weight_under(Heuristic::Uniform);
+        std::snprintf(b, sizeof b, "  %2d %2d %2d  %-13s  %8.4g  %8.4g  %8.4g  %9.4g %9.4g %9.4g  ", c.strategy.s,
+                      c.strategy.t, c.strategy.length(), connection_status_name(c.status), wp, wb, wu,
+                      c.contribution.x, c.contribution.y, c.contribution.z);
         o << b;
-        if (c.pixel_x >= 0)
-            std::snprintf(b, sizeof b, "(%3d, %3d)  %9.4g %9.4g %9.4g\n", c.pixel_x, c.pixel_y, c.added.x, c.added.y,
+        if (c.px >= 0)
+            std::snprintf(b, sizeof b, "(%3d, %3d)  %9.4g %9.4g %9.4g\n", c.px, c.py, c.added.x, c.added.y,
                           c.added.z);
         else
             std::snprintf(b, sizeof b, "-\n");
         o << b;
         o << "           p_i:";
         for (std::size_t i = 0; i < c.p.size(); ++i) {
-            std::snprintf(b, sizeof b, " %s%.3g", int(i) == c.s ? "*" : "", c.p[i]);
+            std::snprintf(b, sizeof b, " %s%.3g", int(i) == c.strategy.s ? "*" : "", c.p[i]);
             o << b;
         }
         o << "\n";

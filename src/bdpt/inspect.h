@@ -19,9 +19,6 @@
 
 namespace edubpt {
 
-// The lesson's subpaths of one sample (src/bdpt/lesson.cpp, LessonSubpaths in bdpt.h).
-LessonSubpaths lesson_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx);
-
 // Which sample: pixel (px, py) in pass `sample` (0, 1, ...), with the scene's
 // seed; `heuristic` decides what the sample adds to the image.
 struct InspectRequest {
@@ -39,54 +36,38 @@ struct ImagePoint {
     bool behind = false;    // behind the lens plane: fx, fy give only a direction
 };
 
+// What a vertex is, for showing it: the lens, a light's y0, a surface, or a
+// mirror or glass surface.
 enum class VertexKind : std::uint8_t { Lens, Light, Surface, Specular };
 const char* vertex_kind_name(VertexKind k);
-
-struct InspectedVertex {
-    PathPoint point;
-    VertexKind kind = VertexKind::Surface;
-    Vec3 throughput;  // beta on arrival (the lesson's Vertex::throughput)
-    ImagePoint image;
-};
-
-// Why a strategy did or did not add anything.
-enum class ConnectionStatus : std::uint8_t {
-    Contributes,   // unoccluded, non-zero: added c * w
-    Blocked,       // the connecting segment hits another surface (V = 0)
-    Specular,      // it would connect at a mirror or glass vertex: impossible (p_s = 0)
-    NotOnSensor,   // t <= 1 and the light vertex is not imaged on the sensor
-    Zero,          // unoccluded, but f or G is zero (e.g. a light's back, grazing)
-};
-const char* connection_status_name(ConnectionStatus s);
 
 // The weights are given for each heuristic of kBdptHeuristics (mis/mis.h), in its order.
 constexpr int kInspectHeuristics = int(std::size(kBdptHeuristics));
 
-struct InspectedConnection {
-    int s = 0, t = 0;
+// One strategy (s, t) of the sample: what the lesson decided (ConnectionRecord,
+// bdpt.h: its status, the pixel it lands on and, when it contributes, its
+// contribution, weight and what it added), and what the inspection adds: the
+// path as indices into the sample's subpaths, both area pdfs of every vertex
+// (from the geometry when the lesson did not get as far as computing them), and
+// every strategy of that path with its weights under each heuristic.
+struct InspectedConnection : ConnectionRecord {
     int crossing = -1;  // t = 0: index into SampleInspection::crossings
-    ConnectionStatus status = ConnectionStatus::Zero;
     // The complete path z_0 (on a light) ... z_k (on the lens), as indices: light
     // vertex y_i is {Light subpath, i}, eye vertex x_j is {Eye, j}, a lens crossing
     // {Crossing, index}.
     enum class Side : std::uint8_t { Light, Eye, Crossing };
     struct Ref { Side side; int index; };
-    std::vector<Ref> path;
+    std::vector<Ref> vertices;
     // The connecting segment: from y_{s-1} to x_{t-1} (s, t >= 1), to the lens
     // crossing (t = 0); none for s = 0.
     std::optional<Ref> from, to;
-    PathPdfs pdfs;                // both area pdfs of every z_i
     std::vector<double> p;        // p_i, i = 0 .. k + 1 (0 where strategy i is impossible)
     std::vector<bool> possible;   // strategy_possible(pdfs, i) and p_i > 0
     // MIS weights of every strategy i of the path, per heuristic (kBdptHeuristics);
-    // weight[h][s] is this connection's.
+    // weights[h][s] is this connection's.
     std::array<std::vector<double>, kInspectHeuristics> weights;
-    Vec3 contribution;   // unweighted, as the lesson computed it (0 unless Contributes)
-    double weight_used = 0;  // the lesson's weight under the request's heuristic
-    Vec3 added;              // what it added to `pixel`: c w, divided by the pixels for t <= 1
-    int pixel_x = -1, pixel_y = -1;  // the pixel it lands on (-1: none)
-    bool splat = false;              // t <= 1: onto the pixel its path images
-    double weight(Heuristic h) const;
+    bool splat() const { return strategy.t <= 1; }  // onto the pixel its path images
+    double weight_under(Heuristic h) const;
 };
 
 struct SampleInspection {
@@ -94,12 +75,8 @@ struct SampleInspection {
     InspectRequest request;
     int width = 0, height = 0;
     std::uint64_t seed = 0;
-    std::vector<InspectedVertex> eye, light;
-    struct Crossing {
-        InspectedVertex vertex;  // on the lens
-        int from = 0;            // light vertex index
-    };
-    std::vector<Crossing> crossings;
+    Subpath eye, light;                   // the lesson's subpaths of the sample
+    std::vector<LensCrossing> crossings;  // and its light subpath's lens crossings
     std::vector<InspectedConnection> connections;
     Vec3 own_value;  // what the sample returned for its own pixel (t >= 2)
     struct Splat { int px, py; Vec3 value; };
@@ -109,7 +86,14 @@ struct SampleInspection {
     CameraSettings camera;
     bool pinhole = false;
 
-    const InspectedVertex& vertex(const InspectedConnection::Ref& r) const;
+    using Ref = InspectedConnection::Ref;
+    // A vertex of the sample (a lens crossing is a lens vertex), what it is, the
+    // throughput it carries, and where it appears in the image seen through the
+    // eye subpath's lens point x0.
+    PathPoint point(const Ref& r) const;
+    VertexKind kind(const Ref& r) const;
+    Vec3 throughput(const Ref& r) const;
+    ImagePoint image(const Ref& r) const;
 };
 
 // Inspect one sample. `scene` must be prepared (Scene::prepare). Throws

@@ -74,7 +74,7 @@ std::string label_of(const Ref& r) {
 
 bool on_path(const InspectedConnection* c, const Ref& r) {
     if (!c) return false;
-    for (const Ref& q : c->path)
+    for (const Ref& q : c->vertices)
         if (q.side == r.side && q.index == r.index) return true;
     return false;
 }
@@ -111,18 +111,17 @@ void draw_sample(Drawing& d, const SampleInspection& in, int selected, double wi
         segment(*c.from, *c.to, status_colour(c.status), i == selected ? 2.5 * width : 0.8 * width, blocked, i);
     }
     if (sel)
-        for (std::size_t j = 0; j + 1 < sel->path.size(); ++j) {
-            const bool connecting = sel->from && sel->path[j].side == sel->from->side &&
-                                    sel->path[j].index == sel->from->index;
-            if (!connecting) segment(sel->path[j], sel->path[j + 1], kHighlight, 2 * width, false, -1);
+        for (std::size_t j = 0; j + 1 < sel->vertices.size(); ++j) {
+            const bool connecting = sel->from && sel->vertices[j].side == sel->from->side &&
+                                    sel->vertices[j].index == sel->from->index;
+            if (!connecting) segment(sel->vertices[j], sel->vertices[j + 1], kHighlight, 2 * width, false, -1);
         }
     for (const Ref& r : all_vertices(in)) {
         Vec2 at;
         bool off = false;
         if (!where(r, at, off)) continue;
-        const InspectedVertex& v = in.vertex(r);
         const Vec3 colour = r.side == Side::Eye ? eye_colour() : r.side == Side::Light ? light_colour() : Vec3(0.8);
-        d.marks.push_back({at, shape_of(v.kind), colour, label_of(r), off, on_path(sel, r), r});
+        d.marks.push_back({at, shape_of(in.kind(r)), colour, label_of(r), off, on_path(sel, r), r});
     }
 }
 
@@ -138,10 +137,10 @@ Drawing image_view(const SampleInspection& in, int selected) {
     // (a straight segment in front of the lens images as a straight segment), the
     // marks of vertices out of view go to the border, towards where they are.
     auto where = [&](const Ref& r, Vec2& at, bool& off) {
-        const InspectedVertex& v = in.vertex(r);
-        if (v.kind == VertexKind::Lens) return false;
-        at = Vec2(v.image.fx, v.image.fy);
-        off = !v.image.in_image;
+        if (in.kind(r) == VertexKind::Lens) return false;
+        const ImagePoint image = in.image(r);
+        at = Vec2(image.fx, image.fy);
+        off = !image.in_image;
         return true;
     };
     draw_sample(d, in, selected, 1.5, where);
@@ -156,14 +155,15 @@ Drawing image_view(const SampleInspection& in, int selected) {
     // Connections through the lens (t <= 1): a ring on the pixel each lands on.
     for (int i = 0; i < int(in.connections.size()); ++i) {
         const InspectedConnection& c = in.connections[i];
-        if (c.t > 1 || c.s == 0) continue;
+        const auto [s, t] = c.strategy;
+        if (t > 1 || s == 0) continue;
         Vec2 at;
-        if (c.pixel_x >= 0) {
-            at = Vec2(c.pixel_x + 0.5, c.pixel_y + 0.5);
+        if (c.px >= 0) {
+            at = Vec2(c.px + 0.5, c.py + 0.5);
         } else {
-            const InspectedVertex& y = in.vertex(*c.from);
-            if (!y.image.in_image || c.t == 0) continue;  // lands nowhere on the sensor
-            at = Vec2(y.image.fx, y.image.fy);
+            const ImagePoint y = in.image(*c.from);
+            if (!y.in_image || t == 0) continue;  // lands nowhere on the sensor
+            at = Vec2(y.fx, y.fy);
         }
         d.circles.push_back({at, i == selected ? 9.0 : 6.0, status_colour(c.status), i == selected ? 2.5 : 1.2,
                              c.status == ConnectionStatus::Blocked, i});
@@ -195,7 +195,7 @@ Drawing side_view(const SampleInspection& in, SideView view, int width, int heig
     };
     include(plane(sensor) - Vec2(0, sensor_half));
     include(plane(sensor) + Vec2(0, sensor_half));
-    for (const Ref& r : all_vertices(in)) include(plane(in.vertex(r).point.p));
+    for (const Ref& r : all_vertices(in)) include(plane(in.point(r).p));
     const double content = glm::length(hi - lo);
     std::vector<bool> small(in.spheres.size());
     for (std::size_t i = 0; i < in.spheres.size(); ++i) {
@@ -241,7 +241,7 @@ Drawing side_view(const SampleInspection& in, SideView view, int width, int heig
     add_line(d, page(sensor - lens_dir * sensor_half), page(sensor + lens_dir * sensor_half), Vec3(0.6), 2, false,
              -1);
     auto where = [&](const Ref& r, Vec2& at, bool& off) {
-        at = page(in.vertex(r).point.p);
+        at = page(in.point(r).p);
         off = false;
         return true;
     };

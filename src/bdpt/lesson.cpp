@@ -21,30 +21,6 @@
 namespace edubpt {
 namespace {
 
-// ANCHOR: lesson_vertex
-// A vertex of a subpath (lecture Part 5): the point (position, normal, sphere,
-// and whether it is the lens, a light or a surface), the direction back along
-// its subpath, the throughput the subpath carries on arrival (the product of
-// f cos / p over the vertices before it, divided by the first vertex's p_A), and
-// the area pdf with which its subpath made it: the lecture's total_pdf_A is the
-// product of these over the subpath.
-struct Vertex {
-    PathPoint point;
-    Vec3 wo;          // unit vector to the previous vertex of its subpath
-    Vec3 throughput;  // beta; its own f (BSDF, Le or W') comes at connection
-    bool specular = false;
-    double pdf_a = 0;  // p_A as its subpath made it (calc_pdf_A from the vertex before)
-};
-using Subpath = std::vector<Vertex>;
-
-// A light subpath segment that crossed the lens (strategy t = 0).
-struct LensCrossing {
-    Vec3 x0;          // where it crossed
-    Vec3 throughput;  // what the light subpath carried on that segment
-    int from = 0;     // the index of the light vertex it left
-};
-// ANCHOR_END: lesson_vertex
-
 // ANCHOR: lesson_trace_subpath
 // Extend a subpath from its last vertex along `dir` (lecture Part 5): find the
 // next surface and store it as a vertex; then Russian roulette and the BSDF
@@ -63,15 +39,15 @@ void trace_subpath(const BdptContext& bc, SubpathKind kind, Vec3 dir, Vec3 throu
                 crossings->push_back({*x0, throughput, static_cast<int>(path.size()) - 1});
         }
         if (!hit || path.size() >= max_vertices) return;
-        const Sphere& s = scene.spheres[hit->sphere];
+        const Sphere& sphere = scene.spheres[hit->sphere];
         const PathPoint x{hit->position, hit->normal, hit->sphere, VertexRole::Surface};
         const PathPoint* before_last = path.size() >= 2 ? &path[path.size() - 2].point : nullptr;
-        path.push_back({x, -dir, throughput, s.is_specular(), pdf_area(scene, camera, last, before_last, x)});
+        path.push_back({x, -dir, throughput, sphere.is_specular(), pdf_area(scene, camera, last, before_last, x)});
         if (kind == SubpathKind::Eye && path.size() >= max_vertices) return;
 
-        if (!roulette_step(roulette_probability(scene, s), ctx.rng, throughput)) return;
+        if (!roulette_step(roulette_probability(scene, sphere), ctx.rng, throughput)) return;
         const double u1 = ctx.rng.uniform(), u2 = ctx.rng.uniform(), u3 = ctx.rng.uniform();
-        const BsdfSample bs = sample_bsdf(s, hit->normal, -dir, u1, u2, u3, kind);
+        const BsdfSample bs = sample_bsdf(sphere, hit->normal, -dir, u1, u2, u3, kind);
         if (!(bs.pdf_w > 0)) return;
         throughput *= bs.weight;  // f cos / p_w
         if (is_black(throughput)) return;
@@ -124,10 +100,24 @@ void join(const Subpath& light, int s, const Subpath& eye, int t, std::vector<Pa
 void add_path(const BdptContext& bc, ContributionSink& sink, int s, int t, PathBuffers& path, const Vec3& c,
               bool splat, int px, int py) {
     const double w = mis_weight(path.pdfs, s, bc.settings.heuristic);
-    if (bc.settings.inspect) bc.settings.inspect({s, t, path.z, path.pdfs, c, w});
-    sink.add(s, t, c, w, splat, px, py);
+    const Vec3 added = sink.add(s, t, c, w, splat, px, py);
+    if (bc.settings.inspect)
+        bc.settings.inspect({{s, t}, ConnectionStatus::Contributes, px, py, path.z, path.pdfs, c, w, added});
 }
+
 // ANCHOR_END: lesson_path_weight
+
+// Strategy (s, t) adds nothing, and why; it would have landed on (px, py), -1
+// when that is not known (for BdptSettings::inspect).
+void skipped(const BdptContext& bc, int s, int t, ConnectionStatus why, int px = -1, int py = -1) {
+    if (!bc.settings.inspect) return;
+    ConnectionRecord r;
+    r.strategy = {s, t};
+    r.status = why;
+    r.px = px;
+    r.py = py;
+    bc.settings.inspect(r);
+}
 
 // ANCHOR: lesson_strategy_pdfs
 // Both area pdfs of every vertex of the path in path.z (lecture Part 6), for the
@@ -167,7 +157,7 @@ void strategy_s0(const BdptContext& bc, const Subpath& eye, int t, PathBuffers& 
     const Sphere& e = bc.scene.spheres[x.point.sphere];
     if (!e.is_emitter()) return;
     const Vec3 c = x.throughput * emitted_radiance(e, x.point.n, x.wo);
-    if (is_black(c)) return;
+    if (is_black(c)) return skipped(bc, 0, t, ConnectionStatus::Zero, px, py);
     join({}, 0, eye, t, path.z);
     strategy_path_pdfs(bc, {}, 0, eye, t, path);
     add_path(bc, sink, 0, t, path, c, false, px, py);
@@ -184,9 +174,9 @@ void strategy_t0(const BdptContext& bc, const Subpath& light, const LensCrossing
     if (longer_than_allowed(bc.scene, s, 0)) return;
     const Vertex& y = light[crossing.from];
     const auto proj = bc.camera.project(crossing.x0, y.point.p);
-    if (!proj) return;
+    if (!proj) return skipped(bc, s, 0, ConnectionStatus::NotOnSensor);
     const Vec3 c = crossing.throughput * bc.camera.importance(*proj);
-    if (is_black(c)) return;
+    if (is_black(c)) return skipped(bc, s, 0, ConnectionStatus::Zero, proj->px, proj->py);
     join(light, s - 1, {}, 0, path.z);
     path.z.push_back({crossing.x0, bc.camera.axis(), -1, VertexRole::Lens});
     strategy_path_pdfs(bc, light, s - 1, {}, 0, path);
@@ -196,14 +186,12 @@ void strategy_t0(const BdptContext& bc, const Subpath& light, const LensCrossing
 
 // ANCHOR: lesson_connect
 // f at a subpath's end vertex v for the direction towards `to` (lecture Part 6):
-// Le at a light's y0, the BRDF rho / pi at a diffuse surface, nothing at a
-// mirror or glass vertex (its BSDF is a delta: no connection can hit it).
+// Le at a light's y0, the BRDF rho / pi at a diffuse surface.
 Vec3 end_f(const Scene& scene, const Vertex& v, const Vec3& to) {
-    if (v.specular) return Vec3(0);
-    const Sphere& s = scene.spheres[v.point.sphere];
+    const Sphere& sphere = scene.spheres[v.point.sphere];
     const Vec3 wi = glm::normalize(to - v.point.p);
-    if (v.point.role == VertexRole::Light) return emitted_radiance(s, v.point.n, wi);
-    return diffuse_f(s, v.point.n, v.wo, wi);
+    if (v.point.role == VertexRole::Light) return emitted_radiance(sphere, v.point.n, wi);
+    return diffuse_f(sphere, v.point.n, v.wo, wi);
 }
 
 // ANCHOR: lesson_join
@@ -213,27 +201,30 @@ Vec3 end_f(const Scene& scene, const Vertex& v, const Vec3& to) {
 void strategy_connect(const BdptContext& bc, const Subpath& light, int s, const Subpath& eye, int t,
                       PathBuffers& path, ContributionSink& sink, int px, int py) {
     const Scene& scene = bc.scene;
-    const Camera& camera = bc.camera;
     const Vertex& y = light[s - 1];
     const Vertex& x = eye[t - 1];
-    std::optional<Camera::Projection> proj;
+    // A mirror or glass vertex's BSDF is a delta: no connection can hit it.
+    if (y.specular || x.specular) return skipped(bc, s, t, ConnectionStatus::Specular);
     Vec3 f_x;
-    if (t == 1) {
-        proj = camera.project(x.point.p, y.point.p);
-        if (!proj) return;  // y is not imaged on the sensor
-        f_x = Vec3(camera.importance(*proj));
+    if (t == 1) {  // x is x0 on the lens: W', and the path lands where y images
+        const auto proj = bc.camera.project(x.point.p, y.point.p);
+        if (!proj) return skipped(bc, s, t, ConnectionStatus::NotOnSensor);
+        f_x = Vec3(bc.camera.importance(*proj));
+        px = proj->px;
+        py = proj->py;
     } else {
         f_x = end_f(scene, x, y.point.p);
     }
     const double g = geometry_factor(y.point.p, y.point.n, x.point.p, x.point.n);
     const Vec3 c = y.throughput * end_f(scene, y, x.point.p) * g * f_x * x.throughput;
-    if (is_black(c)) return;
+    if (is_black(c)) return skipped(bc, s, t, ConnectionStatus::Zero, px, py);
     ++sink.ctx.counters.rays;
     ++sink.ctx.counters.shadow_rays;
-    if (!scene.visible(y.point.p, y.point.sphere, x.point.p, x.point.sphere)) return;
+    if (!scene.visible(y.point.p, y.point.sphere, x.point.p, x.point.sphere))
+        return skipped(bc, s, t, ConnectionStatus::Blocked, px, py);
     join(light, s, eye, t, path.z);
     strategy_path_pdfs(bc, light, s, eye, t, path);
-    add_path(bc, sink, s, t, path, c, t == 1, proj ? proj->px : px, proj ? proj->py : py);
+    add_path(bc, sink, s, t, path, c, t == 1, px, py);
 }
 // ANCHOR_END: lesson_join
 // ANCHOR_END: lesson_connect
@@ -248,11 +239,10 @@ Vec3 bdpt_lesson_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx
     Subpath eye, light;
     std::vector<LensCrossing> crossings;
     eye_subpath(bc, px, py, ctx, eye);
-    if (bc.lights.empty()) return {};
-    light_subpath(bc, ctx, light, crossings);
+    if (!bc.lights.empty()) light_subpath(bc, ctx, light, crossings);
+    if (bc.settings.inspect_subpaths) bc.settings.inspect_subpaths(eye, light, crossings);
 
-    const Camera& camera = bc.camera;
-    ContributionSink sink{bc, ctx, std::size_t(py) * camera.width() + px, {}, 1.0 / camera.pixel_count()};
+    ContributionSink sink{bc, ctx, std::size_t(py) * bc.camera.width() + px, {}, 1.0 / bc.camera.pixel_count()};
     PathBuffers path;  // for every connection of this sample
     const int n_eye = static_cast<int>(eye.size()), n_light = static_cast<int>(light.size());
     for (int t = 2; t <= n_eye; ++t) strategy_s0(bc, eye, t, path, sink, px, py);
@@ -264,20 +254,15 @@ Vec3 bdpt_lesson_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx
 }
 // ANCHOR_END: lesson_sample
 
-// ANCHOR: lesson_subpaths_for_inspection
-// For the inspection of one sample (src/bdpt/inspect.h): the subpaths
-// bdpt_lesson_pixel traces, from the same random numbers in the same order.
-LessonSubpaths lesson_subpaths(const BdptContext& bc, int px, int py, SampleContext& ctx) {
-    Subpath eye, light;
-    std::vector<LensCrossing> crossings;
-    eye_subpath(bc, px, py, ctx, eye);
-    if (!bc.lights.empty()) light_subpath(bc, ctx, light, crossings);
-    LessonSubpaths out;
-    for (const Vertex& v : eye) out.eye.push_back({v.point, v.throughput, v.specular});
-    for (const Vertex& v : light) out.light.push_back({v.point, v.throughput, v.specular});
-    for (const LensCrossing& c : crossings) out.crossings.push_back({c.x0, c.from});
-    return out;
+const char* connection_status_name(ConnectionStatus s) {
+    switch (s) {
+    case ConnectionStatus::Contributes: return "contributes";
+    case ConnectionStatus::Blocked: return "blocked";
+    case ConnectionStatus::Specular: return "specular";
+    case ConnectionStatus::NotOnSensor: return "not_on_sensor";
+    case ConnectionStatus::Zero: return "zero";
+    }
+    return "?";
 }
-// ANCHOR_END: lesson_subpaths_for_inspection
 
 }  // namespace edubpt

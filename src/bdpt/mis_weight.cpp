@@ -102,11 +102,11 @@ namespace {
 
 // Solid-angle pdf of leaving a surface towards wi when it was reached from wo;
 // for a specular surface, the probability of its discrete choice (lecture Part 5).
-double surface_pdf_w(const Sphere& s, const Vec3& n, const Vec3& wo, const Vec3& wi) {
-    switch (s.material) {
+double surface_pdf_w(const Sphere& sphere, const Vec3& n, const Vec3& wo, const Vec3& wi) {
+    switch (sphere.material) {
     case Material::Diffuse: return diffuse_pdf_w(n, wo, wi);
     case Material::Mirror: return 1.0;
-    case Material::Glass: return glass_choice_probability(s, n, wo, wi);
+    case Material::Glass: return glass_choice_probability(sphere, n, wo, wi);
     }
     return 0.0;
 }
@@ -136,14 +136,14 @@ double pdf_area(const Scene& scene, const Camera& camera, const PathPoint& from,
         break;
     }
     case VertexRole::Light: {
-        const Sphere& s = scene.spheres[from.sphere];
-        pdf_w = cosine_hemisphere_pdf_w(glm::dot(glm::normalize(to.p - from.p), emitting_normal(s, from.n)));
+        const Sphere& light = scene.spheres[from.sphere];
+        pdf_w = cosine_hemisphere_pdf_w(glm::dot(glm::normalize(to.p - from.p), emitting_normal(light, from.n)));
         break;
     }
     case VertexRole::Surface: {
-        const Sphere& s = scene.spheres[from.sphere];
-        pdf_w = surface_pdf_w(s, from.n, glm::normalize(prev->p - from.p), glm::normalize(to.p - from.p)) *
-                roulette_probability(scene, s);
+        const Sphere& surface = scene.spheres[from.sphere];
+        pdf_w = surface_pdf_w(surface, from.n, glm::normalize(prev->p - from.p), glm::normalize(to.p - from.p)) *
+                roulette_probability(scene, surface);
         break;
     }
     }

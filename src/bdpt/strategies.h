@@ -14,16 +14,17 @@ namespace edubpt {
 struct Strategy {
     int s = 0, t = 0;
     int length() const { return s + t - 1; }  // segments
+    bool operator==(const Strategy&) const = default;
 };
 
 // Slots for path lengths 1 .. max_length, plus the one for longer paths.
 inline int strategy_slot_count(int max_length) {
     return (max_length * (max_length + 1)) / 2 + 2 * max_length + 1;
 }
-// Slot of (s, t) with 1 <= s + t - 1 <= max_length.
-inline int strategy_slot(int s, int t) {
-    const int k = s + t - 1;
-    return ((k - 1) * k) / 2 + 2 * (k - 1) + s;
+// Slot of st with 1 <= st.length() <= max_length.
+inline int strategy_slot(Strategy st) {
+    const int k = st.length();
+    return ((k - 1) * k) / 2 + 2 * (k - 1) + st.s;
 }
 inline int longer_paths_slot(int max_length) { return strategy_slot_count(max_length) - 1; }
 inline Strategy strategy_of_slot(int slot) {
@@ -35,11 +36,11 @@ inline Strategy strategy_of_slot(int slot) {
     return {slot, k + 1 - slot};
 }
 // "s2_t3": the stem of the strategy's file names.
-inline std::string strategy_name(int s, int t) {
+inline std::string strategy_name(Strategy st) {
     std::string name = "s";  // appended piece by piece: GCC 12 warns (-Wrestrict) on "s" + ...
-    name += std::to_string(s);
+    name += std::to_string(st.s);
     name += "_t";
-    name += std::to_string(t);
+    name += std::to_string(st.t);
     return name;
 }
 

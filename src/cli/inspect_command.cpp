@@ -104,10 +104,10 @@ void check_inspect_memory(const InspectArgs& a, const Scene& scene) {
 
 // The scene, with --seed, prepared; --pixel inside its image.
 Scene load_inspect_scene(const InspectArgs& a) {
-    Scene scene = load_scene(a.scene);
-    if (!a.seed.empty()) scene.render.seed = parse_seed("--seed", a.seed);
-    if (!a.sampler.empty()) scene.render.sampler = *parse_sampler(a.sampler);
-    scene.prepare();
+    SceneOverrides o;
+    if (!a.seed.empty()) o.seed = parse_seed("--seed", a.seed);
+    if (!a.sampler.empty()) o.sampler = *parse_sampler(a.sampler);  // CLI11 checked the name
+    const Scene scene = with_overrides(load_scene(a.scene), o);
     const int px = a.pixel[0], py = a.pixel[1], w = scene.camera.width, h = scene.camera.height;
     if (px < 0 || py < 0 || px >= w || py >= h)
         throw InputError("--pixel", "(" + std::to_string(px) + ", " + std::to_string(py) + ") is outside the " +
@@ -136,7 +136,7 @@ int selected_connection(const InspectArgs& a, const SampleInspection& in) {
     if (a.select.empty()) return -1;
     const auto [s, t] = *fr::parse_whole_pair(a.select, ',');  // CLI11 checked it
     for (int i = 0; i < int(in.connections.size()); ++i)
-        if (in.connections[i].s == s && in.connections[i].t == t) return i;
+        if (in.connections[i].strategy == Strategy{s, t}) return i;
     std::fprintf(stderr, "edubpt inspect: this sample has no connection (%d, %d) to highlight\n", s, t);
     return -1;
 }

@@ -109,17 +109,17 @@ std::vector<std::string> checked_outputs(const RenderArgs& a) {
 
 // The scene with the flags' settings, checked by the rules of render_rules.h, prepared.
 Scene load_render_scene(const RenderArgs& a) {
-    Scene scene = load_scene(a.scene);
-    if (!a.seed.empty()) scene.render.seed = parse_seed("--seed", a.seed);
-    if (!a.sampler.empty()) scene.render.sampler = *parse_sampler(a.sampler);  // CLI11 checked the name
-    if (a.max_path_length >= 0) scene.render.max_path_length = a.max_path_length;
-    if (a.no_russian_roulette) scene.render.russian_roulette = false;
+    SceneOverrides o;
+    if (!a.seed.empty()) o.seed = parse_seed("--seed", a.seed);
+    if (!a.sampler.empty()) o.sampler = *parse_sampler(a.sampler);  // CLI11 checked the name
+    if (a.max_path_length >= 0) o.max_path_length = a.max_path_length;
+    if (a.no_russian_roulette) o.russian_roulette = false;
+    const Scene scene = with_overrides(load_scene(a.scene), o);
     if (!paths_end(scene.render))
         throw InputError("--no-russian-roulette", "needs --max-path-length K (K > 0), or paths never end");
     if (a.algo == "bdpt" && a.engine == "lesson")
         if (const std::string problem = lesson_bdpt_length_problem(scene.render); !problem.empty())
             throw InputError("--engine", problem);
-    scene.prepare();
     return scene;
 }
 

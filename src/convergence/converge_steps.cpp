@@ -82,11 +82,10 @@ std::string budget_text(const ConvergenceOptions& o) {
 // --- plan ---
 
 Scene report_scene(const ConvergeArgs& a) {
-    Scene base = load_scene(a.scene);
-    if (!a.resolution.empty()) std::tie(base.camera.width, base.camera.height) = parse_resolution(a.resolution);
-    if (!a.seed.empty()) base.render.seed = parse_seed("--seed", a.seed);
-    base.prepare();
-    return base;
+    SceneOverrides o;
+    if (!a.resolution.empty()) std::tie(o.width, o.height) = parse_resolution(a.resolution);
+    if (!a.seed.empty()) o.seed = parse_seed("--seed", a.seed);
+    return with_overrides(load_scene(a.scene), o);
 }
 
 // --algos is the study "algorithms" with the runs it names; --study all is every study.
@@ -112,15 +111,15 @@ std::vector<Study> plan_studies(const ConvergeArgs& a) {
 std::vector<RunSpec> distinct_runs(const ConvergeArgs& a, const std::vector<Study>& studies, const Scene& base) {
     std::vector<RunSpec> runs;
     std::set<std::string> seen;
-    for (const auto& st : studies)
-        for (const auto& r : st.runs)
+    for (const auto& study : studies)
+        for (const auto& r : study.runs)
             if (seen.insert(r.label).second) {
                 try {
                     setup_run(base, r);
                 } catch (const InputError&) {
                     throw;
                 } catch (const std::invalid_argument& e) {
-                    throw InputError(st.name == "algorithms" && !a.algos.empty() ? "--algos" : "--study", e.what());
+                    throw InputError(study.name == "algorithms" && !a.algos.empty() ? "--algos" : "--study", e.what());
                 }
                 runs.push_back(r);
             }
@@ -300,10 +299,10 @@ Json references_json(const ConvergePlan& plan, const ReferenceSet& references) {
 
 Json studies_json(const std::vector<Study>& studies) {
     Json out = Json::array();
-    for (const auto& st : studies) {
+    for (const auto& study : studies) {
         Json labels = Json::array();
-        for (const auto& r : st.runs) labels.push_back(r.label);
-        out.push_back({{"name", st.name}, {"question", st.question}, {"runs", labels}});
+        for (const auto& r : study.runs) labels.push_back(r.label);
+        out.push_back({{"name", study.name}, {"question", study.question}, {"runs", labels}});
     }
     return out;
 }
@@ -428,10 +427,10 @@ RunResults render_runs(const ConvergePlan& plan, const ReferenceSet& references)
 std::vector<ConvergeReport::Run> measure_runs(const ConvergePlan& plan, const ReferenceSet& references,
                                               const RunResults& results) {
     std::vector<ConvergeReport::Run> runs;
-    for (const auto& st : plan.studies)
-        for (const auto& spec : st.runs) {
+    for (const auto& study : plan.studies)
+        for (const auto& spec : study.runs) {
             ConvergeReport::Run run;
-            run.study = st.name;
+            run.study = study.name;
             run.label = spec.label;
             run.algorithm = spec.algorithm;
             run.reference = reference_file_name(reference_key(plan.base, spec));  // its PNG is beside it

@@ -195,14 +195,14 @@ std::vector<RunSpec> parse_run_list(const std::string& list) {
 }
 
 Scene apply_run_spec(const Scene& base, const RunSpec& spec) {
-    Scene s = base;
-    if (spec.max_path_length) s.render.max_path_length = *spec.max_path_length;
-    if (spec.russian_roulette) s.render.russian_roulette = *spec.russian_roulette;
-    if (spec.lens_radius) s.camera.lens_radius = *spec.lens_radius;
-    if (spec.sampler) s.render.sampler = *spec.sampler;
+    SceneOverrides o;
+    o.max_path_length = spec.max_path_length;
+    o.russian_roulette = spec.russian_roulette;
+    o.lens_radius = spec.lens_radius;
+    o.sampler = spec.sampler;
+    Scene s = with_overrides(base, o);
     if (!paths_end(s.render))
         throw std::invalid_argument("run \"" + spec.label + "\": rr=off needs max_path_length=K (K > 0)");
-    s.prepare();
     return s;
 }
 
@@ -218,30 +218,30 @@ bool biased_by_construction(const Scene& base, const RunSpec& spec) {
 std::vector<std::string> study_names() { return {"algorithms", "heuristics", "path-length", "lens", "sampler"}; }
 
 Study make_study(const std::string& name, const std::function<bool(const std::string&)>& available) {
-    Study st;
-    st.name = name;
+    Study study;
+    study.name = name;
     const std::string best = available("bdpt") ? "bdpt" : "pt";
     std::vector<std::string> labels;
     if (name == "algorithms") {
-        st.question = "Which algorithm reaches a given error first?";
+        study.question = "Which algorithm reaches a given error first?";
         for (const char* a : {"pt", "lt", "lt-connect", "bdpt"})
             if (available(a)) labels.push_back(a);
     } else if (name == "heuristics") {
-        st.question = "What do the MIS weights (power, balance, uniform) change at equal time?";
+        study.question = "What do the MIS weights (power, balance, uniform) change at equal time?";
         if (!available("bdpt")) throw std::invalid_argument("study heuristics needs the bdpt algorithm");
         labels = {"bdpt:heuristic=power", "bdpt:heuristic=balance", "bdpt:heuristic=uniform"};
     } else if (name == "path-length") {
-        st.question = "Russian roulette against a maximum path length: bias and time.";
+        study.question = "Russian roulette against a maximum path length: bias and time.";
         labels = {"pt", "pt:max_path_length=2", "pt:rr=off:max_path_length=4", "pt:rr=off:max_path_length=8"};
     } else if (name == "lens") {
-        st.question = "What depth of field costs: pinhole against thin lens, each against its own reference.";
+        study.question = "What depth of field costs: pinhole against thin lens, each against its own reference.";
         labels = {"pt:lens=pinhole", "pt"};
         if (best != "pt") {
             labels.push_back(best + ":lens=pinhole");
             labels.push_back(best);
         }
     } else if (name == "sampler") {
-        st.question = "What do stratified samples (the sobol sampler) buy each algorithm at equal time?";
+        study.question = "What do stratified samples (the sobol sampler) buy each algorithm at equal time?";
         for (const char* a : {"pt", "lt", "lt-connect", "bdpt"})
             if (available(a)) {
                 labels.push_back(a);
@@ -250,8 +250,8 @@ Study make_study(const std::string& name, const std::function<bool(const std::st
     } else {
         throw std::invalid_argument("unknown study \"" + name + "\" (algorithms, heuristics, path-length, lens, sampler)");
     }
-    for (const auto& l : labels) st.runs.push_back(parse_run_spec(l));
-    return st;
+    for (const auto& l : labels) study.runs.push_back(parse_run_spec(l));
+    return study;
 }
 
 std::string reference_variance_path(const std::string& exr_path) {
@@ -395,7 +395,7 @@ ConvergenceResult run_convergence(int width, int height, const PixelEstimator& e
     if (!(options.seconds > 0) && options.max_spp <= 0)
         throw std::invalid_argument("run_convergence: give a time or a number of passes");
     ConvergenceResult result;
-    result.film = Film(width, height);
+    ProgressiveRender progressive(width, height, estimator, options.seed, options.sampler);
     const double step = std::pow(10.0, 1.0 / std::max(1, options.checkpoints_per_decade));
     double next_time = options.first_checkpoint > 0 ? options.first_checkpoint : 1e-3;
     double next_spp = 1;
@@ -403,47 +403,41 @@ ConvergenceResult run_convergence(int width, int height, const PixelEstimator& e
     const bool scoring = !reference.mean.pixels.empty();
     auto score = [&] {
         if (!scoring) return;
-        Checkpoint c{result.seconds, result.film.passes(),
-                     measure_error(result.film.mean(), result.film.variance_of_mean(), reference.mean,
-                                   reference.variance)};
+        const Film& film = progressive.film();
+        Checkpoint c{result.seconds, film.passes(),
+                     measure_error(film.mean(), film.variance_of_mean(), reference.mean, reference.variance)};
         result.checkpoints.push_back(c);
         if (on_checkpoint) on_checkpoint(c);
     };
-    for (std::int64_t pass = 0;; ++pass) {
+    while (true) {
+        const std::int64_t passes = progressive.passes();
         const bool out_of_time = options.seconds > 0 && result.seconds >= options.seconds;
-        const bool out_of_passes = options.max_spp > 0 && pass >= options.max_spp;
-        if (pass > 0 && (out_of_time || out_of_passes)) break;
-        RenderOptions ro;
-        ro.passes = 1;
-        ro.first_pass = pass;  // the same streams as one long run
-        ro.seed = options.seed;
-        ro.sampler = options.sampler;
-        ro.threads = options.threads;
-        ro.cancel = options.cancel;
-        const double cpu_start = process_cpu_seconds();
-        const RenderResult r = render_passes(width, height, ro, estimator);
-        const double cpu_used = (process_cpu_seconds() - cpu_start) / threads;
-        if (r.interrupted || r.film.passes() == 0) {
+        const bool out_of_passes = options.max_spp > 0 && passes >= options.max_spp;
+        if (passes > 0 && (out_of_time || out_of_passes)) break;
+        const double cpu_start = process_cpu_seconds(), wall_before = progressive.seconds();
+        if (!progressive.render_pass(options.cancel, options.threads)) {
             result.interrupted = true;
             break;
         }
-        result.film.merge(r.film);
-        result.counters += r.counters;
-        result.seconds += options.cpu_clock ? cpu_used : r.seconds;  // scoring is not the algorithm's cost
-        const bool due = options.schedule_by_spp ? double(result.film.passes()) >= next_spp
+        const double cpu_used = (process_cpu_seconds() - cpu_start) / threads;
+        // The algorithm's cost only: the scoring below is not counted.
+        result.seconds += options.cpu_clock ? cpu_used : progressive.seconds() - wall_before;
+        const bool due = options.schedule_by_spp ? double(progressive.passes()) >= next_spp
                                                  : result.seconds >= next_time;
         if (due) {
             score();
             if (options.schedule_by_spp)
-                while (next_spp <= double(result.film.passes()))
+                while (next_spp <= double(progressive.passes()))
                     next_spp = std::max(next_spp + 1, std::round(next_spp * step));
             else
                 while (next_time <= result.seconds) next_time *= step;
         }
     }
-    if (scoring && result.film.passes() > 0 &&
-        (result.checkpoints.empty() || result.checkpoints.back().spp != result.film.passes()))
+    if (scoring && progressive.passes() > 0 &&
+        (result.checkpoints.empty() || result.checkpoints.back().spp != progressive.passes()))
         score();
+    result.film = progressive.film();
+    result.counters = progressive.counters();
     return result;
 }
 // ANCHOR_END: run_convergence

@@ -181,4 +181,40 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
     return result;
 }
 
+ProgressiveRender::ProgressiveRender(int width, int height, PixelEstimator estimator, std::uint64_t seed,
+                                     Sampler sampler)
+    : width_(width), height_(height), estimator_(std::move(estimator)), seed_(seed), sampler_(sampler),
+      film_(width, height) {}
+
+RenderResult ProgressiveRender::run(RenderOptions options, const std::function<void(const ProgressInfo&)>& progress) {
+    options.seed = seed_;
+    options.sampler = sampler_;
+    options.first_pass = film_.passes();  // the streams continue
+    RenderResult r = render_passes(width_, height_, options, estimator_, progress);
+    film_.merge(r.film);
+    counters_ += r.counters;
+    seconds_ += r.seconds;
+    return r;
+}
+
+bool ProgressiveRender::render_pass(std::atomic<bool>* cancel, int threads, StrategyFilm* strategies) {
+    RenderOptions options;
+    options.passes = 1;
+    options.threads = threads;
+    options.cancel = cancel;
+    options.strategies = strategies;
+    const SampleCounters counters = counters_;
+    const double seconds = seconds_;
+    if (!run(options).interrupted) return true;
+    counters_ = counters;  // the film took nothing of the stopped pass (render_passes)
+    seconds_ = seconds;
+    return false;
+}
+
+void ProgressiveRender::reset() {
+    film_ = Film(width_, height_);
+    counters_ = {};
+    seconds_ = 0;
+}
+
 }  // namespace edubpt

@@ -176,4 +176,40 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
                            const PixelEstimator& estimator,
                            const std::function<void(const ProgressInfo&)>& progress = {});
 
+// ANCHOR: progressive_render
+// An estimator's passes added up, more at a time or one by one, for the callers
+// that render progressively (the BDPT's renderer, the viewer, the convergence
+// runs): pass n gets the random streams of pass n of one long render
+// (RenderOptions::first_pass), so that after N passes the image is the one
+// `edubpt render --spp N` makes with the same seed and sampler.
+class ProgressiveRender {
+public:
+    ProgressiveRender(int width, int height, PixelEstimator estimator, std::uint64_t seed, Sampler sampler);
+
+    // More passes, as `options` asks for them (passes or seconds, threads,
+    // cancel, the per-strategy buffers); the seed, the sampler and the first pass
+    // are this render's. Completed passes are kept when it is interrupted.
+    RenderResult run(RenderOptions options, const std::function<void(const ProgressInfo&)>& progress = {});
+    // One more pass, stopped as soon as *cancel is set; false when stopped: then
+    // the film, the counters and the time keep nothing of it (the per-strategy
+    // buffers, when given, hold part of it: their owner discards them).
+    bool render_pass(std::atomic<bool>* cancel, int threads, StrategyFilm* strategies = nullptr);
+
+    std::int64_t passes() const { return film_.passes(); }
+    const Film& film() const { return film_; }
+    const SampleCounters& counters() const { return counters_; }
+    double seconds() const { return seconds_; }  // wall time of the passes kept
+    void reset();  // forget every pass
+
+private:
+    int width_, height_;
+    PixelEstimator estimator_;
+    std::uint64_t seed_;
+    Sampler sampler_;
+    Film film_;
+    SampleCounters counters_;
+    double seconds_ = 0;
+};
+// ANCHOR_END: progressive_render
+
 }  // namespace edubpt

@@ -1,5 +1,7 @@
 #include "core/scene.h"
 
+#include <numbers>
+
 namespace edubpt {
 
 void Scene::prepare() {
@@ -14,6 +16,27 @@ void Scene::prepare() {
         if (s.is_specular()) has_specular = true;
         s.emits_inward = length_squared(lens_center - s.center) < s.radius * s.radius;
     }
+}
+
+Scene with_overrides(Scene scene, const SceneOverrides& o) {
+    CameraSettings& c = scene.camera;
+    if (o.width) c.width = *o.width;
+    if (o.height) c.height = *o.height;
+    if (o.lens_radius && *o.lens_radius != c.lens_radius) {
+        if (o.keep_brightness) {
+            auto area = [](double r) { return r > 0 ? std::numbers::pi * r * r : 1.0; };
+            c.sensitivity *= area(c.lens_radius) / area(*o.lens_radius);
+        }
+        c.lens_radius = *o.lens_radius;
+    }
+    if (o.focus_distance) c.lens_to_object_plane = *o.focus_distance;
+    RenderSettings& r = scene.render;
+    if (o.seed) r.seed = *o.seed;
+    if (o.sampler) r.sampler = *o.sampler;
+    if (o.max_path_length) r.max_path_length = *o.max_path_length;
+    if (o.russian_roulette) r.russian_roulette = *o.russian_roulette;
+    scene.prepare();
+    return scene;
 }
 
 // ANCHOR: intersect_sphere

@@ -94,6 +94,25 @@ struct Scene {
     bool visible(const Vec3& p, int a, const Vec3& q, int b) const;
 };
 
+// What a command's flags, a study's run or the viewer's controls change in a
+// scene file's settings; what is not set stays as the file has it.
+struct SceneOverrides {
+    std::optional<int> width, height;
+    std::optional<std::uint64_t> seed;
+    std::optional<Sampler> sampler;
+    std::optional<int> max_path_length;
+    std::optional<bool> russian_roulette;
+    std::optional<double> lens_radius;
+    std::optional<double> focus_distance;  // A, lens to the plane in focus
+    // With a new lens radius, scale the sensitivity with the aperture's area so
+    // that the image keeps its brightness (a pinhole's aperture counts as 1).
+    bool keep_brightness = false;
+};
+
+// `base` with the overrides applied, and prepared (Scene::prepare): the one way
+// every command, study and the viewer makes the scene they render.
+Scene with_overrides(Scene base, const SceneOverrides& o);
+
 // The hit at distance t along the ray on sphere `index`: its normal and its point,
 // put back on the sphere.
 Hit make_hit(const Sphere& s, int index, const Vec3& origin, const Vec3& dir, double t);

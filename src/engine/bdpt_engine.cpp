@@ -393,8 +393,8 @@ Scratch& scratch() {
 void inspect(const BdptEngineContext& bc, int s, int t, const std::vector<Vertex>& light,
              const std::vector<Vertex>& eye, const PathPoint* lens, const Vec3& c, double w) {
     ConnectionRecord r;
-    r.s = s;
-    r.t = t;
+    r.strategy = {s, t};
+    r.status = ConnectionStatus::Contributes;
     for (int i = 0; i < s - (lens ? 1 : 0); ++i) r.path.push_back(light[i].point());
     if (lens) r.path.push_back(*lens);
     for (int j = t - 1; j >= 0; --j) r.path.push_back(eye[j].point());

@@ -293,7 +293,7 @@ std::shared_ptr<Connections> record_connections(Bench& b) {
     std::vector<ConnectionRecord>& records = c->records;
     BdptSettings record = b.bdpt_settings;
     record.inspect = [&](const ConnectionRecord& r) {
-        if (records.size() < 8192) records.push_back(r);
+        if (r.status == ConnectionStatus::Contributes && records.size() < 8192) records.push_back(r);
     };
     const BdptContext recording(b.scene, b.camera, record);
     SplatBuffer splats;
@@ -312,8 +312,8 @@ void mis_facts(Bench& b, const std::vector<ConnectionRecord>& records) {
     double vertices = 0, worst = 0;
     for (const ConnectionRecord& r : records) {
         vertices += double(r.path.size());
-        const double w = mis_weight(r.pdfs, r.s, b.bdpt_settings.heuristic);
-        const double w_explicit = mis_weight_explicit(r.pdfs, r.s, b.bdpt_settings.heuristic);
+        const double w = mis_weight(r.pdfs, r.strategy.s, b.bdpt_settings.heuristic);
+        const double w_explicit = mis_weight_explicit(r.pdfs, r.strategy.s, b.bdpt_settings.heuristic);
         worst = std::max(worst, std::abs(w - w_explicit));
     }
     b.fact("mis_connections", double(records.size()), "connections timed, from the lesson's BDPT on the scene");
@@ -338,17 +338,17 @@ std::function<std::size_t()> each_record(const std::shared_ptr<Connections>& c, 
 void add_mis_kernels(Bench& b, const std::shared_ptr<Connections>& c) {
     auto records_from_start = [c] { c->next = 0; };
     const Heuristic h = b.bdpt_settings.heuristic;
-    auto cached = [h](const ConnectionRecord& r) { return mis_weight(r.pdfs, r.s, h); };
+    auto cached = [h](const ConnectionRecord& r) { return mis_weight(r.pdfs, r.strategy.s, h); };
     b.kernels.push_back({"mis_pdfs_cached", "path_pdfs + mis_weight, the pdfs from the path's geometry",
                          "mis_weight, the pdfs kept from the subpaths", "connection",
                          each_record(c,
                                      [&b, h](const ConnectionRecord& r) {
-                                         return mis_weight(path_pdfs(b.scene, b.camera, b.bc.lights, r.path), r.s, h);
+                                         return mis_weight(path_pdfs(b.scene, b.camera, b.bc.lights, r.path), r.strategy.s, h);
                                      }),
                          each_record(c, cached), records_from_start});
     b.kernels.push_back({"mis_recurrence", "mis_weight_explicit, the products of all pdfs",
                          "mis_weight, the ratio recurrence", "connection",
-                         each_record(c, [h](const ConnectionRecord& r) { return mis_weight_explicit(r.pdfs, r.s, h); }),
+                         each_record(c, [h](const ConnectionRecord& r) { return mis_weight_explicit(r.pdfs, r.strategy.s, h); }),
                          each_record(c, cached), records_from_start});
 }
 

@@ -66,6 +66,7 @@ inline StabilityRun stability_render(const Scene& scene, const std::string& algo
     if (algo == "bdpt") {
         BdptSettings settings;
         if (inspect_weights) settings.inspect = [&weights](const ConnectionRecord& r) {
+            if (r.status != ConnectionStatus::Contributes) return;
             WeightRange& w = weights[omp_get_thread_num()];
             ++w.n;
             const double x = std::isnan(r.weight) ? -1.0 : r.weight;  // NaN counts as out of range
