@@ -50,8 +50,8 @@ bool BdptRenderer::render_pass(std::atomic<bool>* cancel, int threads) {
 
 std::vector<Strategy> BdptRenderer::strategies() const {
     std::vector<Strategy> list;
-    for (int k = 1; k <= strategy_max_length(); ++k)
-        for (int s = 0; s <= k + 1; ++s) list.push_back({s, k + 1 - s});
+    const int K = strategy_max_length();
+    for (int slot = 0; K > 0 && slot < longer_paths_slot(K); ++slot) list.push_back(strategy_of_slot(slot));
     return list;
 }
 
