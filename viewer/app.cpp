@@ -11,6 +11,7 @@
 #include "app/cli_errors.h"
 #include "bdpt/inspect.h"
 #include "bdpt/strategies.h"
+#include "bdpt/strategy_film.h"
 #include "convergence/convergence.h"
 #include "core/film.h"
 #include "core/image.h"

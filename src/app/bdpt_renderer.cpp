@@ -18,7 +18,7 @@ void BdptRenderer::make_strategy_film() {
 
 RenderResult BdptRenderer::run(RenderOptions options, const std::function<void(const ProgressInfo&)>& progress) {
     make_strategy_film();
-    options.strategies = strategy_film_.get();
+    options.slots = strategy_film_.get();
     return progressive_.run(options, progress);
 }
 

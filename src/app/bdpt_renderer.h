@@ -45,7 +45,7 @@
 
 #include "app/algorithms.h"
 #include "bdpt/bdpt.h"
-#include "core/film.h"
+#include "bdpt/strategy_film.h"
 
 namespace edubpt {
 

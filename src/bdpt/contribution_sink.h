@@ -35,13 +35,13 @@ struct ContributionSink {
         } else {
             own_value += weighted;
         }
-        if (!ctx.strategies) return weighted;
+        if (!ctx.slots) return weighted;
         const int K = bc.settings.strategy_max_length;
         const int slot = s + t - 1 <= K ? strategy_slot({s, t}) : longer_paths_slot(K);
         if (splat)
-            ctx.splats.add_strategy(px, py, slot, weighted, unweighted, w);
+            ctx.splats.add_to_slot(px, py, slot, weighted, unweighted, w);
         else
-            ctx.strategies->add(own_pixel, slot, weighted, unweighted, w);
+            ctx.slots->add(own_pixel, slot, weighted, unweighted, w);
         return weighted;
     }
 };

@@ -37,11 +37,11 @@ constexpr int kRowsPerChunk = 4;
 // a band's splats land on stay in the core's cache.
 constexpr int kRowsPerBand = 16;
 
-// Whether a chunk must not start. Ctrl-C stops mid-pass only without per-strategy
-// buffers (they would keep part of the pass); `cancel` always does: its caller
+// Whether a chunk must not start. Ctrl-C stops mid-pass only without slots
+// (they would keep part of the pass); `cancel` always does: its caller
 // starts over.
 bool stop_mid_pass(const RenderOptions& options) {
-    return (!options.strategies && interrupt_flag().load(std::memory_order_relaxed)) ||
+    return (!options.slots && interrupt_flag().load(std::memory_order_relaxed)) ||
            (options.cancel && options.cancel->load(std::memory_order_relaxed));
 }
 
@@ -92,7 +92,7 @@ private:
     // Row py of pass p by the estimator's row form.
     void render_row(int py, std::int64_t p, int t, SplatBuffer& chunk_splats, SampleCounters& counters) {
         RowContext row{py,           width, options.seed, options.first_pass + p, counters, chunk_splats, t,
-                       options.strategies, options.sampler};
+                       options.slots, options.sampler};
         Vec3* out = &pass[static_cast<size_t>(py) * width];
         estimator.row()(row, out);
         for (int px = 0; px < width; ++px) {
@@ -106,7 +106,7 @@ private:
         for (int px = 0; px < width; ++px) {
             const std::uint64_t pixel = static_cast<std::uint64_t>(py) * width + px;
             SampleContext ctx{Rng::for_pixel(options.sampler, options.seed, options.first_pass + p, pixel), counters, chunk_splats,
-                              t, options.strategies};
+                              t, options.slots};
             const Vec3 v = estimator(px, py, ctx);
             ++counters.samples;
             pass[pixel] = accept_contribution(v, counters) ? v : Vec3{};
@@ -137,15 +137,15 @@ void Passes::merge_splats(Film& film) {
             for (const auto& e : b.band_entries(band))
                 if (accept_contribution(e.value, counters))
                     pass[static_cast<size_t>(e.py) * width + e.px] += e.value;
-        if (options.strategies)
+        if (options.slots)
             for (const SplatBuffer& b : splats)
-                for (const auto& e : b.band_strategy_entries(band))
-                    options.strategies->add(static_cast<size_t>(e.py) * width + e.px, e.slot, e.weighted,
+                for (const auto& e : b.band_slot_entries(band))
+                    options.slots->add(static_cast<size_t>(e.py) * width + e.px, e.slot, e.weighted,
                                             e.unweighted, e.weight);
         // The finished band into the film, by the same thread.
         film.add_pixels(pass, static_cast<size_t>(first_row) * width, static_cast<size_t>(end_row) * width);
     }
-    if (options.strategies) options.strategies->end_pass();
+    if (options.slots) options.slots->end_pass();
     film.end_pass();
 }
 // ANCHOR_END: merge_splats
@@ -162,8 +162,8 @@ RenderResult render_passes(int width, int height, const RenderOptions& options,
     RenderResult result{Film(width, height), {}, 0, false};
     for (std::int64_t p = 0;; ++p) {
         if (options.seconds > 0 ? (p > 0 && elapsed() >= options.seconds) : p >= options.passes) break;
-        // With per-strategy buffers, Ctrl-C stops here, between passes.
-        if (options.strategies && interrupt_flag().load(std::memory_order_relaxed)) {
+        // With slots on, Ctrl-C stops here, between passes.
+        if (options.slots && interrupt_flag().load(std::memory_order_relaxed)) {
             result.interrupted = true;
             break;
         }
@@ -197,12 +197,12 @@ RenderResult ProgressiveRender::run(RenderOptions options, const std::function<v
     return r;
 }
 
-bool ProgressiveRender::render_pass(std::atomic<bool>* cancel, int threads, StrategyFilm* strategies) {
+bool ProgressiveRender::render_pass(std::atomic<bool>* cancel, int threads, SlotFilm* slots) {
     RenderOptions options;
     options.passes = 1;
     options.threads = threads;
     options.cancel = cancel;
-    options.strategies = strategies;
+    options.slots = slots;
     const SampleCounters counters = counters_;
     const double seconds = seconds_;
     if (!run(options).interrupted) return true;

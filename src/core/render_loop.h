@@ -18,26 +18,25 @@ namespace edubpt {
 
 // Contributions to pixels other than the one being sampled (light tracing's
 // t <= 1 strategies). Kept per chunk and added in chunk order: deterministic.
-// With per-strategy buffers on, the same for each strategy's share (slot).
+// With a SlotFilm on, the same for each contribution's share in its slot.
 // On a cache line of its own, so that two threads' chunks never share one.
 class alignas(64) SplatBuffer {
 public:
     void add(int px, int py, const Vec3& v) { entries_.push_back({px, py, v}); }
-    void add_strategy(int px, int py, int slot, const Vec3& weighted, const Vec3& unweighted,
-                      double weight) {
-        strategy_entries_.push_back({px, py, slot, weight, weighted, unweighted});
+    void add_to_slot(int px, int py, int slot, const Vec3& weighted, const Vec3& unweighted, double weight) {
+        slot_entries_.push_back({px, py, slot, weight, weighted, unweighted});
     }
     void clear() {
         entries_.clear();
-        strategy_entries_.clear();
+        slot_entries_.clear();
     }
     void append(const SplatBuffer& other) {
         entries_.insert(entries_.end(), other.entries_.begin(), other.entries_.end());
-        strategy_entries_.insert(strategy_entries_.end(), other.strategy_entries_.begin(),
-                                 other.strategy_entries_.end());
+        slot_entries_.insert(slot_entries_.end(), other.slot_entries_.begin(),
+                                 other.slot_entries_.end());
     }
     struct Entry { int px, py; Vec3 value; };
-    struct StrategyEntry { int px, py, slot; double weight; Vec3 weighted, unweighted; };
+    struct SlotEntry { int px, py, slot; double weight; Vec3 weighted, unweighted; };
     const std::vector<Entry>& entries() const { return entries_; }
 
     // The entries reordered by the band of rows they land in (band py / rows_per_band
@@ -45,11 +44,11 @@ public:
     // merges a band reads only its own: band_entries(b). Until the next add() or clear().
     void group_by_band(int rows_per_band, int bands) {
         group(entries_, band_begin_, rows_per_band, bands);
-        group(strategy_entries_, strategy_band_begin_, rows_per_band, bands);
+        group(slot_entries_, slot_band_begin_, rows_per_band, bands);
     }
     std::span<const Entry> band_entries(int band) const { return band_span(entries_, band_begin_, band); }
-    std::span<const StrategyEntry> band_strategy_entries(int band) const {
-        return band_span(strategy_entries_, strategy_band_begin_, band);
+    std::span<const SlotEntry> band_slot_entries(int band) const {
+        return band_span(slot_entries_, slot_band_begin_, band);
     }
 
 private:
@@ -72,8 +71,8 @@ private:
     }
 
     std::vector<Entry> entries_;
-    std::vector<StrategyEntry> strategy_entries_;
-    std::vector<std::size_t> band_begin_, strategy_band_begin_;
+    std::vector<SlotEntry> slot_entries_;
+    std::vector<std::size_t> band_begin_, slot_band_begin_;
 };
 
 // What an estimator gets for one pixel sample.
@@ -82,10 +81,11 @@ struct SampleContext {
     SampleCounters& counters;
     SplatBuffer& splats;
     int thread;  // 0 .. threads-1, for per-thread scratch space
-    // Per-strategy buffers (BDPT), or null: off, and then nothing is spent on them.
-    // A pixel's own contributions go straight in (only this sample touches that
-    // pixel during the pass); contributions to other pixels go through `splats`.
-    StrategyFilm* strategies = nullptr;
+    // The estimator's slots (the BDPT's per-strategy buffers), or null: off, and
+    // then nothing is spent on them. A pixel's own shares go straight in (only this
+    // sample touches that pixel during the pass); shares of other pixels go
+    // through `splats`.
+    SlotFilm* slots = nullptr;
 };
 
 struct RenderOptions {
@@ -99,12 +99,12 @@ struct RenderOptions {
     std::int64_t first_pass = 0;
     // Per-render stop request (the viewer's restart), checked with interrupt_flag().
     std::atomic<bool>* cancel = nullptr;
-    // Per-strategy buffers to accumulate into (BDPT), or null. They are kept
-    // across calls, like first_pass. While they are on, Ctrl-C stops between
-    // passes only, so that the buffers never hold part of a pass; `cancel` stops
-    // at once, and then the buffers do hold part of one: its caller must discard
-    // them (BdptRenderer::render_pass does, for the viewer's restart).
-    StrategyFilm* strategies = nullptr;
+    // Slots to accumulate into (the BDPT's per-strategy buffers), or null. They
+    // are kept across calls, like first_pass. While they are on, Ctrl-C stops
+    // between passes only, so that they never hold part of a pass; `cancel` stops
+    // at once, and then they do hold part of one: its caller must discard them
+    // (BdptRenderer::render_pass does, for the viewer's restart).
+    SlotFilm* slots = nullptr;
 };
 
 struct ProgressInfo {
@@ -142,7 +142,7 @@ struct RowContext {
     SampleCounters& counters;
     SplatBuffer& splats;
     int thread;
-    StrategyFilm* strategies = nullptr;
+    SlotFilm* slots = nullptr;
     Sampler sampler = Sampler::Independent;
     // The random stream of pixel (px, py) in this pass, as SampleContext::rng has it.
     Rng pixel_rng(int px) const {
@@ -187,13 +187,13 @@ public:
     ProgressiveRender(int width, int height, PixelEstimator estimator, std::uint64_t seed, Sampler sampler);
 
     // More passes, as `options` asks for them (passes or seconds, threads,
-    // cancel, the per-strategy buffers); the seed, the sampler and the first pass
+    // cancel, the slots); the seed, the sampler and the first pass
     // are this render's. Completed passes are kept when it is interrupted.
     RenderResult run(RenderOptions options, const std::function<void(const ProgressInfo&)>& progress = {});
     // One more pass, stopped as soon as *cancel is set; false when stopped: then
-    // the film, the counters and the time keep nothing of it (the per-strategy
-    // buffers, when given, hold part of it: their owner discards them).
-    bool render_pass(std::atomic<bool>* cancel, int threads, StrategyFilm* strategies = nullptr);
+    // the film, the counters and the time keep nothing of it (the slots, when
+    // given, hold part of it: their owner discards them).
+    bool render_pass(std::atomic<bool>* cancel, int threads, SlotFilm* slots = nullptr);
 
     std::int64_t passes() const { return film_.passes(); }
     const Film& film() const { return film_; }

@@ -628,7 +628,7 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
     const Scene& scene = bc.scene;
     const Camera& camera = bc.camera;
     if (bc.lights.empty()) {  // bdpt_sample() returns after the eye subpath
-        SampleContext ctx{Rng(0), row.counters, row.splats, row.thread, row.strategies};
+        SampleContext ctx{Rng(0), row.counters, row.splats, row.thread, row.slots};
         for (int px = 0; px < row.width; ++px) {
             ctx.rng = row.pixel_rng(px);
             out[px] = bdpt_sample<h>(bc, px, row.py, ctx);
@@ -687,7 +687,7 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
         }
         SplatBuffer& splats = pixel_splats[ls.px];
         splats.clear();
-        SampleContext ctx{Rng(0), row.counters, splats, row.thread, row.strategies};  // no draws
+        SampleContext ctx{Rng(0), row.counters, splats, row.thread, row.slots};  // no draws
         out[ls.px] = connect_subpaths<h>(bc, ls.px, row.py, ctx, ls.eye, ls.light, ls.lens_hits);
         --in_flight;
         start(k);
