@@ -56,6 +56,32 @@ struct Vertex {
 };
 // ANCHOR_END: vertex
 
+// A subpath's vertices, kept from sample to sample (the storage only grows). Not a
+// std::vector: its emplace_back() is compiled out of line and zero-fills all of a
+// vertex, which the caller then writes again; add() resets the new vertex where it
+// is built, inlined, so that the compiler drops the stores the caller overwrites.
+class Subpath {
+public:
+    std::size_t size() const { return size_; }
+    Vertex& operator[](std::size_t i) { return vertices_[i]; }
+    const Vertex& operator[](std::size_t i) const { return vertices_[i]; }
+    Vertex& back() { return vertices_[size_ - 1]; }
+    const Vertex& back() const { return vertices_[size_ - 1]; }
+    void clear() { size_ = 0; }
+    // A new vertex (its fields' defaults) at the end; references to the others may move.
+    Vertex& add() {
+        if (size_ == vertices_.size()) [[unlikely]] grow();
+        Vertex& x = vertices_[size_++];
+        x = Vertex{};
+        return x;
+    }
+
+private:
+    [[gnu::noinline]] void grow() { vertices_.resize(2 * vertices_.size() + 16); }
+    std::vector<Vertex> vertices_;
+    std::size_t size_ = 0;
+};
+
 // Whether a path from the scene can end on v: every vertex but a pinhole's lens point.
 bool reachable(const Camera& camera, const Vertex& v) {
     return !(v.role == VertexRole::Lens && camera.is_pinhole());
@@ -74,7 +100,7 @@ double reverse_area_pdf(const Camera& camera, const Vertex& at, const Vertex& pr
 // included) are the first direction and its pdf. on_segment(from, dir, t_hit,
 // beta, pdf_w) sees every segment (the light subpath's lens crossings, t = 0).
 template <SubpathKind kind, typename OnSegment>
-void extend_subpath(const SceneLanes& lanes, const Camera& camera, SampleContext& ctx, std::vector<Vertex>& v,
+void extend_subpath(const SceneLanes& lanes, const Camera& camera, SampleContext& ctx, Subpath& v,
                     Vec3 dir, double pdf_w, Vec3 beta, std::size_t max_vertices, OnSegment&& on_segment) {
     const Scene& scene = lanes.scene();
     while (true) {
@@ -88,7 +114,7 @@ void extend_subpath(const SceneLanes& lanes, const Camera& camera, SampleContext
         // to_area_pdf both ways along this segment of length t (dir is a unit
         // vector): one division for both.
         const double inv_t2 = 1.0 / (hit->t * hit->t);
-        Vertex& x = v.emplace_back();  // built in place; `last` may have moved, use `from`
+        Vertex& x = v.add();  // built in place; `last` may have moved, use `from`
         const Vertex& from = v[v.size() - 2];
         x.p = hit->position;
         x.n = hit->normal;
@@ -138,12 +164,12 @@ struct SubpathStart {
 // at x1 is the path tracer's weight), while the pdf of x1 uses the whole
 // sensor's density (see the chapter).
 SubpathStart start_eye_subpath(const BdptEngineContext& bc, const CameraRay& ray, SampleCounters& counters,
-                               std::vector<Vertex>& v) {
+                               Subpath& v) {
     const Camera& camera = bc.camera;
     // Built in place: a copy would read it back with wide loads that wait for its
     // narrow stores (store forwarding fails).
     v.clear();
-    Vertex& x0 = v.emplace_back();
+    Vertex& x0 = v.add();
     x0.p = ray.origin;
     if (!camera.is_pinhole()) ++counters.lens_samples;
     x0.n = camera.axis();
@@ -160,7 +186,7 @@ SubpathStart start_eye_subpath(const BdptEngineContext& bc, const CameraRay& ray
     return {ray.dir, camera.direction_pdf_w(proj, 1.0 / camera.sensor_area()), Vec3(ray.weight)};
 }
 
-void eye_subpath(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& v,
+void eye_subpath(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, Subpath& v,
                  std::size_t max_vertices) {
     const CameraRay ray = sample_camera_ray(bc.camera, double(px), double(py), ctx.rng);
     const SubpathStart x = start_eye_subpath(bc, ray, ctx.counters, v);
@@ -180,14 +206,14 @@ struct LensHit {
 // ANCHOR: light_subpath
 // The light subpath's first vertex, from the lesson's start (start_light_subpath):
 // y0 stored in place, the first direction handed on.
-SubpathStart begin_light_subpath(const BdptEngineContext& bc, Rng& rng, std::vector<Vertex>& v,
+SubpathStart begin_light_subpath(const BdptEngineContext& bc, Rng& rng, Subpath& v,
                                  std::vector<LensHit>& lens_hits) {
     const Scene& scene = bc.scene;
     v.clear();
     lens_hits.clear();
     const LightSubpathStart start = start_light_subpath(scene, bc.lights, rng);
     const LightPoint& y = start.y0;
-    Vertex& y0 = v.emplace_back();  // in place, as x0 in start_eye_subpath
+    Vertex& y0 = v.add();  // in place, as x0 in start_eye_subpath
     y0.p = y.p;
     y0.n = y.n;
     y0.sphere = y.sphere;
@@ -205,7 +231,7 @@ SubpathStart begin_light_subpath(const BdptEngineContext& bc, Rng& rng, std::vec
 
 // The segment from the light subpath's last vertex along d, t_hit long, with
 // throughput beta and pdf_w: if it crosses the lens, strategy t = 0.
-void record_lens_crossing(const Camera& camera, const std::vector<Vertex>& v, std::vector<LensHit>& lens_hits,
+void record_lens_crossing(const Camera& camera, const Subpath& v, std::vector<LensHit>& lens_hits,
                           const Vec3& d, double t_hit, const Vec3& beta, double pdf_w) {
     if (camera.is_pinhole()) return;
     const Vertex& from = v.back();
@@ -214,7 +240,7 @@ void record_lens_crossing(const Camera& camera, const std::vector<Vertex>& v, st
                              static_cast<int>(v.size()) - 1});
 }
 
-void light_subpath(const BdptEngineContext& bc, SampleContext& ctx, std::vector<Vertex>& v,
+void light_subpath(const BdptEngineContext& bc, SampleContext& ctx, Subpath& v,
                    std::vector<LensHit>& lens_hits, std::size_t max_vertices) {
     const SubpathStart y = begin_light_subpath(bc, ctx.rng, v, lens_hits);
     extend_subpath<SubpathKind::Light>(
@@ -239,14 +265,14 @@ void light_subpath(const BdptEngineContext& bc, SampleContext& ctx, std::vector<
 // side is the same with the roles swapped. The weight is then 1 / (1 + S_L + S_E):
 // O(1) per connection instead of O(k).
 template <Heuristic h>
-double inner_sum(const std::vector<Vertex>& v, int i, double rev_before, bool last_possible) {
+double inner_sum(const Subpath& v, int i, double rev_before, bool last_possible) {
     double inner = last_possible ? 1.0 : 0.0;
     if (i >= 1) inner += heuristic_term(h, rev_before * v[i - 1].inv_pdf_fwd) * v[i - 1].mis;
     return inner;
 }
 
 template <Heuristic h>
-void mis_partial_sums(std::vector<Vertex>& v) {
+void mis_partial_sums(Subpath& v) {
     for (int i = 0; i < static_cast<int>(v.size()); ++i) {
         Vertex& x = v[i];
         if (i == 0) {
@@ -264,7 +290,7 @@ void mis_partial_sums(std::vector<Vertex>& v) {
 // rev_last = the other side's pdf of the connected vertex `last` (index i),
 // rev_before = the other side's pdf of the vertex before it (i - 1).
 template <Heuristic h>
-double side_sum(const std::vector<Vertex>& v, int i, double rev_last, double rev_before, bool last_possible) {
+double side_sum(const Subpath& v, int i, double rev_last, double rev_before, bool last_possible) {
     return heuristic_term(h, rev_last * v[i].inv_pdf_fwd) * inner_sum<h>(v, i, rev_before, last_possible);
 }
 // ANCHOR_END: mis_partial_sums
@@ -299,7 +325,7 @@ double max_component_or_nan(const Vec3& v) {
 // connection of that eye vertex with these light vertices. (Beside the groups, not
 // in them: a LightGroup is 416 bytes of registers, and a double more would pad it to
 // 448, which every connection loop reads.)
-void fill_light_groups(const std::vector<Vertex>& light, LightGroup* groups, double* onward_max = nullptr) {
+void fill_light_groups(const Subpath& light, LightGroup* groups, double* onward_max = nullptr) {
     const int n = static_cast<int>(light.size());
     for (int g = 0; 4 * g < n; ++g) {
         LightGroup& lg = groups[g];
@@ -378,7 +404,7 @@ constexpr int kConnectionBatch = 2048;
 struct Scratch {
     std::vector<LightGroup> light_groups;
     std::vector<double> beta_f_max_onward;  // per light group (fill_light_groups)
-    std::vector<Vertex> eye, light;
+    Subpath eye, light;
     std::vector<LensHit> lens_hits;
     std::vector<Connection> connections;
     std::vector<SceneLanes::Segment> segments;  // connections[i]'s segment
@@ -390,8 +416,8 @@ Scratch& scratch() {
 }
 
 // For BdptSettings::inspect: the path as geometry, and its pdfs from scratch.
-void inspect(const BdptEngineContext& bc, int s, int t, const std::vector<Vertex>& light,
-             const std::vector<Vertex>& eye, const PathPoint* lens, const Vec3& c, double w) {
+void inspect(const BdptEngineContext& bc, int s, int t, const Subpath& light,
+             const Subpath& eye, const PathPoint* lens, const Vec3& c, double w) {
     ConnectionRecord r;
     r.s = s;
     r.t = t;
@@ -412,8 +438,8 @@ void inspect(const BdptEngineContext& bc, int s, int t, const std::vector<Vertex
 
 namespace {
 template <Heuristic h>
-Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& eye,
-                      std::vector<Vertex>& light, const std::vector<LensHit>& lens_hits);
+Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, Subpath& eye,
+                      Subpath& light, const std::vector<LensHit>& lens_hits);
 
 template <Heuristic h>
 Vec3 bdpt_sample(const BdptEngineContext& bc, int px, int py, SampleContext& ctx) {
@@ -427,8 +453,8 @@ Vec3 bdpt_sample(const BdptEngineContext& bc, int px, int py, SampleContext& ctx
 // Every connection of one sample's subpaths (the heuristic as a template
 // parameter, so that its terms compile to r, r^2 or [r > 0]).
 template <Heuristic h>
-Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& eye,
-                      std::vector<Vertex>& light, const std::vector<LensHit>& lens_hits) {
+Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, Subpath& eye,
+                      Subpath& light, const std::vector<LensHit>& lens_hits) {
     const Scene& scene = bc.scene;
     const Camera& camera = bc.camera;
     const int max_length = scene.render.max_path_length;  // 0: none
@@ -608,7 +634,7 @@ namespace {
 
 // One lane's sample: its subpaths so far, and which of them the lane is tracing.
 struct LaneSample {
-    std::vector<Vertex> eye, light;
+    Subpath eye, light;
     std::vector<LensHit> lens_hits;
     int px = -1;
 };
@@ -647,11 +673,11 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
     LaneVec3 origin{}, last_n{}, dir{}, beta{};
     Lanes from{}, pdf_w{};
     LaneMask last_reachable{}, active{}, light_phase{};  // light_phase: tracing the light subpath
-    std::vector<Vertex>* path[4];                         // the subpath each lane is tracing
+    Subpath* path[4];                         // the subpath each lane is tracing
     const bool limited = scene.render.max_path_length > 0;
     LaneRng rng{};
     int next_pixel = 0, in_flight = 0;
-    auto begin = [&](int k, const SubpathStart& st, const std::vector<Vertex>& v, const Rng& stream) {
+    auto begin = [&](int k, const SubpathStart& st, const Subpath& v, const Rng& stream) {
         const Vertex& x = v.back();
         set_lane(origin, k, x.p), set_lane(last_n, k, x.n), set_lane(from, k, x.sphere);
         last_reachable = select_mask(lane_mask(k), LaneMask{} - reachable(camera, x), last_reachable);
@@ -733,8 +759,12 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
         const LaneVec3 n_side = select3(cos_x > 0, n, negate(n));
         const LaneVec3 beta_f{beta.x * rho[0] * kInvPi, beta.y * rho[1] * kInvPi, beta.z * rho[2] * kInvPi};
         const LaneMask connectible = ~specular & ~is_black(beta_f);
+        // A specular vertex keeps its defaults of what only connections read.
+        const Lanes kept_prev_rev = select(specular, splat(0.0), prev_rev);
+        const LaneVec3 kept_n_side = select3(specular, LaneVec3{}, n_side);
+        const LaneVec3 kept_beta_f = select3(specular, LaneVec3{}, beta_f);
         for (int k : lanes_in(~ended)) {
-            Vertex& x = path[k]->emplace_back();
+            Vertex& x = path[k]->add();
             x.p = lane(position, k);
             x.n = lane(n, k);
             x.wo = lane(wo, k);
@@ -745,12 +775,10 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
             x.enclosing = enclosing[k];
             x.specular = specular[k];
             x.q = q[k];
-            if (!x.specular) {  // most hits: a branch the processor guesses right
-                x.prev_rev = prev_rev[k];
-                x.n_side = lane(n_side, k);
-                x.beta_f = lane(beta_f, k);
-                x.connectible = connectible[k];
-            }
+            x.prev_rev = kept_prev_rev[k];
+            x.n_side = lane(kept_n_side, k);
+            x.beta_f = lane(kept_beta_f, k);
+            x.connectible = connectible[k];
         }
         if (limited)
             for (int k : lanes_in(~ended & ~light_phase))
@@ -771,7 +799,7 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
             set_lane(wi, k, bs.wi), set_lane(weight, k, bs.weight), set_lane(bs_pdf, k, bs.pdf_w);
         }
         for (int k : lanes_in(going & (bs_pdf > 0))) {
-            std::vector<Vertex>& v = *path[k];
+            Subpath& v = *path[k];
             Vertex& prev = v[v.size() - 2];
             prev.pdf_rev = specular[k] ? reverse_area_pdf(camera, v.back(), prev, bs_pdf[k] * q[k]) : prev_rev[k];
         }
