@@ -42,6 +42,17 @@ LaneMask lane_sphere_blocks_segment(Lanes fx, Lanes fy, Lanes fz, const LaneVec3
     return and_not(blocks, ((c_p <= 0) | on_a) & ((c_q <= 0) | on_b));
 }
 
+// The same where neither end lies on the sphere (on_a, on_b false in every lane),
+// which is most spheres of most segments: then it is `crosses | passes`, and the
+// last test adds nothing, since either needs an end outside (c > 0).
+LaneMask lane_sphere_blocks_segment_between(Lanes fx, Lanes fy, Lanes fz, const LaneVec3& d, Lanes c_p,
+                                            Lanes c_q, Lanes len2, Lanes end) {
+    const Lanes b = -(fx * d.x + fy * d.y + fz * d.z);
+    const LaneMask crosses = c_p * c_q < 0;
+    const LaneMask passes = (c_p > 0) & (c_q > 0) & (b > 0) & (b < end) & (b * b > c_p * len2);
+    return crosses | passes;
+}
+
 // sphere_offset() (src/core/scene.cpp) in each lane.
 template <class R>
 Lanes lane_sphere_offset(Lanes fx, Lanes fy, Lanes fz, R r2) {
@@ -245,9 +256,10 @@ void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) 
             const Lanes fx = p.x - center.x, fy = p.y - center.y, fz = p.z - center.z;
             const Lanes gx = q.x - center.x, gy = q.y - center.y, gz = q.z - center.z;
             const Lanes index = splat(double(i));
-            blocked |= lane_sphere_blocks_segment(fx, fy, fz, d, lane_sphere_offset(fx, fy, fz, r2),
-                                                  lane_sphere_offset(gx, gy, gz, r2), len2, end,
-                                                  LaneMask(index == a), LaneMask(index == b));
+            const LaneMask on_a = index == a, on_b = index == b;
+            const Lanes c_p = lane_sphere_offset(fx, fy, fz, r2), c_q = lane_sphere_offset(gx, gy, gz, r2);
+            blocked |= lane_bits(on_a | on_b) ? lane_sphere_blocks_segment(fx, fy, fz, d, c_p, c_q, len2, end, on_a, on_b)
+                                              : lane_sphere_blocks_segment_between(fx, fy, fz, d, c_p, c_q, len2, end);
         };
         // Only the spheres that do not hold all four (in a box of walls, the few
         // inside it): their set bits, lowest first, as the loop of visible().
