@@ -398,7 +398,7 @@ struct Connection {
 // The connections that wait for their shadow rays: when the buffer is full, its
 // rays are cast and its contributions added, in the order they were made, so
 // that a sample's memory does not grow with the product of its subpaths' lengths.
-constexpr int kConnectionBatch = 2048;
+constexpr int kConnectionBatch = 2048;  // a multiple of 4: whole groups of segments
 
 // Per-thread scratch space, reused from sample to sample.
 struct Scratch {
@@ -408,7 +408,7 @@ struct Scratch {
     std::vector<LensHit> lens_hits;
     std::vector<Connection> connections;
     std::vector<SceneLanes::Segment> segments;  // connections[i]'s segment
-    std::unique_ptr<bool[]> visible;       // whether it is, as many as connections
+    std::vector<std::uint8_t> visible;          // bit k of visible[g]: connections[4 g + k]'s is
 };
 Scratch& scratch() {
     thread_local Scratch s;
@@ -521,21 +521,22 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
     if (sc.connections.empty()) [[unlikely]] {
         sc.connections.resize(kConnectionBatch);
         sc.segments.resize(kConnectionBatch);
-        sc.visible = std::make_unique<bool[]>(kConnectionBatch);
+        sc.visible.resize(kConnectionBatch / 4);
     }
     Connection* const connections = sc.connections.data();
     SceneLanes::Segment* const segments = sc.segments.data();
-    bool* const visible = sc.visible.get();
+    std::uint8_t* const visible = sc.visible.data();
     int n_connections = 0;
     auto flush = [&] {
         ctx.counters.rays += n_connections;
         ctx.counters.shadow_rays += n_connections;
-        bc.scene_lanes.visible_segments(segments, n_connections, visible);
-        for (int i = 0; i < n_connections; ++i) {
-            if (!visible[i]) continue;
-            const Connection& k = connections[i];
-            if (bc.settings.inspect) [[unlikely]] inspect(bc, k.s, k.t, light, eye, nullptr, k.c, k.w);
-            sink.add(k.s, k.t, k.c, k.w, k.to_lens, k.px, k.py);
+        bc.scene_lanes.visible_segment_bits(segments, n_connections, visible);
+        for (int first = 0; first < n_connections; first += 4) {
+            for (std::uint64_t bits = visible[first / 4]; bits != 0; bits &= bits - 1) {
+                const Connection& k = connections[first + std::countr_zero(bits)];
+                if (bc.settings.inspect) [[unlikely]] inspect(bc, k.s, k.t, light, eye, nullptr, k.c, k.w);
+                sink.add(k.s, k.t, k.c, k.w, k.to_lens, k.px, k.py);
+            }
         }
         n_connections = 0;
     };

@@ -227,6 +227,17 @@ LaneBits SceneLanes::enclosing_spheres(const LaneVec3& p, Lanes on) const {
 }
 
 void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) const {
+    for_visible_groups(segments, n, [&](int first, unsigned visible) {
+        for (int k = 0; k < 4 && first + k < n; ++k) result[first + k] = (visible >> k) & 1;
+    });
+}
+
+void SceneLanes::visible_segment_bits(const Segment* segments, int n, std::uint8_t* visible) const {
+    for_visible_groups(segments, n, [&](int first, unsigned bits) { visible[first / 4] = std::uint8_t(bits); });
+}
+
+template <class OnGroup>
+void SceneLanes::for_visible_groups(const Segment* segments, int n, OnGroup&& on_group) const {
     const std::vector<Sphere>& spheres = scene_.spheres;
     // The loop of Scene::visible() in each lane, without its early exits: a
     // segment is blocked if any sphere blocks it.
@@ -265,7 +276,8 @@ void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) 
         // inside it): their set bits, lowest first, as the loop of visible().
         for (std::uint64_t bits = all & ~enclosing; bits != 0; bits &= bits - 1) test(std::countr_zero(bits));
         for (int i = 64; i < n_spheres; ++i) test(i);
-        for (int k = 0; k < 4 && first + k < n; ++k) result[first + k] = !blocked[k];
+        const unsigned in_range = n - first >= 4 ? 0xf : (1u << (n - first)) - 1;
+        on_group(first, unsigned(~lane_bits(blocked)) & in_range);
     }
 }
 

@@ -62,8 +62,14 @@ public:
             : p(p_), a(a_), q(q_), b(b_), enclosing(enclosing_) {}
     };
     void visible_segments(const Segment* segments, int n, bool* result) const;
+    // The same as bits: bit k of visible[g] is result[4 g + k] (0 past n), so that a
+    // caller can loop over the visible ones without a branch per segment.
+    void visible_segment_bits(const Segment* segments, int n, std::uint8_t* visible) const;
 
 private:
+    // The loop of both: on_group(first, bits), bit k set if segment first + k is visible.
+    template <class OnGroup>
+    void for_visible_groups(const Segment* segments, int n, OnGroup&& on_group) const;
     static constexpr int kLanes = 4;
     static constexpr int kMaxLaneHits = 32;  // scenes up to this size keep every lane's hit
     const Scene& scene_;
