@@ -109,8 +109,8 @@ void extend_subpath(const SceneLanes& lanes, const Camera& camera, SampleContext
         const auto hit = lanes.intersect(last.p, dir, last.sphere);
         on_segment(last, dir, hit ? hit->t : INFINITY, beta, pdf_w);
         if (!hit || v.size() >= max_vertices) return;
-        const Sphere& s = scene.spheres[hit->sphere];
-        const double q = roulette_probability(scene, s);  // lecture 1.1
+        const Sphere& surface = scene.spheres[hit->sphere];
+        const double q = roulette_probability(scene, surface);  // lecture 1.1
         // to_area_pdf both ways along this segment of length t (dir is a unit
         // vector): one division for both.
         const double inv_t2 = 1.0 / (hit->t * hit->t);
@@ -124,21 +124,21 @@ void extend_subpath(const SceneLanes& lanes, const Camera& camera, SampleContext
         x.inv_pdf_fwd = 1.0 / x.pdf_fwd;
         x.sphere = hit->sphere;
         x.enclosing = lanes.enclosing_spheres(x.p, x.sphere);
-        x.specular = s.is_specular();
+        x.specular = surface.is_specular();
         x.q = q;
         if (!x.specular) {
             const double cos_x = dot(x.wo, x.n);
             if (reachable(camera, from))
                 x.prev_rev = area_pdf_from_solid_angle(std::abs(cos_x) * kInvPi * q, std::abs(dot(from.n, dir)), inv_t2);
             x.n_side = cos_x > 0 ? x.n : -x.n;
-            x.beta_f = beta * s.reflectance * kInvPi;
+            x.beta_f = beta * surface.reflectance * kInvPi;
             x.connectible = !is_black(x.beta_f);
         }
         if (kind == SubpathKind::Eye && v.size() >= max_vertices) return;
 
         if (!roulette_step(q, ctx.rng, beta)) return;
         const double u1 = ctx.rng.uniform(), u2 = ctx.rng.uniform(), u3 = ctx.rng.uniform();
-        const BsdfSample bs = sample_bsdf(s, x.n, x.wo, u1, u2, u3, kind);
+        const BsdfSample bs = sample_bsdf(surface, x.n, x.wo, u1, u2, u3, kind);
         if (!(bs.pdf_w > 0)) return;
         // The previous vertex's reverse pdf: for a specular surface its choice
         // probability, the same in both directions (src/core/material.h).
@@ -411,8 +411,8 @@ struct Scratch {
     std::vector<std::uint8_t> visible;          // bit k of visible[g]: connections[4 g + k]'s is
 };
 Scratch& scratch() {
-    thread_local Scratch s;
-    return s;
+    thread_local Scratch per_thread;
+    return per_thread;
 }
 
 // For BdptSettings::inspect: the path as geometry, and its pdfs from scratch.

@@ -49,13 +49,15 @@ public:
     // Scene::visible() for n segments, four at a time in the lanes of an AVX register:
     // result[i] is exactly visible(segments[i].p, .a, .q, .b). For the BDPT's
     // connections, which are all known before any of them is tested.
-    // The sphere indices are stored as doubles, so that each end is a row of four
-    // doubles (x, y, z, sphere) that visible_segments() reads by transposing.
+    // The sphere indices are stored as doubles (exact: any int is), so that each end
+    // is a row of four doubles (x, y, z, sphere) that visible_segments() turns into
+    // lanes with one transpose; int indices would need four more loads and
+    // conversions per end and group.
     struct Segment {
         Vec3 p;
-        double a;
+        double a;  // the sphere p lies on (-1: none)
         Vec3 q;
-        double b;
+        double b;  // the sphere q lies on (-1: none)
         std::uint64_t enclosing = 0;  // spheres that hold both ends: enclosing_spheres(p, a) & (q, b)
         Segment() = default;
         Segment(const Vec3& p_, int a_, const Vec3& q_, int b_, std::uint64_t enclosing_ = 0)
