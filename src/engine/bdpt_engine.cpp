@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstddef>
 #include <memory>
 #include <type_traits>
 
@@ -28,7 +29,11 @@ namespace {
 
 // ANCHOR: vertex
 struct Vertex {
-    Vec3 p, n;           // position; outward normal (the lens: the camera axis)
+    Vec3 p;              // position
+    // The sphere it lies on (sphere, below) as a double, after p: the row of four
+    // doubles that the shadow rays read (SceneLanes::SegmentRows).
+    double sphere_row = -1;
+    Vec3 n;              // outward normal (the lens: the camera axis)
     Vec3 wo;             // unit direction to the previous vertex of its subpath
     Vec3 beta;           // throughput up to this vertex, its own f excluded
     double pdf_fwd = 0;  // p_A of this vertex as its own subpath made it
@@ -53,8 +58,10 @@ struct Vertex {
     bool specular = false;
     bool connectible = false;
     PathPoint point() const { return {p, n, sphere, role}; }
+    void set_sphere(int i) { sphere = i, sphere_row = i; }
 };
 // ANCHOR_END: vertex
+static_assert(offsetof(Vertex, sphere_row) == offsetof(Vertex, p) + 3 * sizeof(double));
 
 // A subpath's vertices, kept from sample to sample (the storage only grows). Not a
 // std::vector: its emplace_back() is compiled out of line and zero-fills all of a
@@ -122,7 +129,7 @@ void extend_subpath(const SceneLanes& lanes, const Camera& camera, SampleContext
         x.beta = beta;
         x.pdf_fwd = area_pdf_from_solid_angle(pdf_w, std::abs(dot(x.n, dir)), inv_t2);
         x.inv_pdf_fwd = 1.0 / x.pdf_fwd;
-        x.sphere = hit->sphere;
+        x.set_sphere(hit->sphere);
         x.enclosing = lanes.enclosing_spheres(x.p, x.sphere);
         x.specular = surface.is_specular();
         x.q = q;
@@ -216,7 +223,7 @@ SubpathStart begin_light_subpath(const BdptEngineContext& bc, Rng& rng, Subpath&
     Vertex& y0 = v.add();  // in place, as x0 in start_eye_subpath
     y0.p = y.p;
     y0.n = y.n;
-    y0.sphere = y.sphere;
+    y0.set_sphere(y.sphere);
     const std::optional<std::uint64_t>& known = bc.light_enclosing[y.sphere];
     y0.enclosing = known ? *known : bc.scene_lanes.enclosing_spheres(y0.p, y0.sphere);
     y0.role = VertexRole::Light;
@@ -407,7 +414,7 @@ struct Scratch {
     Subpath eye, light;
     std::vector<LensHit> lens_hits;
     std::vector<Connection> connections;
-    std::vector<SceneLanes::Segment> segments;  // connections[i]'s segment
+    std::vector<SceneLanes::SegmentRows> segments;  // connections[i]'s segment
     std::vector<std::uint8_t> visible;          // bit k of visible[g]: connections[4 g + k]'s is
 };
 Scratch& scratch() {
@@ -524,7 +531,7 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
         sc.visible.resize(kConnectionBatch / 4);
     }
     Connection* const connections = sc.connections.data();
-    SceneLanes::Segment* const segments = sc.segments.data();
+    SceneLanes::SegmentRows* const segments = sc.segments.data();
     std::uint8_t* const visible = sc.visible.data();
     int n_connections = 0;
     auto flush = [&] {
@@ -563,7 +570,7 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
             const Vertex& y = light[s - 1];
             connections[n_connections].set(s, t, lane(c, k), w[k], proj != nullptr, proj ? int(proj->px[k]) : px,
                                            proj ? int(proj->py[k]) : py);
-            segments[n_connections++] = {y.p, y.sphere, x.p, x.sphere, y.enclosing & x.enclosing};
+            segments[n_connections++] = {&y.p.x, &x.p.x, y.enclosing & x.enclosing};
         }
     };
     // The groups of light vertices y_0 .. y_{s_end - 1}: a lane past s_end is off.
@@ -772,7 +779,7 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
             x.beta = lane(beta, k);
             x.pdf_fwd = pdf_fwd[k];
             x.inv_pdf_fwd = inv_pdf_fwd[k];
-            x.sphere = sphere_of[k];
+            x.set_sphere(sphere_of[k]);
             x.enclosing = enclosing[k];
             x.specular = specular[k];
             x.q = q[k];

@@ -232,12 +232,20 @@ void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) 
     });
 }
 
-void SceneLanes::visible_segment_bits(const Segment* segments, int n, std::uint8_t* visible) const {
+void SceneLanes::visible_segment_bits(const SegmentRows* segments, int n, std::uint8_t* visible) const {
     for_visible_groups(segments, n, [&](int first, unsigned bits) { visible[first / 4] = std::uint8_t(bits); });
 }
 
-template <class OnGroup>
-void SceneLanes::for_visible_groups(const Segment* segments, int n, OnGroup&& on_group) const {
+namespace {
+// Where a segment's ends' rows (x, y, z, sphere) are.
+const double* p_row(const SceneLanes::Segment& seg) { return &seg.p.x; }
+const double* q_row(const SceneLanes::Segment& seg) { return &seg.q.x; }
+const double* p_row(const SceneLanes::SegmentRows& seg) { return seg.p; }
+const double* q_row(const SceneLanes::SegmentRows& seg) { return seg.q; }
+}  // namespace
+
+template <class AnySegment, class OnGroup>
+void SceneLanes::for_visible_groups(const AnySegment* segments, int n, OnGroup&& on_group) const {
     const std::vector<Sphere>& spheres = scene_.spheres;
     // The loop of Scene::visible() in each lane, without its early exits: a
     // segment is blocked if any sphere blocks it.
@@ -248,8 +256,8 @@ void SceneLanes::for_visible_groups(const Segment* segments, int n, OnGroup&& on
         const double* q_rows[4];
         std::uint64_t enclosing = ~std::uint64_t(0);  // spheres that hold all four segments
         for (int k = 0; k < 4; ++k) {
-            const Segment& seg = segments[std::min(first + k, n - 1)];  // the last one again as padding
-            p_rows[k] = &seg.p.x, q_rows[k] = &seg.q.x;
+            const AnySegment& seg = segments[std::min(first + k, n - 1)];  // the last one again as padding
+            p_rows[k] = p_row(seg), q_rows[k] = q_row(seg);
             enclosing &= seg.enclosing;
         }
         Lanes pa[4], qb[4];

@@ -64,14 +64,21 @@ public:
             : p(p_), a(a_), q(q_), b(b_), enclosing(enclosing_) {}
     };
     void visible_segments(const Segment* segments, int n, bool* result) const;
-    // The same as bits: bit k of visible[g] is result[4 g + k] (0 past n), so that a
-    // caller can loop over the visible ones without a branch per segment.
-    void visible_segment_bits(const Segment* segments, int n, std::uint8_t* visible) const;
+    // The same for segments whose ends' rows of four doubles (x, y, z, sphere, as in
+    // Segment) are elsewhere, e.g. in the BDPT's vertices, so that a connection need
+    // not copy them; and the answers as bits: bit k of visible[g] is segment 4 g + k's
+    // (0 past n), so that a caller loops over the visible ones without a branch each.
+    struct SegmentRows {
+        const double* p;
+        const double* q;
+        std::uint64_t enclosing = 0;
+    };
+    void visible_segment_bits(const SegmentRows* segments, int n, std::uint8_t* visible) const;
 
 private:
     // The loop of both: on_group(first, bits), bit k set if segment first + k is visible.
-    template <class OnGroup>
-    void for_visible_groups(const Segment* segments, int n, OnGroup&& on_group) const;
+    template <class AnySegment, class OnGroup>
+    void for_visible_groups(const AnySegment* segments, int n, OnGroup&& on_group) const;
     static constexpr int kLanes = 4;
     static constexpr int kMaxLaneHits = 32;  // scenes up to this size keep every lane's hit
     const Scene& scene_;
