@@ -140,17 +140,14 @@ std::optional<Hit> SceneLanes::intersect(const Vec3& origin, const Vec3& dir, in
 
 void SceneLanes::nearest_hits(const LaneVec3& origin, const LaneVec3& dir, Lanes from, Lanes& t_out,
                               Lanes& index_out) const {
-    const std::vector<Sphere>& spheres = scene_.spheres;
     // The loop of Scene::intersect(), one sphere at a time but for four rays at
     // once: each lane is one ray and computes exactly intersect_sphere() /
     // sphere_chord(). (Copies in registers: the outputs might alias the inputs.)
     const LaneVec3 o = origin, d = dir;
     Lanes best_t = splat(INFINITY), best_index = splat(-1.0);
     Lanes index = splat(0.0);
-    for (int i = 0; i < static_cast<int>(spheres.size()); ++i, index += 1.0) {
-        const Vec3& center = spheres[i].center;
-        const LaneSphereHit h = lane_sphere_hit(o.x - center.x, o.y - center.y, o.z - center.z, d,
-                                                splat(spheres[i].radius * spheres[i].radius));
+    for (int i = 0; i < count_; ++i, index += 1.0) {
+        const LaneSphereHit h = lane_sphere_hit(o.x - cx_[i], o.y - cy_[i], o.z - cz_[i], d, splat(r2_[i]));
         const Lanes t = select(from == index, h.b + h.b, h.t);  // sphere_chord for the sphere a ray starts on
         const LaneMask closer = (t > 0) & (t < best_t);  // strict: the first sphere wins a tie
         best_t = select(closer, t, best_t);
