@@ -267,10 +267,9 @@ void SceneLanes::for_visible_groups(const AnySegment* segments, int n, OnGroup&&
         const Lanes end = len2 * (1.0 - 1e-9);
         LaneMask blocked = ~(len2 > 0);
         auto test = [&](int i) {
-            const Vec3& center = spheres[i].center;
-            const double r2 = spheres[i].radius * spheres[i].radius;
-            const Lanes fx = p.x - center.x, fy = p.y - center.y, fz = p.z - center.z;
-            const Lanes gx = q.x - center.x, gy = q.y - center.y, gz = q.z - center.z;
+            const double r2 = r2_[i];
+            const Lanes fx = p.x - cx_[i], fy = p.y - cy_[i], fz = p.z - cz_[i];
+            const Lanes gx = q.x - cx_[i], gy = q.y - cy_[i], gz = q.z - cz_[i];
             const Lanes index = splat(double(i));
             const LaneMask on_a = index == a, on_b = index == b;
             const Lanes c_p = lane_sphere_offset(fx, fy, fz, r2), c_q = lane_sphere_offset(gx, gy, gz, r2);
