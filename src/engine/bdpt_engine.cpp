@@ -578,16 +578,17 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
     // A contribution starts with y.beta_f times x.beta_f: from the first group where
     // that is 0 in every component of every later light vertex on (onward_max never
     // grows with g: a binary search finds it), the eye vertex's loop has nothing but
-    // exact zeros left.
-    auto zero_from = [&](double x_max) {
+    // exact zeros left. (x's largest component only when searching.)
+    auto zero_from = [&](const Vertex& x) {
         if (!search_zeros) return n_groups;
+        const double x_max = max_component_or_nan(x.beta_f);
         return int(std::partition_point(onward_max, onward_max + n_groups,
                                         [&](double y_max) { return !(y_max * x_max == 0); }) -
                    onward_max);
     };
     const Vertex& lens = eye[0];
     const int s_end_lens = max_length > 0 ? std::min(n_light, max_length) : n_light;
-    const int g_end_lens = zero_from(max_component_or_nan(lens.beta_f));
+    const int g_end_lens = zero_from(lens);
     for (int g = 0; 4 * g < s_end_lens && g < g_end_lens; ++g) {
         const LightGroup& y = groups[g];
         const LaneVec3 d = lens.p - y.p;
@@ -614,7 +615,7 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
         const Vertex& x = eye[t - 1];
         if (!x.connectible) continue;  // specular or black
         const int s_end = max_length > 0 ? std::min(n_light, max_length - t + 1) : n_light;
-        const int g_end = zero_from(max_component_or_nan(x.beta_f));
+        const int g_end = zero_from(x);
         for (int g = 0; 4 * g < s_end && g < g_end; ++g) {
             const LightGroup& y = groups[g];
             const LaneVec3 d = x.p - y.p;
