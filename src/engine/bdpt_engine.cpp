@@ -574,7 +574,11 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
         }
     };
     // The groups of light vertices y_0 .. y_{s_end - 1}: a lane past s_end is off.
-    auto in_range = [](int g, int s_end) { return LaneMask(Lanes{0, 1, 2, 3} < double(s_end - 4 * g)); };
+    // Without a length limit s_end is the subpath's end, past which no lane is
+    // connectible (fill_light_groups): nothing to mask.
+    auto in_range = [&](int g, int s_end) {
+        return max_length > 0 ? LaneMask(Lanes{0, 1, 2, 3} < double(s_end - 4 * g)) : ~LaneMask{};
+    };
     // A contribution starts with y.beta_f times x.beta_f: from the first group where
     // that is 0 in every component of every later light vertex on (onward_max never
     // grows with g: a binary search finds it), the eye vertex's loop has nothing but
