@@ -223,16 +223,6 @@ LaneBits SceneLanes::enclosing_spheres(const LaneVec3& p, Lanes on) const {
     return bits | (((LaneBits{} + 1) << shift) & (LaneBits)own);
 }
 
-void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) const {
-    for_visible_groups(segments, n, [&](int first, unsigned visible) {
-        for (int k = 0; k < 4 && first + k < n; ++k) result[first + k] = (visible >> k) & 1;
-    });
-}
-
-void SceneLanes::visible_segment_bits(const SegmentRows* segments, int n, std::uint8_t* visible) const {
-    for_visible_groups(segments, n, [&](int first, unsigned bits) { visible[first / 4] = std::uint8_t(bits); });
-}
-
 namespace {
 // Where a segment's ends' rows (x, y, z, sphere) are.
 const double* p_row(const SceneLanes::Segment& seg) { return &seg.p.x; }
@@ -241,8 +231,10 @@ const double* p_row(const SceneLanes::SegmentRows& seg) { return seg.p; }
 const double* q_row(const SceneLanes::SegmentRows& seg) { return seg.q; }
 }  // namespace
 
+// Inlined into both callers: the functions a profile names are theirs.
 template <class AnySegment, class OnGroup>
-void SceneLanes::for_visible_groups(const AnySegment* segments, int n, OnGroup&& on_group) const {
+[[gnu::always_inline]] inline void SceneLanes::for_visible_groups(const AnySegment* segments, int n,
+                                                                  OnGroup&& on_group) const {
     const std::vector<Sphere>& spheres = scene_.spheres;
     // The loop of Scene::visible() in each lane, without its early exits: a
     // segment is blocked if any sphere blocks it.
@@ -273,8 +265,10 @@ void SceneLanes::for_visible_groups(const AnySegment* segments, int n, OnGroup&&
             const Lanes index = splat(double(i));
             const LaneMask on_a = index == a, on_b = index == b;
             const Lanes c_p = lane_sphere_offset(fx, fy, fz, r2), c_q = lane_sphere_offset(gx, gy, gz, r2);
-            blocked |= lane_bits(on_a | on_b) ? lane_sphere_blocks_segment(fx, fy, fz, d, c_p, c_q, len2, end, on_a, on_b)
-                                              : lane_sphere_blocks_segment_between(fx, fy, fz, d, c_p, c_q, len2, end);
+            if (lane_bits(on_a | on_b))
+                blocked |= lane_sphere_blocks_segment(fx, fy, fz, d, c_p, c_q, len2, end, on_a, on_b);
+            else
+                blocked |= lane_sphere_blocks_segment_between(fx, fy, fz, d, c_p, c_q, len2, end);
         };
         // Only the spheres that do not hold all four (in a box of walls, the few
         // inside it): their set bits, lowest first, as the loop of visible().
@@ -283,6 +277,18 @@ void SceneLanes::for_visible_groups(const AnySegment* segments, int n, OnGroup&&
         const unsigned in_range = n - first >= 4 ? 0xf : (1u << (n - first)) - 1;
         on_group(first, unsigned(~lane_bits(blocked)) & in_range);
     }
+}
+
+void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) const {
+    for_visible_groups(segments, n, [&](int first, unsigned visible) {
+        for (int k = 0; k < 4 && first + k < n; ++k) result[first + k] = (visible >> k) & 1;
+    });
+}
+
+// Out of line, as visible_segments(): a profile counts the shadow rays apart.
+[[gnu::noinline]] void SceneLanes::visible_segment_bits(const SegmentRows* segments, int n,
+                                                        std::uint8_t* visible) const {
+    for_visible_groups(segments, n, [&](int first, unsigned bits) { visible[first / 4] = std::uint8_t(bits); });
 }
 
 }  // namespace edubpt
