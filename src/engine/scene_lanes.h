@@ -47,8 +47,9 @@ public:
     std::optional<std::uint64_t> enclosing_ball(const Vec3& center, double radius, int on) const;
 
     // Scene::visible() for n segments, four at a time in the lanes of an AVX register:
-    // result[i] is exactly visible(segments[i].p, .a, .q, .b). For the BDPT's
-    // connections, which are all known before any of them is tested.
+    // result[i] is exactly visible(segments[i].p, .a, .q, .b). For connections that
+    // are all known before any of them is tested (the light tracers'; the BDPT's
+    // through visible_segment_bits below).
     // The sphere indices are stored as doubles (exact: any int is), so that each end
     // is a row of four doubles (x, y, z, sphere) that visible_segments() turns into
     // lanes with one transpose; int indices would need four more loads and
