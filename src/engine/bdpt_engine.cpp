@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstddef>
 #include <memory>
 #include <type_traits>
 
@@ -28,7 +29,11 @@ namespace {
 
 // ANCHOR: vertex
 struct Vertex {
-    Vec3 p, n;           // position; outward normal (the lens: the camera axis)
+    Vec3 p;              // position
+    // The sphere it lies on (sphere, below) as a double, after p: the row of four
+    // doubles that the shadow rays read (SceneLanes::SegmentRows).
+    double sphere_row = -1;
+    Vec3 n;              // outward normal (the lens: the camera axis)
     Vec3 wo;             // unit direction to the previous vertex of its subpath
     Vec3 beta;           // throughput up to this vertex, its own f excluded
     double pdf_fwd = 0;  // p_A of this vertex as its own subpath made it
@@ -53,8 +58,36 @@ struct Vertex {
     bool specular = false;
     bool connectible = false;
     PathPoint point() const { return {p, n, sphere, role}; }
+    void set_sphere(int i) { sphere = i, sphere_row = i; }
 };
 // ANCHOR_END: vertex
+static_assert(offsetof(Vertex, sphere_row) == offsetof(Vertex, p) + 3 * sizeof(double));
+
+// A subpath's vertices, kept from sample to sample (the storage only grows). Not a
+// std::vector: its emplace_back() is compiled out of line and zero-fills all of a
+// vertex, which the caller then writes again; add() resets the new vertex where it
+// is built, inlined, so that the compiler drops the stores the caller overwrites.
+class Subpath {
+public:
+    std::size_t size() const { return size_; }
+    Vertex& operator[](std::size_t i) { return vertices_[i]; }
+    const Vertex& operator[](std::size_t i) const { return vertices_[i]; }
+    Vertex& back() { return vertices_[size_ - 1]; }
+    const Vertex& back() const { return vertices_[size_ - 1]; }
+    void clear() { size_ = 0; }
+    // A new vertex (its fields' defaults) at the end; references to the others may move.
+    Vertex& add() {
+        if (size_ == vertices_.size()) [[unlikely]] grow();
+        Vertex& x = vertices_[size_++];
+        x = Vertex{};
+        return x;
+    }
+
+private:
+    [[gnu::noinline]] void grow() { vertices_.resize(2 * vertices_.size() + 16); }
+    std::vector<Vertex> vertices_;
+    std::size_t size_ = 0;
+};
 
 // Whether a path from the scene can end on v: every vertex but a pinhole's lens point.
 bool reachable(const Camera& camera, const Vertex& v) {
@@ -74,7 +107,7 @@ double reverse_area_pdf(const Camera& camera, const Vertex& at, const Vertex& pr
 // included) are the first direction and its pdf. on_segment(from, dir, t_hit,
 // beta, pdf_w) sees every segment (the light subpath's lens crossings, t = 0).
 template <SubpathKind kind, typename OnSegment>
-void extend_subpath(const SceneLanes& lanes, const Camera& camera, SampleContext& ctx, std::vector<Vertex>& v,
+void extend_subpath(const SceneLanes& lanes, const Camera& camera, SampleContext& ctx, Subpath& v,
                     Vec3 dir, double pdf_w, Vec3 beta, std::size_t max_vertices, OnSegment&& on_segment) {
     const Scene& scene = lanes.scene();
     while (true) {
@@ -83,12 +116,12 @@ void extend_subpath(const SceneLanes& lanes, const Camera& camera, SampleContext
         const auto hit = lanes.intersect(last.p, dir, last.sphere);
         on_segment(last, dir, hit ? hit->t : INFINITY, beta, pdf_w);
         if (!hit || v.size() >= max_vertices) return;
-        const Sphere& s = scene.spheres[hit->sphere];
-        const double q = roulette_probability(scene, s);  // lecture 1.1
+        const Sphere& surface = scene.spheres[hit->sphere];
+        const double q = roulette_probability(scene, surface);  // lecture 1.1
         // to_area_pdf both ways along this segment of length t (dir is a unit
         // vector): one division for both.
         const double inv_t2 = 1.0 / (hit->t * hit->t);
-        Vertex& x = v.emplace_back();  // built in place; `last` may have moved, use `from`
+        Vertex& x = v.add();  // built in place; `last` may have moved, use `from`
         const Vertex& from = v[v.size() - 2];
         x.p = hit->position;
         x.n = hit->normal;
@@ -96,23 +129,23 @@ void extend_subpath(const SceneLanes& lanes, const Camera& camera, SampleContext
         x.beta = beta;
         x.pdf_fwd = area_pdf_from_solid_angle(pdf_w, std::abs(dot(x.n, dir)), inv_t2);
         x.inv_pdf_fwd = 1.0 / x.pdf_fwd;
-        x.sphere = hit->sphere;
+        x.set_sphere(hit->sphere);
         x.enclosing = lanes.enclosing_spheres(x.p, x.sphere);
-        x.specular = s.is_specular();
+        x.specular = surface.is_specular();
         x.q = q;
         if (!x.specular) {
             const double cos_x = dot(x.wo, x.n);
             if (reachable(camera, from))
                 x.prev_rev = area_pdf_from_solid_angle(std::abs(cos_x) * kInvPi * q, std::abs(dot(from.n, dir)), inv_t2);
             x.n_side = cos_x > 0 ? x.n : -x.n;
-            x.beta_f = beta * s.reflectance * kInvPi;
+            x.beta_f = beta * surface.reflectance * kInvPi;
             x.connectible = !is_black(x.beta_f);
         }
         if (kind == SubpathKind::Eye && v.size() >= max_vertices) return;
 
         if (!roulette_step(q, ctx.rng, beta)) return;
         const double u1 = ctx.rng.uniform(), u2 = ctx.rng.uniform(), u3 = ctx.rng.uniform();
-        const BsdfSample bs = sample_bsdf(s, x.n, x.wo, u1, u2, u3, kind);
+        const BsdfSample bs = sample_bsdf(surface, x.n, x.wo, u1, u2, u3, kind);
         if (!(bs.pdf_w > 0)) return;
         // The previous vertex's reverse pdf: for a specular surface its choice
         // probability, the same in both directions (src/core/material.h).
@@ -138,12 +171,12 @@ struct SubpathStart {
 // at x1 is the path tracer's weight), while the pdf of x1 uses the whole
 // sensor's density (see the chapter).
 SubpathStart start_eye_subpath(const BdptEngineContext& bc, const CameraRay& ray, SampleCounters& counters,
-                               std::vector<Vertex>& v) {
+                               Subpath& v) {
     const Camera& camera = bc.camera;
     // Built in place: a copy would read it back with wide loads that wait for its
     // narrow stores (store forwarding fails).
     v.clear();
-    Vertex& x0 = v.emplace_back();
+    Vertex& x0 = v.add();
     x0.p = ray.origin;
     if (!camera.is_pinhole()) ++counters.lens_samples;
     x0.n = camera.axis();
@@ -160,7 +193,7 @@ SubpathStart start_eye_subpath(const BdptEngineContext& bc, const CameraRay& ray
     return {ray.dir, camera.direction_pdf_w(proj, 1.0 / camera.sensor_area()), Vec3(ray.weight)};
 }
 
-void eye_subpath(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& v,
+void eye_subpath(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, Subpath& v,
                  std::size_t max_vertices) {
     const CameraRay ray = sample_camera_ray(bc.camera, double(px), double(py), ctx.rng);
     const SubpathStart x = start_eye_subpath(bc, ray, ctx.counters, v);
@@ -180,17 +213,17 @@ struct LensHit {
 // ANCHOR: light_subpath
 // The light subpath's first vertex, from the lesson's start (start_light_subpath):
 // y0 stored in place, the first direction handed on.
-SubpathStart begin_light_subpath(const BdptEngineContext& bc, Rng& rng, std::vector<Vertex>& v,
+SubpathStart begin_light_subpath(const BdptEngineContext& bc, Rng& rng, Subpath& v,
                                  std::vector<LensHit>& lens_hits) {
     const Scene& scene = bc.scene;
     v.clear();
     lens_hits.clear();
     const LightSubpathStart start = start_light_subpath(scene, bc.lights, rng);
     const LightPoint& y = start.y0;
-    Vertex& y0 = v.emplace_back();  // in place, as x0 in start_eye_subpath
+    Vertex& y0 = v.add();  // in place, as x0 in start_eye_subpath
     y0.p = y.p;
     y0.n = y.n;
-    y0.sphere = y.sphere;
+    y0.set_sphere(y.sphere);
     const std::optional<std::uint64_t>& known = bc.light_enclosing[y.sphere];
     y0.enclosing = known ? *known : bc.scene_lanes.enclosing_spheres(y0.p, y0.sphere);
     y0.role = VertexRole::Light;
@@ -205,7 +238,7 @@ SubpathStart begin_light_subpath(const BdptEngineContext& bc, Rng& rng, std::vec
 
 // The segment from the light subpath's last vertex along d, t_hit long, with
 // throughput beta and pdf_w: if it crosses the lens, strategy t = 0.
-void record_lens_crossing(const Camera& camera, const std::vector<Vertex>& v, std::vector<LensHit>& lens_hits,
+void record_lens_crossing(const Camera& camera, const Subpath& v, std::vector<LensHit>& lens_hits,
                           const Vec3& d, double t_hit, const Vec3& beta, double pdf_w) {
     if (camera.is_pinhole()) return;
     const Vertex& from = v.back();
@@ -214,7 +247,7 @@ void record_lens_crossing(const Camera& camera, const std::vector<Vertex>& v, st
                              static_cast<int>(v.size()) - 1});
 }
 
-void light_subpath(const BdptEngineContext& bc, SampleContext& ctx, std::vector<Vertex>& v,
+void light_subpath(const BdptEngineContext& bc, SampleContext& ctx, Subpath& v,
                    std::vector<LensHit>& lens_hits, std::size_t max_vertices) {
     const SubpathStart y = begin_light_subpath(bc, ctx.rng, v, lens_hits);
     extend_subpath<SubpathKind::Light>(
@@ -239,14 +272,14 @@ void light_subpath(const BdptEngineContext& bc, SampleContext& ctx, std::vector<
 // side is the same with the roles swapped. The weight is then 1 / (1 + S_L + S_E):
 // O(1) per connection instead of O(k).
 template <Heuristic h>
-double inner_sum(const std::vector<Vertex>& v, int i, double rev_before, bool last_possible) {
+double inner_sum(const Subpath& v, int i, double rev_before, bool last_possible) {
     double inner = last_possible ? 1.0 : 0.0;
     if (i >= 1) inner += heuristic_term(h, rev_before * v[i - 1].inv_pdf_fwd) * v[i - 1].mis;
     return inner;
 }
 
 template <Heuristic h>
-void mis_partial_sums(std::vector<Vertex>& v) {
+void mis_partial_sums(Subpath& v) {
     for (int i = 0; i < static_cast<int>(v.size()); ++i) {
         Vertex& x = v[i];
         if (i == 0) {
@@ -264,7 +297,7 @@ void mis_partial_sums(std::vector<Vertex>& v) {
 // rev_last = the other side's pdf of the connected vertex `last` (index i),
 // rev_before = the other side's pdf of the vertex before it (i - 1).
 template <Heuristic h>
-double side_sum(const std::vector<Vertex>& v, int i, double rev_last, double rev_before, bool last_possible) {
+double side_sum(const Subpath& v, int i, double rev_last, double rev_before, bool last_possible) {
     return heuristic_term(h, rev_last * v[i].inv_pdf_fwd) * inner_sum<h>(v, i, rev_before, last_possible);
 }
 // ANCHOR_END: mis_partial_sums
@@ -299,7 +332,7 @@ double max_component_or_nan(const Vec3& v) {
 // connection of that eye vertex with these light vertices. (Beside the groups, not
 // in them: a LightGroup is 416 bytes of registers, and a double more would pad it to
 // 448, which every connection loop reads.)
-void fill_light_groups(const std::vector<Vertex>& light, LightGroup* groups, double* onward_max = nullptr) {
+void fill_light_groups(const Subpath& light, LightGroup* groups, double* onward_max = nullptr) {
     const int n = static_cast<int>(light.size());
     for (int g = 0; 4 * g < n; ++g) {
         LightGroup& lg = groups[g];
@@ -372,26 +405,26 @@ struct Connection {
 // The connections that wait for their shadow rays: when the buffer is full, its
 // rays are cast and its contributions added, in the order they were made, so
 // that a sample's memory does not grow with the product of its subpaths' lengths.
-constexpr int kConnectionBatch = 2048;
+constexpr int kConnectionBatch = 2048;  // a multiple of 4: whole groups of segments
 
 // Per-thread scratch space, reused from sample to sample.
 struct Scratch {
     std::vector<LightGroup> light_groups;
     std::vector<double> beta_f_max_onward;  // per light group (fill_light_groups)
-    std::vector<Vertex> eye, light;
+    Subpath eye, light;
     std::vector<LensHit> lens_hits;
     std::vector<Connection> connections;
-    std::vector<SceneLanes::Segment> segments;  // connections[i]'s segment
-    std::unique_ptr<bool[]> visible;       // whether it is, as many as connections
+    std::vector<SceneLanes::SegmentRows> segments;  // connections[i]'s segment
+    std::vector<std::uint8_t> visible;          // bit k of visible[g]: connections[4 g + k]'s is
 };
 Scratch& scratch() {
-    thread_local Scratch s;
-    return s;
+    thread_local Scratch per_thread;
+    return per_thread;
 }
 
 // For BdptSettings::inspect: the path as geometry, and its pdfs from scratch.
-void inspect(const BdptEngineContext& bc, int s, int t, const std::vector<Vertex>& light,
-             const std::vector<Vertex>& eye, const PathPoint* lens, const Vec3& c, double w) {
+void inspect(const BdptEngineContext& bc, int s, int t, const Subpath& light,
+             const Subpath& eye, const PathPoint* lens, const Vec3& c, double w) {
     ConnectionRecord r;
     r.strategy = {s, t};
     r.status = ConnectionStatus::Contributes;
@@ -412,8 +445,8 @@ void inspect(const BdptEngineContext& bc, int s, int t, const std::vector<Vertex
 
 namespace {
 template <Heuristic h>
-Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& eye,
-                      std::vector<Vertex>& light, const std::vector<LensHit>& lens_hits);
+Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, Subpath& eye,
+                      Subpath& light, const std::vector<LensHit>& lens_hits);
 
 template <Heuristic h>
 Vec3 bdpt_sample(const BdptEngineContext& bc, int px, int py, SampleContext& ctx) {
@@ -427,8 +460,8 @@ Vec3 bdpt_sample(const BdptEngineContext& bc, int px, int py, SampleContext& ctx
 // Every connection of one sample's subpaths (the heuristic as a template
 // parameter, so that its terms compile to r, r^2 or [r > 0]).
 template <Heuristic h>
-Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, std::vector<Vertex>& eye,
-                      std::vector<Vertex>& light, const std::vector<LensHit>& lens_hits) {
+Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, Subpath& eye,
+                      Subpath& light, const std::vector<LensHit>& lens_hits) {
     const Scene& scene = bc.scene;
     const Camera& camera = bc.camera;
     const int max_length = scene.render.max_path_length;  // 0: none
@@ -495,21 +528,22 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
     if (sc.connections.empty()) [[unlikely]] {
         sc.connections.resize(kConnectionBatch);
         sc.segments.resize(kConnectionBatch);
-        sc.visible = std::make_unique<bool[]>(kConnectionBatch);
+        sc.visible.resize(kConnectionBatch / 4);
     }
     Connection* const connections = sc.connections.data();
-    SceneLanes::Segment* const segments = sc.segments.data();
-    bool* const visible = sc.visible.get();
+    SceneLanes::SegmentRows* const segments = sc.segments.data();
+    std::uint8_t* const visible = sc.visible.data();
     int n_connections = 0;
     auto flush = [&] {
         ctx.counters.rays += n_connections;
         ctx.counters.shadow_rays += n_connections;
-        bc.scene_lanes.visible_segments(segments, n_connections, visible);
-        for (int i = 0; i < n_connections; ++i) {
-            if (!visible[i]) continue;
-            const Connection& k = connections[i];
-            if (bc.settings.inspect) [[unlikely]] inspect(bc, k.s, k.t, light, eye, nullptr, k.c, k.w);
-            sink.add(k.s, k.t, k.c, k.w, k.to_lens, k.px, k.py);
+        bc.scene_lanes.visible_segment_bits(segments, n_connections, visible);
+        for (int first = 0; first < n_connections; first += 4) {
+            for (std::uint64_t bits = visible[first / 4]; bits != 0; bits &= bits - 1) {
+                const Connection& k = connections[first + std::countr_zero(bits)];
+                if (bc.settings.inspect) [[unlikely]] inspect(bc, k.s, k.t, light, eye, nullptr, k.c, k.w);
+                sink.add(k.s, k.t, k.c, k.w, k.to_lens, k.px, k.py);
+            }
         }
         n_connections = 0;
     };
@@ -536,24 +570,29 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
             const Vertex& y = light[s - 1];
             connections[n_connections].set(s, t, lane(c, k), w[k], proj != nullptr, proj ? int(proj->px[k]) : px,
                                            proj ? int(proj->py[k]) : py);
-            segments[n_connections++] = {y.p, y.sphere, x.p, x.sphere, y.enclosing & x.enclosing};
+            segments[n_connections++] = {&y.p.x, &x.p.x, y.enclosing & x.enclosing};
         }
     };
     // The groups of light vertices y_0 .. y_{s_end - 1}: a lane past s_end is off.
-    auto in_range = [](int g, int s_end) { return LaneMask(Lanes{0, 1, 2, 3} < double(s_end - 4 * g)); };
+    // Without a length limit s_end is the subpath's end, past which no lane is
+    // connectible (fill_light_groups): nothing to mask.
+    auto in_range = [&](int g, int s_end) {
+        return max_length > 0 ? LaneMask(Lanes{0, 1, 2, 3} < double(s_end - 4 * g)) : ~LaneMask{};
+    };
     // A contribution starts with y.beta_f times x.beta_f: from the first group where
     // that is 0 in every component of every later light vertex on (onward_max never
     // grows with g: a binary search finds it), the eye vertex's loop has nothing but
-    // exact zeros left.
-    auto zero_from = [&](double x_max) {
+    // exact zeros left. (x's largest component only when searching.)
+    auto zero_from = [&](const Vertex& x) {
         if (!search_zeros) return n_groups;
+        const double x_max = max_component_or_nan(x.beta_f);
         return int(std::partition_point(onward_max, onward_max + n_groups,
                                         [&](double y_max) { return !(y_max * x_max == 0); }) -
                    onward_max);
     };
     const Vertex& lens = eye[0];
     const int s_end_lens = max_length > 0 ? std::min(n_light, max_length) : n_light;
-    const int g_end_lens = zero_from(max_component_or_nan(lens.beta_f));
+    const int g_end_lens = zero_from(lens);
     for (int g = 0; 4 * g < s_end_lens && g < g_end_lens; ++g) {
         const LightGroup& y = groups[g];
         const LaneVec3 d = lens.p - y.p;
@@ -580,7 +619,7 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
         const Vertex& x = eye[t - 1];
         if (!x.connectible) continue;  // specular or black
         const int s_end = max_length > 0 ? std::min(n_light, max_length - t + 1) : n_light;
-        const int g_end = zero_from(max_component_or_nan(x.beta_f));
+        const int g_end = zero_from(x);
         for (int g = 0; 4 * g < s_end && g < g_end; ++g) {
             const LightGroup& y = groups[g];
             const LaneVec3 d = x.p - y.p;
@@ -608,7 +647,7 @@ namespace {
 
 // One lane's sample: its subpaths so far, and which of them the lane is tracing.
 struct LaneSample {
-    std::vector<Vertex> eye, light;
+    Subpath eye, light;
     std::vector<LensHit> lens_hits;
     int px = -1;
 };
@@ -647,11 +686,11 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
     LaneVec3 origin{}, last_n{}, dir{}, beta{};
     Lanes from{}, pdf_w{};
     LaneMask last_reachable{}, active{}, light_phase{};  // light_phase: tracing the light subpath
-    std::vector<Vertex>* path[4];                         // the subpath each lane is tracing
+    Subpath* path[4];                         // the subpath each lane is tracing
     const bool limited = scene.render.max_path_length > 0;
     LaneRng rng{};
     int next_pixel = 0, in_flight = 0;
-    auto begin = [&](int k, const SubpathStart& st, const std::vector<Vertex>& v, const Rng& stream) {
+    auto begin = [&](int k, const SubpathStart& st, const Subpath& v, const Rng& stream) {
         const Vertex& x = v.back();
         set_lane(origin, k, x.p), set_lane(last_n, k, x.n), set_lane(from, k, x.sphere);
         last_reachable = select_mask(lane_mask(k), LaneMask{} - reachable(camera, x), last_reachable);
@@ -733,24 +772,26 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
         const LaneVec3 n_side = select3(cos_x > 0, n, negate(n));
         const LaneVec3 beta_f{beta.x * rho[0] * kInvPi, beta.y * rho[1] * kInvPi, beta.z * rho[2] * kInvPi};
         const LaneMask connectible = ~specular & ~is_black(beta_f);
+        // A specular vertex keeps its defaults of what only connections read.
+        const Lanes kept_prev_rev = select(specular, splat(0.0), prev_rev);
+        const LaneVec3 kept_n_side = select3(specular, LaneVec3{}, n_side);
+        const LaneVec3 kept_beta_f = select3(specular, LaneVec3{}, beta_f);
         for (int k : lanes_in(~ended)) {
-            Vertex& x = path[k]->emplace_back();
+            Vertex& x = path[k]->add();
             x.p = lane(position, k);
             x.n = lane(n, k);
             x.wo = lane(wo, k);
             x.beta = lane(beta, k);
             x.pdf_fwd = pdf_fwd[k];
             x.inv_pdf_fwd = inv_pdf_fwd[k];
-            x.sphere = sphere_of[k];
+            x.set_sphere(sphere_of[k]);
             x.enclosing = enclosing[k];
             x.specular = specular[k];
             x.q = q[k];
-            if (!x.specular) {  // most hits: a branch the processor guesses right
-                x.prev_rev = prev_rev[k];
-                x.n_side = lane(n_side, k);
-                x.beta_f = lane(beta_f, k);
-                x.connectible = connectible[k];
-            }
+            x.prev_rev = kept_prev_rev[k];
+            x.n_side = lane(kept_n_side, k);
+            x.beta_f = lane(kept_beta_f, k);
+            x.connectible = connectible[k];
         }
         if (limited)
             for (int k : lanes_in(~ended & ~light_phase))
@@ -771,7 +812,7 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
             set_lane(wi, k, bs.wi), set_lane(weight, k, bs.weight), set_lane(bs_pdf, k, bs.pdf_w);
         }
         for (int k : lanes_in(going & (bs_pdf > 0))) {
-            std::vector<Vertex>& v = *path[k];
+            Subpath& v = *path[k];
             Vertex& prev = v[v.size() - 2];
             prev.pdf_rev = specular[k] ? reverse_area_pdf(camera, v.back(), prev, bs_pdf[k] * q[k]) : prev_rev[k];
         }

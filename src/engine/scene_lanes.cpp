@@ -42,6 +42,17 @@ LaneMask lane_sphere_blocks_segment(Lanes fx, Lanes fy, Lanes fz, const LaneVec3
     return and_not(blocks, ((c_p <= 0) | on_a) & ((c_q <= 0) | on_b));
 }
 
+// The same where neither end lies on the sphere (on_a, on_b false in every lane),
+// which is most spheres of most segments: then it is `crosses | passes`, and the
+// last test adds nothing, since either needs an end outside (c > 0).
+LaneMask lane_sphere_blocks_segment_between(Lanes fx, Lanes fy, Lanes fz, const LaneVec3& d, Lanes c_p,
+                                            Lanes c_q, Lanes len2, Lanes end) {
+    const Lanes b = -(fx * d.x + fy * d.y + fz * d.z);
+    const LaneMask crosses = c_p * c_q < 0;
+    const LaneMask passes = (c_p > 0) & (c_q > 0) & (b > 0) & (b < end) & (b * b > c_p * len2);
+    return crosses | passes;
+}
+
 // sphere_offset() (src/core/scene.cpp) in each lane.
 template <class R>
 Lanes lane_sphere_offset(Lanes fx, Lanes fy, Lanes fz, R r2) {
@@ -129,17 +140,14 @@ std::optional<Hit> SceneLanes::intersect(const Vec3& origin, const Vec3& dir, in
 
 void SceneLanes::nearest_hits(const LaneVec3& origin, const LaneVec3& dir, Lanes from, Lanes& t_out,
                               Lanes& index_out) const {
-    const std::vector<Sphere>& spheres = scene_.spheres;
     // The loop of Scene::intersect(), one sphere at a time but for four rays at
     // once: each lane is one ray and computes exactly intersect_sphere() /
     // sphere_chord(). (Copies in registers: the outputs might alias the inputs.)
     const LaneVec3 o = origin, d = dir;
     Lanes best_t = splat(INFINITY), best_index = splat(-1.0);
     Lanes index = splat(0.0);
-    for (int i = 0; i < static_cast<int>(spheres.size()); ++i, index += 1.0) {
-        const Vec3& center = spheres[i].center;
-        const LaneSphereHit h = lane_sphere_hit(o.x - center.x, o.y - center.y, o.z - center.z, d,
-                                                splat(spheres[i].radius * spheres[i].radius));
+    for (int i = 0; i < count_; ++i, index += 1.0) {
+        const LaneSphereHit h = lane_sphere_hit(o.x - cx_[i], o.y - cy_[i], o.z - cz_[i], d, splat(r2_[i]));
         const Lanes t = select(from == index, h.b + h.b, h.t);  // sphere_chord for the sphere a ray starts on
         const LaneMask closer = (t > 0) & (t < best_t);  // strict: the first sphere wins a tie
         best_t = select(closer, t, best_t);
@@ -215,7 +223,18 @@ LaneBits SceneLanes::enclosing_spheres(const LaneVec3& p, Lanes on) const {
     return bits | (((LaneBits{} + 1) << shift) & (LaneBits)own);
 }
 
-void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) const {
+namespace {
+// Where a segment's ends' rows (x, y, z, sphere) are.
+const double* p_row(const SceneLanes::Segment& seg) { return &seg.p.x; }
+const double* q_row(const SceneLanes::Segment& seg) { return &seg.q.x; }
+const double* p_row(const SceneLanes::SegmentRows& seg) { return seg.p; }
+const double* q_row(const SceneLanes::SegmentRows& seg) { return seg.q; }
+}  // namespace
+
+// Inlined into both callers: the functions a profile names are theirs.
+template <class AnySegment, class OnGroup>
+[[gnu::always_inline]] inline void SceneLanes::for_visible_groups(const AnySegment* segments, int n,
+                                                                  OnGroup&& on_group) const {
     const std::vector<Sphere>& spheres = scene_.spheres;
     // The loop of Scene::visible() in each lane, without its early exits: a
     // segment is blocked if any sphere blocks it.
@@ -226,8 +245,8 @@ void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) 
         const double* q_rows[4];
         std::uint64_t enclosing = ~std::uint64_t(0);  // spheres that hold all four segments
         for (int k = 0; k < 4; ++k) {
-            const Segment& seg = segments[std::min(first + k, n - 1)];  // the last one again as padding
-            p_rows[k] = &seg.p.x, q_rows[k] = &seg.q.x;
+            const AnySegment& seg = segments[std::min(first + k, n - 1)];  // the last one again as padding
+            p_rows[k] = p_row(seg), q_rows[k] = q_row(seg);
             enclosing &= seg.enclosing;
         }
         Lanes pa[4], qb[4];
@@ -240,21 +259,36 @@ void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) 
         const Lanes end = len2 * (1.0 - 1e-9);
         LaneMask blocked = ~(len2 > 0);
         auto test = [&](int i) {
-            const Vec3& center = spheres[i].center;
-            const double r2 = spheres[i].radius * spheres[i].radius;
-            const Lanes fx = p.x - center.x, fy = p.y - center.y, fz = p.z - center.z;
-            const Lanes gx = q.x - center.x, gy = q.y - center.y, gz = q.z - center.z;
+            const double r2 = r2_[i];
+            const Lanes fx = p.x - cx_[i], fy = p.y - cy_[i], fz = p.z - cz_[i];
+            const Lanes gx = q.x - cx_[i], gy = q.y - cy_[i], gz = q.z - cz_[i];
             const Lanes index = splat(double(i));
-            blocked |= lane_sphere_blocks_segment(fx, fy, fz, d, lane_sphere_offset(fx, fy, fz, r2),
-                                                  lane_sphere_offset(gx, gy, gz, r2), len2, end,
-                                                  LaneMask(index == a), LaneMask(index == b));
+            const LaneMask on_a = index == a, on_b = index == b;
+            const Lanes c_p = lane_sphere_offset(fx, fy, fz, r2), c_q = lane_sphere_offset(gx, gy, gz, r2);
+            if (lane_bits(on_a | on_b))
+                blocked |= lane_sphere_blocks_segment(fx, fy, fz, d, c_p, c_q, len2, end, on_a, on_b);
+            else
+                blocked |= lane_sphere_blocks_segment_between(fx, fy, fz, d, c_p, c_q, len2, end);
         };
         // Only the spheres that do not hold all four (in a box of walls, the few
         // inside it): their set bits, lowest first, as the loop of visible().
         for (std::uint64_t bits = all & ~enclosing; bits != 0; bits &= bits - 1) test(std::countr_zero(bits));
         for (int i = 64; i < n_spheres; ++i) test(i);
-        for (int k = 0; k < 4 && first + k < n; ++k) result[first + k] = !blocked[k];
+        const unsigned in_range = n - first >= 4 ? 0xf : (1u << (n - first)) - 1;
+        on_group(first, unsigned(~lane_bits(blocked)) & in_range);
     }
+}
+
+void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) const {
+    for_visible_groups(segments, n, [&](int first, unsigned visible) {
+        for (int k = 0; k < 4 && first + k < n; ++k) result[first + k] = (visible >> k) & 1;
+    });
+}
+
+// Out of line, as visible_segments(): a profile counts the shadow rays apart.
+[[gnu::noinline]] void SceneLanes::visible_segment_bits(const SegmentRows* segments, int n,
+                                                        std::uint8_t* visible) const {
+    for_visible_groups(segments, n, [&](int first, unsigned bits) { visible[first / 4] = std::uint8_t(bits); });
 }
 
 }  // namespace edubpt

@@ -47,23 +47,39 @@ public:
     std::optional<std::uint64_t> enclosing_ball(const Vec3& center, double radius, int on) const;
 
     // Scene::visible() for n segments, four at a time in the lanes of an AVX register:
-    // result[i] is exactly visible(segments[i].p, .a, .q, .b). For the BDPT's
-    // connections, which are all known before any of them is tested.
-    // The sphere indices are stored as doubles, so that each end is a row of four
-    // doubles (x, y, z, sphere) that visible_segments() reads by transposing.
+    // result[i] is exactly visible(segments[i].p, .a, .q, .b). For connections that
+    // are all known before any of them is tested (the light tracers'; the BDPT's
+    // through visible_segment_bits below).
+    // The sphere indices are stored as doubles (exact: any int is), so that each end
+    // is a row of four doubles (x, y, z, sphere) that visible_segments() turns into
+    // lanes with one transpose; int indices would need four more loads and
+    // conversions per end and group.
     struct Segment {
         Vec3 p;
-        double a;
+        double a;  // the sphere p lies on (-1: none)
         Vec3 q;
-        double b;
+        double b;  // the sphere q lies on (-1: none)
         std::uint64_t enclosing = 0;  // spheres that hold both ends: enclosing_spheres(p, a) & (q, b)
         Segment() = default;
         Segment(const Vec3& p_, int a_, const Vec3& q_, int b_, std::uint64_t enclosing_ = 0)
             : p(p_), a(a_), q(q_), b(b_), enclosing(enclosing_) {}
     };
     void visible_segments(const Segment* segments, int n, bool* result) const;
+    // The same for segments whose ends' rows of four doubles (x, y, z, sphere, as in
+    // Segment) are elsewhere, e.g. in the BDPT's vertices, so that a connection need
+    // not copy them; and the answers as bits: bit k of visible[g] is segment 4 g + k's
+    // (0 past n), so that a caller loops over the visible ones without a branch each.
+    struct SegmentRows {
+        const double* p;
+        const double* q;
+        std::uint64_t enclosing = 0;
+    };
+    void visible_segment_bits(const SegmentRows* segments, int n, std::uint8_t* visible) const;
 
 private:
+    // The loop of both: on_group(first, bits), bit k set if segment first + k is visible.
+    template <class AnySegment, class OnGroup>
+    void for_visible_groups(const AnySegment* segments, int n, OnGroup&& on_group) const;
     static constexpr int kLanes = 4;
     static constexpr int kMaxLaneHits = 32;  // scenes up to this size keep every lane's hit
     const Scene& scene_;
