@@ -131,8 +131,8 @@ inline std::size_t max_light_vertices(const Scene& scene) {
     const int max_length = scene.render.max_path_length;
     return max_length > 0 ? std::size_t(max_length) : std::size_t(-1);
 }
-inline bool longer_than_allowed(const Scene& scene, int s, int t) {
-    return scene.render.max_path_length > 0 && s + t - 1 > scene.render.max_path_length;
+inline bool longer_than_allowed(const Scene& scene, Strategy st) {
+    return scene.render.max_path_length > 0 && st.length() > scene.render.max_path_length;
 }
 
 struct BdptSettings {

@@ -11,7 +11,7 @@
 namespace edubpt {
 
 // ANCHOR: contribution_sink
-// A finished contribution of strategy (s, t): to the pixel's own value, or
+// A finished contribution of strategy st: to the pixel's own value, or
 // splatted (t <= 1, divided by the light subpaths per pass), and to the
 // per-strategy buffers when they are on. Returns what it added (0 when
 // accept_contribution refuses it).
@@ -23,7 +23,7 @@ struct ContributionSink {
     double inv_subpaths;
 
     // Forced inline: the engine's connection loops call it (chapter 11).
-    [[gnu::always_inline]] Vec3 add(int s, int t, const Vec3& c, double w, bool splat, int px, int py) {
+    [[gnu::always_inline]] Vec3 add(Strategy st, const Vec3& c, double w, bool splat, int px, int py) {
         Vec3 unweighted = c;
         Vec3 weighted = c * w;
         // c non-finite makes c w non-finite too (inf 0 is NaN): one check covers both.
@@ -37,7 +37,7 @@ struct ContributionSink {
         }
         if (!ctx.slots) return weighted;
         const int K = bc.settings.strategy_max_length;
-        const int slot = s + t - 1 <= K ? strategy_slot({s, t}) : longer_paths_slot(K);
+        const int slot = st.length() <= K ? strategy_slot(st) : longer_paths_slot(K);
         if (splat)
             ctx.splats.add_to_slot(px, py, slot, weighted, unweighted, w);
         else

@@ -95,24 +95,24 @@ void join(const Subpath& light, int s, const Subpath& eye, int t, std::vector<Pa
     z[0].role = VertexRole::Light;
 }
 
-// Weight c of strategy (s, t) by the path's pdfs (mis_weight) and hand it on: to
+// Weight c of strategy st by the path's pdfs (mis_weight) and hand it on: to
 // the pixel's own value, or splatted onto (px, py) when t <= 1.
-void add_path(const BdptContext& bc, ContributionSink& sink, int s, int t, PathBuffers& path, const Vec3& c,
+void add_path(const BdptContext& bc, ContributionSink& sink, Strategy st, PathBuffers& path, const Vec3& c,
               bool splat, int px, int py) {
-    const double w = mis_weight(path.pdfs, s, bc.settings.heuristic);
-    const Vec3 added = sink.add(s, t, c, w, splat, px, py);
+    const double w = mis_weight(path.pdfs, st.s, bc.settings.heuristic);
+    const Vec3 added = sink.add(st, c, w, splat, px, py);
     if (bc.settings.inspect)
-        bc.settings.inspect({{s, t}, ConnectionStatus::Contributes, px, py, path.z, path.pdfs, c, w, added});
+        bc.settings.inspect({st, ConnectionStatus::Contributes, px, py, path.z, path.pdfs, c, w, added});
 }
 
 // ANCHOR_END: lesson_path_weight
 
-// Strategy (s, t) adds nothing, and why; it would have landed on (px, py), -1
-// when that is not known (for BdptSettings::inspect).
-void skipped(const BdptContext& bc, int s, int t, ConnectionStatus why, int px = -1, int py = -1) {
+// Strategy st adds nothing, and why; it would have landed on (px, py), -1 when
+// that is not known (for BdptSettings::inspect).
+void skipped(const BdptContext& bc, Strategy st, ConnectionStatus why, int px = -1, int py = -1) {
     if (!bc.settings.inspect) return;
     ConnectionRecord r;
-    r.strategy = {s, t};
+    r.strategy = st;
     r.status = why;
     r.px = px;
     r.py = py;
@@ -157,10 +157,10 @@ void strategy_s0(const BdptContext& bc, const Subpath& eye, int t, PathBuffers& 
     const Sphere& e = bc.scene.spheres[x.point.sphere];
     if (!e.is_emitter()) return;
     const Vec3 c = x.throughput * emitted_radiance(e, x.point.n, x.wo);
-    if (is_black(c)) return skipped(bc, 0, t, ConnectionStatus::Zero, px, py);
+    if (is_black(c)) return skipped(bc, {0, t}, ConnectionStatus::Zero, px, py);
     join({}, 0, eye, t, path.z);
     strategy_path_pdfs(bc, {}, 0, eye, t, path);
-    add_path(bc, sink, 0, t, path, c, false, px, py);
+    add_path(bc, sink, {0, t}, path, c, false, px, py);
 }
 // ANCHOR_END: lesson_s0
 
@@ -171,16 +171,16 @@ void strategy_s0(const BdptContext& bc, const Subpath& eye, int t, PathBuffers& 
 void strategy_t0(const BdptContext& bc, const Subpath& light, const LensCrossing& crossing, PathBuffers& path,
                  ContributionSink& sink) {
     const int s = crossing.from + 2;
-    if (longer_than_allowed(bc.scene, s, 0)) return;
+    if (longer_than_allowed(bc.scene, {s, 0})) return;
     const Vertex& y = light[crossing.from];
     const auto proj = bc.camera.project(crossing.x0, y.point.p);
-    if (!proj) return skipped(bc, s, 0, ConnectionStatus::NotOnSensor);
+    if (!proj) return skipped(bc, {s, 0}, ConnectionStatus::NotOnSensor);
     const Vec3 c = crossing.throughput * bc.camera.importance(*proj);
-    if (is_black(c)) return skipped(bc, s, 0, ConnectionStatus::Zero, proj->px, proj->py);
+    if (is_black(c)) return skipped(bc, {s, 0}, ConnectionStatus::Zero, proj->px, proj->py);
     join(light, s - 1, {}, 0, path.z);
     path.z.push_back({crossing.x0, bc.camera.axis(), -1, VertexRole::Lens});
     strategy_path_pdfs(bc, light, s - 1, {}, 0, path);
-    add_path(bc, sink, s, 0, path, c, true, proj->px, proj->py);
+    add_path(bc, sink, {s, 0}, path, c, true, proj->px, proj->py);
 }
 // ANCHOR_END: lesson_t0
 
@@ -204,11 +204,11 @@ void strategy_connect(const BdptContext& bc, const Subpath& light, int s, const 
     const Vertex& y = light[s - 1];
     const Vertex& x = eye[t - 1];
     // A mirror or glass vertex's BSDF is a delta: no connection can hit it.
-    if (y.specular || x.specular) return skipped(bc, s, t, ConnectionStatus::Specular);
+    if (y.specular || x.specular) return skipped(bc, {s, t}, ConnectionStatus::Specular);
     Vec3 f_x;
     if (t == 1) {  // x is x0 on the lens: W', and the path lands where y images
         const auto proj = bc.camera.project(x.point.p, y.point.p);
-        if (!proj) return skipped(bc, s, t, ConnectionStatus::NotOnSensor);
+        if (!proj) return skipped(bc, {s, t}, ConnectionStatus::NotOnSensor);
         f_x = Vec3(bc.camera.importance(*proj));
         px = proj->px;
         py = proj->py;
@@ -217,14 +217,14 @@ void strategy_connect(const BdptContext& bc, const Subpath& light, int s, const 
     }
     const double g = geometry_factor(y.point.p, y.point.n, x.point.p, x.point.n);
     const Vec3 c = y.throughput * end_f(scene, y, x.point.p) * g * f_x * x.throughput;
-    if (is_black(c)) return skipped(bc, s, t, ConnectionStatus::Zero, px, py);
+    if (is_black(c)) return skipped(bc, {s, t}, ConnectionStatus::Zero, px, py);
     ++sink.ctx.counters.rays;
     ++sink.ctx.counters.shadow_rays;
     if (!scene.visible(y.point.p, y.point.sphere, x.point.p, x.point.sphere))
-        return skipped(bc, s, t, ConnectionStatus::Blocked, px, py);
+        return skipped(bc, {s, t}, ConnectionStatus::Blocked, px, py);
     join(light, s, eye, t, path.z);
     strategy_path_pdfs(bc, light, s, eye, t, path);
-    add_path(bc, sink, s, t, path, c, t == 1, px, py);
+    add_path(bc, sink, {s, t}, path, c, t == 1, px, py);
 }
 // ANCHOR_END: lesson_join
 // ANCHOR_END: lesson_connect
@@ -248,7 +248,7 @@ Vec3 bdpt_lesson_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx
     for (int t = 2; t <= n_eye; ++t) strategy_s0(bc, eye, t, path, sink, px, py);
     for (const LensCrossing& crossing : crossings) strategy_t0(bc, light, crossing, path, sink);
     for (int t = 1; t <= n_eye; ++t)
-        for (int s = 1; s <= n_light && !longer_than_allowed(bc.scene, s, t); ++s)
+        for (int s = 1; s <= n_light && !longer_than_allowed(bc.scene, {s, t}); ++s)
             strategy_connect(bc, light, s, eye, t, path, sink, px, py);
     return sink.own_value;
 }

@@ -490,7 +490,7 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
             reverse_area_pdf(camera, x, prev, cosine_hemisphere_pdf_w(dot(x.wo, emitting_normal(e, x.n))));
         const double w = 1.0 / (1.0 + side_sum<h>(eye, t - 1, pdf_x, pdf_prev, !prev.specular));
         if (bc.settings.inspect) [[unlikely]] inspect(bc, 0, t, light, eye, nullptr, c, w);
-        sink.add(0, t, c, w, false, px, py);
+        sink.add({0, t}, c, w, false, px, py);
     }
     // ANCHOR_END: strategy_s0
 
@@ -499,7 +499,7 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
     // other strategies lie on the "light side".
     for (const LensHit& hit : lens_hits) {
         const int s = hit.from + 2;
-        if (longer_than_allowed(scene, s, 0)) continue;
+        if (longer_than_allowed(scene, {s, 0})) continue;
         const Vertex& y = light[hit.from];
         const auto proj = camera.project(hit.x0, y.p);
         if (!proj) continue;
@@ -514,7 +514,7 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
             const PathPoint lens{hit.x0, camera.axis(), -1, VertexRole::Lens};
             inspect(bc, s, 0, light, eye, &lens, c, w);
         }
-        sink.add(s, 0, c, w, true, proj->px, proj->py);
+        sink.add({s, 0}, c, w, true, proj->px, proj->py);
     }
     // ANCHOR_END: strategy_t0
 
@@ -542,7 +542,7 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
             for (std::uint64_t bits = visible[first / 4]; bits != 0; bits &= bits - 1) {
                 const Connection& k = connections[first + std::countr_zero(bits)];
                 if (bc.settings.inspect) [[unlikely]] inspect(bc, k.s, k.t, light, eye, nullptr, k.c, k.w);
-                sink.add(k.s, k.t, k.c, k.w, k.to_lens, k.px, k.py);
+                sink.add({k.s, k.t}, k.c, k.w, k.to_lens, k.px, k.py);
             }
         }
         n_connections = 0;
