@@ -104,7 +104,6 @@ void add_path(const BdptContext& bc, ContributionSink& sink, Strategy st, PathBu
     if (bc.settings.inspect)
         bc.settings.inspect({st, ConnectionStatus::Contributes, px, py, path.z, path.pdfs, c, w, added});
 }
-
 // ANCHOR_END: lesson_path_weight
 
 // Strategy st adds nothing, and why; it would have landed on (px, py), -1 when
