@@ -22,18 +22,18 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 # std::sqrt of a negative number (a ray missing a sphere) gives NaN inline, not a
 # call into libm to set errno, which nothing here reads. Results are unchanged.
 # Every a * b + c rounds twice, as written, not fused into one FMA: the four-lane
-# code (src/core/lanes.h) then computes the same bits as the scalar code.
+# code (src/engine/lanes.h) then computes the same bits as the scalar code.
 # Nothing traps on floating-point exceptions, so the compiler may compute an
 # operation before the branch that needs it (results unchanged).
 add_compile_options(-fno-math-errno -ffp-contract=off -fno-trapping-math)
 # GLM (Vec3 = glm::dvec3, src/core/vec3.h), configured alike in every translation
 # unit: Vec3 v; is (0, 0, 0); members x, y, z only (no unions of r, g, b / s, t, p).
-# No GLM_FORCE_INTRINSICS: lanes.h mirrors the order of GLM's plain C++ code.
+# No GLM_FORCE_INTRINSICS: engine/lanes.h mirrors the order of GLM's plain C++ code.
 add_compile_definitions(GLM_FORCE_CTOR_INIT GLM_FORCE_XYZW_ONLY)
 if(EDUBPT_NATIVE)
   add_compile_options(-march=native)
 else()
-  # Lanes (src/core/lanes.h) without AVX: emulated, same results; the warning that
+  # Lanes (src/engine/lanes.h) without AVX: emulated, same results; the warning that
   # their calling convention differs concerns only code built with other flags.
   add_compile_options(-Wno-psabi)
   add_link_options(-Wno-psabi)  # also for the link-time optimiser
