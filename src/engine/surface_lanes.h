@@ -1,6 +1,6 @@
 // What four paths in flight (one per lane, engine/lanes.h) need at their hits: the
-// path tracer's four paths (src/path_tracing/four_paths.cpp) and the BDPT's four
-// samples (src/bdpt/bdpt.cpp). Each lane computes exactly what the one-path code
+// path tracer's four paths (src/engine/four_paths.cpp) and the BDPT's four
+// samples (src/engine/bdpt_engine.cpp). Each lane computes exactly what the one-path code
 // computes, so that the images stay the same bit for bit.
 #pragma once
 #include <vector>
