@@ -32,7 +32,7 @@
 //
 // Underneath, a ProgressiveRender (core/render_loop.h) of bdpt_estimator()
 // (src/app/algorithms.h) on a BdptContext (its row form: four samples in flight),
-// with RenderOptions::strategies = a StrategyFilm of strategy_slot_count(K) slots
+// with RenderOptions::slots = a StrategyFilm of strategy_slot_count(K) slots
 // (src/bdpt/strategies.h names them).
 // ---------------------------------------------------------------------------
 #pragma once

@@ -164,7 +164,7 @@ struct BdptContext {
 // eye subpath starts in that pixel; the light subpath is the pass's
 // (py * width + px)-th. Returns the pixel's own contributions (t >= 2), splats
 // the others (t <= 1) divided by the number of light subpaths per pass. Feeds
-// ctx.strategies when it is set. The engine's is src/engine/bdpt_engine.h.
+// ctx.slots (the per-strategy buffers) when it is set. The engine's is src/engine/bdpt_engine.h.
 Vec3 bdpt_lesson_pixel(const BdptContext& bc, int px, int py, SampleContext& ctx);
 
 }  // namespace edubpt

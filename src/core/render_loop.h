@@ -32,8 +32,7 @@ public:
     }
     void append(const SplatBuffer& other) {
         entries_.insert(entries_.end(), other.entries_.begin(), other.entries_.end());
-        slot_entries_.insert(slot_entries_.end(), other.slot_entries_.begin(),
-                                 other.slot_entries_.end());
+        slot_entries_.insert(slot_entries_.end(), other.slot_entries_.begin(), other.slot_entries_.end());
     }
     struct Entry { int px, py; Vec3 value; };
     struct SlotEntry { int px, py, slot; double weight; Vec3 weighted, unweighted; };
