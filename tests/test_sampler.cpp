@@ -110,6 +110,27 @@ TEST_CASE("the sobol sampler's points are uniform across pixels and across pairs
     CHECK(r.passed);
 }
 
+TEST_CASE("uniform2 draws a whole pair of dimensions, and two numbers in order for independent numbers") {
+    // Sobol: after an odd number of draws the pair skips one dimension, so that its two
+    // numbers are dimensions (2j, 2j + 1) of one point, which uniform() also draws.
+    for (int before = 0; before < 5; ++before) {
+        Rng pair = Rng::for_pixel(Sampler::Sobol, 3, 5, 11), single = pair;
+        for (int i = 0; i < before; ++i) pair.uniform();
+        const Rng::Pair p = pair.uniform2();
+        const int first = before + before % 2;  // the next even dimension
+        for (int d = 0; d < first; ++d) single.uniform();
+        CHECK(p.u1 == single.uniform());
+        CHECK(p.u2 == single.uniform());
+        CHECK(pair.uniform() == single.uniform());  // both go on from dimension first + 2
+    }
+    Rng pair = Rng::for_pixel(Sampler::Independent, 3, 5, 11), single = pair;
+    pair.uniform();
+    single.uniform();
+    const Rng::Pair p = pair.uniform2();
+    CHECK(p.u1 == single.uniform());
+    CHECK(p.u2 == single.uniform());
+}
+
 TEST_CASE("the light subpath's numbers are not the eye subpath's") {
     Rng eye = Rng::for_pixel(Sampler::Sobol, 1, 0, 7), light = eye;
     light.begin_light_subpath();

@@ -46,7 +46,8 @@ void trace_subpath(const BdptContext& bc, SubpathKind kind, Vec3 dir, Vec3 throu
         if (kind == SubpathKind::Eye && path.size() >= max_vertices) return;
 
         if (!roulette_step(roulette_probability(scene, sphere), ctx.rng, throughput)) return;
-        const double u1 = ctx.rng.uniform(), u2 = ctx.rng.uniform(), u3 = ctx.rng.uniform();
+        const auto [u1, u2] = ctx.rng.uniform2();
+        const double u3 = ctx.rng.uniform();
         const BsdfSample bs = sample_bsdf(sphere, hit->normal, -dir, u1, u2, u3, kind);
         if (!(bs.pdf_w > 0)) return;
         throughput *= bs.weight;  // f cos / p_w

@@ -33,7 +33,7 @@ Vec3 Camera::sensor_point(double fx, double fy) const {
 // ANCHOR: sample_lens
 Vec3 Camera::sample_lens(Rng& rng) const {
     if (is_pinhole()) return lens_center_;  // no lens sampling for a pinhole
-    const double u1 = rng.uniform(), u2 = rng.uniform();
+    const auto [u1, u2] = rng.uniform2();
     const Vec3 d = sample_uniform_disk(u1, u2) * lens_radius_;
     return lens_center_ + right_ * d.x + up_ * d.y;
 }

@@ -625,7 +625,8 @@ double bare_ray_rate(const Scene& scene, int threads, double seconds, bool four_
     auto make = [&](Rng& rng, std::vector<Ray>& rays) {
         for (Ray& r : rays) {
             r.origin = box.point(rng);
-            r.dir = sample_uniform_sphere(rng.uniform(), rng.uniform());
+            const auto [u1, u2] = rng.uniform2();
+            r.dir = sample_uniform_sphere(u1, u2);
         }
     };
     auto cast = [&](const std::vector<Ray>& rays, Hit* four) {

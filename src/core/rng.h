@@ -22,50 +22,54 @@ inline std::optional<Sampler> parse_sampler(const std::string& name) {
     return std::nullopt;
 }
 
+// SplitMix64's increment and finaliser (Steele, Lea and Flood 2014), for a number or
+// for lanes of them (engine/lanes.h).
+inline constexpr std::uint64_t kSplitMixIncrement = 0x9e3779b97f4a7c15ULL;
+template <class U64>
+U64 splitmix_mix(U64 z) {
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+
 // The scrambled (0,2)-sequence (Owen 1995; Burley 2020, "Practical hash-based Owen
 // scrambling"): Sobol's first two dimensions, each point's index shuffled and each
 // coordinate scrambled by a nested uniform scramble, seeded per pixel and dimension.
+// Every function here is plain integer arithmetic on U32 (or U64), a number or lanes
+// of numbers (engine/lanes.h): both compute the same bits.
 namespace sobol {
 
-inline std::uint32_t reverse_bits(std::uint32_t x) {
-    x = __builtin_bswap32(x);
+template <class U32>
+U32 reverse_bits(U32 x) {
+    x = (x << 16) | (x >> 16);
+    x = ((x & 0x00ff00ffu) << 8) | ((x & 0xff00ff00u) >> 8);
     x = ((x & 0x0f0f0f0fu) << 4) | ((x & 0xf0f0f0f0u) >> 4);
     x = ((x & 0x33333333u) << 2) | ((x & 0xccccccccu) >> 2);
     return ((x & 0x55555555u) << 1) | ((x & 0xaaaaaaaau) >> 1);
 }
 
 // Sobol's dimension 1, whose generator matrix is Pascal's triangle mod 2: column j
-// (index bit j) is c_j, c_0 = 2^31, c_(j+1) = c_j xor (c_j >> 1); dimension 0 is van
-// der Corput's, column j = 2^(31 - j): the index's bits mirrored. Both are kept
-// mirrored here (bit 31 - k of the fraction at bit k), the form the scramble works
-// on: dimension 0 is then the index itself, dimension 1 the sum of the mirrored
-// columns of the index's bits, a byte at a time from tables of every byte's sum.
-struct ByteColumns {
-    std::uint32_t sum[4][256];
-};
-constexpr ByteColumns mirrored_dimension1_tables() {
-    ByteColumns t{};
-    std::uint32_t column = 1u << 31, mirrored[32] = {};
-    for (int j = 0; j < 32; ++j, column ^= column >> 1)
-        for (int k = 0; k < 32; ++k)
-            if (column & (1u << k)) mirrored[j] |= 1u << (31 - k);
-    for (int b = 0; b < 4; ++b)
-        for (int byte = 0; byte < 256; ++byte)
-            for (int k = 0; k < 8; ++k)
-                if (byte & (1 << k)) t.sum[b][byte] ^= mirrored[8 * b + k];
-    return t;
-}
-inline constexpr ByteColumns kMirroredDimension1 = mirrored_dimension1_tables();
-inline std::uint32_t mirrored_dimension1(std::uint32_t i) {
-    const auto& t = kMirroredDimension1.sum;
-    return t[0][i & 255] ^ t[1][(i >> 8) & 255] ^ t[2][(i >> 16) & 255] ^ t[3][i >> 24];
+// (index bit j) is c_j, c_0 = 2^31, c_(j+1) = c_j xor (c_j >> 1), so bit 31 - k of c_j
+// is C(j, k) mod 2; dimension 0 is van der Corput's, column j = 2^(31 - j): the
+// index's bits mirrored. Both are kept mirrored here (bit 31 - k of the fraction at
+// bit k), the form the scramble works on: dimension 0 is then the index itself, and
+// bit k of dimension 1 the xor of the index's bits j with C(j, k) odd, that is (Lucas'
+// theorem) with every bit of k set in j: a sum over supersets, one step per bit of k.
+template <class U32>
+U32 mirrored_dimension1(U32 i) {
+    i ^= (i >> 1) & 0x55555555u;
+    i ^= (i >> 2) & 0x33333333u;
+    i ^= (i >> 4) & 0x0f0f0f0fu;
+    i ^= (i >> 8) & 0x00ff00ffu;
+    return i ^ ((i >> 16) & 0x0000ffffu);
 }
 
 // A nested uniform scramble (Owen's), on mirrored bits: each bit of the fraction is
 // flipped or not by a hash of the bits above it, so on the mirrored bits every bit
 // depends only on the bits below it. Adding, multiplying by an odd number and
 // xoring with a multiple by an even number are such maps.
-inline std::uint32_t mirrored_owen_scramble(std::uint32_t x, std::uint32_t seed) {
+template <class U32>
+U32 mirrored_owen_scramble(U32 x, U32 seed) {
     x += seed;
     x *= (seed >> 1) | 1u;
     x ^= x * 0x9e3779b8u;
@@ -73,6 +77,42 @@ inline std::uint32_t mirrored_owen_scramble(std::uint32_t x, std::uint32_t seed)
     x ^= x * 0xbf58476cu;
     x ^= x * 0x7f4a7c14u;
     return x;
+}
+
+template <class Real>
+struct PairOf {
+    Real u1, u2;
+};
+
+// Numbers as Bits holds them: the types U64 and U32, low() the low 32 bits of a U64,
+// wide() a U32 as a U64, real() a U64 (below 2^53) as a double, exactly.
+struct ScalarBits {
+    using U64 = std::uint64_t;
+    using U32 = std::uint32_t;
+    static U32 low(U64 x) { return static_cast<U32>(x); }
+    static U64 wide(U32 x) { return x; }
+    static double real(U64 x) { return static_cast<double>(x); }
+};
+
+// Dimensions (2 pair, 2 pair + 1) of a pass's point for the pixel of key `key`, the
+// pass's bits mirrored in `mirrored_pass`: a shuffled, scrambled (0,2)-sequence point.
+template <class Bits, class U64 = typename Bits::U64>
+auto point(U64 key, U64 mirrored_pass, U64 pair) {
+    using U32 = typename Bits::U32;
+    // The pair's hash: its low half shuffles the index (an Owen scramble of its
+    // mirrored bits: passes 0 .. 2^m - 1 stay a block of 2^m consecutive points), its
+    // high half, and that of an odd multiple, seed the two coordinates' scrambles.
+    const U64 hash = splitmix_mix(key + pair * kSplitMixIncrement);
+    const U64 other = hash * 0xd6e8feb86659fd93ULL;
+    const U32 index = reverse_bits(mirrored_owen_scramble(Bits::low(mirrored_pass), Bits::low(hash)));
+    // A coordinate from its mirrored bits and its scramble's seed; the 21 bits below
+    // the sequence's 32 are random, as a full scramble makes them.
+    auto coordinate = [&](U32 mirrored, U64 seed, int low_bits_shift) {
+        const U32 scrambled = reverse_bits(mirrored_owen_scramble(mirrored, Bits::low(seed)));
+        return Bits::real((Bits::wide(scrambled) << 21) | ((other >> low_bits_shift) & 0x1fffffu)) * 0x1.0p-53;
+    };
+    using Real = decltype(coordinate(index, hash, 0));
+    return PairOf<Real>{coordinate(index, hash >> 32, 21), coordinate(mirrored_dimension1(index), other >> 32, 0)};
 }
 
 }  // namespace sobol
@@ -99,8 +139,27 @@ public:
     std::uint64_t next_u64() { return mix(state_ += kIncrement); }
     // Uniform in [0, 1): the top 53 bits make every double exactly representable.
     double uniform() {
-        if (sampler_ == Sampler::Sobol) return sobol_uniform(key_, mirrored_pass_, state_++);
+        if (sampler_ == Sampler::Sobol) {
+            const std::uint64_t dimension = state_++;
+            const Pair p = sobol::point<sobol::ScalarBits>(key_, mirrored_pass_, dimension >> 1);
+            return dimension & 1 ? p.u2 : p.u1;
+        }
         return static_cast<double>(next_u64() >> 11) * 0x1.0p-53;
+    }
+
+    // Two numbers that make one 2-D sample together (a direction, a point on a disk
+    // or a sphere), in this order: uniform() twice for independent numbers; the
+    // sobol sampler takes the next whole pair of dimensions (2j, 2j + 1), skipping
+    // one if need be, so that the pair is stratified as a pair.
+    using Pair = sobol::PairOf<double>;
+    Pair uniform2() {
+        if (sampler_ == Sampler::Sobol) {
+            state_ += state_ & 1;  // to the next even dimension
+            state_ += 2;
+            return sobol::point<sobol::ScalarBits>(key_, mirrored_pass_, (state_ >> 1) - 1);
+        }
+        const double u1 = uniform();
+        return {u1, uniform()};
     }
 
     // The light subpath's numbers: the sobol sampler gives them dimensions of their
@@ -108,26 +167,6 @@ public:
     // numbers are stratified whatever the length of the eye subpath before it.
     void begin_light_subpath() {
         if (sampler_ == Sampler::Sobol) key_ = mix(key_ ^ 0x2545f4914f6cdd1dULL), state_ = 0;
-    }
-
-    // Dimension `dimension` of a pass's point for the pixel of key `key`, the pass's
-    // bits mirrored in `mirrored_pass`: the pair of dimensions (2j, 2j + 1) is a
-    // shuffled, scrambled (0,2)-sequence point.
-    static double sobol_uniform(std::uint64_t key, std::uint64_t mirrored_pass, std::uint64_t dimension) {
-        // The pair's hash: its low half shuffles the index (an Owen scramble of its
-        // mirrored bits: passes 0 .. 2^m - 1 stay a block of 2^m consecutive points),
-        // its high half, and that of an odd multiple, seed the two coordinates' scrambles.
-        const std::uint64_t pair = mix(key + (dimension >> 1) * kIncrement);
-        const std::uint64_t other = pair * 0xd6e8feb86659fd93ULL;
-        const std::uint32_t index = sobol::reverse_bits(sobol::mirrored_owen_scramble(
-            static_cast<std::uint32_t>(mirrored_pass), static_cast<std::uint32_t>(pair)));
-        const bool second = dimension & 1;
-        const std::uint32_t x = second ? sobol::mirrored_dimension1(index) : index;  // mirrored
-        const std::uint32_t scrambled = sobol::reverse_bits(
-            sobol::mirrored_owen_scramble(x, static_cast<std::uint32_t>((second ? other : pair) >> 32)));
-        // The 21 bits below the sequence's 32: random, as a full scramble makes them.
-        return static_cast<double>((std::uint64_t(scrambled) << 21) | ((other >> (second ? 0 : 21)) & 0x1fffff)) *
-               0x1.0p-53;
     }
 
     // The whole state, for four streams in one register (LaneRng, engine/lanes.h), and
@@ -139,13 +178,8 @@ public:
     };
     State state() const { return {state_, key_, mirrored_pass_, sampler_}; }
     static Rng with_state(const State& s) { return Rng(s); }
-    static constexpr std::uint64_t kIncrement = 0x9e3779b97f4a7c15ULL;
-
-    static std::uint64_t mix(std::uint64_t z) {
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        return z ^ (z >> 31);
-    }
+    static constexpr std::uint64_t kIncrement = kSplitMixIncrement;
+    static std::uint64_t mix(std::uint64_t z) { return splitmix_mix(z); }
 
 private:
     explicit Rng(const State& s) : state_(s.counter), key_(s.key), mirrored_pass_(s.mirrored_pass), sampler_(s.sampler) {}

@@ -144,7 +144,8 @@ void extend_subpath(const SceneLanes& lanes, const Camera& camera, SampleContext
         if (kind == SubpathKind::Eye && v.size() >= max_vertices) return;
 
         if (!roulette_step(q, ctx.rng, beta)) return;
-        const double u1 = ctx.rng.uniform(), u2 = ctx.rng.uniform(), u3 = ctx.rng.uniform();
+        const auto [u1, u2] = ctx.rng.uniform2();
+        const double u3 = ctx.rng.uniform();
         const BsdfSample bs = sample_bsdf(surface, x.n, x.wo, u1, u2, u3, kind);
         if (!(bs.pdf_w > 0)) return;
         // The previous vertex's reverse pdf: for a specular surface its choice
@@ -801,7 +802,8 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
         // and glass one lane at a time.
         ended |= uniform_where(rng, ~ended) >= q;
         const LaneMask going = ~ended;
-        const Lanes u1 = uniform_where(rng, going), u2 = uniform_where(rng, going), u3 = uniform_where(rng, going);
+        const auto [u1, u2] = uniform2_where(rng, going);
+        const Lanes u3 = uniform_where(rng, going);
         const LaneVec3 local = sample_cosine_hemisphere(u1, u2);
         LaneVec3 wi = to_world_around(n_side, local);
         Lanes bs_pdf = select(local.z > 0, local.z / kPi, splat(0.0));

@@ -11,7 +11,7 @@ LaneVec3 CameraLanes::sensor_point(const Camera& c, Lanes fx, Lanes fy) {
 
 LaneVec3 CameraLanes::sample_lens(const Camera& c, LaneRng& rng) {
     if (c.is_pinhole()) return {splat(c.lens_center_.x), splat(c.lens_center_.y), splat(c.lens_center_.z)};
-    const Lanes u1 = rng.uniform(), u2 = rng.uniform();
+    const auto [u1, u2] = rng.uniform2();
     const LaneVec3 d = sample_uniform_disk(u1, u2) * c.lens_radius_;
     return c.lens_center_ + c.right_ * d.x + c.up_ * d.y;
 }

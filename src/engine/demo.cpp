@@ -106,7 +106,8 @@ std::vector<SurfacePoint> surface_points(const Scene& scene, const Camera& camer
     while (points.size() < n) {
         const Vec3 o{lo.x + (hi.x - lo.x) * rng.uniform(), lo.y + (hi.y - lo.y) * rng.uniform(),
                      lo.z + (hi.z - lo.z) * rng.uniform()};
-        const Vec3 d = sample_uniform_sphere(rng.uniform(), rng.uniform());
+        const auto [u1, u2] = rng.uniform2();
+        const Vec3 d = sample_uniform_sphere(u1, u2);
         if (const auto hit = scene.intersect(o, d, -1)) points.push_back({hit->position, hit->normal, d, hit->sphere});
     }
     return points;
@@ -410,7 +411,8 @@ std::shared_ptr<Rays> rays_from(const std::vector<SurfacePoint>& points, Rng& rn
     for (int i = 0; i < kItems; ++i) {
         const SurfacePoint& p = points[i];
         const Vec3 side = glm::dot(p.incoming, p.n) < 0 ? p.n : -p.n;
-        Vec3 d = sample_uniform_sphere(rng.uniform(), rng.uniform());
+        const auto [u1, u2] = rng.uniform2();
+        Vec3 d = sample_uniform_sphere(u1, u2);
         if (glm::dot(d, side) < 0) d = -d;
         r->rays[i] = {p.p, d, p.sphere};
     }

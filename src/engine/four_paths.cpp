@@ -81,7 +81,8 @@ void path_trace_row(const SceneLanes& lanes, const Camera& camera, RowContext& r
             const Lanes inv_q = 1.0 / q;
             throughput = {throughput.x * inv_q, throughput.y * inv_q, throughput.z * inv_q};
         }
-        const Lanes u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
+        const auto [u1, u2] = rng.uniform2();
+        const Lanes u3 = rng.uniform();
         // sample_bsdf(): diffuse in every lane, then mirror and glass one lane at a time.
         const LaneVec3 wo{-dir.x, -dir.y, -dir.z};
         const LaneMask n_faces_wo = (wo.x * n.x + wo.y * n.y + wo.z * n.z) > 0;

@@ -19,7 +19,7 @@ struct CameraRays {
     Lanes weight;
 };
 inline CameraRays sample_camera_rays(const Camera& camera, Lanes px, Lanes py, LaneRng& rng) {
-    const Lanes u = rng.uniform(), v = rng.uniform();
+    const auto [u, v] = rng.uniform2();
     const LaneVec3 x_sensor = CameraLanes::sensor_point(camera, px + u, py + v);
     const LaneVec3 x0 = CameraLanes::sample_lens(camera, rng);
     const LaneVec3 dir = normalize(CameraLanes::focus_point(camera, x_sensor) - x0);

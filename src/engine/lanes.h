@@ -148,26 +148,40 @@ inline void transpose(const double* const rows[4], Lanes out[4]) {
     out[3] = __builtin_shuffle(t1, t3, Index{2, 3, 6, 7});
 }
 
-// Rng::uniform() of four streams at once: lane k draws what an Rng with state
-// {state[k], key[k], mirrored_pass[k], sampler} would draw. The independent sampler's
-// SplitMix64 (core/rng.h) runs in the lanes; the sobol sampler's points, one lane
-// after the other.
+// The sobol sampler's numbers (core/rng.h) as four lanes of bits hold them.
+struct LaneSobolBits {
+    using U64 = LaneBits;
+    using U32 = std::uint32_t __attribute__((vector_size(4 * sizeof(std::uint32_t))));
+    static U32 low(U64 x) { return __builtin_convertvector(x, U32); }
+    static U64 wide(U32 x) { return __builtin_convertvector(x, U64); }
+    static Lanes real(U64 x) { return __builtin_convertvector(x, Lanes); }
+};
+
+// Rng::uniform() and Rng::uniform2() of four streams at once: lane k draws what an
+// Rng with state {state[k], key[k], mirrored_pass[k], sampler} would draw, with the
+// same arithmetic in the lanes.
 struct LaneRng {
     LaneBits state;
     LaneBits key{}, mirrored_pass{};
     Sampler sampler = Sampler::Independent;
+    using Pair = sobol::PairOf<Lanes>;
     Lanes uniform() {
         if (sampler == Sampler::Sobol) {
-            Lanes u;
-            for (int k = 0; k < 4; ++k) u[k] = Rng::sobol_uniform(key[k], mirrored_pass[k], state[k]++);
-            return u;
+            const LaneBits dimension = state;
+            state += 1;
+            const Pair p = sobol::point<LaneSobolBits>(key, mirrored_pass, dimension >> 1);
+            return select((dimension & 1) != 0, p.u2, p.u1);
         }
         state += Rng::kIncrement;
-        LaneBits z = state;
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        z = z ^ (z >> 31);
-        return __builtin_convertvector(z >> 11, Lanes) * 0x1.0p-53;
+        return __builtin_convertvector(splitmix_mix(state) >> 11, Lanes) * 0x1.0p-53;
+    }
+    Pair uniform2() {
+        if (sampler == Sampler::Sobol) {
+            state += (state & 1) + 2;  // the next whole pair of dimensions
+            return sobol::point<LaneSobolBits>(key, mirrored_pass, (state >> 1) - 1);
+        }
+        const Lanes u1 = uniform();
+        return {u1, uniform()};
     }
 };
 

@@ -199,7 +199,8 @@ void light_trace_row(const LightTracerEngineContext& lt, RowContext& row, Vec3* 
         const Lanes q = roulette ? surface[1] : splat(1.0);
         ended |= uniform_where(rng, ~ended) >= q;
         const LaneMask going = ~ended;
-        const Lanes u1 = uniform_where(rng, going), u2 = uniform_where(rng, going), u3 = uniform_where(rng, going);
+        const auto [u1, u2] = uniform2_where(rng, going);
+        const Lanes u3 = uniform_where(rng, going);
         const LaneVec3 n_side = select3(dot(wo, n) > 0, n, negate(n));
         LaneVec3 wi = to_world_around(n_side, sample_cosine_hemisphere(u1, u2));
         LaneVec3 weight{rho[0], rho[1], rho[2]};

@@ -89,5 +89,12 @@ inline Lanes uniform_where(LaneRng& rng, LaneMask draw) {
     rng.state = (LaneBits)select(draw, (Lanes)rng.state, (Lanes)before);
     return u;
 }
+// LaneRng::uniform2() for the lanes in `draw`.
+inline LaneRng::Pair uniform2_where(LaneRng& rng, LaneMask draw) {
+    const LaneBits before = rng.state;
+    const LaneRng::Pair u = rng.uniform2();
+    rng.state = (LaneBits)select(draw, (Lanes)rng.state, (Lanes)before);
+    return u;
+}
 
 }  // namespace edubpt

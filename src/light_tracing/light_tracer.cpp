@@ -43,7 +43,8 @@ LightPoint sample_light_point(const Scene& scene, const LightSampler& lights, Rn
     LightPoint y;
     y.sphere = lights.choose(rng.uniform());
     const Sphere& s = scene.spheres[y.sphere];
-    y.n = sample_uniform_sphere(rng.uniform(), rng.uniform());  // uniform on the sphere
+    const auto [u1, u2] = rng.uniform2();
+    y.n = sample_uniform_sphere(u1, u2);  // uniform on the sphere
     y.p = s.center + y.n * s.radius;
     y.n_emit = emitting_normal(s, y.n);
     y.pdf_a = lights.position_pdf_a(y.sphere);  // choice * 1 / (4 pi R^2)
@@ -56,7 +57,8 @@ LightSubpathStart start_light_subpath(const Scene& scene, const LightSampler& li
     LightSubpathStart start;
     rng.begin_light_subpath();  // a stratified sampler's own dimensions (chapter 10)
     start.y0 = sample_light_point(scene, lights, rng);
-    const Vec3 local = sample_cosine_hemisphere(rng.uniform(), rng.uniform());
+    const auto [u1, u2] = rng.uniform2();
+    const Vec3 local = sample_cosine_hemisphere(u1, u2);
     start.dir = Frame(start.y0.n_emit).to_world(local);
     start.pdf_w = cosine_hemisphere_pdf_w(local.z);
     // Le cos / (p_A(y0) cos / pi): the cosines cancel.
@@ -72,7 +74,8 @@ LightSubpathStart start_light_subpath(const Scene& scene, const LightSampler& li
 bool scatter_light_subpath(const Scene& scene, const Hit& hit, Vec3& dir, Vec3& beta, Rng& rng) {
     const Sphere& s = scene.spheres[hit.sphere];
     if (!roulette_step(roulette_probability(scene, s), rng, beta)) return false;
-    const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
+    const auto [u1, u2] = rng.uniform2();
+    const double u3 = rng.uniform();
     const BsdfSample bs = sample_bsdf(s, hit.normal, -dir, u1, u2, u3, SubpathKind::Light);
     beta *= bs.weight;
     dir = bs.wi;

@@ -39,7 +39,7 @@ void uniform_weights_under_a_sky() {
         for (long k = 0; k < n; ++k) {
             double F = 0;
             for (std::size_t i = 0; i < 2; ++i) {
-                const double x = i == 0 ? s.sample_light(rng.uniform()) : s.sample_lobe(rng.uniform(), rng.uniform());
+                const double x = s.sample(static_cast<int>(i), rng);
                 const std::array<double, 2> pdfs{s.light_pdf(x), s.lobe_pdf(x)};
                 const double fx = s.lobe_pdf(x) * (s.light_pdf(x) + sky);
                 const double w = row == 0 ? heuristic_weight(Heuristic::Uniform, pdfs, i) : 0.5;

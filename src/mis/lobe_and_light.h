@@ -42,6 +42,12 @@ struct LobeAndLight {
         const double t = 1 - std::pow(1 - u1, 1 / (sharpness + 1));
         return (u2 < 0.5 ? -t : t) * lobe_half_width;
     }
+    // A sample of technique 0 or 1.
+    double sample(int technique, Rng& rng) const {
+        if (technique == 0) return sample_light(rng.uniform());
+        const auto [u1, u2] = rng.uniform2();
+        return sample_lobe(u1, u2);
+    }
 
     // The exact integral: the lobe's probability of landing on the light, over w.
     double lobe_cdf(double x) const {
@@ -62,8 +68,7 @@ struct LobeAndLight {
 inline double single_estimate(const LobeAndLight& s, int technique, Rng& rng) {
     double sum = 0;
     for (int k = 0; k < 2; ++k) {
-        const double x = technique == 0 ? s.sample_light(rng.uniform())
-                                        : s.sample_lobe(rng.uniform(), rng.uniform());
+        const double x = s.sample(technique, rng);
         const double p = technique == 0 ? s.light_pdf(x) : s.lobe_pdf(x);
         if (p > 0) sum += s.f(x) / p;
     }
@@ -73,7 +78,7 @@ inline double single_estimate(const LobeAndLight& s, int technique, Rng& rng) {
 inline double mis_estimate(const LobeAndLight& s, Heuristic h, Rng& rng) {
     double sum = 0;
     for (std::size_t i = 0; i < 2; ++i) {
-        const double x = i == 0 ? s.sample_light(rng.uniform()) : s.sample_lobe(rng.uniform(), rng.uniform());
+        const double x = s.sample(static_cast<int>(i), rng);
         const std::array<double, 2> pdfs{s.light_pdf(x), s.lobe_pdf(x)};  // n_k p_k, n_k = 1
         const double fx = s.f(x);
         if (fx != 0) sum += heuristic_weight(h, pdfs, i) * fx / pdfs[i];

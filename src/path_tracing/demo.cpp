@@ -116,7 +116,8 @@ int main() {
         SampleContext ctx{Rng(1, 0), counters, splats, 0};
         double sum = 0, sum_sq = 0;
         for (int i = 0; i < n; ++i) {
-            const Vec3 dir = sample_uniform_sphere(ctx.rng.uniform(), ctx.rng.uniform());
+            const auto [u1, u2] = ctx.rng.uniform2();
+            const Vec3 dir = sample_uniform_sphere(u1, u2);
             const double L = trace_radiance(scene, Vec3{10, -20, 5}, dir, -1, Vec3(1.0), 0, ctx).y;
             sum += L;
             sum_sq += L * L;

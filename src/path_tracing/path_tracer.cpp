@@ -47,7 +47,8 @@ bool continue_path(const Scene& scene, const Hit& hit, PathState& path, Rng& rng
     if (settings.max_path_length > 0 && path.segments >= settings.max_path_length) return false;
     // Russian roulette (lecture 1.1), q = the largest reflectance.
     if (settings.russian_roulette && !roulette_step(continuation_probability(s), rng, path.throughput)) return false;
-    const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
+    const auto [u1, u2] = rng.uniform2();
+    const double u3 = rng.uniform();
     const BsdfSample bs = sample_bsdf(s, hit.normal, -path.ray.dir, u1, u2, u3, SubpathKind::Eye);
     path.throughput *= bs.weight;
     if (is_black(path.throughput)) return false;

@@ -26,7 +26,7 @@ struct CameraRay {
 // ANCHOR: sample_camera_ray
 inline CameraRay sample_camera_ray(const Camera& camera, double px, double py, Rng& rng) {
     // x_I uniform in the pixel (p = 1 / pixel area), x0 uniform on the lens.
-    const double u = rng.uniform(), v = rng.uniform();
+    const auto [u, v] = rng.uniform2();
     const Vec3 x_sensor = camera.sensor_point(px + u, py + v);
     const Vec3 x0 = camera.sample_lens(rng);
     const Vec3 dir = glm::normalize(camera.focus_point(x_sensor) - x0);

@@ -29,14 +29,19 @@ struct DirectionDistribution {
 };
 
 inline const DirectionDistribution kUniformSphere{
-    "uniform sphere", [](Rng& g) { return sample_uniform_sphere(g.uniform(), g.uniform()); },
+    "uniform sphere",
+    [](Rng& g) {
+        const auto [u1, u2] = g.uniform2();
+        return sample_uniform_sphere(u1, u2);
+    },
     [](const Vec3&) { return uniform_sphere_pdf_w(); }};
 // Cosine-weighted on the upper or the lower hemisphere, each with probability 1/2:
 // p_sigma = |cos theta| / (2 pi), so p_sigma_perp = 1 / (2 pi) is constant.
 inline const DirectionDistribution kTwoSidedCosine{
     "two-sided cosine",
     [](Rng& g) {
-        Vec3 w = sample_cosine_hemisphere(g.uniform(), g.uniform());
+        const auto [u1, u2] = g.uniform2();
+        Vec3 w = sample_cosine_hemisphere(u1, u2);
         if (g.uniform() < 0.5) w.z = -w.z;
         return w;
     },
@@ -68,7 +73,8 @@ struct DirectionsToSurface {
     Vec3 x, normal_x;
 
     Vec3 sample_direction(Rng& rng) const {
-        return Frame(normal_x).to_world(sample_cosine_hemisphere(rng.uniform(), rng.uniform()));
+        const auto [u1, u2] = rng.uniform2();
+        return Frame(normal_x).to_world(sample_cosine_hemisphere(u1, u2));
     }
     double pdf_w(const Vec3& w) const { return cosine_hemisphere_pdf_w(dot(w, normal_x)); }
     // The density of the hit point y (with normal n_y) over area.

@@ -57,7 +57,8 @@ inline RouletteEstimate furnace_estimate(const Furnace& furnace, double q, int m
     double throughput = 1;  // product of (f cos / p) / q over the bounces so far
     while (true) {
         const Vec3 n = -x;
-        const Vec3 d = Frame(n).to_world(sample_cosine_hemisphere(rng.uniform(), rng.uniform()));
+        const auto [u1, u2] = rng.uniform2();
+        const Vec3 d = Frame(n).to_world(sample_cosine_hemisphere(u1, u2));
         x = glm::normalize(x + d * (2 * glm::dot(d, n)));  // the chord of the unit sphere
         ++e.terms;
         if (x.z > 1 - 2 * furnace.emitting_fraction) e.value += throughput * furnace.emission;
