@@ -149,8 +149,8 @@ def original_rates(path):
     round_line = re.compile(r"^round (\d+): (\S+)\s+(original|lesson)\s+([\d.]+) M (.+?)/s\s+edubpt ([\d.]+) M "
                             r".+?/s\s+ratio ([\d.]+)")
     median = re.compile(r"^(\S+)\s+edubpt / (original|lesson): median ([\d.]+) \(range ([\d.]+)-([\d.]+)")
-    error = re.compile(r"^error: bdpt equal (samples|time)\s+original relMSE (\S+) \((\d+) spp(?: in ([\d.]+) s)?\)"
-                       r"\s+edubpt relMSE (\S+) \((\d+) spp\)\s+ratio (\S+)")
+    error = re.compile(r"^error: bdpt equal (samples|time(?!,)|time, sobol|samples, sobol)\s+"
+                       r"original relMSE (\S+) \((\d+) spp(?: in ([\d.]+) s)?\)\s+edubpt relMSE (\S+) \((\d+) spp\)\s+ratio (\S+)")
     found = matching_lines(path, machine=re.compile(r"^machine: (.*)$"), settings=re.compile(r"^settings: (.*)$"),
                            load=re.compile(r"^load: (.*)$"), reference=re.compile(r"^reference: (.*)$"),
                            round=round_line, median=median, error=error)
@@ -202,7 +202,9 @@ def original_summary(path):
     cog.outl("| BDPT, relMSE of luminance | the original | edubpt's engine | edubpt / original |")
     cog.outl("|---|---|---|---|")
     for kind, e in f.errors.items():
-        when = f"equal time ({e.seconds:.3g} s)" if kind == "time" else "equal samples"
+        when = f"equal time ({e.seconds:.3g} s)" if kind.startswith("time") else "equal samples"
+        if kind.endswith("sobol"):
+            when += ", sobol sampler"
         cog.outl(f"| {when} | {e.original:.3g} ({e.original_spp} spp) | {e.ours:.3g} ({e.ours_spp} spp) "
                  f"| **{e.ratio:.3f}** |")
 

@@ -165,23 +165,28 @@ struct LaneRng {
     LaneBits key{}, mirrored_pass{};
     Sampler sampler = Sampler::Independent;
     using Pair = sobol::PairOf<Lanes>;
+    // (The sobol sampler's numbers out of line, so that the independent ones inline.)
     Lanes uniform() {
-        if (sampler == Sampler::Sobol) {
-            const LaneBits dimension = state;
-            state += 1;
-            const Pair p = sobol::point<LaneSobolBits>(key, mirrored_pass, dimension >> 1);
-            return select((dimension & 1) != 0, p.u2, p.u1);
-        }
+        if (sampler == Sampler::Sobol) return sobol_uniform();
         state += Rng::kIncrement;
         return __builtin_convertvector(splitmix_mix(state) >> 11, Lanes) * 0x1.0p-53;
     }
     Pair uniform2() {
-        if (sampler == Sampler::Sobol) {
-            state += (state & 1) + 2;  // the next whole pair of dimensions
-            return sobol::point<LaneSobolBits>(key, mirrored_pass, (state >> 1) - 1);
-        }
+        if (sampler == Sampler::Sobol) return sobol_uniform2();
         const Lanes u1 = uniform();
         return {u1, uniform()};
+    }
+
+private:
+    [[gnu::noinline]] Lanes sobol_uniform() {
+        const LaneBits dimension = state;
+        state += 1;
+        const Pair p = sobol::point<LaneSobolBits>(key, mirrored_pass, dimension >> 1);
+        return select((dimension & 1) != 0, p.u2, p.u1);
+    }
+    [[gnu::noinline]] Pair sobol_uniform2() {
+        state += (state & 1) + 2;  // the next whole pair of dimensions
+        return sobol::point<LaneSobolBits>(key, mirrored_pass, (state >> 1) - 1);
     }
 };
 
