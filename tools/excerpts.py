@@ -567,11 +567,14 @@ class _Expressions(string.Formatter):
 
 def results_text(template):
     """`template` with its fields filled from chapter 10's files: C is the Cornell box's
-    results, S the small-light scene's (scene_results); also `sig2` (two significant
-    digits)."""
+    results, S the small-light scene's (scene_results); CS and SS their sampler studies
+    (sampler_results), sampler_rise(scene, algo, sobol) a sampler-study run's largest_rise; also
+    `sig2` (two significant digits)."""
     names = {"C": scene_results("cornell"), "S": scene_results("small-light-glass"), "sig2": sig2}
     if os.path.exists(os.path.join(ROOT, "chapters/results/cornell-sampler-summary.csv")):
-        names.update(CS=sampler_results("cornell"), SS=sampler_results("small-light-glass"))
+        names.update(CS=sampler_results("cornell"), SS=sampler_results("small-light-glass"),
+                     sampler_rise=lambda scene, algo, sobol=False: largest_rise(
+                         f"chapters/results/{scene}-sampler-convergence.csv", algo + (":sampler=sobol" if sobol else "")))
     for line in _Expressions(names).format(template).split("\n"):
         cog.outl(line)
 
