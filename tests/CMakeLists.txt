@@ -106,3 +106,11 @@ add_test(NAME "layers: the checker finds each include against the order"
          COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/layers_check.py)
 set_tests_properties("layers: includes run one way only" "layers: the checker finds each include against the order"
                      PROPERTIES LABELS "layers;quick")
+# The draw order (tools/check_draw_order.py): no call takes two random draws as its
+# arguments, whose order C++ leaves to the compiler; and the checker fails on each kind.
+add_test(NAME "draw order: no call takes two draws as arguments"
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/check_draw_order.py ${CMAKE_SOURCE_DIR})
+add_test(NAME "draw order: the checker finds each kind of unordered draw"
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/draw_order_check.py)
+set_tests_properties("draw order: no call takes two draws as arguments"
+                     "draw order: the checker finds each kind of unordered draw" PROPERTIES LABELS "layers;quick")
