@@ -6,7 +6,7 @@ import pathlib
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "support"))
-from file_tree import run_on_tree  # noqa: E402
+from file_tree import CheckerCases  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 CHECK = ROOT / "tools" / "check_code_shape.py"
@@ -18,21 +18,8 @@ def function(name, lines):
     return "\n".join([f"int {name}(int x) {{", *body, "    return x;", "}"]) + "\n"
 
 
-def check(files):
-    return run_on_tree(files, lambda root: [sys.executable, str(CHECK), "--root", str(root)])
-
-
-failures = []
-cases = 0
-
-
-def expect(what, files, code, text=""):
-    global cases
-    cases += 1
-    rc, out = check(files)
-    if rc != code or text not in out:
-        failures.append(f"{what}: expected exit {code} and {text!r}, got exit {rc}: {out.strip()}")
-
+cases = CheckerCases("code shape checker", lambda root: [sys.executable, str(CHECK), "--root", str(root)])
+expect = cases.expect
 
 expect("80 lines", {"src/a.cpp": function("eighty", 80)}, 0)
 expect("81 lines", {"src/a.cpp": function("eighty_one", 81)}, 1, "src/a.cpp:1: eighty_one is 81 lines (at most 80)")
@@ -47,7 +34,4 @@ expect("a key looked for by hand", {"src/j.cpp": 'auto at = line.find("\\"" + ke
 expect("a key in a comment", {"src/j.cpp": '// writes {\\"spp\\": 3}\n/* and {\\"seed\\": 1} */\nint x;\n'}, 0)
 expect("an error message with a quoted name", {"src/j.cpp": 'auto m = "run \\"" + label + "\\": unknown";\n'}, 0)
 
-for f in failures:
-    print(f)
-print(f"code shape checker: {cases - len(failures)} of {cases} cases as expected")
-sys.exit(1 if failures else 0)
+cases.finish()

@@ -8,7 +8,7 @@ import pathlib
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "support"))
-from file_tree import run_on_tree  # noqa: E402
+from file_tree import CheckerCases  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 CHECK = ROOT / "tools" / "check_draw_order.py"
@@ -25,19 +25,7 @@ CLEAN = {
         "}", ""]),
 }
 
-failures = []
-cases = 0
-
-
-def expect(what, planted, code, text):
-    global cases
-    cases += 1
-    files = dict(CLEAN)
-    files.update(planted)
-    rc, out = run_on_tree(files, lambda root: [sys.executable, str(CHECK), str(root)])
-    if rc != code or text not in out:
-        failures.append(f"{what}: expected exit {code} and {text!r}, got exit {rc}: {out.strip()}")
-
+cases = CheckerCases("draw order checker", lambda root: [sys.executable, str(CHECK), str(root)])
 
 CASES = [  # what is planted, {file: text}, and what the checker must say
     ("draws in a stated order", {}, 0, "draw order: 0 unordered draws"),
@@ -54,9 +42,6 @@ CASES = [  # what is planted, {file: text}, and what the checker must say
     ("the viewer", {"viewer/e.cpp": "p = pick(rng.uniform(),\n         rng.uniform());\n"}, 1, "viewer/e.cpp:1: two draws"),
 ]
 for what, planted, code, text in CASES:
-    expect(what, planted, code, text)
+    cases.expect(what, {**CLEAN, **planted}, code, text)
 
-for f in failures:
-    print(f)
-print(f"draw order checker: {cases - len(failures)} of {cases} cases as expected")
-sys.exit(1 if failures else 0)
+cases.finish()

@@ -7,7 +7,7 @@ import pathlib
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "support"))
-from file_tree import run_on_tree  # noqa: E402
+from file_tree import CheckerCases  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 CHECK = ROOT / "tools" / "check_layers.py"
@@ -31,23 +31,15 @@ CLEAN = {
 }
 
 
-def check(files):
-    return run_on_tree(files, lambda root: [sys.executable, str(CHECK), str(root)])
-
-
-failures = []
-cases = 0
+cases = CheckerCases("layers checker", lambda root: [sys.executable, str(CHECK), str(root)])
 
 
 def expect(what, planted, code, text):
-    global cases
-    cases += 1
+    """CLEAN with each {file: line} of `planted` added to its file."""
     files = dict(CLEAN)
     for path, line in planted.items():
         files[path] = files.get(path, "") + line
-    rc, out = check(files)
-    if rc != code or text not in out:
-        failures.append(f"{what}: expected exit {code} and {text!r}, got exit {rc}: {out.strip()}")
+    cases.expect(what, files, code, text)
 
 
 CASES = [  # what is planted, {file: include line}, and what the checker must say
@@ -74,7 +66,4 @@ CASES = [  # what is planted, {file: include line}, and what the checker must sa
 for what, planted, code, text in CASES:
     expect(what, {path: f'#include "{header}"\n' for path, header in planted.items()}, code, text)
 
-for f in failures:
-    print(f)
-print(f"layers checker: {cases - len(failures)} of {cases} cases as expected")
-sys.exit(1 if failures else 0)
+cases.finish()

@@ -2,6 +2,7 @@
 small tree of files written into a temporary directory."""
 import pathlib
 import subprocess
+import sys
 import tempfile
 
 
@@ -15,3 +16,24 @@ def run_on_tree(files, command):
             (root / path).write_text(text)
         r = subprocess.run(command(root), capture_output=True, text=True)
         return r.returncode, r.stdout + r.stderr
+
+
+class CheckerCases:
+    """The cases of one checker's test: expect() runs the checker, command(root), on a
+    tree and keeps a failure unless its exit status is `code` and its output holds
+    `text`; finish() prints the failures and the count, and exits 1 if there is any."""
+
+    def __init__(self, name, command):
+        self.name, self.command, self.count, self.failures = name, command, 0, []
+
+    def expect(self, what, files, code, text=""):
+        self.count += 1
+        rc, out = run_on_tree(files, self.command)
+        if rc != code or text not in out:
+            self.failures.append(f"{what}: expected exit {code} and {text!r}, got exit {rc}: {out.strip()}")
+
+    def finish(self):
+        for failure in self.failures:
+            print(failure)
+        print(f"{self.name}: {self.count - len(self.failures)} of {self.count} cases as expected")
+        sys.exit(1 if self.failures else 0)
