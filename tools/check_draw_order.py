@@ -21,6 +21,11 @@ COMMENT = re.compile(r"//[^\n]*|/\*.*?\*/", re.DOTALL)
 STRING = re.compile(r'"(?:\\.|[^"\\])*"')
 
 
+def blank(match):
+    """The matched text as spaces, its line breaks kept: offsets and lines stay."""
+    return re.sub(r"[^\n]", " ", match.group(0))
+
+
 def unordered_calls(text):
     """(offset, call text) of each call in `text` (comments and strings blanked)
     whose parentheses hold two draws."""
@@ -58,7 +63,6 @@ def main():
                 path = os.path.join(directory, name)
                 with open(path, encoding="utf-8") as f:
                     source = f.read()
-                blank = lambda m: re.sub(r"[^\n]", " ", m.group(0))  # keep offsets and lines
                 text = STRING.sub(blank, COMMENT.sub(blank, source))
                 for offset, call in unordered_calls(text):
                     line = text.count("\n", 0, offset) + 1

@@ -149,7 +149,7 @@ def original_rates(path):
     round_line = re.compile(r"^round (\d+): (\S+)\s+(original|lesson)\s+([\d.]+) M (.+?)/s\s+edubpt ([\d.]+) M "
                             r".+?/s\s+ratio ([\d.]+)")
     median = re.compile(r"^(\S+)\s+edubpt / (original|lesson): median ([\d.]+) \(range ([\d.]+)-([\d.]+)")
-    error = re.compile(r"^error: bdpt equal (samples|time(?!,)|time, sobol|samples, sobol)\s+"
+    error = re.compile(r"^error: bdpt equal ((?:samples|time)(?:, sobol)?)\s+"
                        r"original relMSE (\S+) \((\d+) spp(?: in ([\d.]+) s)?\)\s+edubpt relMSE (\S+) \((\d+) spp\)\s+ratio (\S+)")
     found = matching_lines(path, machine=re.compile(r"^machine: (.*)$"), settings=re.compile(r"^settings: (.*)$"),
                            load=re.compile(r"^load: (.*)$"), reference=re.compile(r"^reference: (.*)$"),

@@ -126,17 +126,17 @@ class Rng {
 public:
     // An independent stream (SplitMix64).
     explicit Rng(std::uint64_t seed, std::uint64_t stream = 0)
-        : state_(mix(seed ^ mix(stream + 0x632be59bd9b4e019ULL))) {}
+        : state_(splitmix_mix(seed ^ splitmix_mix(stream + 0x632be59bd9b4e019ULL))) {}
 
     // The stream of pixel `pixel` in pass `pass` by `sampler`: eye and light subpaths of
     // that pixel and pass draw from it, whichever thread runs them.
     static Rng for_pixel(Sampler sampler, std::uint64_t seed, std::uint64_t pass, std::uint64_t pixel) {
         if (sampler == Sampler::Independent) return Rng(seed, pixel_stream(pass, pixel));
-        return with_state({0, mix(seed ^ mix(pixel + 0x5851f42d4c957f2dULL)),
+        return with_state({0, splitmix_mix(seed ^ splitmix_mix(pixel + 0x5851f42d4c957f2dULL)),
                            sobol::reverse_bits(static_cast<std::uint32_t>(pass)), Sampler::Sobol});
     }
 
-    std::uint64_t next_u64() { return mix(state_ += kIncrement); }
+    std::uint64_t next_u64() { return splitmix_mix(state_ += kSplitMixIncrement); }
     // Uniform in [0, 1): the top 53 bits make every double exactly representable.
     double uniform() {
         if (sampler_ == Sampler::Sobol) {
@@ -154,9 +154,9 @@ public:
     using Pair = sobol::PairOf<double>;
     Pair uniform2() {
         if (sampler_ == Sampler::Sobol) {
-            state_ += state_ & 1;  // to the next even dimension
-            state_ += 2;
-            return sobol::point<sobol::ScalarBits>(key_, mirrored_pass_, (state_ >> 1) - 1);
+            const std::uint64_t pair = (state_ + 1) / 2;  // the next whole pair of dimensions
+            state_ = 2 * pair + 2;
+            return sobol::point<sobol::ScalarBits>(key_, mirrored_pass_, pair);
         }
         const double u1 = uniform();
         return {u1, uniform()};
@@ -166,7 +166,7 @@ public:
     // own (starting from 0 with another key), so that the light subpath's first
     // numbers are stratified whatever the length of the eye subpath before it.
     void begin_light_subpath() {
-        if (sampler_ == Sampler::Sobol) key_ = mix(key_ ^ 0x2545f4914f6cdd1dULL), state_ = 0;
+        if (sampler_ == Sampler::Sobol) key_ = splitmix_mix(key_ ^ 0x2545f4914f6cdd1dULL), state_ = 0;
     }
 
     // The whole state, for four streams in one register (LaneRng, engine/lanes.h), and
@@ -178,9 +178,6 @@ public:
     };
     State state() const { return {state_, key_, mirrored_pass_, sampler_}; }
     static Rng with_state(const State& s) { return Rng(s); }
-    static constexpr std::uint64_t kIncrement = kSplitMixIncrement;
-    static std::uint64_t mix(std::uint64_t z) { return splitmix_mix(z); }
-
 private:
     explicit Rng(const State& s) : state_(s.counter), key_(s.key), mirrored_pass_(s.mirrored_pass), sampler_(s.sampler) {}
     std::uint64_t state_;

@@ -168,7 +168,7 @@ struct LaneRng {
     // (The sobol sampler's numbers out of line, so that the independent ones inline.)
     Lanes uniform() {
         if (sampler == Sampler::Sobol) return sobol_uniform();
-        state += Rng::kIncrement;
+        state += kSplitMixIncrement;
         return __builtin_convertvector(splitmix_mix(state) >> 11, Lanes) * 0x1.0p-53;
     }
     Pair uniform2() {
@@ -185,8 +185,9 @@ private:
         return select((dimension & 1) != 0, p.u2, p.u1);
     }
     [[gnu::noinline]] Pair sobol_uniform2() {
-        state += (state & 1) + 2;  // the next whole pair of dimensions
-        return sobol::point<LaneSobolBits>(key, mirrored_pass, (state >> 1) - 1);
+        const LaneBits pair = (state + 1) / 2;  // the next whole pair of dimensions
+        state = 2 * pair + 2;
+        return sobol::point<LaneSobolBits>(key, mirrored_pass, pair);
     }
 };
 

@@ -82,19 +82,21 @@ inline void set_lane_stream(LaneRng& rng, int k, const Rng& stream) {
     rng.state[k] = s.counter, rng.key[k] = s.key, rng.mirrored_pass[k] = s.mirrored_pass;
     rng.sampler = s.sampler;
 }
-// LaneRng::uniform() for the lanes in `draw`; the others' streams stay where they are.
-inline Lanes uniform_where(LaneRng& rng, LaneMask draw) {
+// What draw_from(rng) draws, with only the lanes in `draw` moving on; the others'
+// streams stay where they are.
+template <class Draw>
+auto drawn_where(LaneRng& rng, LaneMask draw, Draw&& draw_from) {
     const LaneBits before = rng.state;
-    const Lanes u = rng.uniform();
+    const auto u = draw_from(rng);
     rng.state = (LaneBits)select(draw, (Lanes)rng.state, (Lanes)before);
     return u;
 }
-// LaneRng::uniform2() for the lanes in `draw`.
+// LaneRng::uniform() and uniform2() for the lanes in `draw`.
+inline Lanes uniform_where(LaneRng& rng, LaneMask draw) {
+    return drawn_where(rng, draw, [](LaneRng& r) { return r.uniform(); });
+}
 inline LaneRng::Pair uniform2_where(LaneRng& rng, LaneMask draw) {
-    const LaneBits before = rng.state;
-    const LaneRng::Pair u = rng.uniform2();
-    rng.state = (LaneBits)select(draw, (Lanes)rng.state, (Lanes)before);
-    return u;
+    return drawn_where(rng, draw, [](LaneRng& r) { return r.uniform2(); });
 }
 
 }  // namespace edubpt
