@@ -167,7 +167,7 @@ bool visible_by_roots(const Scene& scene, const Vec3& p, int a, const Vec3& q, i
     return true;
 }
 
-TEST_CASE("visibility is symmetric, also between two points of one huge wall, and four at a time the same") {
+TEST_CASE("visibility is symmetric, also between two points of one huge wall, and eight at a time the same") {
     const Scene scene = load_scene("scenes/cornell.toml");
     const SceneLanes scene_lanes(scene);
     Rng rng(21);
@@ -190,17 +190,18 @@ TEST_CASE("visibility is symmetric, also between two points of one huge wall, an
         // visible() decides by signs only; the definition finds the roots.
         CHECK(scene.visible(p, a, q, b) == visible_by_roots(scene, p, a, q, b));
         ++pairs;
-        // Four at a time: the same answer, whichever lane the segment is in, also
+        // Eight at a time: the same answer, whichever lane the segment is in, also
         // when the spheres that hold both ends are skipped.
         segments.push_back({p, a, q, b});
         const std::uint64_t enclosing = scene_lanes.enclosing_spheres(p, a) & scene_lanes.enclosing_spheres(q, b);
         with_enclosing.push_back({p, a, q, b, enclosing});
         skipped += std::popcount(enclosing);
-        if (segments.size() == 7) {  // not a multiple of four lanes
-            bool lanes[7], lanes_skipping[7];
-            scene_lanes.visible_segments(segments.data(), 7, lanes);
-            scene_lanes.visible_segments(with_enclosing.data(), 7, lanes_skipping);
-            for (int k = 0; k < 7; ++k) {
+        constexpr int kGroup = SceneLanes::kSegmentLanes + 5;  // a whole group of lanes and part of one
+        if (segments.size() == kGroup) {
+            bool lanes[kGroup], lanes_skipping[kGroup];
+            scene_lanes.visible_segments(segments.data(), kGroup, lanes);
+            scene_lanes.visible_segments(with_enclosing.data(), kGroup, lanes_skipping);
+            for (int k = 0; k < kGroup; ++k) {
                 const bool one = scene.visible(segments[k].p, segments[k].a, segments[k].q, segments[k].b);
                 CHECK(lanes[k] == one);
                 CHECK(lanes_skipping[k] == one);

@@ -285,7 +285,7 @@ def bench_table(path):
                  f"| {float(rays_per_second):.1f} M | {shares.get(name, '')} |")
     cog.outl(f"| bare `Scene::intersect` | | | {float(bares['rays']):.1f} M | 100 % |")
     cog.outl(f"| bare `SceneLanes::intersect_rays`, four at once | | | {float(bares['rays4']):.1f} M | 100 % |")
-    cog.outl(f"| bare `SceneLanes::visible_segments`, four at once | | | {float(bares['shadow']):.1f} M | 100 % |")
+    cog.outl(f"| bare `SceneLanes::visible_segments`, eight at once | | | {float(bares['shadow']):.1f} M | 100 % |")
     own, shadow, percent, most = rays
     cog.outl("")
     cog.outl(f"A BDPT sample casts {own} rays of its own and {shadow} shadow rays. At the bare rates (its own "

@@ -2,7 +2,7 @@
 // (src/bdpt/lesson.cpp) with four samples of a row in flight, one per AVX lane
 // (bdpt_row), the connections of four light vertices at once (LightGroup), the
 // MIS recurrence cached on the vertices (mis_partial_sums), and the shadow rays
-// tested four at a time (SceneLanes::visible_segments). tests/test_engine.cpp holds
+// tested eight at a time (SceneLanes::visible_segments). tests/test_engine.cpp holds
 // it to the lesson connection by connection; tests/test_bdpt.cpp holds its row
 // form to its one-sample form bit for bit.
 #include "engine/bdpt_engine.h"
@@ -406,7 +406,8 @@ struct Connection {
 // The connections that wait for their shadow rays: when the buffer is full, its
 // rays are cast and its contributions added, in the order they were made, so
 // that a sample's memory does not grow with the product of its subpaths' lengths.
-constexpr int kConnectionBatch = 2048;  // a multiple of 4: whole groups of segments
+constexpr int kSegmentLanes = SceneLanes::kSegmentLanes;  // segments tested at once
+constexpr int kConnectionBatch = 2048;  // a multiple of kSegmentLanes: whole groups of segments
 
 // Per-thread scratch space, reused from sample to sample.
 struct Scratch {
@@ -416,7 +417,7 @@ struct Scratch {
     std::vector<LensHit> lens_hits;
     std::vector<Connection> connections;
     std::vector<SceneLanes::SegmentRows> segments;  // connections[i]'s segment
-    std::vector<std::uint8_t> visible;          // bit k of visible[g]: connections[4 g + k]'s is
+    std::vector<std::uint8_t> visible;  // bit k of visible[g]: connections[kSegmentLanes g + k]'s is
 };
 Scratch& scratch() {
     thread_local Scratch per_thread;
@@ -524,12 +525,12 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
     // four light vertices at once, one per lane (LightGroup). t = 1, x the lens: W'
     // instead of a BSDF, onto whichever pixel y images. Each connection's contribution
     // and weight first, its visibility after, in batches of kConnectionBatch (flush:
-    // their shadow rays, four segments per AVX register (SceneLanes::visible_segments),
+    // their shadow rays, eight segments at once (SceneLanes::visible_segments),
     // then what the visible ones add, in order).
     if (sc.connections.empty()) [[unlikely]] {
         sc.connections.resize(kConnectionBatch);
         sc.segments.resize(kConnectionBatch);
-        sc.visible.resize(kConnectionBatch / 4);
+        sc.visible.resize(kConnectionBatch / kSegmentLanes);
     }
     Connection* const connections = sc.connections.data();
     SceneLanes::SegmentRows* const segments = sc.segments.data();
@@ -539,8 +540,8 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
         ctx.counters.rays += n_connections;
         ctx.counters.shadow_rays += n_connections;
         bc.scene_lanes.visible_segment_bits(segments, n_connections, visible);
-        for (int first = 0; first < n_connections; first += 4) {
-            for (std::uint64_t bits = visible[first / 4]; bits != 0; bits &= bits - 1) {
+        for (int first = 0; first < n_connections; first += kSegmentLanes) {
+            for (std::uint64_t bits = visible[first / kSegmentLanes]; bits != 0; bits &= bits - 1) {
                 const Connection& k = connections[first + std::countr_zero(bits)];
                 if (bc.settings.inspect) [[unlikely]] inspect(bc, k.s, k.t, light, eye, nullptr, k.c, k.w);
                 sink.add({k.s, k.t}, k.c, k.w, k.to_lens, k.px, k.py);

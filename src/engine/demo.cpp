@@ -373,7 +373,7 @@ void add_shadow_ray_kernels(Bench& b, const std::vector<SurfacePoint>& points) {
                             lanes.enclosing_spheres(p.p, p.sphere) & lanes.enclosing_spheres(q.p, q.sphere)};
     }
     b.kernels.push_back({"shadow_rays", "Scene::visible, one segment at a time",
-                         "SceneLanes::visible_segments, four at a time", "segment",
+                         "SceneLanes::visible_segments, eight at a time", "segment",
                          [&scene, segments]() -> std::size_t {
                              int n = 0;
                              for (const SceneLanes::Segment& s : segments->all)

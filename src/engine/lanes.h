@@ -110,6 +110,23 @@ inline Lanes lane_max(Lanes a, Lanes b) { return select(a < b, b, a); }
 inline Lanes lane_max(double a, Lanes b) { return lane_max(splat(a), b); }
 inline double lane_max(double a, double b) { return a < b ? b : a; }
 
+// Eight doubles: one AVX-512 register where the processor has them, two AVX
+// registers where not (the same code either way). For the shadow rays, whose
+// segments are all known before the first is tested (SceneLanes::visible_segments).
+using WideLanes = double __attribute__((vector_size(8 * sizeof(double))));
+using WideMask = std::int64_t __attribute__((vector_size(8 * sizeof(double))));  // -1 or 0
+inline std::uint64_t lane_bits(WideMask m) {
+#ifdef __AVX512DQ__
+    return static_cast<std::uint64_t>(_mm512_movepi64_mask((__m512i)m));
+#else
+    return lane_bits(LaneMask{m[0], m[1], m[2], m[3]}) | lane_bits(LaneMask{m[4], m[5], m[6], m[7]}) << 4;
+#endif
+}
+// Lanes lo then hi, as eight.
+inline WideLanes join(Lanes lo, Lanes hi) { return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7); }
+inline WideMask select_mask(WideMask m, WideMask a, WideMask b) { return (m & a) | (~m & b); }
+inline WideMask and_not(WideMask a, WideMask b) { return a & ~b; }
+
 // Four 3-vectors, one per lane.
 struct LaneVec3 {
     Lanes x, y, z;

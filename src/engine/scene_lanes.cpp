@@ -27,35 +27,36 @@ SceneLanes::SceneLanes(const Scene& scene) : scene_(scene) {
 
 namespace {
 
-// sphere_blocks_segment() (src/core/scene.cpp) in each lane, without its early
-// exits: the same operations on the same numbers, so the same answer bit for bit.
-LaneMask lane_sphere_blocks_segment(Lanes fx, Lanes fy, Lanes fz, const LaneVec3& d, Lanes c_p, Lanes c_q,
-                                    Lanes len2, Lanes end, LaneMask on_a, LaneMask on_b) {
-    const Lanes b = -(fx * d.x + fy * d.y + fz * d.z);
-    const Lanes margin = len2 - end;
-    const Lanes chord_from_p = b + b, chord_to_q = chord_from_p - len2;
-    const LaneMask from_a = (chord_from_p > margin) & (chord_from_p < end);
-    const LaneMask to_b = (chord_to_q > margin) & (chord_to_q < end);
-    const LaneMask crosses = c_p * c_q < 0;
-    const LaneMask passes = (c_p > 0) & (c_q > 0) & (b > 0) & (b < end) & (b * b > c_p * len2);
-    const LaneMask blocks = select_mask(on_a, and_not(from_a, on_b), select_mask(on_b, to_b, crosses | passes));
+// sphere_blocks_segment() (src/core/scene.cpp) in each lane (V: Lanes or
+// WideLanes, M its mask), without its early exits: the same operations on the same
+// numbers, so the same answer bit for bit. d = (dx, dy, dz).
+template <class V, class M>
+M lane_sphere_blocks_segment(V fx, V fy, V fz, V dx, V dy, V dz, V c_p, V c_q, V len2, V end, M on_a, M on_b) {
+    const V b = -(fx * dx + fy * dy + fz * dz);
+    const V margin = len2 - end;
+    const V chord_from_p = b + b, chord_to_q = chord_from_p - len2;
+    const M from_a = (chord_from_p > margin) & (chord_from_p < end);
+    const M to_b = (chord_to_q > margin) & (chord_to_q < end);
+    const M crosses = c_p * c_q < 0;
+    const M passes = (c_p > 0) & (c_q > 0) & (b > 0) & (b < end) & (b * b > c_p * len2);
+    const M blocks = select_mask(on_a, and_not(from_a, on_b), select_mask(on_b, to_b, crosses | passes));
     return and_not(blocks, ((c_p <= 0) | on_a) & ((c_q <= 0) | on_b));
 }
 
 // The same where neither end lies on the sphere (on_a, on_b false in every lane),
 // which is most spheres of most segments: then it is `crosses | passes`, and the
 // last test adds nothing, since either needs an end outside (c > 0).
-LaneMask lane_sphere_blocks_segment_between(Lanes fx, Lanes fy, Lanes fz, const LaneVec3& d, Lanes c_p,
-                                            Lanes c_q, Lanes len2, Lanes end) {
-    const Lanes b = -(fx * d.x + fy * d.y + fz * d.z);
-    const LaneMask crosses = c_p * c_q < 0;
-    const LaneMask passes = (c_p > 0) & (c_q > 0) & (b > 0) & (b < end) & (b * b > c_p * len2);
+template <class V>
+auto lane_sphere_blocks_segment_between(V fx, V fy, V fz, V dx, V dy, V dz, V c_p, V c_q, V len2, V end) {
+    const V b = -(fx * dx + fy * dy + fz * dz);
+    const auto crosses = c_p * c_q < 0;
+    const auto passes = (c_p > 0) & (c_q > 0) & (b > 0) & (b < end) & (b * b > c_p * len2);
     return crosses | passes;
 }
 
 // sphere_offset() (src/core/scene.cpp) in each lane.
-template <class R>
-Lanes lane_sphere_offset(Lanes fx, Lanes fy, Lanes fz, R r2) {
+template <class V, class R>
+V lane_sphere_offset(V fx, V fy, V fz, R r2) {
     return (fx * fx + fy * fy + fz * fz) - r2;
 }
 
@@ -237,58 +238,64 @@ template <class AnySegment, class OnGroup>
                                                                   OnGroup&& on_group) const {
     const std::vector<Sphere>& spheres = scene_.spheres;
     // The loop of Scene::visible() in each lane, without its early exits: a
-    // segment is blocked if any sphere blocks it.
+    // segment is blocked if any sphere blocks it. Eight segments at once, in
+    // WideLanes: the sphere tests have no division and no square root, so eight
+    // lanes in one AVX-512 register take the time of four in an AVX one.
     const int n_spheres = static_cast<int>(spheres.size());
     const std::uint64_t all = n_spheres >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << n_spheres) - 1;
-    for (int first = 0; first < n; first += 4) {
-        const double* p_rows[4];
-        const double* q_rows[4];
-        std::uint64_t enclosing = ~std::uint64_t(0);  // spheres that hold all four segments
-        for (int k = 0; k < 4; ++k) {
+    for (int first = 0; first < n; first += kSegmentLanes) {
+        const double* p_rows[kSegmentLanes];
+        const double* q_rows[kSegmentLanes];
+        std::uint64_t enclosing = ~std::uint64_t(0);  // spheres that hold all eight segments
+        for (int k = 0; k < kSegmentLanes; ++k) {
             const AnySegment& seg = segments[std::min(first + k, n - 1)];  // the last one again as padding
             p_rows[k] = p_row(seg), q_rows[k] = q_row(seg);
             enclosing &= seg.enclosing;
         }
-        Lanes pa[4], qb[4];
-        transpose(p_rows, pa);  // x, y, z, sphere of the four segments' first ends
-        transpose(q_rows, qb);
-        const LaneVec3 p{pa[0], pa[1], pa[2]}, q{qb[0], qb[1], qb[2]};
-        const Lanes a = pa[3], b = qb[3];
-        const LaneVec3 d = q - p;
-        const Lanes len2 = dot(d, d);
-        const Lanes end = len2 * (1.0 - 1e-9);
-        LaneMask blocked = ~(len2 > 0);
+        // x, y, z, sphere of the eight segments' first ends, and of their second:
+        // two 4 x 4 transposes each, joined.
+        Lanes p_lo[4], p_hi[4], q_lo[4], q_hi[4];
+        transpose(p_rows, p_lo), transpose(p_rows + 4, p_hi);
+        transpose(q_rows, q_lo), transpose(q_rows + 4, q_hi);
+        const WideLanes px = join(p_lo[0], p_hi[0]), py = join(p_lo[1], p_hi[1]), pz = join(p_lo[2], p_hi[2]);
+        const WideLanes qx = join(q_lo[0], q_hi[0]), qy = join(q_lo[1], q_hi[1]), qz = join(q_lo[2], q_hi[2]);
+        const WideLanes a = join(p_lo[3], p_hi[3]), b = join(q_lo[3], q_hi[3]);
+        const WideLanes dx = qx - px, dy = qy - py, dz = qz - pz;
+        const WideLanes len2 = dx * dx + dy * dy + dz * dz;  // dot(d, d), in GLM's order
+        const WideLanes end = len2 * (1.0 - 1e-9);
+        WideMask blocked = ~(len2 > 0);
         auto test = [&](int i) {
             const double r2 = r2_[i];
-            const Lanes fx = p.x - cx_[i], fy = p.y - cy_[i], fz = p.z - cz_[i];
-            const Lanes gx = q.x - cx_[i], gy = q.y - cy_[i], gz = q.z - cz_[i];
-            const Lanes index = splat(double(i));
-            const LaneMask on_a = index == a, on_b = index == b;
-            const Lanes c_p = lane_sphere_offset(fx, fy, fz, r2), c_q = lane_sphere_offset(gx, gy, gz, r2);
+            const WideLanes fx = px - cx_[i], fy = py - cy_[i], fz = pz - cz_[i];
+            const WideLanes gx = qx - cx_[i], gy = qy - cy_[i], gz = qz - cz_[i];
+            const double index = i;
+            const WideMask on_a = a == index, on_b = b == index;
+            const WideLanes c_p = lane_sphere_offset(fx, fy, fz, r2), c_q = lane_sphere_offset(gx, gy, gz, r2);
             if (lane_bits(on_a | on_b))
-                blocked |= lane_sphere_blocks_segment(fx, fy, fz, d, c_p, c_q, len2, end, on_a, on_b);
+                blocked |= lane_sphere_blocks_segment(fx, fy, fz, dx, dy, dz, c_p, c_q, len2, end, on_a, on_b);
             else
-                blocked |= lane_sphere_blocks_segment_between(fx, fy, fz, d, c_p, c_q, len2, end);
+                blocked |= lane_sphere_blocks_segment_between(fx, fy, fz, dx, dy, dz, c_p, c_q, len2, end);
         };
-        // Only the spheres that do not hold all four (in a box of walls, the few
+        // Only the spheres that do not hold all eight (in a box of walls, the few
         // inside it): their set bits, lowest first, as the loop of visible().
         for (std::uint64_t bits = all & ~enclosing; bits != 0; bits &= bits - 1) test(std::countr_zero(bits));
         for (int i = 64; i < n_spheres; ++i) test(i);
-        const unsigned in_range = n - first >= 4 ? 0xf : (1u << (n - first)) - 1;
+        const unsigned in_range = n - first >= kSegmentLanes ? 0xff : (1u << (n - first)) - 1;
         on_group(first, unsigned(~lane_bits(blocked)) & in_range);
     }
 }
 
 void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) const {
     for_visible_groups(segments, n, [&](int first, unsigned visible) {
-        for (int k = 0; k < 4 && first + k < n; ++k) result[first + k] = (visible >> k) & 1;
+        for (int k = 0; k < kSegmentLanes && first + k < n; ++k) result[first + k] = (visible >> k) & 1;
     });
 }
 
 // Out of line, as visible_segments(): a profile counts the shadow rays apart.
 [[gnu::noinline]] void SceneLanes::visible_segment_bits(const SegmentRows* segments, int n,
                                                         std::uint8_t* visible) const {
-    for_visible_groups(segments, n, [&](int first, unsigned bits) { visible[first / 4] = std::uint8_t(bits); });
+    for_visible_groups(segments, n,
+                       [&](int first, unsigned bits) { visible[first / kSegmentLanes] = std::uint8_t(bits); });
 }
 
 }  // namespace edubpt

@@ -1,7 +1,7 @@
 // The scene as the engine reads it (chapter "Making it fast"): the spheres'
 // centres and r^2 as structure of arrays, so that one ray is tested against four
 // spheres at once (one AVX register of doubles), and the scene's tests for four
-// rays, four points or four segments at once. Built from a scene once it is
+// rays, four points or eight segments at once. Built from a scene once it is
 // prepared (Scene::prepare); each function computes exactly what the one-ray,
 // one-point or one-segment function of src/core/scene.h computes, with the same
 // operations in the same order (tests/test_geometry.cpp compares them bit for bit).
@@ -46,13 +46,13 @@ public:
     // points that are sampled anew for every path: the lens, a light.
     std::optional<std::uint64_t> enclosing_ball(const Vec3& center, double radius, int on) const;
 
-    // Scene::visible() for n segments, four at a time in the lanes of an AVX register:
+    // Scene::visible() for n segments, kSegmentLanes at a time (WideLanes):
     // result[i] is exactly visible(segments[i].p, .a, .q, .b). For connections that
     // are all known before any of them is tested (the light tracers'; the BDPT's
     // through visible_segment_bits below).
     // The sphere indices are stored as doubles (exact: any int is), so that each end
     // is a row of four doubles (x, y, z, sphere) that visible_segments() turns into
-    // lanes with one transpose; int indices would need four more loads and
+    // lanes with transposes; int indices would need four more loads and
     // conversions per end and group.
     struct Segment {
         Vec3 p;
@@ -64,11 +64,13 @@ public:
         Segment(const Vec3& p_, int a_, const Vec3& q_, int b_, std::uint64_t enclosing_ = 0)
             : p(p_), a(a_), q(q_), b(b_), enclosing(enclosing_) {}
     };
+    static constexpr int kSegmentLanes = 8;
     void visible_segments(const Segment* segments, int n, bool* result) const;
     // The same for segments whose ends' rows of four doubles (x, y, z, sphere, as in
     // Segment) are elsewhere, e.g. in the BDPT's vertices, so that a connection need
-    // not copy them; and the answers as bits: bit k of visible[g] is segment 4 g + k's
-    // (0 past n), so that a caller loops over the visible ones without a branch each.
+    // not copy them; and the answers as bits: bit k of visible[g] is segment
+    // kSegmentLanes g + k's (0 past n), so that a caller loops over the visible ones
+    // without a branch each.
     struct SegmentRows {
         const double* p;
         const double* q;
