@@ -3,7 +3,7 @@
 the code states pass (one per statement, uniform2(), a braced list, a comment or a
 string that names two), and each call that takes two draws as arguments fails, with
 its file and line: a direct call, a call nested in another, one inside a lambda, one in
-one branch of ?:, and one in viewer/."""
+one branch of ?:, one in viewer/ and one in tests/."""
 import pathlib
 import sys
 
@@ -40,6 +40,7 @@ CASES = [  # what is planted, {file: text}, and what the checker must say
     ("one branch of ?:", {"src/d.h": "x = i == 0 ? light(rng.uniform()) : lobe(rng.uniform(), rng.uniform());\n"},
      1, "src/d.h:1: two draws"),
     ("the viewer", {"viewer/e.cpp": "p = pick(rng.uniform(),\n         rng.uniform());\n"}, 1, "viewer/e.cpp:1: two draws"),
+    ("a test", {"tests/test_f.cpp": "CHECK(a.uniform() == b.uniform());\n"}, 1, "tests/test_f.cpp:1: two draws"),
 ]
 for what, planted, code, text in CASES:
     cases.expect(what, {**CLEAN, **planted}, code, text)

@@ -50,7 +50,8 @@ TEST_CASE("every lens sample of a point on the object plane images to the same s
     const Camera camera(load_scene("scenes/cornell.toml").camera);
     Rng rng(11);
     for (int k = 0; k < 50; ++k) {
-        const Vec3 x_sensor = camera.sensor_point(640 * rng.uniform(), 480 * rng.uniform());
+        const auto [u, v] = rng.uniform2();
+        const Vec3 x_sensor = camera.sensor_point(640 * u, 480 * v);
         const Vec3 x_focus = camera.focus_point(x_sensor);
         for (int i = 0; i < 20; ++i) {
             const auto p = camera.project(random_lens_point(camera, rng), x_focus);
@@ -83,7 +84,8 @@ TEST_CASE("sensor points map back to their pixel") {
     Rng rng(5);
     for (int i = 0; i < 1000; ++i) {
         const int px = int(640 * rng.uniform()), py = int(480 * rng.uniform());
-        const Vec3 x_sensor = camera.sensor_point(px + rng.uniform(), py + rng.uniform());
+        const auto [u, v] = rng.uniform2();
+        const Vec3 x_sensor = camera.sensor_point(px + u, py + v);
         const Vec3 x0 = random_lens_point(camera, rng);
         const auto p = camera.project(x0, camera.focus_point(x_sensor));
         REQUIRE(p);

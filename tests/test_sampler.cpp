@@ -121,7 +121,8 @@ TEST_CASE("uniform2 draws a whole pair of dimensions, and two numbers in order f
         for (int d = 0; d < first; ++d) single.uniform();
         CHECK(p.u1 == single.uniform());
         CHECK(p.u2 == single.uniform());
-        CHECK(pair.uniform() == single.uniform());  // both go on from dimension first + 2
+        const double next = pair.uniform();  // both go on from dimension first + 2
+        CHECK(next == single.uniform());
     }
     Rng pair = Rng::for_pixel(Sampler::Independent, 3, 5, 11), single = pair;
     pair.uniform();

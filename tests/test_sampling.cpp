@@ -7,8 +7,10 @@
 #include "core/material.h"
 #include "core/sampling.h"
 #include "probability/chi2.h"
+#include "support/draws.h"
 
 using namespace edubpt;
+using namespace edubpt::testing;
 
 namespace {
 
@@ -38,7 +40,7 @@ TEST_CASE("cosine-weighted hemisphere sampling follows cos(theta)/pi") {
     Rng rng(11);
     const auto r = chi2::test_continuous(
         "cosine hemisphere", chi2::unit_hemisphere(),
-        [](Rng& g) { return sample_cosine_hemisphere(g.uniform(), g.uniform()); },
+        [](Rng& g) { return cosine_hemisphere_direction(g); },
         [](const Vec3& w) { return cosine_hemisphere_pdf_w(w.z); }, rng, settings());
     MESSAGE(r.message);
     CHECK(r.passed);
@@ -48,7 +50,7 @@ TEST_CASE("uniform sphere sampling follows 1/(4 pi)") {
     Rng rng(12);
     const auto r = chi2::test_continuous(
         "uniform sphere", chi2::unit_sphere(),
-        [](Rng& g) { return sample_uniform_sphere(g.uniform(), g.uniform()); },
+        [](Rng& g) { return uniform_sphere_direction(g); },
         [](const Vec3&) { return uniform_sphere_pdf_w(); }, rng, settings());
     MESSAGE(r.message);
     CHECK(r.passed);
@@ -60,7 +62,7 @@ TEST_CASE("the harness rejects a sampler whose pdf is wrong") {
     Rng rng(13);
     const auto a = chi2::test_continuous(
         "cosine samples, uniform pdf", chi2::unit_hemisphere(),
-        [](Rng& g) { return sample_cosine_hemisphere(g.uniform(), g.uniform()); },
+        [](Rng& g) { return cosine_hemisphere_direction(g); },
         [](const Vec3&) { return 1 / (2 * kPi); }, rng, settings(100000));
     MESSAGE(a.message);
     CHECK(!a.passed);
@@ -115,7 +117,8 @@ TEST_CASE("a sensor point drawn within a pixel is uniform over that pixel") {
         const auto r = chi2::test_continuous(
             "sensor point in pixel (" + std::to_string(px) + ", " + std::to_string(py) + ")", pixel,
             [&](Rng& g) {
-                const Vec3 d = camera.sensor_point(px + g.uniform(), py + g.uniform()) - cs.sensor_center;
+                const auto [u, v] = g.uniform2();
+                const Vec3 d = camera.sensor_point(px + u, py + v) - cs.sensor_center;
                 worst_off_plane = std::max(worst_off_plane, std::abs(dot(d, axis)));
                 return Vec3{dot(d, right), dot(d, up), 0};
             },
@@ -145,8 +148,9 @@ TEST_CASE("glass chooses reflection with the Fresnel probability, refraction wit
         const auto r = chi2::test_discrete(
             "glass at cos(theta_o) = " + std::to_string(c).substr(0, c < 0 ? 5 : 4), 2,
             [&](Rng& g) {
-                const BsdfSample bs = sample_bsdf(glass, n, wo, g.uniform(), g.uniform(), g.uniform(),
-                                                  SubpathKind::Eye);
+                const auto [u1, u2] = g.uniform2();
+                const double u3 = g.uniform();
+                const BsdfSample bs = sample_bsdf(glass, n, wo, u1, u2, u3, SubpathKind::Eye);
                 pdf_consistent &= bs.pdf_w == glass_choice_probability(glass, n, wo, bs.wi);
                 const bool reflected = dot(bs.wi, n) * dot(wo, n) > 0;
                 if (reflected == bs.refracted) return -1;  // inconsistent: counts as outside

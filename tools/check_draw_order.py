@@ -7,7 +7,7 @@ draws among its arguments.
 C++ leaves the order in which a call's arguments are evaluated to the compiler, so
 `f(rng.uniform(), rng.uniform())` gives one image with GCC and another elsewhere.
 The code draws a 2-D sample's two numbers with `rng.uniform2()` (src/core/rng.h), or
-one statement per draw. This reads every statement of src/ and viewer/ and reports a
+one statement per draw. This reads every statement of src/, viewer/ and tests/ and reports a
 call whose parentheses hold two or more `uniform(`/`uniform2(` calls (braces inside
 them excepted: a braced list is evaluated left to right), the innermost such call.
 Prints one line per call, `file:line: ...`, and exits 1 if there is any.
@@ -55,7 +55,7 @@ def unordered_calls(text):
 def main():
     root = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
     problems = 0
-    for folder in ("src", "viewer"):
+    for folder in ("src", "viewer", "tests"):
         for directory, _, files in os.walk(os.path.join(root, folder)):
             for name in sorted(files):
                 if not name.endswith((".h", ".cpp")):
