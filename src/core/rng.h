@@ -85,10 +85,12 @@ struct PairOf {
 };
 
 // Numbers as Bits holds them: the types U64 and U32, low() the low 32 bits of a U64,
-// wide() a U32 as a U64, real() a U64 (below 2^53) as a double, exactly.
+// wide() a U32 as a U64, real() a U64 (below 2^53) as a double, exactly, and
+// reverse() a U32's bits mirrored (reverse_bits).
 struct ScalarBits {
     using U64 = std::uint64_t;
     using U32 = std::uint32_t;
+    static U32 reverse(U32 x) { return reverse_bits(x); }
     static U32 low(U64 x) { return static_cast<U32>(x); }
     static U64 wide(U32 x) { return x; }
     static double real(U64 x) { return static_cast<double>(x); }
@@ -104,11 +106,11 @@ auto point(U64 key, U64 mirrored_pass, U64 pair) {
     // high half, and that of an odd multiple, seed the two coordinates' scrambles.
     const U64 hash = splitmix_mix(key + pair * kSplitMixIncrement);
     const U64 other = hash * 0xd6e8feb86659fd93ULL;
-    const U32 index = reverse_bits(mirrored_owen_scramble(Bits::low(mirrored_pass), Bits::low(hash)));
+    const U32 index = Bits::reverse(mirrored_owen_scramble(Bits::low(mirrored_pass), Bits::low(hash)));
     // A coordinate from its mirrored bits and its scramble's seed; the 21 bits below
     // the sequence's 32 are random, as a full scramble makes them.
     auto coordinate = [&](U32 mirrored, U64 seed, int low_bits_shift) {
-        const U32 scrambled = reverse_bits(mirrored_owen_scramble(mirrored, Bits::low(seed)));
+        const U32 scrambled = Bits::reverse(mirrored_owen_scramble(mirrored, Bits::low(seed)));
         return Bits::real((Bits::wide(scrambled) << 21) | ((other >> low_bits_shift) & 0x1fffffu)) * 0x1.0p-53;
     };
     using Real = decltype(coordinate(index, hash, 0));

@@ -169,6 +169,18 @@ inline void transpose(const double* const rows[4], Lanes out[4]) {
 struct LaneSobolBits {
     using U64 = LaneBits;
     using U32 = std::uint32_t __attribute__((vector_size(4 * sizeof(std::uint32_t))));
+    // reverse_bits() in the lanes. With GFNI, two instructions instead of some twenty:
+    // each byte's bits mirrored by one affine map over GF(2) (the matrix
+    // 0x8040201008040201, the identity's rows reversed), then each lane's four bytes
+    // reversed by one shuffle.
+    static U32 reverse(U32 x) {
+#ifdef __GFNI__
+        const __m128i bytes_mirrored = _mm_gf2p8affine_epi64_epi8((__m128i)x, _mm_set1_epi64x(0x8040201008040201), 0);
+        return (U32)_mm_shuffle_epi8(bytes_mirrored, _mm_setr_epi8(3, 2, 1, 0, 7, 6, 5, 4, 11, 10, 9, 8, 15, 14, 13, 12));
+#else
+        return sobol::reverse_bits(x);
+#endif
+    }
     static U32 low(U64 x) { return __builtin_convertvector(x, U32); }
     static U64 wide(U32 x) { return __builtin_convertvector(x, U64); }
     static Lanes real(U64 x) { return __builtin_convertvector(x, Lanes); }
