@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstddef>
+#include <cstring>
 #include <memory>
 #include <type_traits>
 
@@ -28,30 +29,31 @@ namespace edubpt {
 namespace {
 
 // ANCHOR: vertex
+// Six rows of four doubles first, each a 3-vector and a number, so that bdpt_row
+// writes a new vertex from the lanes with transposes, a row at a time (and the
+// shadow rays read the first row, SceneLanes::SegmentRows).
 struct Vertex {
     Vec3 p;              // position
-    // The sphere it lies on (sphere, below) as a double, after p: the row of four
-    // doubles that the shadow rays read (SceneLanes::SegmentRows).
-    double sphere_row = -1;
+    double sphere_row = -1;  // the sphere it lies on (sphere, below), as a double
     Vec3 n;              // outward normal (the lens: the camera axis)
-    Vec3 wo;             // unit direction to the previous vertex of its subpath
-    Vec3 beta;           // throughput up to this vertex, its own f excluded
     double pdf_fwd = 0;  // p_A of this vertex as its own subpath made it
-    double pdf_rev = 0;  // p_A of this vertex had the other subpath made it
+    Vec3 wo;             // unit direction to the previous vertex of its subpath
+    double inv_pdf_fwd = 0;  // 1 / pdf_fwd, for the ratios
+    Vec3 beta;           // throughput up to this vertex, its own f excluded
+    // For connections: the Russian roulette probability, the side a connection may
+    // leave on (the light's emitting side, a diffuse surface's side of wo, the
+    // lens's front), the throughput times f (Le, rho / pi; the lens: 1, W' comes at
+    // connection), and (connectible, below) whether it can be connected at all.
+    double q = 1;
+    Vec3 n_side;
     // p_A of the previous vertex had this (diffuse) vertex sampled it, Russian
     // roulette included: for a diffuse surface it does not depend on where the
     // path came from, so it is known before any connection.
     double prev_rev = 0;
-    double mis = 0;      // partial sum of the ratio recurrence (see mis_partial_sums)
-    double inv_pdf_fwd = 0;  // 1 / pdf_fwd, for the ratios
-    double inner = 0;    // the part of its side's sum a connection here does not change
-    // For connections: the side a connection may leave on (the light's emitting
-    // side, a diffuse surface's side of wo, the lens's front), the throughput
-    // times f (Le, rho / pi; the lens: 1, W' comes at connection), the Russian
-    // roulette probability, and whether it can be connected at all.
-    Vec3 n_side;
     Vec3 beta_f;
-    double q = 1;
+    double pdf_rev = 0;  // p_A of this vertex had the other subpath made it
+    double mis = 0;      // partial sum of the ratio recurrence (see mis_partial_sums)
+    double inner = 0;    // the part of its side's sum a connection here does not change
     int sphere = -1;
     std::uint64_t enclosing = 0;  // the spheres that hold p: no shadow ray tests them (chapter 9)
     VertexRole role = VertexRole::Surface;
@@ -61,7 +63,16 @@ struct Vertex {
     void set_sphere(int i) { sphere = i, sphere_row = i; }
 };
 // ANCHOR_END: vertex
-static_assert(offsetof(Vertex, sphere_row) == offsetof(Vertex, p) + 3 * sizeof(double));
+// The rows: each 3-vector with the number after it.
+static_assert(offsetof(Vertex, sphere_row) == offsetof(Vertex, p) + 3 * sizeof(double) &&
+              offsetof(Vertex, pdf_fwd) == offsetof(Vertex, n) + 3 * sizeof(double) &&
+              offsetof(Vertex, inv_pdf_fwd) == offsetof(Vertex, wo) + 3 * sizeof(double) &&
+              offsetof(Vertex, q) == offsetof(Vertex, beta) + 3 * sizeof(double) &&
+              offsetof(Vertex, prev_rev) == offsetof(Vertex, n_side) + 3 * sizeof(double) &&
+              offsetof(Vertex, pdf_rev) == offsetof(Vertex, beta_f) + 3 * sizeof(double));
+// bdpt_row writes every field of a vertex it adds (add_for_overwrite): a field added
+// here must be written there too.
+static_assert(sizeof(Vertex) == 6 * 4 * sizeof(double) + 40);
 
 // A subpath's vertices, kept from sample to sample (the storage only grows). Not a
 // std::vector: its emplace_back() is compiled out of line and zero-fills all of a
@@ -77,10 +88,14 @@ public:
     void clear() { size_ = 0; }
     // A new vertex (its fields' defaults) at the end; references to the others may move.
     Vertex& add() {
-        if (size_ == vertices_.size()) [[unlikely]] grow();
-        Vertex& x = vertices_[size_++];
+        Vertex& x = add_for_overwrite();
         x = Vertex{};
         return x;
+    }
+    // The same with whatever the vertex held before, for a caller that writes all of it.
+    Vertex& add_for_overwrite() {
+        if (size_ == vertices_.size()) [[unlikely]] grow();
+        return vertices_[size_++];
     }
 
 private:
@@ -778,21 +793,25 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
         const Lanes kept_prev_rev = select(specular, splat(0.0), prev_rev);
         const LaneVec3 kept_n_side = select3(specular, LaneVec3{}, n_side);
         const LaneVec3 kept_beta_f = select3(specular, LaneVec3{}, beta_f);
+        // Each lane's vertex as Vertex's six rows (the lanes transposed), then the rest.
+        Lanes vertex_rows[6][4];
+        transpose(position.x, position.y, position.z, sphere, vertex_rows[0]);  // p, sphere_row
+        transpose(n.x, n.y, n.z, pdf_fwd, vertex_rows[1]);
+        transpose(wo.x, wo.y, wo.z, inv_pdf_fwd, vertex_rows[2]);
+        transpose(beta.x, beta.y, beta.z, q, vertex_rows[3]);
+        transpose(kept_n_side.x, kept_n_side.y, kept_n_side.z, kept_prev_rev, vertex_rows[4]);
+        transpose(kept_beta_f.x, kept_beta_f.y, kept_beta_f.z, splat(0.0), vertex_rows[5]);  // pdf_rev: 0
+        constexpr std::size_t row_offset[6] = {offsetof(Vertex, p),  offsetof(Vertex, n),      offsetof(Vertex, wo),
+                                               offsetof(Vertex, beta), offsetof(Vertex, n_side), offsetof(Vertex, beta_f)};
         for (int k : lanes_in(~ended)) {
-            Vertex& x = path[k]->add();
-            x.p = lane(position, k);
-            x.n = lane(n, k);
-            x.wo = lane(wo, k);
-            x.beta = lane(beta, k);
-            x.pdf_fwd = pdf_fwd[k];
-            x.inv_pdf_fwd = inv_pdf_fwd[k];
-            x.set_sphere(sphere_of[k]);
+            Vertex& x = path[k]->add_for_overwrite();
+            for (int r = 0; r < 6; ++r) std::memcpy(reinterpret_cast<char*>(&x) + row_offset[r], &vertex_rows[r][k],
+                                                       sizeof(Lanes));
+            x.mis = 0, x.inner = 0;
+            x.sphere = sphere_of[k];
             x.enclosing = enclosing[k];
+            x.role = VertexRole::Surface;
             x.specular = specular[k];
-            x.q = q[k];
-            x.prev_rev = kept_prev_rev[k];
-            x.n_side = lane(kept_n_side, k);
-            x.beta_f = lane(kept_beta_f, k);
             x.connectible = connectible[k];
         }
         if (limited)

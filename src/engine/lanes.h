@@ -151,11 +151,10 @@ inline LaneVec3 normalize(const LaneVec3& v) {
     return {v.x * inv, v.y * inv, v.z * inv};
 }
 
-// Four rows of four doubles, rows[k] = {a, b, c, d} for lane k, turned into the
-// four Lanes {a0, a1, a2, a3}, {b0, ...}, ...: a 4 x 4 transpose in eight shuffles.
-inline void transpose(const double* const rows[4], Lanes out[4]) {
-    const Lanes r0 = load_lanes(rows[0]), r1 = load_lanes(rows[1]), r2 = load_lanes(rows[2]),
-                r3 = load_lanes(rows[3]);
+// Four Lanes r0 .. r3 transposed: out[k] = {r0[k], r1[k], r2[k], r3[k]}, a 4 x 4
+// transpose in eight shuffles. It is its own inverse: four rows become four Lanes,
+// and four Lanes four rows.
+inline void transpose(Lanes r0, Lanes r1, Lanes r2, Lanes r3, Lanes out[4]) {
     using Index = LaneMask;
     const Lanes t0 = __builtin_shuffle(r0, r1, Index{0, 4, 2, 6}), t1 = __builtin_shuffle(r0, r1, Index{1, 5, 3, 7});
     const Lanes t2 = __builtin_shuffle(r2, r3, Index{0, 4, 2, 6}), t3 = __builtin_shuffle(r2, r3, Index{1, 5, 3, 7});
@@ -163,6 +162,11 @@ inline void transpose(const double* const rows[4], Lanes out[4]) {
     out[1] = __builtin_shuffle(t1, t3, Index{0, 1, 4, 5});
     out[2] = __builtin_shuffle(t0, t2, Index{2, 3, 6, 7});
     out[3] = __builtin_shuffle(t1, t3, Index{2, 3, 6, 7});
+}
+// Four rows of four doubles, rows[k] = {a, b, c, d} for lane k, turned into the
+// four Lanes {a0, a1, a2, a3}, {b0, ...}, ...
+inline void transpose(const double* const rows[4], Lanes out[4]) {
+    transpose(load_lanes(rows[0]), load_lanes(rows[1]), load_lanes(rows[2]), load_lanes(rows[3]), out);
 }
 
 // The sobol sampler's numbers (core/rng.h) as four lanes of bits hold them.
