@@ -122,10 +122,29 @@ inline std::uint64_t lane_bits(WideMask m) {
     return lane_bits(LaneMask{m[0], m[1], m[2], m[3]}) | lane_bits(LaneMask{m[4], m[5], m[6], m[7]}) << 4;
 #endif
 }
-// Lanes lo then hi, as eight.
+inline WideLanes load_wide(const double* p) {
+    WideLanes v;
+    std::memcpy(&v, p, sizeof v);  // an unaligned load
+    return v;
+}
+// Lanes lo then hi, as eight; and the low and the high four of eight.
 inline WideLanes join(Lanes lo, Lanes hi) { return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7); }
+inline Lanes low_half(WideLanes v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3); }
+inline Lanes high_half(WideLanes v) { return __builtin_shufflevector(v, v, 4, 5, 6, 7); }
+inline WideLanes select(WideMask m, WideLanes a, WideLanes b) { return m ? a : b; }
 inline WideMask select_mask(WideMask m, WideMask a, WideMask b) { return (m & a) | (~m & b); }
 inline WideMask and_not(WideMask a, WideMask b) { return a & ~b; }
+inline WideLanes lane_sqrt(WideLanes v) {
+#ifdef __AVX512F__
+    return _mm512_mask_sqrt_pd(v, 0xff, v);  // (_mm512_sqrt_pd: a false warning in GCC 12)
+#else
+    return join(lane_sqrt(low_half(v)), lane_sqrt(high_half(v)));
+#endif
+}
+inline WideLanes with_sign_of(WideLanes magnitude, WideLanes sign) {
+    const WideMask sign_bit = (WideMask{} + 1) << 63;  // -0.0's bits in every lane
+    return (WideLanes)((WideMask)magnitude | ((WideMask)sign & sign_bit));
+}
 
 // Four 3-vectors, one per lane.
 struct LaneVec3 {

@@ -23,6 +23,20 @@ SceneLanes::SceneLanes(const Scene& scene) : scene_(scene) {
         inv_r_[i] = 1.0 / spheres[i].radius;
     }
     count_ = n;
+    // Spheres 2j and 2j + 1 for nearest_hits, each value four times; an odd count's
+    // last pair padded with a sphere nothing hits, whose index no ray starts on.
+    sphere_pairs_.resize((n + 1) / 2);
+    for (int i = 0; i < 2 * static_cast<int>(sphere_pairs_.size()); ++i) {
+        SpherePair& pair = sphere_pairs_[i / 2];
+        const bool real = i < n;
+        for (int k = 4 * (i % 2); k < 4 * (i % 2) + 4; ++k) {
+            pair.cx[k] = real ? spheres[i].center.x : 0.0;
+            pair.cy[k] = real ? spheres[i].center.y : 0.0;
+            pair.cz[k] = real ? spheres[i].center.z : 0.0;
+            pair.r2[k] = real ? r2_[i] : -1.0;
+            pair.index[k] = real ? i : -2.0;
+        }
+    }
 }
 
 namespace {
@@ -31,7 +45,7 @@ namespace {
 // WideLanes, M its mask), without its early exits: the same operations on the same
 // numbers, so the same answer bit for bit. d = (dx, dy, dz).
 template <class V, class M>
-M lane_sphere_blocks_segment(V fx, V fy, V fz, V dx, V dy, V dz, V c_p, V c_q, V len2, V end, M on_a, M on_b) {
+[[gnu::always_inline]] inline M lane_sphere_blocks_segment(V fx, V fy, V fz, V dx, V dy, V dz, V c_p, V c_q, V len2, V end, M on_a, M on_b) {
     const V b = -(fx * dx + fy * dy + fz * dz);
     const V margin = len2 - end;
     const V chord_from_p = b + b, chord_to_q = chord_from_p - len2;
@@ -47,7 +61,7 @@ M lane_sphere_blocks_segment(V fx, V fy, V fz, V dx, V dy, V dz, V c_p, V c_q, V
 // which is most spheres of most segments: then it is `crosses | passes`, and the
 // last test adds nothing, since either needs an end outside (c > 0).
 template <class V>
-auto lane_sphere_blocks_segment_between(V fx, V fy, V fz, V dx, V dy, V dz, V c_p, V c_q, V len2, V end) {
+[[gnu::always_inline]] inline auto lane_sphere_blocks_segment_between(V fx, V fy, V fz, V dx, V dy, V dz, V c_p, V c_q, V len2, V end) {
     const V b = -(fx * dx + fy * dy + fz * dz);
     const auto crosses = c_p * c_q < 0;
     const auto passes = (c_p > 0) & (c_q > 0) & (b > 0) & (b < end) & (b * b > c_p * len2);
@@ -64,15 +78,18 @@ V lane_sphere_offset(V fx, V fy, V fz, R r2) {
 // of spheres with r^2 = r2: the distance t (NaN or <= 0: a miss), and b, the
 // distance to the closest point, whose double is sphere_chord() for a ray that
 // starts on the sphere.
+// (V: Lanes or WideLanes; d = (dx, dy, dz).)
+template <class V>
 struct LaneSphereHit {
-    Lanes t, b;
+    V t, b;
 };
-LaneSphereHit lane_sphere_hit(Lanes fx, Lanes fy, Lanes fz, const LaneVec3& d, Lanes r2) {
-    const Lanes b = -(fx * d.x + fy * d.y + fz * d.z);
-    const Lanes px = fx + d.x * b, py = fy + d.y * b, pz = fz + d.z * b;  // closest point
-    const Lanes disc = r2 - (px * px + py * py + pz * pz);
-    const Lanes c = b * b - disc;
-    const Lanes q = b + with_sign_of(lane_sqrt(disc), b);
+template <class V>
+LaneSphereHit<V> lane_sphere_hit(V fx, V fy, V fz, V dx, V dy, V dz, V r2) {
+    const V b = -(fx * dx + fy * dy + fz * dz);
+    const V px = fx + dx * b, py = fy + dy * b, pz = fz + dz * b;  // closest point
+    const V disc = r2 - (px * px + py * py + pz * pz);
+    const V c = b * b - disc;
+    const V q = b + with_sign_of(lane_sqrt(disc), b);
     return {select((c <= 0) & (q > 0), q, c / q), b};
 }
 
@@ -106,7 +123,7 @@ std::optional<Hit> SceneLanes::intersect(const Vec3& origin, const Vec3& dir, in
     alignas(32) double vx_of[kMaxLaneHits], vy_of[kMaxLaneHits], vz_of[kMaxLaneHits], e2_of[kMaxLaneHits];
     for (int k = 0; k < n_lanes; k += kLanes, index += kLanes) {
         const Lanes fx = ox - load_lanes(&cx_[k]), fy = oy - load_lanes(&cy_[k]), fz = oz - load_lanes(&cz_[k]);
-        const LaneSphereHit h = lane_sphere_hit(fx, fy, fz, {dx, dy, dz}, load_lanes(&r2_[k]));
+        const LaneSphereHit h = lane_sphere_hit(fx, fy, fz, dx, dy, dz, load_lanes(&r2_[k]));
         // sphere_chord for the sphere the origin lies on: 2 (c - origin).dir = 2 b.
         const Lanes t = select(index == from_sphere, h.b + h.b, h.t);
         if (keep_lane_hits) {
@@ -141,21 +158,32 @@ std::optional<Hit> SceneLanes::intersect(const Vec3& origin, const Vec3& dir, in
 
 void SceneLanes::nearest_hits(const LaneVec3& origin, const LaneVec3& dir, Lanes from, Lanes& t_out,
                               Lanes& index_out) const {
-    // The loop of Scene::intersect(), one sphere at a time but for four rays at
-    // once: each lane is one ray and computes exactly intersect_sphere() /
-    // sphere_chord(). (Copies in registers: the outputs might alias the inputs.)
-    const LaneVec3 o = origin, d = dir;
-    Lanes best_t = splat(INFINITY), best_index = splat(-1.0);
-    Lanes index = splat(0.0);
-    for (int i = 0; i < count_; ++i, index += 1.0) {
-        const LaneSphereHit h = lane_sphere_hit(o.x - cx_[i], o.y - cy_[i], o.z - cz_[i], d, splat(r2_[i]));
-        const Lanes t = select(from == index, h.b + h.b, h.t);  // sphere_chord for the sphere a ray starts on
-        const LaneMask closer = (t > 0) & (t < best_t);  // strict: the first sphere wins a tie
+    // The loop of Scene::intersect(), for four rays at once: each lane is one ray and
+    // computes exactly intersect_sphere() / sphere_chord(). Two spheres per step, in
+    // WideLanes: lanes 0-3 test the four rays against sphere 2j, lanes 4-7 against
+    // sphere 2j + 1 (the square root and the division take no longer in eight
+    // lanes than in four, on a processor with AVX-512). (Copies in registers: the
+    // outputs might alias the inputs.)
+    const WideLanes ox = join(origin.x, origin.x), oy = join(origin.y, origin.y), oz = join(origin.z, origin.z);
+    const WideLanes dx = join(dir.x, dir.x), dy = join(dir.y, dir.y), dz = join(dir.z, dir.z);
+    const WideLanes from2 = join(from, from);
+    WideLanes best_t = join(splat(INFINITY), splat(INFINITY)), best_index = join(splat(-1.0), splat(-1.0));
+    for (const SpherePair& s : sphere_pairs_) {
+        const LaneSphereHit h = lane_sphere_hit(ox - load_wide(s.cx), oy - load_wide(s.cy), oz - load_wide(s.cz), dx,
+                                                dy, dz, load_wide(s.r2));
+        const WideLanes index = load_wide(s.index);
+        const WideLanes t = select(from2 == index, h.b + h.b, h.t);  // sphere_chord for the sphere a ray starts on
+        const WideMask closer = (t > 0) & (t < best_t);  // strict: the first sphere wins a tie
         best_t = select(closer, t, best_t);
         best_index = select(closer, index, best_index);
     }
-    t_out = best_t;
-    index_out = best_index;
+    // Each ray's nearest of the even spheres and of the odd ones: the nearer, on a
+    // tie the lower index, as the loop over one sphere at a time would keep.
+    const Lanes t_even = low_half(best_t), t_odd = high_half(best_t);
+    const Lanes index_even = low_half(best_index), index_odd = high_half(best_index);
+    const LaneMask take_odd = (t_odd < t_even) | ((t_odd == t_even) & (index_odd < index_even));
+    t_out = select(take_odd, t_odd, t_even);
+    index_out = select(take_odd, index_odd, index_even);
 }
 
 void SceneLanes::intersect_rays(const Ray* const* rays, Hit* hits) const {
