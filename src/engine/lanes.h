@@ -115,6 +115,7 @@ inline double lane_max(double a, double b) { return a < b ? b : a; }
 // segments are all known before the first is tested (SceneLanes::visible_segments).
 using WideLanes = double __attribute__((vector_size(8 * sizeof(double))));
 using WideMask = std::int64_t __attribute__((vector_size(8 * sizeof(double))));  // -1 or 0
+using WideBits = std::uint64_t __attribute__((vector_size(8 * sizeof(double))));
 inline std::uint64_t lane_bits(WideMask m) {
 #ifdef __AVX512DQ__
     return static_cast<std::uint64_t>(_mm512_movepi64_mask((__m512i)m));
@@ -125,6 +126,11 @@ inline std::uint64_t lane_bits(WideMask m) {
 inline WideLanes load_wide(const double* p) {
     WideLanes v;
     std::memcpy(&v, p, sizeof v);  // an unaligned load
+    return v;
+}
+inline WideBits load_wide_bits(const std::uint64_t* p) {
+    WideBits v;
+    std::memcpy(&v, p, sizeof v);
     return v;
 }
 // Lanes lo then hi, as eight; and the low and the high four of eight.

@@ -35,6 +35,7 @@ SceneLanes::SceneLanes(const Scene& scene) : scene_(scene) {
             pair.cz[k] = real ? spheres[i].center.z : 0.0;
             pair.r2[k] = real ? r2_[i] : -1.0;
             pair.index[k] = real ? i : -2.0;
+            pair.bit[k] = real && i < 64 ? std::uint64_t(1) << i : 0;
         }
     }
 }
@@ -240,13 +241,19 @@ std::optional<std::uint64_t> SceneLanes::enclosing_ball(const Vec3& center, doub
 }
 
 LaneBits SceneLanes::enclosing_spheres(const LaneVec3& p, Lanes on) const {
-    // Sphere by sphere from the last, each one's bit shifted in; then the point's
-    // own sphere, as the one-point form.
-    LaneBits bits{};
-    for (int i = std::min(count_, 64) - 1; i >= 0; --i) {
-        const Lanes fx = p.x - cx_[i], fy = p.y - cy_[i], fz = p.z - cz_[i];
-        bits = (bits << 1) | ((LaneBits)(lane_sphere_offset(fx, fy, fz, r2_[i]) <= 0) & 1);
+    // Two spheres per step, as nearest_hits: lanes 0-3 hold the four points' bit of
+    // sphere 2j, lanes 4-7 that of sphere 2j + 1; the two halves joined at the end.
+    // Then the point's own sphere, as the one-point form.
+    const WideLanes px = join(p.x, p.x), py = join(p.y, p.y), pz = join(p.z, p.z);
+    WideBits wide_bits{};
+    for (int j = 0; 2 * j < std::min(count_, 64); ++j) {  // sphere 64, if any, is in no pair taken
+        const SpherePair& s = sphere_pairs_[j];
+        const WideLanes fx = px - load_wide(s.cx), fy = py - load_wide(s.cy), fz = pz - load_wide(s.cz);
+        const WideMask inside = lane_sphere_offset(fx, fy, fz, load_wide(s.r2)) <= 0;  // padding: never
+        wide_bits |= (WideBits)inside & load_wide_bits(s.bit);
     }
+    const LaneBits bits = __builtin_shufflevector(wide_bits, wide_bits, 0, 1, 2, 3) |
+                          __builtin_shufflevector(wide_bits, wide_bits, 4, 5, 6, 7);
     const LaneMask own = (on >= 0) & (on < 64);
     const LaneBits shift = (LaneBits)__builtin_convertvector(select(own, on, splat(0.0)), LaneMask);
     return bits | (((LaneBits{} + 1) << shift) & (LaneBits)own);

@@ -88,9 +88,11 @@ private:
     // Padded to a multiple of kLanes with spheres that nothing hits (r^2 = -1).
     std::vector<double> cx_, cy_, cz_, r2_;
     std::vector<double> inv_r_;  // 1 / radius, for the normal at a hit
-    // Two spheres as eight lanes, four of each (nearest_hits): centre, r^2, index.
+    // Two spheres as eight lanes, four of each (nearest_hits, enclosing_spheres):
+    // centre, r^2, index, and the index's bit in an enclosing mask.
     struct SpherePair {
         double cx[8], cy[8], cz[8], r2[8], index[8];
+        std::uint64_t bit[8];
     };
     std::vector<SpherePair> sphere_pairs_;
     int count_ = 0;              // the spheres without the padding
