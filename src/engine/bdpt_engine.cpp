@@ -801,12 +801,15 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
         transpose(beta.x, beta.y, beta.z, q, vertex_rows[3]);
         transpose(kept_n_side.x, kept_n_side.y, kept_n_side.z, kept_prev_rev, vertex_rows[4]);
         transpose(kept_beta_f.x, kept_beta_f.y, kept_beta_f.z, splat(0.0), vertex_rows[5]);  // pdf_rev: 0
-        constexpr std::size_t row_offset[6] = {offsetof(Vertex, p),  offsetof(Vertex, n),      offsetof(Vertex, wo),
-                                               offsetof(Vertex, beta), offsetof(Vertex, n_side), offsetof(Vertex, beta_f)};
         for (int k : lanes_in(~ended)) {
             Vertex& x = path[k]->add_for_overwrite();
-            for (int r = 0; r < 6; ++r) std::memcpy(reinterpret_cast<char*>(&x) + row_offset[r], &vertex_rows[r][k],
-                                                       sizeof(Lanes));
+            char* const at = reinterpret_cast<char*>(&x);  // the rows, by their offsets
+            std::memcpy(at + offsetof(Vertex, p), &vertex_rows[0][k], sizeof(Lanes));
+            std::memcpy(at + offsetof(Vertex, n), &vertex_rows[1][k], sizeof(Lanes));
+            std::memcpy(at + offsetof(Vertex, wo), &vertex_rows[2][k], sizeof(Lanes));
+            std::memcpy(at + offsetof(Vertex, beta), &vertex_rows[3][k], sizeof(Lanes));
+            std::memcpy(at + offsetof(Vertex, n_side), &vertex_rows[4][k], sizeof(Lanes));
+            std::memcpy(at + offsetof(Vertex, beta_f), &vertex_rows[5][k], sizeof(Lanes));
             x.mis = 0, x.inner = 0;
             x.sphere = sphere_of[k];
             x.enclosing = enclosing[k];

@@ -110,9 +110,7 @@ inline Lanes lane_max(Lanes a, Lanes b) { return select(a < b, b, a); }
 inline Lanes lane_max(double a, Lanes b) { return lane_max(splat(a), b); }
 inline double lane_max(double a, double b) { return a < b ? b : a; }
 
-// Eight doubles: one AVX-512 register where the processor has them, two AVX
-// registers where not (the same code either way). For the shadow rays, whose
-// segments are all known before the first is tested (SceneLanes::visible_segments).
+// Eight doubles, one AVX-512 register: for the sphere tests (TestLanes, below).
 using WideLanes = double __attribute__((vector_size(8 * sizeof(double))));
 using WideMask = std::int64_t __attribute__((vector_size(8 * sizeof(double))));  // -1 or 0
 using WideBits = std::uint64_t __attribute__((vector_size(8 * sizeof(double))));
@@ -122,16 +120,6 @@ inline std::uint64_t lane_bits(WideMask m) {
 #else
     return lane_bits(LaneMask{m[0], m[1], m[2], m[3]}) | lane_bits(LaneMask{m[4], m[5], m[6], m[7]}) << 4;
 #endif
-}
-inline WideLanes load_wide(const double* p) {
-    WideLanes v;
-    std::memcpy(&v, p, sizeof v);  // an unaligned load
-    return v;
-}
-inline WideBits load_wide_bits(const std::uint64_t* p) {
-    WideBits v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
 }
 // Lanes lo then hi, as eight; and the low and the high four of eight.
 inline WideLanes join(Lanes lo, Lanes hi) { return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7); }
@@ -150,6 +138,35 @@ inline WideLanes lane_sqrt(WideLanes v) {
 inline WideLanes with_sign_of(WideLanes magnitude, WideLanes sign) {
     const WideMask sign_bit = (WideMask{} + 1) << 63;  // -0.0's bits in every lane
     return (WideLanes)((WideMask)magnitude | ((WideMask)sign & sign_bit));
+}
+
+// The lanes of the scene's sphere tests (SceneLanes: the shadow rays, nearest_hits,
+// enclosing_spheres), kTestLanes of them: eight where the processor has AVX-512
+// (these tests cost no more in eight lanes than in four there, square root and
+// division included), four where it has not (GCC 12 then computes a comparison or
+// a select of eight doubles one lane at a time).
+#ifdef __AVX512F__
+using TestLanes = WideLanes;
+using TestMask = WideMask;
+using TestBits = WideBits;
+// Four lanes' values twice, side by side; the two halves of eight bits or'ed.
+inline TestLanes repeat_for_test(Lanes v) { return join(v, v); }
+inline LaneBits fold_halves(WideBits v) {
+    return __builtin_shufflevector(v, v, 0, 1, 2, 3) | __builtin_shufflevector(v, v, 4, 5, 6, 7);
+}
+#else
+using TestLanes = Lanes;
+using TestMask = LaneMask;
+using TestBits = LaneBits;
+inline TestLanes repeat_for_test(Lanes v) { return v; }
+inline LaneBits fold_halves(LaneBits v) { return v; }
+#endif
+constexpr int kTestLanes = sizeof(TestLanes) / sizeof(double);
+template <class V>
+V load_as(const void* p) {
+    V v;
+    std::memcpy(&v, p, sizeof v);  // an unaligned load
+    return v;
 }
 
 // Four 3-vectors, one per lane.
@@ -192,6 +209,16 @@ inline void transpose(Lanes r0, Lanes r1, Lanes r2, Lanes r3, Lanes out[4]) {
 // four Lanes {a0, a1, a2, a3}, {b0, ...}, ...
 inline void transpose(const double* const rows[4], Lanes out[4]) {
     transpose(load_lanes(rows[0]), load_lanes(rows[1]), load_lanes(rows[2]), load_lanes(rows[3]), out);
+}
+// kTestLanes such rows as four TestLanes (eight: two transposes, joined).
+inline void transpose_rows(const double* const rows[kTestLanes], TestLanes out[4]) {
+#ifdef __AVX512F__
+    Lanes lo[4], hi[4];
+    transpose(rows, lo), transpose(rows + 4, hi);
+    for (int i = 0; i < 4; ++i) out[i] = join(lo[i], hi[i]);
+#else
+    transpose(rows, out);
+#endif
 }
 
 // The sobol sampler's numbers (core/rng.h) as four lanes of bits hold them.

@@ -23,19 +23,21 @@ SceneLanes::SceneLanes(const Scene& scene) : scene_(scene) {
         inv_r_[i] = 1.0 / spheres[i].radius;
     }
     count_ = n;
-    // Spheres 2j and 2j + 1 for nearest_hits, each value four times; an odd count's
-    // last pair padded with a sphere nothing hits, whose index no ray starts on.
-    sphere_pairs_.resize((n + 1) / 2);
-    for (int i = 0; i < 2 * static_cast<int>(sphere_pairs_.size()); ++i) {
-        SpherePair& pair = sphere_pairs_[i / 2];
+    // The spheres kSpheresPerStep at a time for nearest_hits and enclosing_spheres,
+    // each one's values in four lanes; the last group padded with spheres nothing
+    // hits, whose index no ray starts on.
+    sphere_groups_.resize((n + kSpheresPerStep - 1) / kSpheresPerStep);
+    for (int i = 0; i < kSpheresPerStep * static_cast<int>(sphere_groups_.size()); ++i) {
+        SphereGroup& group = sphere_groups_[i / kSpheresPerStep];
         const bool real = i < n;
-        for (int k = 4 * (i % 2); k < 4 * (i % 2) + 4; ++k) {
-            pair.cx[k] = real ? spheres[i].center.x : 0.0;
-            pair.cy[k] = real ? spheres[i].center.y : 0.0;
-            pair.cz[k] = real ? spheres[i].center.z : 0.0;
-            pair.r2[k] = real ? r2_[i] : -1.0;
-            pair.index[k] = real ? i : -2.0;
-            pair.bit[k] = real && i < 64 ? std::uint64_t(1) << i : 0;
+        const int first_lane = 4 * (i % kSpheresPerStep);
+        for (int k = first_lane; k < first_lane + 4; ++k) {
+            group.cx[k] = real ? spheres[i].center.x : 0.0;
+            group.cy[k] = real ? spheres[i].center.y : 0.0;
+            group.cz[k] = real ? spheres[i].center.z : 0.0;
+            group.r2[k] = real ? r2_[i] : -1.0;
+            group.index[k] = real ? i : -2.0;
+            group.bit[k] = real && i < 64 ? std::uint64_t(1) << i : 0;
         }
     }
 }
@@ -157,34 +159,46 @@ std::optional<Hit> SceneLanes::intersect(const Vec3& origin, const Vec3& dir, in
     return make_hit(spheres[nearest], nearest, origin, dir, t_nearest);
 }
 
-void SceneLanes::nearest_hits(const LaneVec3& origin, const LaneVec3& dir, Lanes from, Lanes& t_out,
-                              Lanes& index_out) const {
-    // The loop of Scene::intersect(), for four rays at once: each lane is one ray and
-    // computes exactly intersect_sphere() / sphere_chord(). Two spheres per step, in
-    // WideLanes: lanes 0-3 test the four rays against sphere 2j, lanes 4-7 against
-    // sphere 2j + 1 (the square root and the division take no longer in eight
-    // lanes than in four, on a processor with AVX-512). (Copies in registers: the
-    // outputs might alias the inputs.)
-    const WideLanes ox = join(origin.x, origin.x), oy = join(origin.y, origin.y), oz = join(origin.z, origin.z);
-    const WideLanes dx = join(dir.x, dir.x), dy = join(dir.y, dir.y), dz = join(dir.z, dir.z);
-    const WideLanes from2 = join(from, from);
-    WideLanes best_t = join(splat(INFINITY), splat(INFINITY)), best_index = join(splat(-1.0), splat(-1.0));
-    for (const SpherePair& s : sphere_pairs_) {
-        const LaneSphereHit h = lane_sphere_hit(ox - load_wide(s.cx), oy - load_wide(s.cy), oz - load_wide(s.cz), dx,
-                                                dy, dz, load_wide(s.r2));
-        const WideLanes index = load_wide(s.index);
-        const WideLanes t = select(from2 == index, h.b + h.b, h.t);  // sphere_chord for the sphere a ray starts on
-        const WideMask closer = (t > 0) & (t < best_t);  // strict: the first sphere wins a tie
-        best_t = select(closer, t, best_t);
-        best_index = select(closer, index, best_index);
-    }
-    // Each ray's nearest of the even spheres and of the odd ones: the nearer, on a
-    // tie the lower index, as the loop over one sphere at a time would keep.
-    const Lanes t_even = low_half(best_t), t_odd = high_half(best_t);
-    const Lanes index_even = low_half(best_index), index_odd = high_half(best_index);
+namespace {
+// Each ray's nearest hit of the spheres a step's lane groups tested: with one group
+// of four lanes, that group's; with two (sphere 2j, 2j + 1), the nearer, on a tie
+// the lower index, which is what the loop over one sphere at a time keeps.
+[[maybe_unused]] void nearest_of_groups(Lanes t, Lanes index, Lanes& t_out, Lanes& index_out) {
+    t_out = t;
+    index_out = index;
+}
+[[maybe_unused]] void nearest_of_groups(WideLanes t, WideLanes index, Lanes& t_out, Lanes& index_out) {
+    const Lanes t_even = low_half(t), t_odd = high_half(t);
+    const Lanes index_even = low_half(index), index_odd = high_half(index);
     const LaneMask take_odd = (t_odd < t_even) | ((t_odd == t_even) & (index_odd < index_even));
     t_out = select(take_odd, t_odd, t_even);
     index_out = select(take_odd, index_odd, index_even);
+}
+}  // namespace
+
+void SceneLanes::nearest_hits(const LaneVec3& origin, const LaneVec3& dir, Lanes from, Lanes& t_out,
+                              Lanes& index_out) const {
+    // The loop of Scene::intersect(), for four rays at once: each lane is one ray and
+    // computes exactly intersect_sphere() / sphere_chord(). kSpheresPerStep spheres
+    // per step: with eight TestLanes, lanes 0-3 test the four rays against sphere
+    // 2j, lanes 4-7 against sphere 2j + 1. (Copies in registers: the outputs might
+    // alias the inputs.)
+    const TestLanes ox = repeat_for_test(origin.x), oy = repeat_for_test(origin.y), oz = repeat_for_test(origin.z);
+    const TestLanes dx = repeat_for_test(dir.x), dy = repeat_for_test(dir.y), dz = repeat_for_test(dir.z);
+    const TestLanes from_sphere = repeat_for_test(from);
+    TestLanes best_t = repeat_for_test(splat(INFINITY)), best_index = repeat_for_test(splat(-1.0));
+    for (const SphereGroup& s : sphere_groups_) {
+        const LaneSphereHit h =
+            lane_sphere_hit(ox - load_as<TestLanes>(s.cx), oy - load_as<TestLanes>(s.cy),
+                            oz - load_as<TestLanes>(s.cz), dx, dy, dz, load_as<TestLanes>(s.r2));
+        const TestLanes index = load_as<TestLanes>(s.index);
+        // sphere_chord for the sphere a ray starts on
+        const TestLanes t = select(from_sphere == index, h.b + h.b, h.t);
+        const TestMask closer = (t > 0) & (t < best_t);  // strict: the first sphere wins a tie
+        best_t = select(closer, t, best_t);
+        best_index = select(closer, index, best_index);
+    }
+    nearest_of_groups(best_t, best_index, t_out, index_out);
 }
 
 void SceneLanes::intersect_rays(const Ray* const* rays, Hit* hits) const {
@@ -241,19 +255,20 @@ std::optional<std::uint64_t> SceneLanes::enclosing_ball(const Vec3& center, doub
 }
 
 LaneBits SceneLanes::enclosing_spheres(const LaneVec3& p, Lanes on) const {
-    // Two spheres per step, as nearest_hits: lanes 0-3 hold the four points' bit of
-    // sphere 2j, lanes 4-7 that of sphere 2j + 1; the two halves joined at the end.
-    // Then the point's own sphere, as the one-point form.
-    const WideLanes px = join(p.x, p.x), py = join(p.y, p.y), pz = join(p.z, p.z);
-    WideBits wide_bits{};
-    for (int j = 0; 2 * j < std::min(count_, 64); ++j) {  // sphere 64, if any, is in no pair taken
-        const SpherePair& s = sphere_pairs_[j];
-        const WideLanes fx = px - load_wide(s.cx), fy = py - load_wide(s.cy), fz = pz - load_wide(s.cz);
-        const WideMask inside = lane_sphere_offset(fx, fy, fz, load_wide(s.r2)) <= 0;  // padding: never
-        wide_bits |= (WideBits)inside & load_wide_bits(s.bit);
+    // kSpheresPerStep spheres per step, as nearest_hits (with eight TestLanes, lanes
+    // 0-3 hold the four points' bit of sphere 2j, lanes 4-7 that of sphere 2j + 1,
+    // or'ed together at the end); then the point's own sphere, as the one-point form.
+    const TestLanes px = repeat_for_test(p.x), py = repeat_for_test(p.y), pz = repeat_for_test(p.z);
+    TestBits test_bits{};
+    // (Sphere 64 and later, if any, are in no group taken.)
+    for (int g = 0; kSpheresPerStep * g < std::min(count_, 64); ++g) {
+        const SphereGroup& s = sphere_groups_[g];
+        const TestLanes fx = px - load_as<TestLanes>(s.cx), fy = py - load_as<TestLanes>(s.cy),
+                        fz = pz - load_as<TestLanes>(s.cz);
+        const TestMask inside = lane_sphere_offset(fx, fy, fz, load_as<TestLanes>(s.r2)) <= 0;  // padding: never
+        test_bits |= (TestBits)inside & load_as<TestBits>(s.bit);
     }
-    const LaneBits bits = __builtin_shufflevector(wide_bits, wide_bits, 0, 1, 2, 3) |
-                          __builtin_shufflevector(wide_bits, wide_bits, 4, 5, 6, 7);
+    const LaneBits bits = fold_halves(test_bits);
     const LaneMask own = (on >= 0) & (on < 64);
     const LaneBits shift = (LaneBits)__builtin_convertvector(select(own, on, splat(0.0)), LaneMask);
     return bits | (((LaneBits{} + 1) << shift) & (LaneBits)own);
@@ -273,49 +288,44 @@ template <class AnySegment, class OnGroup>
                                                                   OnGroup&& on_group) const {
     const std::vector<Sphere>& spheres = scene_.spheres;
     // The loop of Scene::visible() in each lane, without its early exits: a
-    // segment is blocked if any sphere blocks it. Eight segments at once, in
-    // WideLanes: the sphere tests have no division and no square root, so eight
-    // lanes in one AVX-512 register take the time of four in an AVX one.
+    // segment is blocked if any sphere blocks it. kSegmentLanes segments at once.
     const int n_spheres = static_cast<int>(spheres.size());
     const std::uint64_t all = n_spheres >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << n_spheres) - 1;
     for (int first = 0; first < n; first += kSegmentLanes) {
         const double* p_rows[kSegmentLanes];
         const double* q_rows[kSegmentLanes];
-        std::uint64_t enclosing = ~std::uint64_t(0);  // spheres that hold all eight segments
+        std::uint64_t enclosing = ~std::uint64_t(0);  // spheres that hold all the group's segments
         for (int k = 0; k < kSegmentLanes; ++k) {
             const AnySegment& seg = segments[std::min(first + k, n - 1)];  // the last one again as padding
             p_rows[k] = p_row(seg), q_rows[k] = q_row(seg);
             enclosing &= seg.enclosing;
         }
-        // x, y, z, sphere of the eight segments' first ends, and of their second:
-        // two 4 x 4 transposes each, joined.
-        Lanes p_lo[4], p_hi[4], q_lo[4], q_hi[4];
-        transpose(p_rows, p_lo), transpose(p_rows + 4, p_hi);
-        transpose(q_rows, q_lo), transpose(q_rows + 4, q_hi);
-        const WideLanes px = join(p_lo[0], p_hi[0]), py = join(p_lo[1], p_hi[1]), pz = join(p_lo[2], p_hi[2]);
-        const WideLanes qx = join(q_lo[0], q_hi[0]), qy = join(q_lo[1], q_hi[1]), qz = join(q_lo[2], q_hi[2]);
-        const WideLanes a = join(p_lo[3], p_hi[3]), b = join(q_lo[3], q_hi[3]);
-        const WideLanes dx = qx - px, dy = qy - py, dz = qz - pz;
-        const WideLanes len2 = dx * dx + dy * dy + dz * dz;  // dot(d, d), in GLM's order
-        const WideLanes end = len2 * (1.0 - 1e-9);
-        WideMask blocked = ~(len2 > 0);
+        TestLanes p_ends[4], q_ends[4];  // x, y, z, sphere of the segments' first ends, and of their second
+        transpose_rows(p_rows, p_ends);
+        transpose_rows(q_rows, q_ends);
+        const TestLanes px = p_ends[0], py = p_ends[1], pz = p_ends[2], a = p_ends[3];
+        const TestLanes qx = q_ends[0], qy = q_ends[1], qz = q_ends[2], b = q_ends[3];
+        const TestLanes dx = qx - px, dy = qy - py, dz = qz - pz;
+        const TestLanes len2 = dx * dx + dy * dy + dz * dz;  // dot(d, d), in GLM's order
+        const TestLanes end = len2 * (1.0 - 1e-9);
+        TestMask blocked = ~(len2 > 0);
         auto test = [&](int i) {
             const double r2 = r2_[i];
-            const WideLanes fx = px - cx_[i], fy = py - cy_[i], fz = pz - cz_[i];
-            const WideLanes gx = qx - cx_[i], gy = qy - cy_[i], gz = qz - cz_[i];
+            const TestLanes fx = px - cx_[i], fy = py - cy_[i], fz = pz - cz_[i];
+            const TestLanes gx = qx - cx_[i], gy = qy - cy_[i], gz = qz - cz_[i];
             const double index = i;
-            const WideMask on_a = a == index, on_b = b == index;
-            const WideLanes c_p = lane_sphere_offset(fx, fy, fz, r2), c_q = lane_sphere_offset(gx, gy, gz, r2);
+            const TestMask on_a = a == index, on_b = b == index;
+            const TestLanes c_p = lane_sphere_offset(fx, fy, fz, r2), c_q = lane_sphere_offset(gx, gy, gz, r2);
             if (lane_bits(on_a | on_b))
                 blocked |= lane_sphere_blocks_segment(fx, fy, fz, dx, dy, dz, c_p, c_q, len2, end, on_a, on_b);
             else
                 blocked |= lane_sphere_blocks_segment_between(fx, fy, fz, dx, dy, dz, c_p, c_q, len2, end);
         };
-        // Only the spheres that do not hold all eight (in a box of walls, the few
+        // Only the spheres that do not hold all of them (in a box of walls, the few
         // inside it): their set bits, lowest first, as the loop of visible().
         for (std::uint64_t bits = all & ~enclosing; bits != 0; bits &= bits - 1) test(std::countr_zero(bits));
         for (int i = 64; i < n_spheres; ++i) test(i);
-        const unsigned in_range = n - first >= kSegmentLanes ? 0xff : (1u << (n - first)) - 1;
+        const unsigned in_range = (1u << std::min(n - first, kSegmentLanes)) - 1;
         on_group(first, unsigned(~lane_bits(blocked)) & in_range);
     }
 }

@@ -46,7 +46,7 @@ public:
     // points that are sampled anew for every path: the lens, a light.
     std::optional<std::uint64_t> enclosing_ball(const Vec3& center, double radius, int on) const;
 
-    // Scene::visible() for n segments, kSegmentLanes at a time (WideLanes):
+    // Scene::visible() for n segments, kSegmentLanes at a time (TestLanes):
     // result[i] is exactly visible(segments[i].p, .a, .q, .b). For connections that
     // are all known before any of them is tested (the light tracers'; the BDPT's
     // through visible_segment_bits below).
@@ -64,7 +64,7 @@ public:
         Segment(const Vec3& p_, int a_, const Vec3& q_, int b_, std::uint64_t enclosing_ = 0)
             : p(p_), a(a_), q(q_), b(b_), enclosing(enclosing_) {}
     };
-    static constexpr int kSegmentLanes = 8;
+    static constexpr int kSegmentLanes = kTestLanes;
     void visible_segments(const Segment* segments, int n, bool* result) const;
     // The same for segments whose ends' rows of four doubles (x, y, z, sphere, as in
     // Segment) are elsewhere, e.g. in the BDPT's vertices, so that a connection need
@@ -88,13 +88,14 @@ private:
     // Padded to a multiple of kLanes with spheres that nothing hits (r^2 = -1).
     std::vector<double> cx_, cy_, cz_, r2_;
     std::vector<double> inv_r_;  // 1 / radius, for the normal at a hit
-    // Two spheres as eight lanes, four of each (nearest_hits, enclosing_spheres):
-    // centre, r^2, index, and the index's bit in an enclosing mask.
-    struct SpherePair {
-        double cx[8], cy[8], cz[8], r2[8], index[8];
-        std::uint64_t bit[8];
+    // kSpheresPerStep spheres in TestLanes, four lanes each (nearest_hits,
+    // enclosing_spheres): centre, r^2, index, and the index's bit in an enclosing mask.
+    static constexpr int kSpheresPerStep = kTestLanes / 4;
+    struct SphereGroup {
+        double cx[kTestLanes], cy[kTestLanes], cz[kTestLanes], r2[kTestLanes], index[kTestLanes];
+        std::uint64_t bit[kTestLanes];
     };
-    std::vector<SpherePair> sphere_pairs_;
+    std::vector<SphereGroup> sphere_groups_;
     int count_ = 0;              // the spheres without the padding
 };
 static_assert(offsetof(SceneLanes::Segment, a) == offsetof(SceneLanes::Segment, p) + 3 * sizeof(double) &&
