@@ -187,7 +187,7 @@ std::vector<CropRegion> crop_regions(const Scene& scene);
 // again: only the casting is timed.
 double bare_ray_rate(const Scene& scene, int threads, double seconds, bool four_at_once = false);
 // The same for shadow rays: random segments between two points of that box,
-// SceneLanes::visible_segments eight at a time, the spheres that hold both ends (in a
+// SceneLanes::visible_segments kSegmentLanes at a time, the spheres that hold both ends (in a
 // box of walls, the walls) skipped as the BDPT's connections skip them.
 double bare_shadow_ray_rate(const Scene& scene, int threads, double seconds);
 

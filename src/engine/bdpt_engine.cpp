@@ -2,7 +2,7 @@
 // (src/bdpt/lesson.cpp) with four samples of a row in flight, one per AVX lane
 // (bdpt_row), the connections of four light vertices at once (LightGroup), the
 // MIS recurrence cached on the vertices (mis_partial_sums), and the shadow rays
-// tested eight at a time (SceneLanes::visible_segments). tests/test_engine.cpp holds
+// tested eight at a time with AVX-512, four without (SceneLanes::visible_segments). tests/test_engine.cpp holds
 // it to the lesson connection by connection; tests/test_bdpt.cpp holds its row
 // form to its one-sample form bit for bit.
 #include "engine/bdpt_engine.h"
@@ -540,7 +540,7 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
     // four light vertices at once, one per lane (LightGroup). t = 1, x the lens: W'
     // instead of a BSDF, onto whichever pixel y images. Each connection's contribution
     // and weight first, its visibility after, in batches of kConnectionBatch (flush:
-    // their shadow rays, eight segments at once (SceneLanes::visible_segments),
+    // their shadow rays, kSegmentLanes segments at once (SceneLanes::visible_segments),
     // then what the visible ones add, in order).
     if (sc.connections.empty()) [[unlikely]] {
         sc.connections.resize(kConnectionBatch);

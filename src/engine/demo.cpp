@@ -373,7 +373,7 @@ void add_shadow_ray_kernels(Bench& b, const std::vector<SurfacePoint>& points) {
                             lanes.enclosing_spheres(p.p, p.sphere) & lanes.enclosing_spheres(q.p, q.sphere)};
     }
     b.kernels.push_back({"shadow_rays", "Scene::visible, one segment at a time",
-                         "SceneLanes::visible_segments, eight at a time", "segment",
+                         "SceneLanes::visible_segments, eight (AVX-512) or four at a time", "segment",
                          [&scene, segments]() -> std::size_t {
                              int n = 0;
                              for (const SceneLanes::Segment& s : segments->all)
@@ -446,7 +446,7 @@ void add_ray_kernels(Bench& b, const std::shared_ptr<Rays>& r) {
                              return kItems;
                          }});
     b.kernels.push_back({"nearest_hits", "SceneLanes::intersect, one ray at a time",
-                         "SceneLanes::nearest_hits, four rays, two spheres per step", "ray", intersect_one_at_a_time,
+                         "SceneLanes::nearest_hits, four rays, two spheres (AVX-512) or one per step", "ray", intersect_one_at_a_time,
                          [&lanes, r]() -> std::size_t {
                              Lanes sum = splat(0.0);
                              for (int g = 0; g < kItems / 4; ++g) {

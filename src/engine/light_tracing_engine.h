@@ -3,7 +3,7 @@
 // light_trace_connect() (t = 1) of src/light_tracing/light_tracer.h for a whole
 // row, four light subpaths in flight (one per AVX lane), their rays intersected
 // four at once (SceneLanes::nearest_hits) and, for t = 1, their shadow rays to the
-// lens tested eight at a time (SceneLanes::visible_segments). Each lane draws from
+// lens tested eight at a time with AVX-512, four without (SceneLanes::visible_segments). Each lane draws from
 // its own pixel's stream what the lesson draws, and every splat lands in its
 // pixel's buffer, which join the row's in pixel order: the same splats, in the
 // same order, as one light subpath at a time (tests/test_light_tracing_engine.cpp).
