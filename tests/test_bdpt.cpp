@@ -14,7 +14,7 @@
 #include "support/camera_quadrature.h"
 #include "support/image_compare.h"
 #include "support/test_scenes.h"
-#include "support/draws.h"
+#include "probability/probability.h"
 
 using namespace edubpt;
 using namespace edubpt::testing;
@@ -166,14 +166,14 @@ TEST_CASE("MIS weights of random paths: sum to 1 and the recurrence equals the e
         std::vector<PathPoint> z(k + 1);
         const int light = scene.emitters[0];
         const Sphere& ls = scene.spheres[light];
-        z[0].n = uniform_sphere_direction(rng);
+        z[0].n = kUniformSphere.sample(rng);
         z[0].p = ls.center + z[0].n * ls.radius;
         z[0].sphere = light;
         z[0].role = VertexRole::Light;
         for (int i = 1; i < k; ++i) {
             // A random point inside the box, pushed onto a random sphere along a random direction.
             const Vec3 o{10 + 80 * rng.uniform(), 5 + 70 * rng.uniform(), 20 + 120 * rng.uniform()};
-            const auto hit = scene.intersect(o, uniform_sphere_direction(rng), -1);
+            const auto hit = scene.intersect(o, kUniformSphere.sample(rng), -1);
             if (!hit) break;
             z[i] = {hit->position, hit->normal, hit->sphere, VertexRole::Surface};
         }

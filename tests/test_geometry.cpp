@@ -8,12 +8,11 @@
 #include "core/scene_file.h"
 #include "engine/scene_lanes.h"
 #include "engine/surface_lanes.h"
-#include "support/draws.h"
+#include "probability/probability.h"
 
 #include <optional>
 
 using namespace edubpt;
-using namespace edubpt::testing;
 
 TEST_CASE("hit points lie on the sphere and rays leaving a wall never re-hit it at t ~ 0") {
     const Scene scene = load_scene("scenes/cornell.toml");
@@ -23,13 +22,13 @@ TEST_CASE("hit points lie on the sphere and rays leaving a wall never re-hit it 
     for (int i = 0; i < 200000; ++i) {
         // Random rays from random points inside the box.
         const Vec3 o{1.5 + 97 * rng.uniform(), 0.5 + 80 * rng.uniform(), 0.5 + 240 * rng.uniform()};
-        const Vec3 d = uniform_sphere_direction(rng);
+        const Vec3 d = kUniformSphere.sample(rng);
         const auto hit = scene.intersect(o, d, -1);
         if (!hit) continue;
         const Sphere& s = scene.spheres[hit->sphere];
         worst_relative = std::max(worst_relative, std::abs(length(hit->position - s.center) - s.radius) / s.radius);
         // Leave the surface in a random direction.
-        const Vec3 d2 = uniform_sphere_direction(rng);
+        const Vec3 d2 = kUniformSphere.sample(rng);
         const auto next = scene.intersect(hit->position, d2, hit->sphere);
         if (next) {
             ++hits;
@@ -118,11 +117,11 @@ TEST_CASE("the four-spheres-at-once and four-rays-at-once intersections find the
     for (int i = 0; i < 200000; ++i) {
         // From anywhere in and around the box, and from the surface a ray last hit.
         const Vec3 o{-50 + 200 * rng.uniform(), -20 + 120 * rng.uniform(), -20 + 300 * rng.uniform()};
-        const Vec3 d = uniform_sphere_direction(rng);
+        const Vec3 d = kUniformSphere.sample(rng);
         const double t_max = rng.uniform() < 0.2 ? 200 * rng.uniform() : INFINITY;
         compare(o, d, -1, t_max);
         if (const auto hit = intersect_reference(scene, o, d, -1))
-            compare(hit->position, uniform_sphere_direction(rng), hit->sphere, INFINITY);
+            compare(hit->position, kUniformSphere.sample(rng), hit->sphere, INFINITY);
     }
     // Axis-aligned rays from the box's centre: b = 0 and ties between lanes.
     for (const Vec3& d : {Vec3{1, 0, 0}, Vec3{-1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, -1, 0}, Vec3{0, 0, 1}, Vec3{0, 0, -1}})
@@ -130,7 +129,7 @@ TEST_CASE("the four-spheres-at-once and four-rays-at-once intersections find the
     // From a sphere's exact centre, f = 0 and b = -0: the hit is at t = r, inside out.
     for (int i = 0; i < 200; ++i) {
         const int sphere = 7 + i % 3;  // the green, mirror and glass balls
-        const Vec3 d = uniform_sphere_direction(rng);
+        const Vec3 d = kUniformSphere.sample(rng);
         compare(scene.spheres[sphere].center, d, -1, INFINITY);
         const auto hit = scene.intersect(scene.spheres[sphere].center, d, -1);
         REQUIRE(hit);
@@ -182,9 +181,9 @@ TEST_CASE("visibility is symmetric, also between two points of one huge wall, an
         const Sphere& sb = scene.spheres[b];
         // Points near the box: on a wall, close to the room; elsewhere anywhere.
         auto point_on = [&](const Sphere& s) {
-            if (s.radius < 1000) return s.center + uniform_sphere_direction(rng) * s.radius;
+            if (s.radius < 1000) return s.center + kUniformSphere.sample(rng) * s.radius;
             const Vec3 towards_room = normalize(Vec3{50, 40, 80} - s.center);
-            const Vec3 jitter = uniform_sphere_direction(rng) * 3e-4;
+            const Vec3 jitter = kUniformSphere.sample(rng) * 3e-4;
             return s.center + normalize(towards_room + jitter) * s.radius;
         };
         const Vec3 p = point_on(sa), q = point_on(sb);
@@ -260,7 +259,7 @@ TEST_CASE("one mask for a whole ball: the light sphere and the lens, and none wh
     for (int i = 0; i < 20000; ++i) {
         const Vec3 on_lens = camera.sample_lens(rng);
         const Vec3 on_light =
-            scene.spheres[0].center + uniform_sphere_direction(rng) * scene.spheres[0].radius;
+            scene.spheres[0].center + kUniformSphere.sample(rng) * scene.spheres[0].radius;
         differ += scene_lanes.enclosing_spheres(on_lens, -1) != *lens;
         differ += scene_lanes.enclosing_spheres(on_light, 0) != *light;
     }

@@ -5,10 +5,8 @@
 #include "core/scene_file.h"
 #include "probability/probability.h"
 #include "probability/chi2.h"
-#include "support/draws.h"
 
 using namespace edubpt;
-using namespace edubpt::testing;
 
 namespace {
 
@@ -119,7 +117,7 @@ TEST_CASE("the geometry factor is symmetric and zero between points that cannot 
     std::vector<Hit> points;
     while (points.size() < 600) {
         const Vec3 o{2 + 96 * rng.uniform(), 1 + 79 * rng.uniform(), 1 + 160 * rng.uniform()};
-        if (const auto hit = scene.intersect(o, uniform_sphere_direction(rng), -1))
+        if (const auto hit = scene.intersect(o, kUniformSphere.sample(rng), -1))
             points.push_back(*hit);
     }
     int visible = 0, occluded = 0, worst = 0;

@@ -7,6 +7,7 @@
 #include "core/material.h"
 #include "core/sampling.h"
 #include "probability/chi2.h"
+#include "probability/probability.h"
 #include "support/draws.h"
 
 using namespace edubpt;
@@ -50,7 +51,7 @@ TEST_CASE("uniform sphere sampling follows 1/(4 pi)") {
     Rng rng(12);
     const auto r = chi2::test_continuous(
         "uniform sphere", chi2::unit_sphere(),
-        [](Rng& g) { return uniform_sphere_direction(g); },
+        [](Rng& g) { return kUniformSphere.sample(g); },
         [](const Vec3&) { return uniform_sphere_pdf_w(); }, rng, settings());
     MESSAGE(r.message);
     CHECK(r.passed);

@@ -110,16 +110,14 @@ inline Lanes lane_max(Lanes a, Lanes b) { return select(a < b, b, a); }
 inline Lanes lane_max(double a, Lanes b) { return lane_max(splat(a), b); }
 inline double lane_max(double a, double b) { return a < b ? b : a; }
 
-// Eight doubles, one AVX-512 register: for the sphere tests (TestLanes, below).
+// Eight doubles, one AVX-512 register: for the sphere tests (TestLanes, below), only
+// where the processor has AVX-512.
+#ifdef __AVX512F__
 using WideLanes = double __attribute__((vector_size(8 * sizeof(double))));
 using WideMask = std::int64_t __attribute__((vector_size(8 * sizeof(double))));  // -1 or 0
 using WideBits = std::uint64_t __attribute__((vector_size(8 * sizeof(double))));
 inline std::uint64_t lane_bits(WideMask m) {
-#ifdef __AVX512DQ__
-    return static_cast<std::uint64_t>(_mm512_movepi64_mask((__m512i)m));
-#else
-    return lane_bits(LaneMask{m[0], m[1], m[2], m[3]}) | lane_bits(LaneMask{m[4], m[5], m[6], m[7]}) << 4;
-#endif
+    return static_cast<std::uint64_t>(_mm512_cmpneq_epi64_mask((__m512i)m, _mm512_setzero_si512()));
 }
 // Lanes lo then hi, as eight; and the low and the high four of eight.
 inline WideLanes join(Lanes lo, Lanes hi) { return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7); }
@@ -129,16 +127,13 @@ inline WideLanes select(WideMask m, WideLanes a, WideLanes b) { return m ? a : b
 inline WideMask select_mask(WideMask m, WideMask a, WideMask b) { return (m & a) | (~m & b); }
 inline WideMask and_not(WideMask a, WideMask b) { return a & ~b; }
 inline WideLanes lane_sqrt(WideLanes v) {
-#ifdef __AVX512F__
     return _mm512_mask_sqrt_pd(v, 0xff, v);  // (_mm512_sqrt_pd: a false warning in GCC 12)
-#else
-    return join(lane_sqrt(low_half(v)), lane_sqrt(high_half(v)));
-#endif
 }
 inline WideLanes with_sign_of(WideLanes magnitude, WideLanes sign) {
     const WideMask sign_bit = (WideMask{} + 1) << 63;  // -0.0's bits in every lane
     return (WideLanes)((WideMask)magnitude | ((WideMask)sign & sign_bit));
 }
+#endif
 
 // The lanes of the scene's sphere tests (SceneLanes: the shadow rays, nearest_hits,
 // enclosing_spheres), kTestLanes of them: eight where the processor has AVX-512

@@ -163,17 +163,20 @@ namespace {
 // Each ray's nearest hit of the spheres a step's lane groups tested: with one group
 // of four lanes, that group's; with two (sphere 2j, 2j + 1), the nearer, on a tie
 // the lower index, which is what the loop over one sphere at a time keeps.
-[[maybe_unused]] void nearest_of_groups(Lanes t, Lanes index, Lanes& t_out, Lanes& index_out) {
+#ifndef __AVX512F__
+void nearest_of_groups(Lanes t, Lanes index, Lanes& t_out, Lanes& index_out) {
     t_out = t;
     index_out = index;
 }
-[[maybe_unused]] void nearest_of_groups(WideLanes t, WideLanes index, Lanes& t_out, Lanes& index_out) {
+#else
+void nearest_of_groups(WideLanes t, WideLanes index, Lanes& t_out, Lanes& index_out) {
     const Lanes t_even = low_half(t), t_odd = high_half(t);
     const Lanes index_even = low_half(index), index_odd = high_half(index);
     const LaneMask take_odd = (t_odd < t_even) | ((t_odd == t_even) & (index_odd < index_even));
     t_out = select(take_odd, t_odd, t_even);
     index_out = select(take_odd, index_odd, index_even);
 }
+#endif
 }  // namespace
 
 void SceneLanes::nearest_hits(const LaneVec3& origin, const LaneVec3& dir, Lanes from, Lanes& t_out,
