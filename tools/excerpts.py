@@ -271,7 +271,8 @@ def bench_table(path):
     where = found["machine"][-1][1] if found["machine"] else None
     rows = [m.groups() for m in found["rate"]]
     bares = {m[1]: m[2] for m in found["bare"]}
-    shadow_lanes = {m[1]: m[3] for m in found["bare"]}.get("shadow")  # segments tested at once
+    # Segments tested at once, in words as the table's other lines.
+    shadow_lanes = {"4": "four", "8": "eight"}.get({m[1]: m[3] for m in found["bare"]}.get("shadow"))
     shares = {m[1]: f"{float(m[2]):.0f} %" + (" (four at once)" if m[3] else "") for m in found["share"]}
     rays = found["budget"][-1].groups() if found["budget"] else None
     if not rows or len(bares) != 3 or not shadow_lanes or not where or not rays:
