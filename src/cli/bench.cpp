@@ -178,8 +178,9 @@ void compare_with_bare_rays(const BenchArgs& a, const Scene& scene, int threads,
                 "", bare / 1e6);
     std::printf("%-10s %10s   %8.1f M rays/s   (SceneLanes::intersect_rays, the same rays four at once)\n", "bare rays4",
                 "", bare4 / 1e6);
-    std::printf("%-10s %10s   %8.1f M rays/s   (SceneLanes::visible_segments, random segments in the room, %d at once)\n",
-                "bare shadow", "", bare_shadow / 1e6, SceneLanes::kSegmentLanes);
+    std::printf(
+        "%-10s %10s   %8.1f M rays/s   (SceneLanes::visible_segments, random segments in the room, %d at once)\n",
+        "bare shadow", "", bare_shadow / 1e6, SceneLanes::kSegmentLanes);
     for (const auto& [algo, rate] : rates.ray_rates) {
         const bool four = algo == "pt";  // the path tracer casts four rays at once
         std::printf("%-10s ray rate = %5.1f %% of the bare rate%s\n", algo.c_str(),

@@ -446,7 +446,8 @@ void add_ray_kernels(Bench& b, const std::shared_ptr<Rays>& r) {
                              return kItems;
                          }});
     b.kernels.push_back({"nearest_hits", "SceneLanes::intersect, one ray at a time",
-                         "SceneLanes::nearest_hits, four rays, two spheres (AVX-512) or one per step", "ray", intersect_one_at_a_time,
+                         "SceneLanes::nearest_hits, four rays, two spheres (AVX-512) or one per step", "ray",
+                         intersect_one_at_a_time,
                          [&lanes, r]() -> std::size_t {
                              Lanes sum = splat(0.0);
                              for (int g = 0; g < kItems / 4; ++g) {

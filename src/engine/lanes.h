@@ -226,8 +226,10 @@ struct LaneSobolBits {
     // reversed by one shuffle.
     static U32 reverse(U32 x) {
 #ifdef __GFNI__
-        const __m128i bytes_mirrored = _mm_gf2p8affine_epi64_epi8((__m128i)x, _mm_set1_epi64x(0x8040201008040201), 0);
-        return (U32)_mm_shuffle_epi8(bytes_mirrored, _mm_setr_epi8(3, 2, 1, 0, 7, 6, 5, 4, 11, 10, 9, 8, 15, 14, 13, 12));
+        const __m128i mirror = _mm_set1_epi64x(0x8040201008040201);
+        const __m128i bytes_mirrored = _mm_gf2p8affine_epi64_epi8((__m128i)x, mirror, 0);
+        const __m128i each_lane_reversed = _mm_setr_epi8(3, 2, 1, 0, 7, 6, 5, 4, 11, 10, 9, 8, 15, 14, 13, 12);
+        return (U32)_mm_shuffle_epi8(bytes_mirrored, each_lane_reversed);
 #else
         return sobol::reverse_bits(x);
 #endif

@@ -48,7 +48,8 @@ namespace {
 // WideLanes, M its mask), without its early exits: the same operations on the same
 // numbers, so the same answer bit for bit. d = (dx, dy, dz).
 template <class V, class M>
-[[gnu::always_inline]] inline M lane_sphere_blocks_segment(V fx, V fy, V fz, V dx, V dy, V dz, V c_p, V c_q, V len2, V end, M on_a, M on_b) {
+[[gnu::always_inline]] inline M lane_sphere_blocks_segment(V fx, V fy, V fz, V dx, V dy, V dz, V c_p, V c_q, V len2,
+                                                           V end, M on_a, M on_b) {
     const V b = -(fx * dx + fy * dy + fz * dz);
     const V margin = len2 - end;
     const V chord_from_p = b + b, chord_to_q = chord_from_p - len2;
@@ -64,7 +65,8 @@ template <class V, class M>
 // which is most spheres of most segments: then it is `crosses | passes`, and the
 // last test adds nothing, since either needs an end outside (c > 0).
 template <class V>
-[[gnu::always_inline]] inline auto lane_sphere_blocks_segment_between(V fx, V fy, V fz, V dx, V dy, V dz, V c_p, V c_q, V len2, V end) {
+[[gnu::always_inline]] inline auto lane_sphere_blocks_segment_between(V fx, V fy, V fz, V dx, V dy, V dz, V c_p,
+                                                                     V c_q, V len2, V end) {
     const V b = -(fx * dx + fy * dy + fz * dz);
     const auto crosses = c_p * c_q < 0;
     const auto passes = (c_p > 0) & (c_q > 0) & (b > 0) & (b < end) & (b * b > c_p * len2);
