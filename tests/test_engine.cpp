@@ -235,14 +235,20 @@ void check_images(Sampler sampler, std::initializer_list<Heuristic> heuristics) 
         settings.heuristic = h;
         settings.strategy_max_length = 3;
         BdptRenderer fast(scene, settings, CodePath::Engine), lesson(scene, settings, CodePath::Lesson);
+        // Without per-strategy buffers the engine adds a pixel's own contributions in
+        // its lanes (add_own in src/engine/bdpt_engine.cpp), not one by one.
+        BdptSettings plain_settings = settings;
+        plain_settings.strategy_max_length = 0;
+        BdptRenderer plain(scene, plain_settings, CodePath::Engine);
         fast.render(4, 2);  // the engine's row form, four samples in flight
+        plain.render(4, 2);
         lesson.render(4, 2);
-        const Image a = fast.image(), b = lesson.image();
+        const Image a = fast.image(), b = lesson.image(), c = plain.image();
         double worst = 0, worst_strategy = 0;
         int lit = 0;
         for (int y = 0; y < a.height; ++y)
             for (int x = 0; x < a.width; ++x) {
-                worst = std::max(worst, relative(a.at(x, y), b.at(x, y)));
+                worst = std::max({worst, relative(a.at(x, y), b.at(x, y)), relative(c.at(x, y), b.at(x, y))});
                 lit += !is_black(a.at(x, y));
             }
         for (Strategy st : fast.strategies()) {
@@ -255,6 +261,7 @@ void check_images(Sampler sampler, std::initializer_list<Heuristic> heuristics) 
         CHECK(worst <= kTolerance);
         CHECK(worst_strategy <= kTolerance);
         CHECK(fast.counters().rejected() == 0);
+        CHECK(plain.counters().rejected() == 0);
         CHECK(lesson.counters().rejected() == 0);
     });
 }

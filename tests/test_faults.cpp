@@ -473,8 +473,8 @@ ProcessResult furnace_run(int max_path_length, const std::string& engine, const 
 }  // namespace
 
 // The connection buffer once held every connection of a sample: n_light x n_eye
-// entries of ~90 bytes, 2.3 GB at length 3000. Streamed in batches, a sample's
-// memory is its two subpaths: ~400 bytes a vertex for each of the row's four lanes
+// entries of ~90 bytes, 2.3 GB at length 3000. Each connection now tested and added
+// as it is made (none stored), a sample's memory is its two subpaths: ~400 bytes a vertex for each of the row's four lanes
 // and the one-sample scratch, 2 x 3000 x 400 x 5 = 12 MB, on top of the program's
 // own ~10 MB: 64 MiB bounds it with room.
 TEST_CASE("one BDPT sample's memory is linear in the path length: furnace, length 3000") {

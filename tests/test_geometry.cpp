@@ -168,11 +168,11 @@ bool visible_by_roots(const Scene& scene, const Vec3& p, int a, const Vec3& q, i
     return true;
 }
 
-TEST_CASE("visibility is symmetric, also between two points of one huge wall, and eight at a time the same") {
+TEST_CASE("visibility is symmetric, also between two points of one huge wall, and in lanes the same") {
     const Scene scene = load_scene("scenes/cornell.toml");
     const SceneLanes scene_lanes(scene);
     Rng rng(21);
-    int pairs = 0, blocked = 0, skipped = 0;
+    int pairs = 0, blocked = 0, skipped = 0, from_shared_end_blocked = 0;
     std::vector<SceneLanes::Segment> segments, with_enclosing;
     for (int i = 0; i < 100000; ++i) {
         const int a = static_cast<int>(rng.uniform() * scene.spheres.size());
@@ -208,6 +208,28 @@ TEST_CASE("visibility is symmetric, also between two points of one huge wall, an
                 CHECK(lanes_skipping[k] == one);
                 blocked += !one;
             }
+            // Four segments from the first ends of segments k .. k + 3 to the second
+            // end of segment k (visible_from), skipping what holds all their ends.
+            for (int k = 0; k + 4 <= kGroup; ++k) {
+                const SceneLanes::Segment& to = segments[k];
+                LaneVec3 starts;
+                Lanes start_spheres;
+                std::uint64_t holds_all = scene_lanes.enclosing_spheres(to.q, int(to.b));
+                for (int j = 0; j < 4; ++j) {
+                    const SceneLanes::Segment& from = segments[k + j];
+                    starts.x[j] = from.p.x, starts.y[j] = from.p.y, starts.z[j] = from.p.z, start_spheres[j] = from.a;
+                    holds_all &= scene_lanes.enclosing_spheres(from.p, int(from.a));
+                }
+                const LaneMask four = scene_lanes.visible_from(starts, start_spheres, to.q, to.b, holds_all);
+                const LaneMask four_testing_all = scene_lanes.visible_from(starts, start_spheres, to.q, to.b, 0);
+                for (int j = 0; j < 4; ++j) {
+                    const SceneLanes::Segment& from = segments[k + j];
+                    const bool one = scene.visible(from.p, int(from.a), to.q, int(to.b));
+                    CHECK((four[j] != 0) == one);
+                    CHECK((four_testing_all[j] != 0) == one);
+                    from_shared_end_blocked += !one;
+                }
+            }
             segments.clear();
             with_enclosing.clear();
         }
@@ -216,6 +238,7 @@ TEST_CASE("visibility is symmetric, also between two points of one huge wall, an
     CHECK(blocked > 1000);  // both answers occur
     CHECK(blocked < 99000);
     CHECK(skipped > 100000 * 3);  // the walls hold most ends: the skipping is exercised
+    CHECK(from_shared_end_blocked > 1000);
 }
 
 TEST_CASE("the spheres that hold a point: the room lies inside all six walls, four points at once the same") {

@@ -263,7 +263,7 @@ def bench_table(path):
              "lt-connect": "light tracer with connections", "bdpt": "BDPT"}
     machine = re.compile(r"^machine: (.*)$")
     rate = re.compile(r"^(\S+)\s+([\d.]+) M (.+?)/s\s+([\d.]+) M rays/s\s+\(.*; ([\d.]+) M per CPU second\)")
-    bare = re.compile(r"^bare (rays4?|shadow)\s+([\d.]+) M rays/s(?:.*, (\d+) at once\))?")
+    bare = re.compile(r"^bare (rays4?|shadow)\s+([\d.]+) M rays/s")
     share = re.compile(r"^(\S+)\s+ray rate =\s*([\d.]+) % of the bare rate( \(four at once\))?")
     budget = re.compile(r"^bdpt\s+rays per sample: ([\d.]+) \+ ([\d.]+) shadow rays; at the bare rates they "
                         r"take ([\d.]+) % of its time: at most ([\d.]+) M samples/s")
@@ -271,11 +271,9 @@ def bench_table(path):
     where = found["machine"][-1][1] if found["machine"] else None
     rows = [m.groups() for m in found["rate"]]
     bares = {m[1]: m[2] for m in found["bare"]}
-    # Segments tested at once, in words as the table's other lines.
-    shadow_lanes = {"4": "four", "8": "eight"}.get({m[1]: m[3] for m in found["bare"]}.get("shadow"))
     shares = {m[1]: f"{float(m[2]):.0f} %" + (" (four at once)" if m[3] else "") for m in found["share"]}
     rays = found["budget"][-1].groups() if found["budget"] else None
-    if not rows or len(bares) != 3 or not shadow_lanes or not where or not rays:
+    if not rows or len(bares) != 3 or not where or not rays:
         cog.error(f"{path}: not the output of `edubpt bench`")
     cog.outl(f"Measured on: {where}.")
     cog.outl("")
@@ -287,11 +285,11 @@ def bench_table(path):
                  f"| {float(rays_per_second):.1f} M | {shares.get(name, '')} |")
     cog.outl(f"| bare `Scene::intersect` | | | {float(bares['rays']):.1f} M | 100 % |")
     cog.outl(f"| bare `SceneLanes::intersect_rays`, four at once | | | {float(bares['rays4']):.1f} M | 100 % |")
-    cog.outl(f"| bare `SceneLanes::visible_segments`, {shadow_lanes} at once | | | {float(bares['shadow']):.1f} M | 100 % |")
+    cog.outl(f"| bare `SceneLanes::visible_from`, four sharing one end | | | {float(bares['shadow']):.1f} M | 100 % |")
     own, shadow, percent, most = rays
     cog.outl("")
     cog.outl(f"A BDPT sample casts {own} rays of its own and {shadow} shadow rays. At the bare rates (its own "
-             f"four at once, its shadow rays as `visible_segments`) they take {percent} % of its time: however "
+             f"four at once, its shadow rays as `visible_from`) they take {percent} % of its time: however "
              f"fast everything else became, the rays alone would allow at most {most} M samples a second.")
 
 

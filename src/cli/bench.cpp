@@ -178,9 +178,9 @@ void compare_with_bare_rays(const BenchArgs& a, const Scene& scene, int threads,
                 "", bare / 1e6);
     std::printf("%-10s %10s   %8.1f M rays/s   (SceneLanes::intersect_rays, the same rays four at once)\n", "bare rays4",
                 "", bare4 / 1e6);
-    std::printf(
-        "%-10s %10s   %8.1f M rays/s   (SceneLanes::visible_segments, random segments in the room, %d at once)\n",
-        "bare shadow", "", bare_shadow / 1e6, SceneLanes::kSegmentLanes);
+    std::printf("%-10s %10s   %8.1f M rays/s   (SceneLanes::visible_from, random segments in the room, four "
+                "sharing one end)\n",
+                "bare shadow", "", bare_shadow / 1e6);
     for (const auto& [algo, rate] : rates.ray_rates) {
         const bool four = algo == "pt";  // the path tracer casts four rays at once
         std::printf("%-10s ray rate = %5.1f %% of the bare rate%s\n", algo.c_str(),
@@ -188,7 +188,7 @@ void compare_with_bare_rays(const BenchArgs& a, const Scene& scene, int threads,
     }
     if (rates.bdpt_counters.samples == 0) return;
     // The BDPT's rays alone, cast at the bare rates (its own rays four at once as
-    // intersect_rays, its connections as visible_segments): a bound on its rate
+    // intersect_rays, its connections as visible_from): a bound on its rate
     // that no bookkeeping around the rays can pass.
     const SampleCounters& c = rates.bdpt_counters;
     const double samples = double(c.samples);

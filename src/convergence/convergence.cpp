@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -649,21 +650,39 @@ double bare_ray_rate(const Scene& scene, int threads, double seconds, bool four_
     return rate;
 }
 
+// Four segments from four points to one, as the BDPT's four connections of one eye
+// vertex with a group of four light vertices (SceneLanes::visible_from).
+struct FourSegments {
+    LaneVec3 p;
+    Vec3 q;
+    std::uint64_t enclosing = 0;  // the spheres that hold all five points
+};
+
 double bare_shadow_ray_rate(const Scene& scene, int threads, double seconds) {
     const RoomBox box(scene);
     const SceneLanes scene_lanes(scene);
-    auto make = [&](Rng& rng, std::vector<SceneLanes::Segment>& segments) {
-        for (SceneLanes::Segment& s : segments) {
-            const Vec3 p = box.point(rng), q = box.point(rng);
-            s = {p, -1, q, -1, scene_lanes.enclosing_spheres(p, -1) & scene_lanes.enclosing_spheres(q, -1)};
+    auto make = [&](Rng& rng, std::vector<FourSegments>& groups) {
+        for (FourSegments& g : groups) {
+            g.q = box.point(rng);
+            g.enclosing = scene_lanes.enclosing_spheres(g.q, -1);
+            for (int k = 0; k < 4; ++k) {
+                const Vec3 p = box.point(rng);
+                g.p.x[k] = p.x, g.p.y[k] = p.y, g.p.z[k] = p.z;
+                g.enclosing &= scene_lanes.enclosing_spheres(p, -1);
+            }
         }
     };
-    auto cast = [&](const std::vector<SceneLanes::Segment>& segments, bool* visible) {
-        scene_lanes.visible_segments(segments.data(), static_cast<int>(segments.size()), visible);
-        return static_cast<std::uint64_t>(std::count(visible, visible + segments.size(), true));
+    auto cast = [&](const std::vector<FourSegments>& groups, int* visible) {
+        std::uint64_t count = 0;
+        for (std::size_t i = 0; i < groups.size(); ++i) {
+            const FourSegments& g = groups[i];
+            visible[i] = std::popcount(lane_bits(scene_lanes.visible_from(g.p, splat(-1.0), g.q, -1, g.enclosing)));
+            count += visible[i];
+        }
+        return count;
     };
     std::uint64_t visible = 0;
-    const double rate = cast_rate<SceneLanes::Segment, bool>(threads, seconds, make, cast, visible);
+    const double rate = 4 * cast_rate<FourSegments, int>(threads, seconds, make, cast, visible);
     if (visible == 0) std::fprintf(stderr, "bare_shadow_ray_rate: every segment blocked\n");
     return rate;
 }

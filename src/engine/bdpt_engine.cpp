@@ -1,10 +1,10 @@
 // The BDPT made fast (chapter "Making it fast"): the lesson's algorithm
 // (src/bdpt/lesson.cpp) with four samples of a row in flight, one per AVX lane
 // (bdpt_row), the connections of four light vertices at once (LightGroup), the
-// MIS recurrence cached on the vertices (mis_partial_sums), and the shadow rays
-// tested eight at a time with AVX-512, four without (SceneLanes::visible_segments). tests/test_engine.cpp holds
-// it to the lesson connection by connection; tests/test_bdpt.cpp holds its row
-// form to its one-sample form bit for bit.
+// MIS recurrence cached on the vertices (mis_partial_sums), and the shadow rays of
+// those four connections tested together as they are made (SceneLanes::visible_from).
+// tests/test_engine.cpp holds it to the lesson connection by connection;
+// tests/test_bdpt.cpp holds its row form to its one-sample form bit for bit.
 #include "engine/bdpt_engine.h"
 
 #include <algorithm>
@@ -30,8 +30,7 @@ namespace {
 
 // ANCHOR: vertex
 // Six rows of four doubles first, each a 3-vector and a number, so that bdpt_row
-// writes a new vertex from the lanes with transposes, a row at a time (and the
-// shadow rays read the first row, SceneLanes::SegmentRows).
+// writes a new vertex from the lanes with transposes, a row at a time.
 struct Vertex {
     Vec3 p;              // position
     double sphere_row = -1;  // the sphere it lies on (sphere, below), as a double
@@ -331,7 +330,9 @@ Lanes lane_heuristic_term(Lanes r) {
 struct LightGroup {
     LaneVec3 p, n_side, beta_f;
     Lanes q, inv_pdf_fwd, inner;
+    Lanes sphere;  // the sphere each lies on, for the shadow rays
     LaneMask connectible;
+    std::uint64_t enclosing;  // the spheres that hold all four (SceneLanes::enclosing_spheres)
 };
 
 // The largest component of v, NaN if any component is NaN.
@@ -353,12 +354,14 @@ void fill_light_groups(const Subpath& light, LightGroup* groups, double* onward_
     for (int g = 0; 4 * g < n; ++g) {
         LightGroup& lg = groups[g];
         lg.connectible = LaneMask{};
+        lg.enclosing = ~std::uint64_t(0);
         for (int k = 0; k < 4 && 4 * g + k < n; ++k) {
             const Vertex& y = light[4 * g + k];
             lg.p.x[k] = y.p.x, lg.p.y[k] = y.p.y, lg.p.z[k] = y.p.z;
             lg.n_side.x[k] = y.n_side.x, lg.n_side.y[k] = y.n_side.y, lg.n_side.z[k] = y.n_side.z;
             lg.beta_f.x[k] = y.beta_f.x, lg.beta_f.y[k] = y.beta_f.y, lg.beta_f.z[k] = y.beta_f.z;
             lg.q[k] = y.q, lg.inv_pdf_fwd[k] = y.inv_pdf_fwd, lg.inner[k] = y.inner;
+            lg.sphere[k] = y.sphere_row, lg.enclosing &= y.enclosing;
             lg.connectible[k] = y.connectible ? -1 : 0;
         }
     }
@@ -404,35 +407,12 @@ Lanes connection_weight(const LightGroup& y, Lanes pdf_y, const Vertex& x, Lanes
 }
 // ANCHOR_END: connection_geometry
 
-// A connection (s, t >= 1) whose visibility is still to be tested, and what it adds if visible.
-struct Connection {
-    int s, t;
-    Vec3 c;
-    double w;
-    bool to_lens;  // t = 1: splatted onto pixel (px, py)
-    int px, py;
-    // Field by field: an aggregate built on the stack and copied whole waits for
-    // its last store (the weight's division) to be forwarded.
-    void set(int s_, int t_, const Vec3& c_, double w_, bool to_lens_, int px_, int py_) {
-        s = s_, t = t_, c = c_, w = w_, to_lens = to_lens_, px = px_, py = py_;
-    }
-};
-
-// The connections that wait for their shadow rays: when the buffer is full, its
-// rays are cast and its contributions added, in the order they were made, so
-// that a sample's memory does not grow with the product of its subpaths' lengths.
-constexpr int kSegmentLanes = SceneLanes::kSegmentLanes;  // segments tested at once
-constexpr int kConnectionBatch = 2048;  // a multiple of kSegmentLanes: whole groups of segments
-
 // Per-thread scratch space, reused from sample to sample.
 struct Scratch {
     std::vector<LightGroup> light_groups;
     std::vector<double> beta_f_max_onward;  // per light group (fill_light_groups)
     Subpath eye, light;
     std::vector<LensHit> lens_hits;
-    std::vector<Connection> connections;
-    std::vector<SceneLanes::SegmentRows> segments;  // connections[i]'s segment
-    std::vector<std::uint8_t> visible;  // bit k of visible[g]: connections[kSegmentLanes g + k]'s is
 };
 Scratch& scratch() {
     thread_local Scratch per_thread;
@@ -461,6 +441,27 @@ void inspect(const BdptEngineContext& bc, int s, int t, const Subpath& light,
 // Connections (lecture Part 6)
 
 namespace {
+// ContributionSink::add() of contributions to the pixel's own value, in the lanes
+// set in `lanes`: accept_contribution() (core/film.h) in each, what it refuses
+// counted, the rest added to `own` lane by lane.
+void add_own(LaneVec3& own, const LaneVec3& weighted, LaneMask lanes, SampleCounters& counters) {
+    const LaneMask finite = (lane_abs(weighted.x) < INFINITY) & (lane_abs(weighted.y) < INFINITY) &
+                            (lane_abs(weighted.z) < INFINITY);
+    const LaneMask negative = finite & ((weighted.x < 0) | (weighted.y < 0) | (weighted.z < 0));
+    if (lane_bits(lanes & ~(finite & ~negative))) [[unlikely]] {
+        counters.non_finite += std::popcount(lane_bits(lanes & ~finite));
+        counters.negative += std::popcount(lane_bits(lanes & negative));
+    }
+    const LaneMask accepted = lanes & finite & ~negative;
+    own.x += select(accepted, weighted.x, splat(0.0));
+    own.y += select(accepted, weighted.y, splat(0.0));
+    own.z += select(accepted, weighted.z, splat(0.0));
+}
+Vec3 horizontal_sum(const LaneVec3& v) {
+    return {(v.x[0] + v.x[1]) + (v.x[2] + v.x[3]), (v.y[0] + v.y[1]) + (v.y[2] + v.y[3]),
+            (v.z[0] + v.z[1]) + (v.z[2] + v.z[3])};
+}
+
 template <Heuristic h>
 Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext& ctx, Subpath& eye,
                       Subpath& light, const std::vector<LensHit>& lens_hits);
@@ -538,33 +539,9 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
     // ANCHOR: strategy_connect
     // s >= 1, t >= 1: connect light vertex y = y_{s-1} with eye vertex x = x_{t-1},
     // four light vertices at once, one per lane (LightGroup). t = 1, x the lens: W'
-    // instead of a BSDF, onto whichever pixel y images. Each connection's contribution
-    // and weight first, its visibility after, in batches of kConnectionBatch (flush:
-    // their shadow rays, kSegmentLanes segments at once (SceneLanes::visible_segments),
-    // then what the visible ones add, in order).
-    if (sc.connections.empty()) [[unlikely]] {
-        sc.connections.resize(kConnectionBatch);
-        sc.segments.resize(kConnectionBatch);
-        sc.visible.resize(kConnectionBatch / kSegmentLanes);
-    }
-    Connection* const connections = sc.connections.data();
-    SceneLanes::SegmentRows* const segments = sc.segments.data();
-    std::uint8_t* const visible = sc.visible.data();
-    int n_connections = 0;
-    auto flush = [&] {
-        ctx.counters.rays += n_connections;
-        ctx.counters.shadow_rays += n_connections;
-        bc.scene_lanes.visible_segment_bits(segments, n_connections, visible);
-        for (int first = 0; first < n_connections; first += kSegmentLanes) {
-            for (std::uint64_t bits = visible[first / kSegmentLanes]; bits != 0; bits &= bits - 1) {
-                const Connection& k = connections[first + std::countr_zero(bits)];
-                if (bc.settings.inspect) [[unlikely]] inspect(bc, k.s, k.t, light, eye, nullptr, k.c, k.w);
-                sink.add({k.s, k.t}, k.c, k.w, k.to_lens, k.px, k.py);
-            }
-        }
-        n_connections = 0;
-    };
-    // The light vertices four at a time, one per lane.
+    // instead of a BSDF, onto whichever pixel y images. The four connections'
+    // contributions and weights first, then their shadow rays, together
+    // (SceneLanes::visible_from), then what the visible ones add.
     const int n_groups = (n_light + 3) / 4;
     if (sc.light_groups.size() < std::size_t(n_groups)) [[unlikely]] {
         sc.light_groups.resize(2 * n_groups);
@@ -577,18 +554,33 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
     constexpr int kGroupsWorthSearching = 16;
     const bool search_zeros = n_groups > kGroupsWorthSearching;
     fill_light_groups(light, groups, search_zeros ? onward_max : nullptr);
-    // Each connection that adds something (set bit k of group g: s = 4 g + k + 1),
-    // with its segment for the shadow ray.
-    auto keep = [&](LaneMask adds, int g, int t, const LaneVec3& c, Lanes w, const Vertex& x,
-                    const CameraLanes::Projection* proj) {
-        if (n_connections > kConnectionBatch - 4) [[unlikely]] flush();
-        for (int k : lanes_in(adds)) {
-            const int s = 4 * g + k + 1;
-            const Vertex& y = light[s - 1];
-            connections[n_connections].set(s, t, lane(c, k), w[k], proj != nullptr, proj ? int(proj->px[k]) : px,
-                                           proj ? int(proj->py[k]) : py);
-            segments[n_connections++] = {&y.p.x, &x.p.x, y.enclosing & x.enclosing};
+    // The connections of group g with x that add something (bit k of `adds`: s =
+    // 4 g + k + 1): their shadow rays, then what the visible ones add, c w. Splats
+    // (t = 1) and, when a connection must be seen on its own (inspect, per-strategy
+    // buffers), every one, go through the sink one by one; the rest to the pixel's
+    // own value in the lanes (add_own), summed at the end.
+    const bool each_connection = bc.settings.inspect || ctx.slots;
+    LaneVec3 own{};
+    auto add = [&](LaneMask adds, int g, int t, const LaneVec3& c, Lanes w, const Vertex& x,
+                   const CameraLanes::Projection* proj) {
+        if (!lane_bits(adds)) return;
+        const int n = std::popcount(lane_bits(adds));
+        ctx.counters.rays += n;
+        ctx.counters.shadow_rays += n;
+        const LightGroup& y = groups[g];
+        const LaneMask visible =
+            adds & bc.scene_lanes.visible_from(y.p, y.sphere, x.p, x.sphere_row, y.enclosing & x.enclosing);
+        if (proj || each_connection) {
+            for (int k : lanes_in(visible)) {
+                const int s = 4 * g + k + 1;
+                const Vec3 ck = lane(c, k);
+                if (bc.settings.inspect) [[unlikely]] inspect(bc, s, t, light, eye, nullptr, ck, w[k]);
+                sink.add({s, t}, ck, w[k], proj != nullptr, proj ? int(proj->px[k]) : px,
+                         proj ? int(proj->py[k]) : py);
+            }
+            return;
         }
+        add_own(own, c * w, visible, ctx.counters);
     };
     // The groups of light vertices y_0 .. y_{s_end - 1}: a lane past s_end is off.
     // Without a length limit s_end is the subpath's end, past which no lane is
@@ -627,8 +619,8 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
         // area, CameraLanes::area_pdf), the lens point as y would (a pinhole: never).
         const Lanes pdf_y = CameraLanes::area_pdf(camera, proj, sensor_pdf_a, cos_y_dist);
         const Lanes pdf_x = reachable(camera, lens) ? geo.cosine_area_pdf(y.q) : splat(0.0);
-        keep(facing & proj.on_sensor & ~is_black(c), g, 1, c, connection_weight<h>(y, pdf_y, lens, pdf_x),
-             lens, &proj);
+        add(facing & proj.on_sensor & ~is_black(c), g, 1, c, connection_weight<h>(y, pdf_y, lens, pdf_x),
+            lens, &proj);
     }
     // t >= 2: x a diffuse surface, f = rho / pi at both ends (or Le at y0), both
     // direction pdfs the cosine's.
@@ -648,10 +640,10 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
                              y.beta_f.z * x.beta_f.z * geo.g};
             const Lanes pdf_y = geo.cosine_area_pdf(x.q);  // the eye side makes y
             const Lanes pdf_x = geo.cosine_area_pdf(y.q);  // the light side makes x
-            keep(facing & ~is_black(c), g, t, c, connection_weight<h>(y, pdf_y, x, pdf_x), x, nullptr);
+            add(facing & ~is_black(c), g, t, c, connection_weight<h>(y, pdf_y, x, pdf_x), x, nullptr);
         }
     }
-    flush();  // the last batch
+    sink.own_value += horizontal_sum(own);
     // ANCHOR_END: strategy_connect
     return sink.own_value;
 }

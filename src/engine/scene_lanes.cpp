@@ -279,73 +279,59 @@ LaneBits SceneLanes::enclosing_spheres(const LaneVec3& p, Lanes on) const {
     return bits | (((LaneBits{} + 1) << shift) & (LaneBits)own);
 }
 
-namespace {
-// Where a segment's ends' rows (x, y, z, sphere) are.
-const double* p_row(const SceneLanes::Segment& seg) { return &seg.p.x; }
-const double* q_row(const SceneLanes::Segment& seg) { return &seg.q.x; }
-const double* p_row(const SceneLanes::SegmentRows& seg) { return seg.p; }
-const double* q_row(const SceneLanes::SegmentRows& seg) { return seg.q; }
-}  // namespace
-
-// Inlined into both callers: the functions a profile names are theirs.
-template <class AnySegment, class OnGroup>
-[[gnu::always_inline]] inline void SceneLanes::for_visible_groups(const AnySegment* segments, int n,
-                                                                  OnGroup&& on_group) const {
-    const std::vector<Sphere>& spheres = scene_.spheres;
-    // The loop of Scene::visible() in each lane, without its early exits: a
-    // segment is blocked if any sphere blocks it. kSegmentLanes segments at once.
-    const int n_spheres = static_cast<int>(spheres.size());
+// The loop of Scene::visible() in each lane of V (TestLanes or Lanes), without its
+// early exits: lane k's segment from p to q (p on sphere a, q on b) is blocked if any
+// sphere blocks it. Only the spheres not in `enclosing` are tested (they hold every
+// end of every lane, so they block none): in a box of walls, the few inside it,
+// lowest index first, as the loop of visible().
+template <class V>
+[[gnu::always_inline]] inline auto SceneLanes::blocked_segments(V px, V py, V pz, V a, V qx, V qy, V qz, V b,
+                                                                std::uint64_t enclosing) const {
+    const int n_spheres = static_cast<int>(scene_.spheres.size());
     const std::uint64_t all = n_spheres >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << n_spheres) - 1;
+    const V dx = qx - px, dy = qy - py, dz = qz - pz;
+    const V len2 = dx * dx + dy * dy + dz * dz;  // dot(d, d), in GLM's order
+    const V end = len2 * (1.0 - 1e-9);
+    auto blocked = ~(len2 > 0);
+    auto test = [&](int i) {
+        const double r2 = r2_[i];
+        const V fx = px - cx_[i], fy = py - cy_[i], fz = pz - cz_[i];
+        const V gx = qx - cx_[i], gy = qy - cy_[i], gz = qz - cz_[i];
+        const double index = i;
+        const auto on_a = a == index, on_b = b == index;
+        const V c_p = lane_sphere_offset(fx, fy, fz, r2), c_q = lane_sphere_offset(gx, gy, gz, r2);
+        if (lane_bits(on_a | on_b))
+            blocked |= lane_sphere_blocks_segment(fx, fy, fz, dx, dy, dz, c_p, c_q, len2, end, on_a, on_b);
+        else
+            blocked |= lane_sphere_blocks_segment_between(fx, fy, fz, dx, dy, dz, c_p, c_q, len2, end);
+    };
+    for (std::uint64_t bits = all & ~enclosing; bits != 0; bits &= bits - 1) test(std::countr_zero(bits));
+    for (int i = 64; i < n_spheres; ++i) test(i);
+    return blocked;
+}
+
+void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) const {
     for (int first = 0; first < n; first += kSegmentLanes) {
         const double* p_rows[kSegmentLanes];
         const double* q_rows[kSegmentLanes];
         std::uint64_t enclosing = ~std::uint64_t(0);  // spheres that hold all the group's segments
         for (int k = 0; k < kSegmentLanes; ++k) {
-            const AnySegment& seg = segments[std::min(first + k, n - 1)];  // the last one again as padding
-            p_rows[k] = p_row(seg), q_rows[k] = q_row(seg);
+            const Segment& seg = segments[std::min(first + k, n - 1)];  // the last one again as padding
+            p_rows[k] = &seg.p.x, q_rows[k] = &seg.q.x;
             enclosing &= seg.enclosing;
         }
         TestLanes p_ends[4], q_ends[4];  // x, y, z, sphere of the segments' first ends, and of their second
         transpose_rows(p_rows, p_ends);
         transpose_rows(q_rows, q_ends);
-        const TestLanes px = p_ends[0], py = p_ends[1], pz = p_ends[2], a = p_ends[3];
-        const TestLanes qx = q_ends[0], qy = q_ends[1], qz = q_ends[2], b = q_ends[3];
-        const TestLanes dx = qx - px, dy = qy - py, dz = qz - pz;
-        const TestLanes len2 = dx * dx + dy * dy + dz * dz;  // dot(d, d), in GLM's order
-        const TestLanes end = len2 * (1.0 - 1e-9);
-        TestMask blocked = ~(len2 > 0);
-        auto test = [&](int i) {
-            const double r2 = r2_[i];
-            const TestLanes fx = px - cx_[i], fy = py - cy_[i], fz = pz - cz_[i];
-            const TestLanes gx = qx - cx_[i], gy = qy - cy_[i], gz = qz - cz_[i];
-            const double index = i;
-            const TestMask on_a = a == index, on_b = b == index;
-            const TestLanes c_p = lane_sphere_offset(fx, fy, fz, r2), c_q = lane_sphere_offset(gx, gy, gz, r2);
-            if (lane_bits(on_a | on_b))
-                blocked |= lane_sphere_blocks_segment(fx, fy, fz, dx, dy, dz, c_p, c_q, len2, end, on_a, on_b);
-            else
-                blocked |= lane_sphere_blocks_segment_between(fx, fy, fz, dx, dy, dz, c_p, c_q, len2, end);
-        };
-        // Only the spheres that do not hold all of them (in a box of walls, the few
-        // inside it): their set bits, lowest first, as the loop of visible().
-        for (std::uint64_t bits = all & ~enclosing; bits != 0; bits &= bits - 1) test(std::countr_zero(bits));
-        for (int i = 64; i < n_spheres; ++i) test(i);
-        const unsigned in_range = (1u << std::min(n - first, kSegmentLanes)) - 1;
-        on_group(first, unsigned(~lane_bits(blocked)) & in_range);
+        const TestMask blocked = blocked_segments(p_ends[0], p_ends[1], p_ends[2], p_ends[3], q_ends[0], q_ends[1],
+                                                  q_ends[2], q_ends[3], enclosing);
+        for (int k = 0; k < kSegmentLanes && first + k < n; ++k) result[first + k] = !blocked[k];
     }
 }
 
-void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) const {
-    for_visible_groups(segments, n, [&](int first, unsigned visible) {
-        for (int k = 0; k < kSegmentLanes && first + k < n; ++k) result[first + k] = (visible >> k) & 1;
-    });
-}
-
-// Out of line, as visible_segments(): a profile counts the shadow rays apart.
-[[gnu::noinline]] void SceneLanes::visible_segment_bits(const SegmentRows* segments, int n,
-                                                        std::uint8_t* visible) const {
-    for_visible_groups(segments, n,
-                       [&](int first, unsigned bits) { visible[first / kSegmentLanes] = std::uint8_t(bits); });
+LaneMask SceneLanes::visible_from(const LaneVec3& p, Lanes a, const Vec3& q, double b,
+                                  std::uint64_t enclosing) const {
+    return ~blocked_segments(p.x, p.y, p.z, a, splat(q.x), splat(q.y), splat(q.z), splat(b), enclosing);
 }
 
 }  // namespace edubpt

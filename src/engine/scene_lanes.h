@@ -49,8 +49,7 @@ public:
 
     // Scene::visible() for n segments, kSegmentLanes at a time (TestLanes):
     // result[i] is exactly visible(segments[i].p, .a, .q, .b). For connections that
-    // are all known before any of them is tested (the light tracers'; the BDPT's
-    // through visible_segment_bits below).
+    // are all known before any of them is tested (the light tracers').
     // The sphere indices are stored as doubles (exact: any int is), so that each end
     // is a row of four doubles (x, y, z, sphere) that visible_segments() turns into
     // lanes with transposes; int indices would need four more loads and
@@ -67,22 +66,16 @@ public:
     };
     static constexpr int kSegmentLanes = kTestLanes;
     void visible_segments(const Segment* segments, int n, bool* result) const;
-    // The same for segments whose ends' rows of four doubles (x, y, z, sphere, as in
-    // Segment) are elsewhere, e.g. in the BDPT's vertices, so that a connection need
-    // not copy them; and the answers as bits: bit k of visible[g] is segment
-    // kSegmentLanes g + k's (0 past n), so that a caller loops over the visible ones
-    // without a branch each.
-    struct SegmentRows {
-        const double* p;
-        const double* q;
-        std::uint64_t enclosing = 0;
-    };
-    void visible_segment_bits(const SegmentRows* segments, int n, std::uint8_t* visible) const;
+    // The same for four segments that share their second end, q on sphere b: lane k
+    // is exactly visible(p[k], a[k], q, b), given spheres `enclosing` that hold every
+    // end. For connections tested as they are made (the BDPT's: four light vertices
+    // and one eye vertex).
+    LaneMask visible_from(const LaneVec3& p, Lanes a, const Vec3& q, double b, std::uint64_t enclosing) const;
 
 private:
-    // The loop of both: on_group(first, bits), bit k set if segment first + k is visible.
-    template <class AnySegment, class OnGroup>
-    void for_visible_groups(const AnySegment* segments, int n, OnGroup&& on_group) const;
+    // The test of both, in the lanes of V (TestLanes or Lanes).
+    template <class V>
+    auto blocked_segments(V px, V py, V pz, V a, V qx, V qy, V qz, V b, std::uint64_t enclosing) const;
     static constexpr int kLanes = 4;
     static constexpr int kMaxLaneHits = 32;  // scenes up to this size keep every lane's hit
     const Scene& scene_;
