@@ -325,7 +325,8 @@ void SceneLanes::visible_segments(const Segment* segments, int n, bool* result) 
         transpose_rows(q_rows, q_ends);
         const TestMask blocked = blocked_segments(p_ends[0], p_ends[1], p_ends[2], p_ends[3], q_ends[0], q_ends[1],
                                                   q_ends[2], q_ends[3], enclosing);
-        for (int k = 0; k < kSegmentLanes && first + k < n; ++k) result[first + k] = !blocked[k];
+        const std::uint64_t visible = ~lane_bits(blocked);
+        for (int k = 0; k < kSegmentLanes && first + k < n; ++k) result[first + k] = (visible >> k) & 1;
     }
 }
 
