@@ -1,11 +1,12 @@
 // The scene as the engine reads it (chapter "Making it fast"): the spheres'
 // centres and r^2 as structure of arrays, so that one ray is tested against four
 // spheres at once (one AVX register of doubles), and the scene's tests for four
-// rays, four points, four segments with a shared end, or kSegmentLanes segments at
-// once (TestLanes, engine/lanes.h: eight with AVX-512, four without). Built from a scene once it is
-// prepared (Scene::prepare); each function computes exactly what the one-ray,
-// one-point or one-segment function of src/core/scene.h computes, with the same
-// operations in the same order (tests/test_geometry.cpp compares them bit for bit).
+// rays, four points, four segments with a shared end, or kSegmentLanes segments
+// at once (TestLanes, engine/lanes.h: eight with AVX-512, four without). Built
+// from a scene once it is prepared (Scene::prepare); each function computes
+// exactly what the one-ray, one-point or one-segment function of src/core/scene.h
+// computes, with the same operations in the same order (tests/test_geometry.cpp
+// compares them bit for bit).
 #pragma once
 #include <cstddef>
 #include <cstdint>
