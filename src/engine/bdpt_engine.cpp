@@ -563,8 +563,9 @@ Vec3 connect_subpaths(const BdptEngineContext& bc, int px, int py, SampleContext
     LaneVec3 own{};
     auto add = [&](LaneMask adds, int g, int t, const LaneVec3& c, Lanes w, const Vertex& x,
                    const CameraLanes::Projection* proj) {
-        if (!lane_bits(adds)) return;
-        const int n = std::popcount(lane_bits(adds));
+        const std::uint64_t adding = lane_bits(adds);
+        if (!adding) return;
+        const int n = std::popcount(adding);
         ctx.counters.rays += n;
         ctx.counters.shadow_rays += n;
         const LightGroup& y = groups[g];
