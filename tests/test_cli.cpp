@@ -356,6 +356,26 @@ TEST_CASE("bench prints each algorithm's rate, the lesson's beside it, the per-s
     CHECK(bad.err.find("slow") != std::string::npos);
 }
 
+TEST_CASE("bench measures with the scene's sampler, or the one --sampler names") {
+    const fs::path dir = edubpt::testing::scratch_dir("cli", "bench-sampler");
+    SceneText::file("scenes/cornell.toml").resolution(16, 12).replace("[render]\n", "[render]\nsampler = \"sobol\"\n").write(dir / "sobol.toml");
+    auto sampler_of = [](const std::string& args) {
+        for (const std::string& line : output_lines(kEdubpt, words("bench --seconds 0.05 --algos pt --engines fast " + args)))
+            if (const auto at = line.find("; sampler: "); line.rfind("scene: ", 0) == 0 && at != std::string::npos)
+                return line.substr(at + 11);
+        return std::string("(no sampler line)");
+    };
+    CHECK(sampler_of("scenes/cornell.toml") == "independent");
+    CHECK(sampler_of((dir / "sobol.toml").string()) == "sobol");
+    CHECK(sampler_of((dir / "sobol.toml").string() + " --sampler independent") == "independent");
+    CHECK(sampler_of("scenes/cornell.toml --sampler sobol") == "sobol");
+    const Run bad = run("bench scenes/cornell.toml --sampler halton");
+    CHECK(bad.status == 2);
+    CHECK(bad.err_lines() == 1);
+    CHECK(bad.err.find("--sampler") != std::string::npos);
+    fs::remove_all(dir);
+}
+
 TEST_CASE("bench-original times the original code and edubpt in turns and prints every ratio" * doctest::test_suite("slow")) {
     // A stand-in for the original (tests/support/original_stub): the real one is not
     // part of the project. Run from the source directory (tests/CMakeLists.txt).

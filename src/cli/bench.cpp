@@ -43,10 +43,7 @@ struct Measurement {
 };
 
 Measurement measure(const std::string& name, const Scene& scene, const Camera& camera, CodePath engine,
-                    double seconds, int threads) {
-    RenderOptions options;
-    options.seconds = seconds;
-    options.threads = threads;
+                    const RenderOptions& options) {
     AlgorithmOptions ao;
     ao.code = engine;
     const double cpu_start = process_cpu_seconds();
@@ -96,6 +93,7 @@ void add_bench_options(CLI::App& app, BenchArgs& a) {
             }
         })
         ->capture_default_str();
+    app.add_option("--sampler", a.sampler, fr::kSamplerHelp)->check(fr::sampler());
     app.add_option("--memory-limit", a.memory_limit_gib,
                    "refuse to start when the image buffers would take more than this many GiB")
         ->check(fr::memory_limit())
@@ -137,11 +135,11 @@ struct AlgorithmRates {
 
 // One algorithm with each engine: its rate lines, the lesson's beside the engine's.
 void measure_algorithm(const BenchArgs& a, const std::string& name, const Scene& scene, const Camera& camera,
-                       int threads, AlgorithmRates& rates) {
+                       const RenderOptions& options, AlgorithmRates& rates) {
     const AlgorithmInfo& info = *find_algorithm(name);  // CLI11 checked the names
     double fast_rate = 0;
     for (CodePath engine : parse_engines(a.engines)) {
-        const Measurement m = measure(name, scene, camera, engine, a.seconds, threads);
+        const Measurement m = measure(name, scene, camera, engine, options);
         if (engine == CodePath::Lesson) {
             char ratio[64] = "";
             if (fast_rate > 0) std::snprintf(ratio, sizeof ratio, "   fast / lesson = %.2f", fast_rate / m.per_second());
@@ -158,7 +156,7 @@ void measure_algorithm(const BenchArgs& a, const std::string& name, const Scene&
         // one eye subpath, one light subpath, all their connections.
         rates.bdpt_counters = m.counters;
         rates.bdpt_seconds = m.seconds;
-        measure_strategy_buffers(a, scene, threads, info.unit, fast_rate);
+        measure_strategy_buffers(a, scene, options.threads, info.unit, fast_rate);
     }
 }
 
@@ -203,17 +201,24 @@ void compare_with_bare_rays(const BenchArgs& a, const Scene& scene, int threads,
 }  // namespace
 
 int run_bench(const BenchArgs& a) {
-    Scene scene = load_scene(a.scene);
+    SceneOverrides overrides;
+    if (!a.sampler.empty()) overrides.sampler = *parse_sampler(a.sampler);  // CLI11 checked the name
+    const Scene scene = with_overrides(load_scene(a.scene), overrides);
     const Camera camera(scene.camera);
     check_bench_memory(a, camera);
     const int threads = resolve_threads(a.threads);
     check_thread_stacks(threads, render_image_bytes(camera.width(), camera.height()));
     std::printf("machine: %s, %u hardware threads; using %d threads\n", cpu_model().c_str(),
                 std::thread::hardware_concurrency(), threads);
-    std::printf("scene: %s at %dx%d\n", a.scene.c_str(), camera.width(), camera.height());
+    RenderOptions options;  // every measurement's: its time, its threads, the scene's sampler
+    options.seconds = a.seconds;
+    options.threads = threads;
+    options.sampler = scene.render.sampler;
+    std::printf("scene: %s at %dx%d; sampler: %s\n", a.scene.c_str(), camera.width(), camera.height(),
+                sampler_name(options.sampler));
     AlgorithmRates rates;
     std::stringstream names(a.algos);
-    for (std::string name; std::getline(names, name, ',');) measure_algorithm(a, name, scene, camera, threads, rates);
+    for (std::string name; std::getline(names, name, ',');) measure_algorithm(a, name, scene, camera, options, rates);
     compare_with_bare_rays(a, scene, threads, rates);
     return 0;
 }

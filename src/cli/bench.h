@@ -14,6 +14,7 @@ struct BenchArgs {
     std::string algos = "pt,lt,lt-connect,bdpt";
     std::string engines = "fast,lesson";  // each algorithm's engine and the lesson's code
     int strategy_max_length = 5;  // for the bdpt run with per-strategy buffers
+    std::string sampler;          // empty: the scene's render.sampler
     double memory_limit_gib = kDefaultMemoryLimitGiB;
 };
 
