@@ -96,25 +96,47 @@ struct ScalarBits {
     static double real(U64 x) { return static_cast<double>(x); }
 };
 
-// Dimensions (2 pair, 2 pair + 1) of a pass's point for the pixel of key `key`, the
-// pass's bits mirrored in `mirrored_pass`: a shuffled, scrambled (0,2)-sequence point.
+// What both coordinates of a pass's point share, for the pixel of key `key`, the
+// pass's bits mirrored in `mirrored_pass`: the pair's hash, whose low half shuffles the
+// index (an Owen scramble of its mirrored bits: passes 0 .. 2^m - 1 stay a block of 2^m
+// consecutive points) and whose high half, and that of an odd multiple (`other`),
+// seed the two coordinates' scrambles; and the shuffled index.
+template <class Bits, class U64 = typename Bits::U64>
+struct PairSeeds {
+    U64 hash, other;
+    typename Bits::U32 index;
+    PairSeeds(U64 key, U64 mirrored_pass, U64 pair)
+        : hash(splitmix_mix(key + pair * kSplitMixIncrement)), other(hash * 0xd6e8feb86659fd93ULL),
+          index(Bits::reverse(mirrored_owen_scramble(Bits::low(mirrored_pass), Bits::low(hash)))) {}
+};
+
+// A coordinate from its mirrored bits and its scramble's seed; its 21 bits below the
+// sequence's 32, `low_bits`, are random, as a full scramble makes them.
+template <class Bits, class U64, class U32>
+auto coordinate(U32 mirrored, U64 seed, U64 low_bits) {
+    const U32 scrambled = Bits::reverse(mirrored_owen_scramble(mirrored, Bits::low(seed)));
+    return Bits::real((Bits::wide(scrambled) << 21) | low_bits) * 0x1.0p-53;
+}
+
+// Dimensions (2 pair, 2 pair + 1) of a pass's point: a shuffled, scrambled
+// (0,2)-sequence point.
 template <class Bits, class U64 = typename Bits::U64>
 auto point(U64 key, U64 mirrored_pass, U64 pair) {
-    using U32 = typename Bits::U32;
-    // The pair's hash: its low half shuffles the index (an Owen scramble of its
-    // mirrored bits: passes 0 .. 2^m - 1 stay a block of 2^m consecutive points), its
-    // high half, and that of an odd multiple, seed the two coordinates' scrambles.
-    const U64 hash = splitmix_mix(key + pair * kSplitMixIncrement);
-    const U64 other = hash * 0xd6e8feb86659fd93ULL;
-    const U32 index = Bits::reverse(mirrored_owen_scramble(Bits::low(mirrored_pass), Bits::low(hash)));
-    // A coordinate from its mirrored bits and its scramble's seed; the 21 bits below
-    // the sequence's 32 are random, as a full scramble makes them.
-    auto coordinate = [&](U32 mirrored, U64 seed, int low_bits_shift) {
-        const U32 scrambled = Bits::reverse(mirrored_owen_scramble(mirrored, Bits::low(seed)));
-        return Bits::real((Bits::wide(scrambled) << 21) | ((other >> low_bits_shift) & 0x1fffffu)) * 0x1.0p-53;
-    };
-    using Real = decltype(coordinate(index, hash, 0));
-    return PairOf<Real>{coordinate(index, hash >> 32, 21), coordinate(mirrored_dimension1(index), other >> 32, 0)};
+    const PairSeeds<Bits> s(key, mirrored_pass, pair);
+    using Real = decltype(coordinate<Bits>(s.index, s.hash, s.other));
+    return PairOf<Real>{coordinate<Bits>(s.index, s.hash >> 32, (s.other >> 21) & 0x1fffffu),
+                        coordinate<Bits>(mirrored_dimension1(s.index), s.other >> 32, s.other & 0x1fffffu)};
+}
+
+// Dimension `dimension` alone: the coordinate of point(key, mirrored_pass, dimension /
+// 2) that it names, the same bits, without the other one.
+template <class Bits, class U64 = typename Bits::U64>
+auto dimension_of(U64 key, U64 mirrored_pass, U64 dimension) {
+    const PairSeeds<Bits> s(key, mirrored_pass, dimension >> 1);
+    const U64 second = dimension & 1;
+    return coordinate<Bits>(Bits::low(second) != 0 ? mirrored_dimension1(s.index) : s.index,
+                            second != 0 ? s.other >> 32 : s.hash >> 32,
+                            second != 0 ? s.other & 0x1fffffu : (s.other >> 21) & 0x1fffffu);
 }
 
 }  // namespace sobol
@@ -142,9 +164,7 @@ public:
     // Uniform in [0, 1): the top 53 bits make every double exactly representable.
     double uniform() {
         if (sampler_ == Sampler::Sobol) {
-            const std::uint64_t dimension = state_++;
-            const Pair p = sobol::point<sobol::ScalarBits>(key_, mirrored_pass_, dimension >> 1);
-            return dimension & 1 ? p.u2 : p.u1;
+            return sobol::dimension_of<sobol::ScalarBits>(key_, mirrored_pass_, state_++);
         }
         return static_cast<double>(next_u64() >> 11) * 0x1.0p-53;
     }

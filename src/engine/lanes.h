@@ -263,8 +263,7 @@ private:
     [[gnu::noinline]] Lanes sobol_uniform() {
         const LaneBits dimension = state;
         state += 1;
-        const Pair p = sobol::point<LaneSobolBits>(key, mirrored_pass, dimension >> 1);
-        return select((dimension & 1) != 0, p.u2, p.u1);
+        return sobol::dimension_of<LaneSobolBits>(key, mirrored_pass, dimension);
     }
     [[gnu::noinline]] Pair sobol_uniform2() {
         const LaneBits pair = (state + 1) / 2;  // the next whole pair of dimensions
