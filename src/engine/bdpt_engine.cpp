@@ -807,7 +807,7 @@ void bdpt_row(const BdptEngineContext& bc, RowContext& row, Vec3* out) {
         ended |= uniform_where(rng, ~ended) >= q;
         const LaneMask going = ~ended;
         const auto [u1, u2] = uniform2_where(rng, going);
-        const Lanes u3 = uniform_where(rng, going);
+        const LazyUniform u3 = lazy_uniform_where(rng, going);  // read by the specular lanes only
         const LaneVec3 local = sample_cosine_hemisphere(u1, u2);
         LaneVec3 wi = to_world_around(n_side, local);
         Lanes bs_pdf = select(local.z > 0, local.z / kPi, splat(0.0));

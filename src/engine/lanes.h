@@ -258,6 +258,8 @@ struct LaneRng {
         const Lanes u1 = uniform();
         return {u1, uniform()};
     }
+    // Moves on as uniform() does, without computing the numbers.
+    void skip() { state += LaneBits{} + (sampler == Sampler::Sobol ? 1 : kSplitMixIncrement); }
 
 private:
     [[gnu::noinline]] Lanes sobol_uniform() {

@@ -200,7 +200,7 @@ void light_trace_row(const LightTracerEngineContext& lt, RowContext& row, Vec3* 
         ended |= uniform_where(rng, ~ended) >= q;
         const LaneMask going = ~ended;
         const auto [u1, u2] = uniform2_where(rng, going);
-        const Lanes u3 = uniform_where(rng, going);
+        const LazyUniform u3 = lazy_uniform_where(rng, going);  // read by the specular lanes only
         const LaneVec3 n_side = select3(dot(wo, n) > 0, n, negate(n));
         LaneVec3 wi = to_world_around(n_side, sample_cosine_hemisphere(u1, u2));
         LaneVec3 weight{rho[0], rho[1], rho[2]};

@@ -98,5 +98,27 @@ inline Lanes uniform_where(LaneRng& rng, LaneMask draw) {
 inline LaneRng::Pair uniform2_where(LaneRng& rng, LaneMask draw) {
     return drawn_where(rng, draw, [](LaneRng& r) { return r.uniform2(); });
 }
+// uniform_where() for a number that few lanes read, sample_bsdf()'s u3 (only glass
+// reads it: reflection or refraction). A sobol number costs a point of the sequence:
+// the lanes in `draw` move on as uniform_where() moves them, without computing the
+// numbers, and u3[k] computes lane k's from where its stream stood, the number
+// uniform_where() would have given it. An independent number costs less to draw in
+// every lane at once than in one lane later: those are drawn at once.
+struct LazyUniform {
+    Lanes drawn;     // the independent sampler's
+    LaneRng before;  // the sobol sampler's lanes before they moved on
+    double operator[](int k) const {
+        return before.sampler == Sampler::Sobol ? lane_rng_stream(before, k).uniform() : drawn[k];
+    }
+};
+inline LazyUniform lazy_uniform(LaneRng& rng) {
+    if (rng.sampler != Sampler::Sobol) return {rng.uniform(), rng};
+    const LazyUniform lazy{Lanes{}, rng};
+    rng.skip();
+    return lazy;
+}
+inline LazyUniform lazy_uniform_where(LaneRng& rng, LaneMask draw) {
+    return drawn_where(rng, draw, [](LaneRng& r) { return lazy_uniform(r); });
+}
 
 }  // namespace edubpt
