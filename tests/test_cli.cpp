@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -387,6 +388,11 @@ TEST_CASE("bench-original times the original code and edubpt in turns and prints
     // "error: bdpt equal time  original relMSE 0.178 (8 spp in 10.2 s)  edubpt relMSE 0.021 (37 spp)  ratio 0.118
     // (the median of 3 pairs, range 0.110-0.125)"
     const std::regex error_line(R"(^error: bdpt equal (samples|time)\s+original relMSE (\S+) \(\d+ spp.*?\)\s+edubpt relMSE (\S+) \((\d+) spp\)\s+ratio ([\d.]+)(?: \(the median of (\d+) pairs, range ([\d.]+)-([\d.]+)\))?$)");
+    // "round 1: bdpt rays alone  7.82 + 14.56 shadow rays per sample, at the bare ray rates 24 % of the engine's
+    // time: at most 7.1 M samples/s, 22.4 times the original's rate"
+    const std::regex bound_line(R"(^round 1: bdpt rays alone  [\d.]+ \+ [\d.]+ shadow rays per sample, at the bare ray rates (\d+) % of the engine's time: at most ([\d.]+) M samples/s, ([\d.]+) times the original's rate$)");
+    std::map<std::string, double> rate_of, original_rate_of;  // round 1's, per line
+    std::optional<double> bound, bound_ratio;
     std::set<std::string> rounds, medians, errors;
     for (const std::string& line : output_lines(
              "tools/bench-original",
@@ -401,6 +407,12 @@ TEST_CASE("bench-original times the original code and edubpt in turns and prints
             CHECK(theirs > 0);
             CHECK(ours > 0);
             CHECK(std::abs(std::stod(m[5]) - ours / theirs) <= 0.006);  // printed with 2 decimals
+            rate_of[m[1]] = ours, original_rate_of[m[1]] = theirs;
+        } else if (std::regex_match(line, m, bound_line)) {
+            // The rays' share of the engine's time is a share, and the rays alone allow
+            // more than the engine's BDPT, with its bookkeeping, achieves.
+            CHECK(std::stoi(m[1]) < 100);
+            bound = std::stod(m[2]), bound_ratio = std::stod(m[3]);
         } else if (std::regex_match(line, m, error_line)) {
             errors.insert(m[1]);
             const double theirs = std::stod(m[2]), ours = std::stod(m[3]);
@@ -423,6 +435,9 @@ TEST_CASE("bench-original times the original code and edubpt in turns and prints
     const std::set<std::string> lines{"bdpt", "bdpt-lesson", "pt", "pt-lesson", "lt", "lt-lesson", "lt-connect"};
     CHECK(rounds == lines);
     CHECK(medians == lines);
+    REQUIRE(bound.has_value());
+    CHECK(*bound > rate_of["bdpt"]);
+    CHECK(std::abs(*bound_ratio - *bound / original_rate_of["bdpt"]) <= 0.006 + 0.01 * *bound_ratio);
     CHECK(errors == std::set<std::string>{"samples", "time"});
     // Not a checkout of the original: exit status 2, and the file it looked for.
     const Run bad = run_process("tools/bench-original", {"/nonexistent"});

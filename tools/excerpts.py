@@ -171,9 +171,58 @@ def original_rates(path):
                                       for r in rounds])
     errors = {m[1]: Figures(original=float(m[2]), original_spp=int(m[3]), seconds=float(m[4]) if m[4] else None,
                             ours=float(m[5]), ours_spp=int(m[6]), ratio=float(m[7])) for m in found["error"]}
-    return Figures(rates=rates, errors=errors, machine=found["machine"][-1][1],
+    return Figures(rates=rates, errors=errors, rays_alone=rays_alone_bound(path, rates), machine=found["machine"][-1][1],
                    settings=found["settings"][-1][1], load=found["load"][-1][1] if found["load"] else None,
                    reference=found["reference"][-1][1] if found["reference"] else None)
+
+
+def rays_alone_bound(path, rates):
+    """tools/bench-original's "bdpt rays alone" rounds (None if it printed none): the
+    bound that the BDPT's rays alone, at the bare ray rates, set on its rate, as
+    Figures(median, low, high) times the original's rate, the median bound `most` (M
+    samples/s) and rays' share of the engine's time now, `percent`; and, round by round
+    and then the median, the rays' share of the time at ten times the original's rate,
+    `share_at_ten` (%), and how many times less than now everything but the rays would
+    have to cost there, `rest_factor`."""
+    line = re.compile(r"^round (\d+): bdpt rays alone  [\d.]+ \+ [\d.]+ shadow rays per sample, at the bare ray "
+                      r"rates (\d+) % of the engine's time: at most ([\d.]+) M samples/s, ([\d.]+) times the "
+                      r"original's rate$")
+    found = matching_lines(path, bound=line)["bound"]
+    if not found:
+        return None
+    bdpt = {r.number: r for r in rates["bdpt"].rounds}
+    shares, factors = [], []
+    for m in found:
+        r, most = bdpt[int(m[1])], float(m[3])
+        ten_times = 10 * r.base  # M samples/s
+        shares.append(100 * ten_times / most)
+        # Per sample: what is not the rays' time now, and what would be left for it.
+        factors.append((1 / r.ours - 1 / most) / (1 / ten_times - 1 / most))
+    ratios = [float(m[4]) for m in found]
+    return Figures(median=statistics.median(ratios), low=min(ratios), high=max(ratios),
+                   most=statistics.median(float(m[3]) for m in found),
+                   percent=statistics.median(float(m[2]) for m in found),
+                   share_at_ten=statistics.median(shares), rest_factor=statistics.median(factors))
+
+
+def rays_alone_text(path):
+    """Chapter 11's paragraph on what ten times the original's BDPT would take, from
+    tools/bench-original's "bdpt rays alone" lines (rays_alone_bound)."""
+    f = original_rates(path)
+    b = f.rays_alone
+    if b is None:
+        cog.error(f"{path}: no `bdpt rays alone` lines of tools/bench-original")
+    cog.outl(f"Cast at the bare ray rates, a BDPT sample's rays alone would allow at most {b.most:.2f} M samples/s "
+             f"on these threads: {b.median:.1f} times the original's rate (the median of the rounds; range "
+             f"{b.low:.1f}–{b.high:.1f}). No bookkeeping around the rays can pass that bound.")
+    if b.share_at_ten >= 100:
+        cog.outl(f"Ten times the original's rate lies beyond it: the rays alone would take {b.share_at_ten:.0f} % "
+                 f"of the time that rate allows.")
+        return
+    cog.outl(f"At ten times the original's rate the rays would take {b.share_at_ten:.0f} % of the engine's time, "
+             f"where they take {b.percent:.0f} % now, and everything else a sample does (its vertices, directions "
+             f"and pdfs, the connections' contributions and weights, the splats) would have to cost "
+             f"{b.rest_factor:.1f} times less than it does.")
 
 
 def original_summary(path):
