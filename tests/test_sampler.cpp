@@ -110,6 +110,34 @@ TEST_CASE("the sobol sampler's points are uniform across pixels and across pairs
     CHECK(r.passed);
 }
 
+TEST_CASE("a sobol number drawn alone is its pair's coordinate, and the bit reversal mirrors every bit") {
+    // The reversal by its definition, bit k to bit 31 - k: the sampler's (two
+    // instructions with GFNI, shifts and masks without) must agree on every value tried.
+    auto mirrored = [](std::uint32_t x) {
+        std::uint32_t r = 0;
+        for (int k = 0; k < 32; ++k) r |= ((x >> k) & 1u) << (31 - k);
+        return r;
+    };
+    int wrong = 0;
+    for (std::uint64_t i = 0; i < 100000; ++i) {
+        const auto x = static_cast<std::uint32_t>(splitmix_mix(i));
+        wrong += sobol::ScalarBits::reverse(x) != mirrored(x) || sobol::reverse_bits(x) != mirrored(x);
+    }
+    for (std::uint32_t x : {0u, 1u, 0x80000000u, 0xffffffffu, 0x0f0f0f0fu})
+        wrong += sobol::ScalarBits::reverse(x) != mirrored(x);
+    CHECK(wrong == 0);
+    // dimension_of(d) is coordinate d % 2 of point(d / 2), bit for bit.
+    int differ = 0;
+    for (std::uint64_t key = 0; key < 64; ++key)
+        for (std::uint64_t pass = 0; pass < 16; ++pass)
+            for (std::uint64_t d = 0; d < 12; ++d) {
+                const std::uint64_t k = splitmix_mix(key), m = sobol::reverse_bits(static_cast<std::uint32_t>(pass));
+                const auto pair = sobol::point<sobol::ScalarBits>(k, m, d / 2);
+                differ += sobol::dimension_of<sobol::ScalarBits>(k, m, d) != (d % 2 ? pair.u2 : pair.u1);
+            }
+    CHECK(differ == 0);
+}
+
 TEST_CASE("uniform2 draws a whole pair of dimensions, and two numbers in order for independent numbers") {
     // Sobol: after an odd number of draws the pair skips one dimension, so that its two
     // numbers are dimensions (2j, 2j + 1) of one point, which uniform() also draws.

@@ -6,6 +6,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#ifdef __GFNI__
+#include <immintrin.h>
+#endif
 
 namespace edubpt {
 
@@ -90,7 +93,18 @@ struct PairOf {
 struct ScalarBits {
     using U64 = std::uint64_t;
     using U32 = std::uint32_t;
-    static U32 reverse(U32 x) { return reverse_bits(x); }
+    // With GFNI in a few instructions instead of some twenty, as the lanes' form
+    // (LaneSobolBits, engine/lanes.h): each byte's bits mirrored by one affine map over
+    // GF(2), then the four bytes swapped.
+    static U32 reverse(U32 x) {
+#ifdef __GFNI__
+        const __m128i bytes_mirrored =
+            _mm_gf2p8affine_epi64_epi8(_mm_cvtsi32_si128(static_cast<int>(x)), _mm_set1_epi64x(0x8040201008040201), 0);
+        return __builtin_bswap32(static_cast<U32>(_mm_cvtsi128_si32(bytes_mirrored)));
+#else
+        return reverse_bits(x);
+#endif
+    }
     static U32 low(U64 x) { return static_cast<U32>(x); }
     static U64 wide(U32 x) { return x; }
     static double real(U64 x) { return static_cast<double>(x); }
