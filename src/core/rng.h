@@ -39,7 +39,8 @@ U64 splitmix_mix(U64 z) {
 // scrambling"): Sobol's first two dimensions, each point's index shuffled and each
 // coordinate scrambled by a nested uniform scramble, seeded per pixel and dimension.
 // Every function here is plain integer arithmetic on U32 (or U64), a number or lanes
-// of numbers (engine/lanes.h): both compute the same bits.
+// of numbers (engine/lanes.h), but for the Bits types' reverse(), which takes GFNI's
+// one instruction where the processor has it: both compute the same bits.
 namespace sobol {
 
 template <class U32>
