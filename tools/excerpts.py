@@ -18,6 +18,8 @@ import re
 import statistics
 import string
 
+from tool_common import BENCH_RAY_BUDGET
+
 try:
     import cog  # inside cog; the lint below (python3 tools/excerpts.py) runs without it
 except ImportError:
@@ -318,8 +320,7 @@ def bench_table(path):
     rate = re.compile(r"^(\S+)\s+([\d.]+) M (.+?)/s\s+([\d.]+) M rays/s\s+\(.*; ([\d.]+) M per CPU second\)")
     bare = re.compile(r"^bare (rays4?|shadow)\s+([\d.]+) M rays/s")
     share = re.compile(r"^(\S+)\s+ray rate =\s*([\d.]+) % of the bare rate( \(four at once\))?")
-    budget = re.compile(r"^bdpt\s+rays per sample: ([\d.]+) \+ ([\d.]+) shadow rays; at the bare rates they "
-                        r"take ([\d.]+) % of its time: at most ([\d.]+) M samples/s")
+    budget = BENCH_RAY_BUDGET
     found = matching_lines(path, machine=machine, rate=rate, bare=bare, share=share, budget=budget)
     where = found["machine"][-1][1] if found["machine"] else None
     rows = [m.groups() for m in found["rate"]]
@@ -385,8 +386,7 @@ def bench_rates(path):
     lesson = re.compile(r"^(\S+) lesson\s+([\d.]+) M (.+?)/s\s+[\d.]+ M rays/s\s+\(.*; ([\d.]+) M per CPU second\)"
                         r"\s+fast / lesson = ([\d.]+)\s*$")
     strat = re.compile(r"^bdpt\+strat\s+([\d.]+) M .*\((\d+) MiB\): ([-+]\d+) %")
-    budget = re.compile(r"^bdpt\s+rays per sample: ([\d.]+) \+ ([\d.]+) shadow rays; at the bare rates they "
-                        r"take ([\d.]+) % of its time: at most ([\d.]+) M samples/s")
+    budget = BENCH_RAY_BUDGET
     found = matching_lines(path, machine=machine, lesson=lesson, strat=strat, budget=budget, fast=fast)
     rates = {}
     for m in found["fast"]:

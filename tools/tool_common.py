@@ -1,6 +1,7 @@
 """What the benchmark scripts of tools/ share (bench-compare, bench-original,
-profile-bdpt): one-line errors, the argument parser that gives them, running a step,
-and scenes/cornell.toml at another resolution."""
+profile-bdpt; excerpts reads their output): one-line errors, the argument parser that
+gives them, running a step, scenes/cornell.toml at another resolution, and the pattern
+of edubpt bench's ray budget."""
 import argparse
 import os
 import re
@@ -9,6 +10,10 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CORNELL = os.path.join(ROOT, "scenes", "cornell.toml")
+# edubpt bench's line on the BDPT's rays at the bare ray rates (src/cli/bench.cpp): its
+# rays and shadow rays per sample, their share of its time, the rate they alone allow.
+BENCH_RAY_BUDGET = re.compile(r"^bdpt\s+rays per sample: ([\d.]+) \+ ([\d.]+) shadow rays; at the bare rates "
+                              r"they take ([\d.]+) % of its time: at most ([\d.]+) M samples/s", re.MULTILINE)
 
 
 def fail(name, message, status=1):
